@@ -1,0 +1,35 @@
+sim:
+  max_steps: 1000
+  max_failures: 10
+  visibility_distance: 1.5
+planner:
+  name: fast-downward
+  timeout_s: 30.0
+  validate_plans: true
+  save_pddl_dir: null
+agent:
+  init_observation_steps: 0
+  object_preference: true
+  fault_recovery: true
+  irreversible_after_goal_plan: true
+  symbolic_planning: true
+  anchor_types:
+  - location
+  - receptacle
+  exploration_actions:
+    move: ?to
+    openObject: ?r
+  irreversible_actions:
+  - sliceObject
+  - heatObject
+  - coolObject
+  - cleanObject
+  max_anchors: 3
+  max_iterations: 200
+  episode_timeout_s: 300.0
+language:
+  min_confidence: 0.5
+eval:
+  workers: 1
+  out_dir: results
+

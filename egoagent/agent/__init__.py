@@ -1,0 +1,1 @@
+"""The egocentric agent: mental state, semantic spatial graph, skills, and Iterative Exploration Replanning."""

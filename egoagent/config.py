@@ -1,0 +1,122 @@
+"""Configuration: one pydantic model per package, composed here, loaded from YAML with ``--set key.sub=value``.
+
+``configs/default.yaml`` holds every tunable with its default (``egoagent config show`` prints the same). A wrong key
+or value raises ``UserError`` naming it and, for a key, the allowed ones.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from egoagent.agent.config import AgentConfig
+from egoagent.errors import UserError
+from egoagent.evaluation.config import EvalConfig
+from egoagent.language.config import LanguageConfig
+from egoagent.planning.config import PlannerConfig
+from egoagent.sim.config import SimConfig
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+DEFAULT_CONFIG = REPO_ROOT / "configs" / "default.yaml"
+
+
+class Config(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    sim: SimConfig = Field(default_factory=SimConfig)
+    planner: PlannerConfig = Field(default_factory=PlannerConfig)
+    agent: AgentConfig = Field(default_factory=AgentConfig)
+    language: LanguageConfig = Field(default_factory=LanguageConfig)
+    eval: EvalConfig = Field(default_factory=EvalConfig)
+
+
+def _model_at(path: tuple[str | int, ...]) -> type[BaseModel] | None:
+    model: type[BaseModel] | None = Config
+    for part in path:
+        if model is None or not isinstance(part, str) or part not in model.model_fields:
+            return None
+        ann = model.model_fields[part].annotation
+        model = ann if isinstance(ann, type) and issubclass(ann, BaseModel) else None
+    return model
+
+
+def _explain(err: ValidationError) -> str:
+    e = err.errors()[0]
+    loc = tuple(e["loc"])
+    key = ".".join(str(p) for p in loc)
+    if e["type"] == "extra_forbidden":
+        parent = _model_at(loc[:-1])
+        allowed = ", ".join(parent.model_fields) if parent else "?"
+        return f"unknown config key '{key}' (allowed here: {allowed})"
+    got = e.get("input")
+    return f"bad value for config key '{key}': {got!r}: {e['msg']}"
+
+
+def _deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for k, v in over.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = _deep_merge(out[k], v)
+        else:
+            out[k] = v
+    return out
+
+
+def parse_override(text: str) -> dict[str, Any]:
+    """``agent.max_anchors=5`` -> ``{"agent": {"max_anchors": 5}}`` (the value is read as YAML)."""
+    if "=" not in text:
+        raise UserError(f"--set {text!r} has no '='", "write --set section.key=value, e.g. --set planner.name=pyperplan")
+    key, _, raw = text.partition("=")
+    parts = [p for p in key.strip().split(".") if p]
+    if not parts:
+        raise UserError(f"--set {text!r} names no key")
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else ""
+    except yaml.YAMLError:
+        value = raw
+    tree: dict[str, Any] = {parts[-1]: value}
+    for p in reversed(parts[:-1]):
+        tree = {p: tree}
+    return tree
+
+
+def load_yaml(path: Path) -> dict[str, Any]:
+    if not path.exists():
+        raise UserError(f"config file {path} does not exist", "give an existing YAML file to --config")
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark else ""
+        raise UserError(f"config file {path} is not valid YAML{where}") from None
+    if not isinstance(data, dict):
+        raise UserError(f"config file {path} must hold a mapping of sections (sim, planner, agent, ...)")
+    return data
+
+
+def load_config(path: str | Path | None = None, overrides: list[str] | None = None) -> Config:
+    """Defaults, then ``configs/default.yaml`` (or ``path``), then each ``--set`` override, validated."""
+    data: dict[str, Any] = {}
+    if path is not None:
+        p = Path(path)
+        data = load_yaml(p)
+        # A preset may start from another file: `extends: default.yaml` (relative to the preset).
+        parent = data.pop("extends", None)
+        if parent:
+            data = _deep_merge(load_yaml((p.parent / str(parent)).resolve()), data)
+    elif DEFAULT_CONFIG.exists():
+        data = load_yaml(DEFAULT_CONFIG)
+    for o in overrides or []:
+        data = _deep_merge(data, parse_override(o))
+    try:
+        return Config.model_validate(data)
+    except ValidationError as e:
+        raise UserError(_explain(e)) from None
+
+
+def dump_defaults() -> str:
+    """The YAML of every default value: what ``configs/default.yaml`` must hold."""
+    return yaml.safe_dump(Config().model_dump(mode="json"), sort_keys=False)
