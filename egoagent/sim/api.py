@@ -93,6 +93,9 @@ class Observation:
     pose: Pose
     held_object: str | None
     objects: tuple[ObjectView, ...]
+    # Free floor the agent can see (depth-derived free space): reachable grid positions (x, z) in its view cone.
+    # The agent's spatial graph grows from these; unvisited ones are the frontier that exploration reaches.
+    navigable: tuple[tuple[float, float], ...] = ()
     last_action: str | None = None
     success: bool = True
     error: str = ""  # AI2-THOR-style errorMessage when success is False
