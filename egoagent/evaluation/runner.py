@@ -1,0 +1,346 @@
+"""Batch runs: episodes in worker processes, each saved as it finishes, resumable after a kill, errors recorded.
+
+``run_batch`` takes the episode list, the config and a run directory. Workers (forked processes) instantiate each
+episode's task, resolve its goal (ground truth, or the language module's parse of the description), run the episode
+function under a wall-clock guard and save the trace and a small record atomically (see ``store``). An episode that
+raises is saved as a failed episode whose trace holds the traceback; a worker that dies is replaced and, after a
+second death, its episode is recorded as an error. The episode and task functions are parameters, so tests and
+other agents can be plugged in.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import multiprocessing
+import os
+import signal
+import time
+import traceback
+from collections.abc import Callable, Iterator
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from egoagent.config import Config
+from egoagent.errors import UserError
+from egoagent.evaluation.episodes import EpisodeSpec
+from egoagent.evaluation.store import RunDir, config_hash, git_commit
+from egoagent.goals import alfred_goal
+from egoagent.sim.api import TaskSpec
+
+EpisodeFn = Callable[..., dict[str, Any]]  # (task, config, *, goal_text=None) -> trace
+MakeTask = Callable[[EpisodeSpec], TaskSpec]
+ProgressFn = Callable[[dict[str, Any]], None]
+
+
+class EpisodeTimeout(BaseException):
+    """Raised in a worker when an episode outlives its wall-clock guard (a BaseException so nothing swallows it)."""
+
+
+def default_episode_fn(task: TaskSpec, config: Config, *, goal_text: str | None = None) -> dict[str, Any]:
+    """The egocentric agent (``egoagent.agent.episode.run_episode``)."""
+    from egoagent.agent.episode import run_episode
+
+    return run_episode(task, config, goal_text=goal_text)
+
+
+def default_make_task(spec: EpisodeSpec) -> TaskSpec:
+    """Instantiate the episode with the simulator's task generator."""
+    from egoagent.evaluation.suites import instantiate
+
+    return instantiate(spec)
+
+
+@dataclass
+class _Worker:
+    config: Config
+    run: RunDir
+    episode_fn: EpisodeFn
+    make_task: MakeTask
+    parser: Any = None
+    parser_loaded: bool = False
+
+
+_STATE: _Worker | None = None
+
+
+def _init_worker(state: _Worker) -> None:
+    global _STATE
+    _STATE = state
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
+    with contextlib.suppress(
+        OSError, AttributeError
+    ):  # Linux: die with the parent, never linger as an orphan
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+
+
+@contextlib.contextmanager
+def _deadline(seconds: float) -> Iterator[None]:
+    def fire(signum: int, frame: object) -> None:
+        raise EpisodeTimeout(f"episode exceeded its wall-clock guard of {seconds:.0f} s")
+
+    old = signal.signal(signal.SIGALRM, fire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
+def resolve_goal(spec: EpisodeSpec, state: _Worker) -> tuple[str | None, dict[str, Any]]:
+    """The goal handed to the agent (None: the task's own ground-truth goal) and what the language module said."""
+    if state.config.eval.gt_goal:
+        return None, {"source": "ground_truth"}
+    if not state.parser_loaded:
+        from egoagent.language.parser import load_parser
+
+        state.parser = load_parser()
+        state.parser_loaded = True
+    info: dict[str, Any] = {"source": "language", "description": spec.description}
+    try:
+        parsed = state.parser.parse(spec.description)
+        goal = alfred_goal(parsed.task_type, parsed.params) if parsed.goal is None else parsed.goal
+        goal_text = goal if isinstance(goal, str) else goal.to_pddl()
+    except UserError as e:
+        info.update(correct=False, error=str(e))
+        return "", info
+    info.update(
+        task_type=parsed.task_type,
+        params=vars(parsed.params) if parsed.params is not None else None,
+        confidence=getattr(parsed, "confidence", None),
+        goal=goal_text,
+        correct=parsed.task_type == spec.task_type and goal_text == spec.goal_pddl(),
+    )
+    return goal_text, info
+
+
+def _trace_version() -> str | None:
+    with contextlib.suppress(Exception):
+        from egoagent.agent import trace as agent_trace
+
+        return str(agent_trace.SCHEMA_VERSION)
+    return None
+
+
+def failed_trace(
+    spec: EpisodeSpec,
+    task: TaskSpec | None,
+    config: Config,
+    mode: str,
+    error: dict[str, str] | None,
+    elapsed: float,
+) -> dict[str, Any]:
+    """A trace for an episode that did not run to its end (it raised, timed out, or had no goal)."""
+    try:
+        total = len(alfred_goal(spec.task_type, spec.task_params()).conditions)
+    except UserError:
+        total = 0
+    doc: dict[str, Any] = {
+        "schema_version": _trace_version(),
+        "task": task.model_dump(mode="json") if task is not None else spec.model_dump(mode="json"),
+        "config": config.model_dump(mode="json"),
+        "seed": spec.seed,
+        "iterations": [],
+        "steps": [],
+        "result": {
+            "success": False,
+            "goal_conditions": {"met": 0, "total": total},
+            "path_length": 0,
+            "expert_path_length": task.expert_path_length if task is not None else None,
+            "failures": 0,
+            "failure_mode": mode,
+            "times": {"simulator": 0.0, "planning": 0.0, "agent": 0.0, "total": round(elapsed, 3)},
+        },
+    }
+    if error:
+        doc["error"] = error
+    return doc
+
+
+def make_record(
+    spec: EpisodeSpec,
+    trace: dict[str, Any],
+    language: dict[str, Any],
+    error: dict[str, str] | None,
+    wall: float,
+) -> dict[str, Any]:
+    """The small per-episode record the metrics are computed from."""
+    res = trace.get("result") or {}
+    gc = res.get("goal_conditions") or {}
+    success = bool(res.get("success"))
+    mode = None if success else (res.get("failure_mode") or "other")
+    if not success and language.get("correct") is False:
+        mode = "language_error"  # the paper gives language errors priority
+    if error is not None and mode != "planner_timeout":
+        mode = "error"
+    return {
+        "episode_id": spec.episode_id,
+        "task_id": spec.task_id,
+        "task_type": spec.task_type,
+        "floor_plan": spec.floor_plan,
+        "seed": spec.seed,
+        "success": success,
+        "gc_met": int(gc.get("met") or 0),
+        "gc_total": int(gc.get("total") or 0),
+        "path_length": int(res.get("path_length") or 0),
+        "expert_path_length": res.get("expert_path_length"),
+        "failures": int(res.get("failures") or 0),
+        "failure_mode": mode,
+        "times": res.get("times") or {},
+        "wall_s": round(wall, 3),
+        "goal": language,
+        "error": None if error is None else error["message"],
+        "worker": os.getpid(),
+        "finished": datetime.now(UTC).isoformat(timespec="seconds"),
+    }
+
+
+def run_one(spec: EpisodeSpec, state: _Worker) -> dict[str, Any]:
+    """Run one episode and save it; returns its record. Never raises for a bad episode."""
+    t0 = time.perf_counter()
+    task: TaskSpec | None = None
+    language: dict[str, Any] = {}
+    error: dict[str, str] | None = None
+    guard = state.config.agent.episode_timeout_s + state.config.eval.timeout_grace_s
+    try:
+        task = state.make_task(spec)
+        goal_text, language = resolve_goal(spec, state)
+        if goal_text == "":
+            trace = failed_trace(spec, task, state.config, "language_error", None, time.perf_counter() - t0)
+        else:
+            with _deadline(guard):
+                trace = state.episode_fn(task, state.config, goal_text=goal_text)
+    except EpisodeTimeout as e:
+        error = {"type": "EpisodeTimeout", "message": str(e), "traceback": traceback.format_exc()}
+        trace = failed_trace(spec, task, state.config, "planner_timeout", error, time.perf_counter() - t0)
+    except Exception as e:  # noqa: BLE001 - an episode that raises is recorded, the run goes on
+        error = {
+            "type": type(e).__name__,
+            "message": f"{type(e).__name__}: {e}",
+            "traceback": traceback.format_exc(),
+        }
+        trace = failed_trace(spec, task, state.config, "other", error, time.perf_counter() - t0)
+    record = make_record(spec, trace, language, error, time.perf_counter() - t0)
+    state.run.save_episode(record, trace)
+    return record
+
+
+def _work(spec: EpisodeSpec) -> dict[str, Any]:
+    assert _STATE is not None, "worker not initialised"
+    return run_one(spec, _STATE)
+
+
+@dataclass
+class RunResult:
+    """What a batch run did: the run directory, the records of all finished episodes, and how many ran now."""
+
+    run: RunDir
+    records: list[dict[str, Any]]
+    ran: int
+    skipped: int
+    errors: list[str] = field(default_factory=list)
+
+
+def manifest_for(name: str, source: str, config: Config, episodes: list[EpisodeSpec]) -> dict[str, Any]:
+    doc = config.model_dump(mode="json")
+    doc_for_hash = {k: v for k, v in doc.items() if k != "eval"}
+    doc_for_hash["gt_goal"] = config.eval.gt_goal
+    return {
+        "name": name,
+        "source": source,
+        "episodes": len(episodes),
+        "created": datetime.now(UTC).isoformat(timespec="seconds"),
+        "git_commit": git_commit(),
+        "config": doc,
+        "config_hash": config_hash(doc_for_hash),
+    }
+
+
+def run_batch(
+    episodes: list[EpisodeSpec],
+    config: Config,
+    out_dir: Path,
+    *,
+    name: str = "run",
+    source: str = "",
+    resume: bool = False,
+    workers: int | None = None,
+    episode_fn: EpisodeFn | None = None,
+    make_task: MakeTask | None = None,
+    on_done: ProgressFn | None = None,
+    parser: Any = None,
+) -> RunResult:
+    """Run every episode not yet done in ``out_dir``; ``on_done`` is called in the parent with each new record.
+
+    ``episode_fn``, ``make_task`` and ``parser`` (an object with ``parse(text)``) default to the agent, the
+    simulator's task generator and the language module.
+    """
+    if not episodes:
+        raise UserError("no episodes to run", "check --suite/--tasks and --limit")
+    ids = [e.episode_id for e in episodes]
+    if len(set(ids)) != len(ids):
+        raise UserError("the episode list names an episode twice", "give each episode a distinct id")
+    run = RunDir(out_dir)
+    run.start(manifest_for(name, source, config, episodes), episodes, resume)
+    done = run.done_ids()
+    todo = [e for e in episodes if e.episode_id not in done]
+    skipped = len(episodes) - len(todo)
+    state = _Worker(
+        config,
+        run,
+        episode_fn or default_episode_fn,
+        make_task or default_make_task,
+        parser,
+        parser is not None,
+    )
+    n_workers = max(1, min(workers or config.eval.workers, len(todo) or 1))
+    deaths: dict[str, int] = {}
+    ran = 0
+    ctx = multiprocessing.get_context("fork")
+    while todo:
+        by_future: dict[Future[dict[str, Any]], EpisodeSpec] = {}
+        broken = False
+        with ProcessPoolExecutor(
+            n_workers, mp_context=ctx, initializer=_init_worker, initargs=(state,)
+        ) as pool:
+            for spec in todo:
+                by_future[pool.submit(_work, spec)] = spec
+            pending = set(by_future)
+            while pending:
+                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in finished:
+                    try:
+                        record = fut.result()
+                    except BrokenProcessPool:
+                        broken = True
+                        continue
+                    ran += 1
+                    if on_done:
+                        on_done(record)
+        done = run.done_ids()
+        todo = [e for e in todo if e.episode_id not in done]
+        if not broken:
+            break
+        for (
+            spec
+        ) in todo:  # a worker died: blame the unfinished episodes; twice blamed is recorded as an error
+            deaths[spec.episode_id] = deaths.get(spec.episode_id, 0) + 1
+            if deaths[spec.episode_id] >= 2:
+                err = {
+                    "type": "WorkerDied",
+                    "message": "the worker process running this episode died",
+                    "traceback": "",
+                }
+                trace = failed_trace(spec, None, config, "other", err, 0.0)
+                record = make_record(spec, trace, {}, err, 0.0)
+                run.save_episode(record, trace)
+                ran += 1
+                if on_done:
+                    on_done(record)
+        todo = [e for e in todo if deaths.get(e.episode_id, 0) < 2]
+    return RunResult(run, run.records(), ran, skipped)
