@@ -1,0 +1,269 @@
+"""Iterative Exploration Replanning (the paper's Algorithm 1) for the ALFRED domain.
+
+Each iteration plans for the goal over the mental state; when no plan exists it plans to explore instead (ExploreAct
+copies of the exploration actions over unvisited anchors: frontier cells and unopened receptacles, ranked by object
+preference). The plan is executed step by step through the skill layer; a failed action stops execution and, with
+fault recovery on, the agent replans from what it now knows. The goal is achieved when a goal plan was executed and
+the believed state satisfies the goal.
+"""
+
+from __future__ import annotations
+
+import random
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from egoagent.agent.mental_state import Belief, MentalState
+from egoagent.agent.problem import BuiltProblem, build_problem, cell_name, interest_classes, relevant_classes
+from egoagent.agent.skills import ScanPolicy, SkillError, expand, look_around
+from egoagent.agent.spatial_graph import AHEAD, Cell, pose_cell
+from egoagent.config import Config
+from egoagent.goals import Goal
+from egoagent.planning.api import Atom, ExploreSpec, PlanningCall, ProblemSpec
+from egoagent.sim import vocab
+from egoagent.sim.api import Action, Environment, Observation, StepInfo, TaskSpec
+
+Planner = Callable[[ProblemSpec, str], PlanningCall]  # (problem, mode) -> record
+Listener = Callable[[str, dict[str, Any]], None]
+
+NEAR_CELLS = 6  # 1.5 m in grid cells: "near" a frontier cell for object preference
+FRONTIER_SPACING = 1.0  # metres a frontier cell must be from every visited cell
+
+
+@dataclass
+class Outcome:
+    """What the loop did, for the trace."""
+
+    success: bool = False
+    reason: str = ""
+    failure_mode: str | None = None
+    iterations: list[dict[str, Any]] = field(default_factory=list)
+    steps: list[dict[str, Any]] = field(default_factory=list)
+    last_info: StepInfo | None = None
+    last_obs: Observation | None = None
+    sim_time: float = 0.0
+    planning_time: float = 0.0
+
+
+class EgocentricAgent:
+    """The IER agent: mental state, spatial graph, planner calls and skills, over one Environment."""
+
+    def __init__(self, env: Environment, config: Config, planner: Planner, listener: Listener | None = None):
+        self.env, self.cfg, self.planner = env, config, planner
+        self.listen = listener or (lambda event, data: None)
+        self.ms = MentalState()
+        self.scan = ScanPolicy()
+        self.out = Outcome()
+        self.given_up: set[str] = set()  # anchors (cell names / receptacle ids) that could not be explored
+        self.rng = random.Random(0)
+        self.started = 0.0
+
+    # -- the loop ------------------------------------------------------------------------------------------------
+    def run(self, task: TaskSpec, goal: Goal) -> Outcome:
+        self.started = time.perf_counter()
+        self.rng = random.Random(task.seed)
+        self.goal = goal
+        t = time.perf_counter()
+        obs = self.env.reset(task)
+        self.out.sim_time += time.perf_counter() - t
+        self.out.last_obs = obs
+        self.ms.update(obs)
+        a = self.cfg.agent
+        if a.init_observation_steps:
+            self._random_walk(a.init_observation_steps)
+        while not self.out.success and not self.out.reason:
+            if self._limits_reached():
+                break
+            bp = build_problem(self.ms, goal, f"solve{len(self.out.iterations)}")
+            call = self._plan(bp, "solve")
+            if call.status == "solved":
+                done = self._execute(call, bp, explore=False)
+                if done and self.ms.believes(goal):
+                    self.out.success = True
+                elif not done and not a.fault_recovery:
+                    self._fail("an action failed and fault recovery is off", self._last_failure_mode())
+                continue
+            self._explore_once(call)
+        return self.out
+
+    def _explore_once(self, solve_call: PlanningCall) -> None:
+        a = self.cfg.agent
+        cells, recs = self._anchors()
+        if not cells and not recs:
+            mode = "planner_timeout" if solve_call.status == "timeout" else self._not_found_mode()
+            self._fail("no plan for the goal and nothing left to explore", mode)
+            return
+        names_cells = {cell_name(c): c for c in cells}
+        anchors = tuple(list(names_cells) + [r.name for r in recs])
+        excl = tuple(a.irreversible_actions) if a.irreversible_after_goal_plan else ()
+        spec = ExploreSpec(anchors=anchors, actions=dict(a.exploration_actions), exclude_actions=excl)
+        bp = build_problem(
+            self.ms,
+            self.goal,
+            f"explore{len(self.out.iterations)}",
+            anchors_cells=cells,
+            anchor_receptacles=recs,
+            explore=spec,
+        )
+        call = self._plan(bp, "explore")
+        if call.status != "solved":
+            # These anchors cannot be reached by any plan: set them aside and try the others next iteration.
+            self.given_up.update(names_cells)
+            self.given_up.update(r.object_id for r in recs)
+            if call.status == "timeout" and not (self._anchors()[0] or self._anchors()[1]):
+                self._fail("the planner timed out", "planner_timeout")
+            return
+        done = self._execute(call, bp, explore=True)
+        for step in call.plan:
+            for arg in step[1:]:
+                if arg in names_cells:
+                    self.given_up.add(arg)  # visited (or tried): never offered again
+                elif arg in bp.objects and bp.objects[arg].object_id in {r.object_id for r in recs}:
+                    if step[0].lower() == "openobject":
+                        self.given_up.add(bp.objects[arg].object_id)
+        if not done and not a.fault_recovery:
+            self._fail("an action failed and fault recovery is off", self._last_failure_mode())
+
+    # -- planning ------------------------------------------------------------------------------------------------
+    def _plan(self, bp: BuiltProblem, mode: str) -> PlanningCall:
+        t = time.perf_counter()
+        call = self.planner(bp.spec, mode)
+        self.out.planning_time += time.perf_counter() - t
+        rec = {
+            "index": len(self.out.iterations),
+            "mode": mode,
+            "plan": [" ".join(s) for s in call.plan],
+            "call": call.to_json(),
+            "anchors": list(bp.spec.explore.anchors) if bp.spec.explore else [],
+            "steps_before": self.ms.step,
+        }
+        self.out.iterations.append(rec)
+        self.listen("plan", rec)
+        return call
+
+    # -- execution -----------------------------------------------------------------------------------------------
+    def _execute(self, call: PlanningCall, bp: BuiltProblem, *, explore: bool) -> bool:
+        """Run the plan's steps; False at the first failed action, impossible step or simulator limit."""
+        for step in call.plan:
+            try:
+                for action in expand(step, bp, self.ms, self.scan):
+                    if not self._act(action, step):
+                        return False
+            except SkillError as e:
+                self.out.steps.append({"plan_step": " ".join(step), "action": None, "success": False, "error": str(e)})
+                self.listen("skill_error", {"step": " ".join(step), "error": str(e)})
+                return False
+            if self._limits_reached():
+                return False
+        return True
+
+    def _act(self, action: Action, step: Atom | None) -> bool:
+        t = time.perf_counter()
+        obs, _cost, info = self.env.step(action)
+        self.out.sim_time += time.perf_counter() - t
+        self.out.last_obs, self.out.last_info = obs, info
+        rec = {
+            "index": obs.step,
+            "plan_step": " ".join(step) if step else None,
+            "action": action.name,
+            "target": action.object_id,
+            "success": obs.success,
+            "error": obs.error or None,
+        }
+        self.out.steps.append(rec)
+        self.listen("step", rec)
+        if not obs.success and action.name == "MoveAhead":
+            self.ms.graph.mark_blocked(self.ms.pose)
+        self.ms.update(obs)
+        return obs.success and not obs.done
+
+    def _random_walk(self, n: int) -> None:
+        """The paper's initial observation phase: ``n`` random exploration steps before planning."""
+        for _ in range(n):
+            if self._limits_reached():
+                return
+            c = pose_cell(self.ms.pose)
+            d = AHEAD[int(self.ms.pose.rotation) % 360]
+            options = ["RotateLeft", "RotateRight"]
+            if (c[0] + d[0], c[1] + d[1]) in self.ms.graph.free:
+                options += ["MoveAhead"] * 4
+            self._act(Action(self.rng.choice(options)), None)
+        for action in look_around(self.ms, self.scan):
+            if not self._act(action, None):
+                return
+
+    # -- exploration anchors -------------------------------------------------------------------------------------
+    def _anchors(self) -> tuple[list[Cell], list[Belief]]:
+        """The best-ranked unvisited frontier cells and unopened receptacles, at most ``max_anchors``."""
+        a = self.cfg.agent
+        dist = self.ms.graph.distances_from(self.ms.pose)
+        cells = [c for c in self.ms.graph.frontier(FRONTIER_SPACING) if c in dist and cell_name(c) not in self.given_up]
+        missing = self._missing_classes()
+        holders = {r for r, objs in vocab.RECEPTACLE_OBJECTS.items() if objs & missing}
+        recs = [
+            b
+            for b in self.ms.objects.values()
+            if b.is_receptacle
+            and "openable" in b.properties
+            and not b.inspected
+            and b.pose is not None
+            and b.object_id not in self.given_up
+            and b.pose.cell in dist
+            and (b.cls in holders or not missing)
+        ]
+        if "receptacle" not in a.anchor_types:
+            recs = []
+        if "location" not in a.anchor_types:
+            cells = []
+        scored: list[tuple[float, int, Any]] = []
+        interest = interest_classes(self.goal)
+        known = [(b.pose.cell, b.cls) for b in self.ms.objects.values() if b.pose is not None]
+        for i, c in enumerate(cells):
+            score = float(dist[c])
+            if a.object_preference:
+                near = [cls for (kc, cls) in known if abs(kc[0] - c[0]) + abs(kc[1] - c[1]) <= NEAR_CELLS]
+                score -= 4.0 * sum(1 for cls in near if cls in interest) + 0.5 * len(near)
+            scored.append((score, i, c))
+        for j, b in enumerate(recs):
+            assert b.pose is not None
+            score = float(dist[b.pose.cell]) + 2.0
+            if a.object_preference and b.cls in holders:
+                score -= 6.0
+            scored.append((score, len(cells) + j, b))
+        scored.sort(key=lambda t: (t[0], t[1]))
+        best = [x for _, _, x in scored[: a.max_anchors]]
+        return [x for x in best if isinstance(x, tuple)], [x for x in best if isinstance(x, Belief)]
+
+    def _missing_classes(self) -> set[str]:
+        """Relevant classes of which no instance is known and reachable."""
+        have = {b.cls for b in self.ms.objects.values() if b.pose is not None or b.object_id == self.ms.held}
+        return relevant_classes(self.goal) - have
+
+    # -- limits and failure modes --------------------------------------------------------------------------------
+    def _limits_reached(self) -> bool:
+        a = self.cfg.agent
+        obs = self.out.last_obs
+        if obs is not None and obs.done:
+            self._fail(f"simulator limit reached after {obs.step} steps, {obs.failures} failures", "step_or_failure_limit")
+        elif len(self.out.iterations) >= a.max_iterations:
+            self._fail(f"{a.max_iterations} planning iterations without reaching the goal", "other")
+        elif time.perf_counter() - self.started > a.episode_timeout_s:
+            self._fail(f"episode wall-clock cut-off of {a.episode_timeout_s:g} s reached", "other")
+        return bool(self.out.reason)
+
+    def _fail(self, reason: str, mode: str | None) -> None:
+        if not self.out.reason:
+            self.out.reason, self.out.failure_mode = reason, mode or "other"
+
+    def _last_failure_mode(self) -> str:
+        last = next((s for s in reversed(self.out.steps) if not s["success"]), None)
+        if last is None:
+            return "other"
+        if last["action"] == "MoveAhead":
+            return "collision"
+        return "interaction_failed"
+
+    def _not_found_mode(self) -> str:
+        return "object_not_found" if self._missing_classes() else "other"

@@ -1,0 +1,132 @@
+"""The mental state: the objects the agent has seen and the facts it believes about them (Algorithm 1's (O, I)).
+
+It is initialised from the first perception and updated from every perception after that: each visible object's
+class, state and container, and the pose from which it was seen best (closest). An object that should be in view
+from the pose it was recorded at, but is not, loses that pose: it moved or was hidden (a closed door), and is not
+offered to the planner until seen again. Nothing here reads the simulator's world: only ``Observation``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from egoagent.agent.spatial_graph import PoseKey, SpatialGraph
+from egoagent.goals import Goal
+from egoagent.sim import vocab
+from egoagent.sim.api import Observation, ObjectState, ObjectView, Pose
+
+
+@dataclass
+class Belief:
+    """What the agent believes about one object it has seen."""
+
+    object_id: str
+    cls: str
+    name: str  # its PDDL object name, stable for the whole episode
+    is_receptacle: bool  # static receptacle (countertop, fridge, ...)
+    properties: frozenset[str]
+    state: ObjectState
+    parent: str | None
+    pose: PoseKey | None  # where to stand to interact with it; None while its whereabouts are unknown
+    distance: float
+    inspected: bool = False  # openable receptacle: has been seen open (its contents are known)
+    last_seen: int = 0
+
+    @property
+    def is_movable_receptacle(self) -> bool:
+        return self.cls in vocab.MOVABLE_RECEPTACLES
+
+
+@dataclass
+class MentalState:
+    """Objects, believed facts, the agent's pose and held object, and the spatial graph."""
+
+    graph: SpatialGraph = field(default_factory=SpatialGraph)
+    objects: dict[str, Belief] = field(default_factory=dict)
+    held: str | None = None
+    pose: Pose = field(default_factory=lambda: Pose(0.0, 0.0, 0, 0))
+    visible_now: set[str] = field(default_factory=set)
+    step: int = 0
+    _counts: dict[str, int] = field(default_factory=dict)
+
+    def update(self, obs: Observation) -> None:
+        """Fold one perception into the mental state."""
+        self.pose = obs.pose
+        self.step = obs.step
+        self.held = obs.held_object
+        here = PoseKey.of(obs.pose)
+        self.visible_now = {v.object_id for v in obs.objects}
+        for view in obs.objects:
+            self._see(view, here)
+        # What was recorded as seen from exactly this pose, but is not in view now, has moved or been hidden.
+        for b in self.objects.values():
+            if b.pose == here and b.object_id not in self.visible_now:
+                b.pose = None
+        if self.held is not None and self.held in self.objects:
+            b = self.objects[self.held]
+            b.parent, b.pose = None, None
+        self.graph.observe(obs.pose, obs.navigable, self.visible_now)
+
+    def _see(self, view: ObjectView, here: PoseKey) -> None:
+        b = self.objects.get(view.object_id)
+        if b is None:
+            n = self._counts.get(view.object_type, 0) + 1
+            self._counts[view.object_type] = n
+            b = Belief(
+                object_id=view.object_id,
+                cls=view.object_type,
+                name=f"{view.object_type.lower()}_{n}",
+                is_receptacle=view.is_receptacle,
+                properties=view.properties,
+                state=view.state,
+                parent=view.parent_id,
+                pose=here,
+                distance=view.distance,
+            )
+            self.objects[view.object_id] = b
+        else:
+            moved = b.parent != view.parent_id or b.pose is None
+            b.state, b.parent = view.state, view.parent_id
+            if moved or view.distance < b.distance - 1e-6:
+                b.pose, b.distance = here, view.distance
+        b.last_seen = self.step
+        if view.state.is_open or "openable" not in view.properties:
+            b.inspected = True
+
+    # -- queries ------------------------------------------------------------------------------------------------
+    def by_name(self) -> dict[str, Belief]:
+        return {b.name: b for b in self.objects.values()}
+
+    def of_class(self, cls: str) -> list[Belief]:
+        return [b for b in self.objects.values() if b.cls == cls]
+
+    def holds(self, predicate: str, ids: tuple[str, ...]) -> bool:
+        """Whether the agent believes a goal condition of concrete objects (for the goal test of Algorithm 1)."""
+        b = self.objects.get(ids[0])
+        if b is None:
+            return False
+        s = b.state
+        if predicate in ("inReceptacle", "inReceptacleObject"):
+            return b.parent == ids[1]
+        if predicate == "holds":
+            return self.held == ids[0]
+        if predicate == "near":
+            return ids[0] in self.visible_now
+        return {
+            "isHeated": s.is_hot,
+            "isCooled": s.is_cool,
+            "isCleaned": s.is_clean,
+            "isSliced": s.is_sliced,
+            "isToggled": s.is_toggled,
+            "isOpen": s.is_open,
+        }.get(predicate, False)
+
+    def goal_progress(self, goal: Goal) -> tuple[int, int]:
+        cands: dict[str, list[str]] = {}
+        for b in self.objects.values():
+            cands.setdefault(b.cls, []).append(b.object_id)
+        return goal.evaluate(cands, self.holds)
+
+    def believes(self, goal: Goal) -> bool:
+        met, total = self.goal_progress(goal)
+        return met == total

@@ -1,0 +1,187 @@
+"""Mental state -> planning problem: relevance pruning, key locations, and the facts the domain needs.
+
+Only what can matter to the goal goes in: objects of the goal's classes, the tools its conditions need (microwave,
+fridge, sink, knife), the containers those objects are in, a few receptacles the held object could be put down in,
+and the exploration anchors. Locations are key poses (where one of those objects is best reached, the agent's own
+pose) and frontier cells, not every pose of the grid: this is what keeps each planner call at planner speed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from egoagent.agent.mental_state import Belief, MentalState
+from egoagent.agent.spatial_graph import Cell, PoseKey
+from egoagent.goals import Goal, type_constant
+from egoagent.planning.api import Atom, ExploreSpec, ProblemSpec
+from egoagent.sim import vocab
+
+# The tool classes each goal predicate needs besides the goal's own classes.
+TOOLS: dict[str, frozenset[str]] = {
+    "isHeated": frozenset({"Microwave"}),
+    "isCooled": frozenset({"Fridge"}),
+    "isCleaned": frozenset({"SinkBasin"}),
+    "isSliced": vocab.SLICERS,
+}
+HEATERS, COOLERS, CLEANERS = frozenset({"Microwave"}), frozenset({"Fridge"}), frozenset({"SinkBasin"})
+PUT_DOWN_CHOICES = 3  # receptacles offered for putting the held object down before exploring
+
+
+def pose_name(k: PoseKey) -> str:
+    def n(v: int) -> str:
+        return f"m{-v}" if v < 0 else str(v)
+
+    return f"p_{n(k.cx)}_{n(k.cz)}_{k.rotation}_{n(k.horizon)}"
+
+
+def cell_name(c: Cell) -> str:
+    return "c_" + "_".join(f"m{-v}" if v < 0 else str(v) for v in c)
+
+
+@dataclass
+class BuiltProblem:
+    """A problem and what its names stand for, so the skill layer can execute the plan."""
+
+    spec: ProblemSpec
+    poses: dict[str, PoseKey] = field(default_factory=dict)  # location name -> pose to stand at
+    cells: dict[str, Cell] = field(default_factory=dict)  # frontier location name -> cell to explore
+    objects: dict[str, Belief] = field(default_factory=dict)  # object name -> belief
+
+
+def relevant_classes(goal: Goal) -> set[str]:
+    need = set(goal.types)
+    for c in goal.conditions:
+        need |= TOOLS.get(c.predicate, frozenset())
+    return need
+
+
+def interest_classes(goal: Goal) -> set[str]:
+    """Classes whose sight makes a place promising: the relevant ones and the receptacles that hold goal objects."""
+    need = relevant_classes(goal)
+    holders = {r for r, objs in vocab.RECEPTACLE_OBJECTS.items() if objs & need}
+    return need | holders
+
+
+def build_problem(
+    ms: MentalState,
+    goal: Goal,
+    name: str,
+    *,
+    anchors_cells: list[Cell] | None = None,
+    anchor_receptacles: list[Belief] | None = None,
+    explore: ExploreSpec | None = None,
+) -> BuiltProblem:
+    need = relevant_classes(goal)
+    chosen: dict[str, Belief] = {}
+    for b in ms.objects.values():
+        if b.cls in need and (b.pose is not None or b.object_id == ms.held):
+            chosen[b.object_id] = b
+    if ms.held and ms.held in ms.objects:
+        chosen[ms.held] = ms.objects[ms.held]
+    # Containers of chosen objects (to pick them up from), transitively (apple in bowl on table).
+    frontier = list(chosen.values())
+    while frontier:
+        b = frontier.pop()
+        p = ms.objects.get(b.parent) if b.parent else None
+        if p is not None and p.pose is not None and p.object_id not in chosen:
+            chosen[p.object_id] = p
+            frontier.append(p)
+    for r in anchor_receptacles or []:
+        chosen[r.object_id] = r
+    if explore is not None and ms.held and ms.held in ms.objects:
+        held = ms.objects[ms.held]
+        options = [
+            b
+            for b in ms.objects.values()
+            if b.is_receptacle and b.pose is not None and vocab.accepts(b.cls, held.cls)
+        ]
+        dist = ms.graph.distances_from(ms.pose)
+        options.sort(key=lambda b: dist.get(b.pose.cell, 10**6) if b.pose else 10**6)
+        for b in options[:PUT_DOWN_CHOICES]:
+            chosen[b.object_id] = b
+
+    bp = BuiltProblem(spec=ProblemSpec(name=name, objects={}, init=set(), goal=goal.to_pddl(), explore=explore))
+    objs, init = bp.spec.objects, bp.spec.init
+    here = PoseKey.of(ms.pose)
+    here_name = pose_name(here)
+    bp.poses[here_name] = here
+    objs[here_name] = "location"
+    init.add(("atLocation", here_name))
+    for t in sorted(goal.types):
+        objs[type_constant(t)] = "itemtype"
+
+    for b in chosen.values():
+        bp.objects[b.name] = b
+        objs[b.name] = "receptacle" if b.is_receptacle else "obj"
+        if b.pose is not None:
+            loc = pose_name(b.pose)
+            bp.poses[loc] = b.pose
+            objs[loc] = "location"
+            init.add(("receptacleAtLocation" if b.is_receptacle else "objectAtLocation", b.name, loc))
+        init.update(_facts(b, ms, goal))
+    for b in chosen.values():
+        if b.is_receptacle:
+            continue
+        for r in chosen.values():
+            if r is b:
+                continue
+            if r.is_receptacle and vocab.accepts(r.cls, b.cls):
+                init.add(("canContain", r.name, b.name))
+            elif r.is_movable_receptacle and not r.is_receptacle and vocab.accepts(r.cls, b.cls):
+                init.add(("canContainObject", r.name, b.name))
+    for c in anchors_cells or []:
+        loc = cell_name(c)
+        bp.cells[loc] = c
+        objs[loc] = "location"
+    if explore is not None:
+        init.update(("unvisited", a) for a in explore.anchors)
+    return bp
+
+
+def _facts(b: Belief, ms: MentalState, goal: Goal) -> set[Atom]:
+    out: set[Atom] = set()
+    n, props, s = b.name, b.properties, b.state
+    if b.cls in goal.types:
+        out.add(("receptacleType" if b.is_receptacle else "objectType", n, type_constant(b.cls)))
+    if b.is_receptacle:
+        if "openable" in props:
+            out.add(("openable", n))
+        if s.is_open:
+            out.add(("isOpen", n))
+        if b.cls in HEATERS:
+            out.add(("heater", n))
+        if b.cls in COOLERS:
+            out.add(("cooler", n))
+        if b.cls in CLEANERS:
+            out.add(("cleaner", n))
+        return out
+    if ms.held == b.object_id:
+        out |= {("holds", n), ("holdsAny",)}
+    parent = ms.objects.get(b.parent) if b.parent else None
+    if parent is not None and parent.pose is not None:
+        out.add(("inReceptacle" if parent.is_receptacle else "inReceptacleObject", n, parent.name))
+        out.add(("isInReceptacle", n))
+    for prop, pred in (
+        ("pickupable", "pickupable"),
+        ("toggleable", "toggleable"),
+        ("heatable", "heatable"),
+        ("coolable", "coolable"),
+        ("cleanable", "cleanable"),
+        ("sliceable", "sliceable"),
+    ):
+        if prop in props:
+            out.add((pred, n))
+    if b.is_movable_receptacle:
+        out.add(("isReceptacleObject", n))
+    if b.cls in vocab.SLICERS:
+        out.add(("slicer", n))
+    for flag, pred in (
+        (s.is_toggled, "isToggled"),
+        (s.is_hot, "isHeated"),
+        (s.is_cool, "isCooled"),
+        (s.is_clean, "isCleaned"),
+        (s.is_sliced, "isSliced"),
+    ):
+        if flag:
+            out.add((pred, n))
+    return out

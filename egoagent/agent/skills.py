@@ -1,0 +1,124 @@
+"""Skills: each abstract plan step becomes the primitive actions that carry it out in the simulator.
+
+``move`` is a breadth-first path over the spatial graph (plus a look-around on arrival at a frontier cell);
+heat, cool and clean are ALFRED's appliance routines; putting into a closed openable receptacle opens it first.
+Primitives are produced one at a time against the current mental state, so the path always starts where the agent
+really is.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+from egoagent.agent.mental_state import MentalState
+from egoagent.agent.problem import BuiltProblem
+from egoagent.agent.spatial_graph import PoseKey
+from egoagent.planning.api import Atom
+from egoagent.sim.api import Action
+
+
+class SkillError(Exception):
+    """A plan step cannot be expanded from what the agent knows (no path, no faucet in view, ...)."""
+
+
+@dataclass(frozen=True)
+class ScanPolicy:
+    """How the agent looks around on arriving at a frontier cell."""
+
+    horizons: tuple[int, ...] = (30, 0)
+    turns: int = 4
+
+
+def expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> Iterator[Action]:
+    """Primitive actions for one plan step. Reads ``ms`` lazily: call ``next`` only after updating it."""
+    name, args = step[0].lower(), step[1:]
+    if name.startswith("explore_"):  # ExploreAct copies execute as their original action
+        name = name[len("explore_") :].split("__")[0]
+    obj = {n: b.object_id for n, b in bp.objects.items()}
+
+    def target(i: int) -> str:
+        try:
+            return obj[args[i]]
+        except (KeyError, IndexError):
+            raise SkillError(f"plan step {step} names an object the problem does not have") from None
+
+    if name == "move":
+        yield from _move(args[1], bp, ms, scan)
+    elif name in ("pickupobject", "pickupobjectfrom", "pickupobjectfromobject"):
+        if name == "pickupobjectfrom":
+            yield from _open_if_closed(target(2), ms)
+        yield Action("PickupObject", target(1))
+    elif name == "putobject":
+        yield from _open_if_closed(target(2), ms)
+        yield Action("PutObject", target(2))
+    elif name == "putobjectinobject":
+        yield Action("PutObject", target(2))
+    elif name == "openobject":
+        yield Action("OpenObject", target(1))
+    elif name == "closeobject":
+        yield Action("CloseObject", target(1))
+    elif name == "toggleon":
+        yield Action("ToggleObjectOn", target(1))
+    elif name == "toggleoff":
+        yield Action("ToggleObjectOff", target(1))
+    elif name == "heatobject":
+        o, mw = target(1), target(2)
+        yield from _open_if_closed(mw, ms)
+        yield Action("PutObject", mw)
+        yield Action("CloseObject", mw)
+        yield Action("ToggleObjectOn", mw)
+        yield Action("ToggleObjectOff", mw)
+        yield Action("OpenObject", mw)
+        yield Action("PickupObject", o)
+    elif name == "coolobject":
+        o, fridge = target(1), target(2)
+        yield from _open_if_closed(fridge, ms)
+        yield Action("PutObject", fridge)
+        yield Action("CloseObject", fridge)
+        yield Action("OpenObject", fridge)
+        yield Action("PickupObject", o)
+    elif name == "cleanobject":
+        o, sink = target(1), target(2)
+        faucet = next((i for i in ms.visible_now if ms.objects[i].cls == "Faucet"), None)
+        if faucet is None:
+            raise SkillError("no faucet in view at the sink")
+        yield Action("PutObject", sink)
+        yield Action("ToggleObjectOn", faucet)
+        yield Action("ToggleObjectOff", faucet)
+        yield Action("PickupObject", o)
+    elif name == "sliceobject":
+        yield Action("SliceObject", target(1))
+    else:
+        raise SkillError(f"no skill for plan step {step}")
+
+
+def _open_if_closed(rid: str, ms: MentalState) -> Iterator[Action]:
+    b = ms.objects.get(rid)
+    if b is not None and "openable" in b.properties and not b.state.is_open:
+        yield Action("OpenObject", rid)
+
+
+def _move(dest: str, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> Iterator[Action]:
+    goal: PoseKey | tuple[int, int]
+    if dest in bp.poses:
+        goal = bp.poses[dest]
+    elif dest in bp.cells:
+        goal = bp.cells[dest]
+    else:
+        raise SkillError(f"move to {dest!r}, a location the problem does not have")
+    path = ms.graph.path(ms.pose, goal)
+    if path is None:
+        raise SkillError(f"no known path to {dest}")
+    for a in path:
+        yield Action(a)
+    if dest in bp.cells:
+        yield from look_around(ms, scan)
+
+
+def look_around(ms: MentalState, scan: ScanPolicy) -> Iterator[Action]:
+    """Turn full circle at each scan horizon, so everything within reach of this cell is seen once."""
+    for i, h in enumerate(scan.horizons):
+        yield from (Action(a) for a in ms.graph.horizon_actions(int(ms.pose.horizon), h))
+        for _ in range(scan.turns - 1):
+            yield Action("RotateRight" if i % 2 == 0 else "RotateLeft")

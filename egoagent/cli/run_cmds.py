@@ -1,0 +1,182 @@
+"""`egoagent run` (solve one task, live progress, trace) and `egoagent trace show|validate`."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from egoagent.cli.common import ConfigOpt, SetOpt, make_config
+from egoagent.errors import UserError
+
+console = Console(highlight=False)
+
+
+def resolve_task(text: str, scene: str | None, seed: int, config: Any) -> tuple[Any, str | None]:
+    """A TaskSpec from what the user typed, and the goal parsed from language (None when the task has its own).
+
+    Accepted: a task JSON file; a suite id (``smoke/3``); a structured goal (``type:Object:Receptacle``); a PDDL goal
+    (``(exists ...)``, on ``--scene``); or an English description, parsed by the language module.
+    """
+    from egoagent.goals import REQUIRED_PARAMS, parse_structured_goal
+    from egoagent.sim.api import TaskSpec
+    from egoagent.sim import tasks
+
+    text = text.strip()
+    if not text:
+        raise UserError("--task is empty", "give a description, a structured goal, a suite id or a task JSON file")
+    p = Path(text)
+    if text.endswith(".json"):
+        if not p.exists():
+            raise UserError(f"task file {p} does not exist")
+        try:
+            return TaskSpec.model_validate_json(p.read_text()), None
+        except ValueError as e:
+            first = str(e).splitlines()[:3]
+            raise UserError(f"task file {p} is not a valid task: {' '.join(first)}") from None
+    m = re.fullmatch(r"([a-z_]+)/(\d+)", text)
+    if m:
+        from egoagent.evaluation.suites import get_task
+
+        return get_task(m.group(1), int(m.group(2))), None
+    head = text.split(":", 1)[0]
+    if ":" in text and head in REQUIRED_PARAMS:
+        task_type, params = parse_structured_goal(text)
+        return tasks.task_from_params(scene or tasks.default_floor_plan(task_type, params), task_type, params, seed), None
+    if text.startswith("("):
+        if not scene:
+            raise UserError("a PDDL goal needs --scene", "add e.g. --scene FloorPlan1")
+        return tasks.custom_task(scene, text, seed), None
+    from egoagent.language.parser import load_parser
+
+    parsed = load_parser(config.language).parse(text)
+    floor_plan = scene or tasks.default_floor_plan(parsed.task_type, parsed.params)
+    task = tasks.task_from_params(floor_plan, parsed.task_type, parsed.params, seed)
+    task = task.model_copy(update={"description": text})
+    return task, None
+
+
+def _progress(verbose: bool):  # noqa: ANN202
+    state = {"steps": 0, "failures": 0}
+
+    def listen(event: str, data: dict[str, Any]) -> None:
+        if event == "plan":
+            call = data["call"]
+            n = len(data["plan"])
+            status = call["status"]
+            colour = {"solved": "green", "unsolvable": "yellow"}.get(status, "red")
+            total = call["times"].get("total", 0.0)
+            console.print(
+                f"[bold]iter {data['index']:>3}[/] {data['mode']:<7} [{colour}]{status:<10}[/] "
+                f"{n:>3} plan steps  planner {total:5.2f} s  | steps {state['steps']:>4}  failures {state['failures']}"
+            )
+            if verbose and n:
+                console.print("          " + "; ".join(data["plan"]), style="dim")
+        elif event == "step":
+            state["steps"] = data["index"]
+            if not data["success"]:
+                state["failures"] += 1
+                console.print(
+                    f"          [red]failed[/] {data['action']}({data['target'] or ''}): {data['error']}", style="dim"
+                )
+        elif event == "skill_error":
+            console.print(f"          [red]cannot execute[/] {data['step']}: {data['error']}", style="dim")
+
+    return listen
+
+
+def register(app: typer.Typer) -> None:
+    trace_app = typer.Typer(help="Read episode traces.", no_args_is_help=True)
+    app.add_typer(trace_app, name="trace")
+
+    @app.command("run")
+    def run(
+        task: Annotated[str, typer.Option("--task", help="description, type:Obj:Recep, PDDL goal, suite/N or task.json")],
+        scene: Annotated[str | None, typer.Option("--scene", help="floor plan, e.g. FloorPlan1")] = None,
+        seed: Annotated[int, typer.Option("--seed", help="placement seed")] = 0,
+        planner: Annotated[str | None, typer.Option("--planner", help="planner engine name")] = None,
+        config: ConfigOpt = None,
+        set_: SetOpt = None,
+        trace: Annotated[Path | None, typer.Option("--trace", help="where to write the JSON trace")] = None,
+        save_pddl: Annotated[Path | None, typer.Option("--save-pddl", help="keep every PDDL domain/problem here")] = None,
+        max_steps: Annotated[int | None, typer.Option("--max-steps", help="primitive step limit")] = None,
+        verbose: Annotated[bool, typer.Option("--verbose", "-v", help="print every plan")] = False,
+    ) -> None:
+        """Solve one household task by egocentric planning; exit 0 if achieved, 1 if not, 2 on bad input."""
+        overrides = list(set_ or [])
+        if planner:
+            overrides.append(f"planner.name={planner}")
+        if save_pddl:
+            overrides.append(f"planner.save_pddl_dir={save_pddl}")
+        if max_steps is not None:
+            overrides.append(f"sim.max_steps={max_steps}")
+        cfg = make_config(config, overrides)
+        from egoagent.agent.episode import run_episode
+        from egoagent.agent.trace import write_trace
+        from egoagent.planning.dispatch import check_planner
+
+        check_planner(cfg.planner.name)
+        spec, goal_text = resolve_task(task, scene, seed, cfg)
+        console.print(
+            f"[bold]{spec.task_type}[/] on {spec.floor_plan} (seed {spec.seed}), planner {cfg.planner.name}\n"
+            f"goal: {goal_text or spec.goal}"
+        )
+        doc = run_episode(spec, cfg, goal_text=goal_text, listener=_progress(verbose))
+        r = doc["result"]
+        out = trace or Path("results") / "runs" / f"{spec.task_id}.json"
+        write_trace(doc, out)
+        gc = r["goal_conditions"]
+        verdict = "[green]SUCCESS[/]" if r["success"] else f"[red]FAILED[/] ({r['failure_mode']}: {r['reason']})"
+        t = r["times"]
+        console.print(
+            f"{verdict}  goal conditions {gc['met']}/{gc['total']}  path {r['path_length']} steps "
+            f"(expert {r['expert_path_length']})  failures {r['failures']}  iterations {len(doc['iterations'])}\n"
+            f"time {t['total']:.2f} s (simulator {t['simulator']:.2f}, planning {t['planning']:.2f}, "
+            f"agent {t['agent']:.2f})\ntrace: {out}"
+        )
+        raise typer.Exit(0 if r["success"] else 1)
+
+    @trace_app.command("show")
+    def show(path: Annotated[Path, typer.Argument(help="trace JSON file")], steps: bool = False) -> None:
+        """Print a trace readably: task, each iteration with its plan, and the result."""
+        from egoagent.agent.trace import read_trace
+
+        doc = read_trace(path)
+        task, r = doc.get("task", {}), doc.get("result", {})
+        console.print(f"[bold]{task.get('task_id')}[/] {task.get('task_type')} on {task.get('floor_plan')}")
+        console.print(f"goal: {doc.get('goal', task.get('goal'))}")
+        tab = Table("iter", "mode", "status", "plan", "planner s", "at step")
+        for it in doc.get("iterations", []):
+            call = it.get("call", {})
+            plan = "; ".join(it.get("plan", [])) or call.get("reason", "")
+            tab.add_row(
+                str(it.get("index")),
+                it.get("mode", ""),
+                call.get("status", ""),
+                plan[:100],
+                f"{call.get('times', {}).get('total', 0):.2f}",
+                str(it.get("steps_before", "")),
+            )
+        console.print(tab)
+        if steps:
+            for s in doc.get("steps", []):
+                mark = "ok " if s.get("success") else "ERR"
+                console.print(f"{mark} {s.get('index', '')!s:>4} {s.get('action')} {s.get('target') or ''} {s.get('error') or ''}")
+        console.print(json.dumps(r, indent=1))
+
+    @trace_app.command("validate")
+    def validate(path: Annotated[Path, typer.Argument(help="trace JSON file")]) -> None:
+        """Check a trace against the published JSON Schema (egoagent/schemas/trace.schema.json)."""
+        from egoagent.agent.trace import read_trace, validation_errors
+
+        errors = validation_errors(read_trace(path))
+        if errors:
+            for e in errors[:20]:
+                typer.echo(f"invalid: {e}", err=True)
+            raise typer.Exit(1)
+        typer.echo(f"{path}: valid (schema version {read_trace(path).get('schema_version')})")
