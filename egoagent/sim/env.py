@@ -1,0 +1,199 @@
+"""HouseholdEnv: the built-in simulator behind the Environment protocol (ALFRED's actions, rules and limits).
+
+Perception is ground truth and egocentric: each visible thing with its id, type, distance, state and box in the
+300x300 view, plus the free floor in view (``navigable``). Goal progress is ALFRED's: the best number of goal
+conditions met over all bindings of the goal's variables (``near`` = visible and within reach now).
+"""
+
+from __future__ import annotations
+
+from egoagent.errors import UserError
+from egoagent.goals import Goal
+from egoagent.sim import vocab
+from egoagent.sim.api import (
+    ACTIONS,
+    INTERACT_ACTIONS,
+    VIEW_SIZE,
+    Action,
+    ObjectState,
+    ObjectView,
+    Observation,
+    Pose,
+    StepInfo,
+    TaskSpec,
+)
+from egoagent.sim.config import SimConfig
+from egoagent.sim.geometry import box, geometry, half_extent
+from egoagent.sim.scenes import load_scene
+from egoagent.sim.world import HAND, World
+
+HELD_BOX = (VIEW_SIZE * 2 // 5, VIEW_SIZE * 2 // 3, VIEW_SIZE * 3 // 5, VIEW_SIZE * 9 // 10)
+
+
+class HouseholdEnv:
+    """One episode at a time on an ALFRED floor plan: ``reset(task)``, then ``step(action)`` until ``done``."""
+
+    def __init__(self, config: SimConfig | None = None) -> None:
+        self.config = config or SimConfig()
+        self.world: World | None = None
+        self.task: TaskSpec | None = None
+        self.goal: Goal | None = None
+        self.steps = 0
+        self.failures = 0
+        self._goal_cache: tuple[object, tuple[int, int]] | None = None
+        self._props: dict[str, frozenset[str]] = {}
+
+    # -- protocol ------------------------------------------------------------------------------------------------
+    def reset(self, task: TaskSpec) -> Observation:
+        load_scene(task.floor_plan)  # UserError for an unknown scene
+        geo = geometry(task.floor_plan, self.config.visibility_distance)
+        x, z, rot, hor = task.start_pose
+        self.world = World(geo, task.world, Pose(float(x), float(z), int(rot) % 360, int(hor)))
+        self.task = task
+        self.goal = Goal.from_pddl(task.goal) if task.goal else None
+        self.steps = self.failures = 0
+        self._goal_cache = None
+        return self._observe(None, True, "")
+
+    def step(self, action: Action) -> tuple[Observation, float, StepInfo]:
+        w = self._require()
+        if action.name not in ACTIONS:
+            raise UserError(f"unknown action {action.name!r}", f"use one of {', '.join(ACTIONS)}")
+        if self.done_reason() is not None:
+            obs = self._observe(action.name, False, "the episode is over")
+            return obs, 0.0, self._info(False, "the episode is over")
+        target = action.object_id
+        err = ""
+        if action.name in INTERACT_ACTIONS and target is None and action.mask is not None:
+            target = self.object_at_mask(action.mask)
+            if target is None:
+                err = f"{action.name} failed: no visible object under the interaction mask"
+        if not err:
+            err = w.apply(action.name, target)
+        self.steps += 1
+        if err:
+            self.failures += 1
+        obs = self._observe(action.name, not err, err)
+        return obs, 1.0, self._info(not err, err)
+
+    # -- queries -------------------------------------------------------------------------------------------------
+    def done_reason(self) -> str | None:
+        if self.steps >= self.config.max_steps:
+            return "max_steps"
+        if self.failures >= self.config.max_failures:
+            return "max_failures"
+        return None
+
+    def goal_progress(self) -> tuple[int, int]:
+        """(conditions met, conditions total) of the task's goal in the current world."""
+        w = self._require()
+        if self.goal is None:
+            return 0, 0
+        near = any(c.predicate == "near" for c in self.goal.conditions)
+        key = (w.version, w.pose if near else None)
+        if self._goal_cache is None or self._goal_cache[0] != key:
+            self._goal_cache = (key, self.goal.evaluate(self.candidates(), self.truth))
+        return self._goal_cache[1]
+
+    def candidates(self) -> dict[str, list[str]]:
+        out: dict[str, list[str]] = {}
+        for t in self._require().things.values():
+            out.setdefault(t.cls, []).append(t.id)
+        return out
+
+    def truth(self, predicate: str, args: tuple[str, ...]) -> bool:
+        """Whether a goal predicate holds of concrete things now."""
+        w = self._require()
+        t = w.things[args[0]]
+        if predicate == "inReceptacle":
+            return args[1] in w.ancestors(t.id)
+        if predicate == "inReceptacleObject":
+            return t.parent == args[1]
+        if predicate == "holds":
+            return w.held == t.id
+        if predicate == "near":
+            return t.id in w.visible_cache()
+        attr = {
+            "isHeated": "is_hot",
+            "isCooled": "is_cool",
+            "isCleaned": "is_clean",
+            "isSliced": "is_sliced",
+            "isToggled": "is_toggled",
+            "isOpen": "is_open",
+        }[predicate]
+        return bool(getattr(t, attr))
+
+    def object_at_mask(self, mask: object) -> str | None:
+        """The visible thing whose box the mask overlaps most (intersection over union)."""
+        import numpy as np
+
+        m = np.asarray(mask, dtype=bool)
+        if m.shape != (VIEW_SIZE, VIEW_SIZE):
+            raise UserError(f"an interaction mask must be {VIEW_SIZE}x{VIEW_SIZE}, got {m.shape}")
+        total = int(m.sum())
+        best, best_iou = None, 0.0
+        for v in self._views():
+            x0, y0, x1, y1 = v.bbox
+            inter = int(m[y0:y1, x0:x1].sum())
+            if inter == 0:
+                continue
+            iou = inter / (total + (x1 - x0) * (y1 - y0) - inter)
+            if iou > best_iou:
+                best, best_iou = v.object_id, iou
+        return best
+
+    # -- internals -----------------------------------------------------------------------------------------------
+    def _require(self) -> World:
+        if self.world is None:
+            raise UserError("the environment has no episode", "call reset(task) first")
+        return self.world
+
+    def _info(self, ok: bool, err: str) -> StepInfo:
+        met, total = self.goal_progress()
+        return StepInfo(success=ok, error=err, goal_met=met, goal_total=total, done_reason=self.done_reason())
+
+    def _views(self) -> list[ObjectView]:
+        w = self._require()
+        seen = {rid: (d, b) for rid, d, b in w.geo.seen(w.pose)}
+        out = []
+        for tid, dist in w.visible_cache().items():
+            t = w.things[tid]
+            if t.kind == "receptacle":
+                bb = seen[tid][1]
+            elif w.anchor(tid) == HAND:
+                bb = HELD_BOX
+            else:
+                bb = box(w.pose, w.position(tid), half_extent(t.cls)) or seen[w.anchor(tid)][1]
+            props = self._props.get(t.cls)
+            if props is None:
+                props = self._props[t.cls] = vocab.properties(t.cls)
+            out.append(
+                ObjectView(
+                    object_id=tid,
+                    object_type=t.cls,
+                    distance=round(dist, 3),
+                    bbox=bb,
+                    state=ObjectState(
+                        t.is_open, t.is_toggled, t.is_hot, t.is_cool, t.is_clean, t.is_dirty, t.is_sliced
+                    ),
+                    parent_id=t.parent if t.kind == "object" else None,
+                    is_receptacle=t.kind == "receptacle",
+                    properties=props,
+                )
+            )
+        return out
+
+    def _observe(self, last: str | None, ok: bool, err: str) -> Observation:
+        w = self._require()
+        return Observation(
+            pose=w.pose,
+            held_object=w.held,
+            objects=tuple(self._views()),
+            navigable=w.geo.navigable(w.pose),
+            last_action=last,
+            success=ok,
+            error=err,
+            step=self.steps,
+            failures=self.failures,
+            done=self.done_reason() is not None,
+        )
