@@ -76,7 +76,9 @@ class ObjectView:
     state: ObjectState
     parent_id: str | None  # the receptacle (or movable receptacle) it is in/on, None if held or free
     is_receptacle: bool  # static receptacle (countertop, fridge, ...)
-    properties: frozenset[str]  # pickupable, openable, toggleable, sliceable, heatable, coolable, cleanable, receptacle
+    properties: frozenset[
+        str
+    ]  # pickupable, openable, toggleable, sliceable, heatable, coolable, cleanable, receptacle
 
     def mask(self) -> np.ndarray:
         """The object's interaction mask: its box, as a boolean 300x300 array."""

@@ -10,4 +10,6 @@ class SimConfig(BaseModel):
 
     max_steps: int = Field(1000, ge=1, description="ALFRED ends an episode after this many primitive steps")
     max_failures: int = Field(10, ge=1, description="ALFRED ends an episode after this many failed actions")
-    visibility_distance: float = Field(1.5, gt=0, description="metres within which objects are visible/interactable")
+    visibility_distance: float = Field(
+        1.5, gt=0, description="metres within which objects are visible/interactable"
+    )

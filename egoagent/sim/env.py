@@ -34,7 +34,7 @@ class HouseholdEnv:
     """One episode at a time on an ALFRED floor plan: ``reset(task)``, then ``step(action)`` until ``done``."""
 
     def __init__(self, config: SimConfig | None = None) -> None:
-        self.config = config or SimConfig()
+        self.config = config or SimConfig.model_validate({})
         self.world: World | None = None
         self.task: TaskSpec | None = None
         self.goal: Goal | None = None

@@ -114,7 +114,7 @@ def sample_task(floor_plan: str, task_type: str, seed: int) -> TaskSpec:
                 scene.name,
                 task_type,
                 params,
-                rng.randrange(1 << 30),
+                seed,
                 task_id=f"{scene.name}-{task_type}-{seed}",
             )
         except UserError as e:
