@@ -48,7 +48,9 @@ class PlanningCall:
 
     planner: str
     status: Status
-    plan: list[Atom] = field(default_factory=list)  # ("move", "loc_3", "loc_7"), lower-cased as the planner says
+    plan: list[Atom] = field(
+        default_factory=list
+    )  # ("move", "loc_3", "loc_7"), lower-cased as the planner says
     reason: str = ""  # why it is not solved (error text, timeout), empty when solved
     mode: Literal["solve", "explore"] = "solve"
     times: dict[str, float] = field(default_factory=dict)  # build, write, translate, search, total (seconds)

@@ -1,0 +1,266 @@
+"""Plan for a ProblemSpec with the planner named in the config, through unified-planning: the agent's one entry point.
+
+``plan(spec, config)`` builds the problem (Algorithm 1's exploration problem when ``spec.explore`` is set), writes it
+with tarski, solves it with the engine the name selects, validates the plan against domain and problem, and returns
+a ``PlanningCall``. ``fast-downward`` and ``pyperplan`` go through the project's text engines (``engines.py``); any
+other installed UP OneshotPlanner, or a name written ``up:NAME``, goes through UP's own path (read the PDDL with
+UP, compile it to the engine's supported kind, solve, map the plan back).
+"""
+
+from __future__ import annotations
+
+import itertools
+import shutil
+import tempfile
+import time
+from pathlib import Path
+from typing import Any, Literal
+
+import unified_planning as up
+from unified_planning.engines import CompilationKind
+from unified_planning.engines import PlanGenerationResultStatus as UPStatus
+from unified_planning.io import PDDLReader
+from unified_planning.shortcuts import Compiler, OneshotPlanner
+
+from egoagent.config import REPO_ROOT
+from egoagent.errors import UserError
+from egoagent.planning import engines
+from egoagent.planning.api import Atom, PlanningCall, ProblemSpec, Status
+from egoagent.planning.config import PlannerConfig
+from egoagent.planning.explore import ExploreCopy, explore_problem, map_back
+from egoagent.planning.pddl import Domain, load_domain
+from egoagent.planning.strips import GOAL_ACTION, NotStrips, to_strips
+from egoagent.planning.validate import validate_plan
+from egoagent.planning.write import write_pddl
+
+DEFAULT_DOMAIN = REPO_ROOT / "pddl" / "alfred.pddl"
+# Planner names and the project's text engines behind them; "strips" marks the ones that need STRIPS input.
+TEXT_ENGINES: dict[str, tuple[str, bool]] = {
+    "fast-downward": (engines.FD_ENGINE, False),
+    "pyperplan": (engines.PYPERPLAN_ENGINE, True),
+}
+_COMPILATIONS = (
+    CompilationKind.QUANTIFIERS_REMOVING,
+    CompilationKind.CONDITIONAL_EFFECTS_REMOVING,
+    CompilationKind.DISJUNCTIVE_CONDITIONS_REMOVING,
+    CompilationKind.NEGATIVE_CONDITIONS_REMOVING,
+)
+_calls = itertools.count(1)
+
+engines.register()
+
+
+def installed_planners() -> list[str]:
+    """Every name ``plan`` accepts: the text engines' names, then UP's installed OneshotPlanner engines."""
+    factory = up.environment.get_environment().factory
+    up_names = []
+    for n in factory.engines:
+        if "egoagent-" in n:
+            continue
+        try:
+            if factory.engine(n).is_oneshot_planner():
+                up_names.append(n)
+        except Exception:  # noqa: BLE001 - an engine that fails to load is not installed
+            continue
+    return list(TEXT_ENGINES) + [n for n in up_names if n not in TEXT_ENGINES] + [f"up:{n}" for n in up_names]
+
+
+def resolve(name: str) -> tuple[str, str, bool]:
+    """``(path, engine, strips)``: path "text" or "up"; ``UserError`` listing the engines for an unknown name."""
+    if name in TEXT_ENGINES:
+        engine, strips = TEXT_ENGINES[name]
+        return "text", engine, strips
+    names = installed_planners()
+    real = name[3:] if name.startswith("up:") else name
+    if name in names or (name.startswith("up:") and f"up:{real}" in names):
+        return "up", real, False
+    raise UserError(f"unknown planner {name!r}", f"installed engines: {', '.join(names)}")
+
+
+def _save_dir(config: PlannerConfig, name: str) -> Path | None:
+    if not config.save_pddl_dir:
+        return None
+    root = Path(config.save_pddl_dir)
+    while True:
+        d = root / f"call-{next(_calls):04d}-{name}"
+        if not d.exists():
+            d.mkdir(parents=True)
+            return d
+
+
+def plan(
+    spec: ProblemSpec,
+    config: PlannerConfig,
+    *,
+    domain: Path | str = DEFAULT_DOMAIN,
+    mode: Literal["solve", "explore"] = "solve",
+) -> PlanningCall:
+    """Solve ``spec`` (or its exploration problem) with ``config.name``; every outcome is a ``PlanningCall``."""
+    path, engine, strips = resolve(config.name)
+    dom = load_domain(domain)
+    explore = spec.explore is not None or mode == "explore"
+    call = PlanningCall(planner=config.name, status="error", mode="explore" if explore else "solve")
+    if explore and spec.explore is None:
+        call.reason = "mode 'explore' needs spec.explore (anchors and exploration actions)"
+        return call
+    t0 = time.perf_counter()
+    work = _save_dir(config, spec.name)
+    tmp = None
+    if work is None and path == "text":
+        tmp = Path(tempfile.mkdtemp(prefix="egoplan-"))
+    try:
+        _solve(call, spec, dom, config, path, engine, strips, work or tmp, t0)
+    except (UserError, NotStrips, ValueError) as e:
+        call.status, call.reason = "error", f"bad problem: {e}"
+    except Exception as e:  # noqa: BLE001 - a planner crash is a status, never the end of an episode
+        call.status, call.reason = "error", f"{type(e).__name__}: {e}"
+    finally:
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
+    call.pddl_dir = str(work) if work else None
+    call.times["total"] = time.perf_counter() - t0
+    return call
+
+
+def _solve(
+    call: PlanningCall,
+    spec: ProblemSpec,
+    dom: Domain,
+    config: PlannerConfig,
+    path: str,
+    engine: str,
+    strips: bool,
+    work: Path | None,
+    t0: float,
+) -> None:
+    copies: dict[str, ExploreCopy] = {}
+    task_dom, task = dom, spec
+    if spec.explore is not None:
+        task_dom, task, copies = explore_problem(dom, spec)
+    out_dom, objects, init, goal = task_dom, task.objects, task.init, task.goal
+    if strips:
+        out_dom, objects, init, goal = to_strips(task_dom, task.objects, task.init, task.goal)  # type: ignore[assignment]
+    t1 = time.perf_counter()
+    dom_text, prob_text = write_pddl(out_dom, task.name, objects, init, goal)
+    t2 = time.perf_counter()
+    call.times.update(build=t1 - t0, write=t2 - t1)
+    call.problem_size = {
+        "objects": len(task.objects),
+        "init_atoms": len(task.init),
+        "actions": len(task_dom.actions),
+    }
+    if work is not None:
+        (work / "domain.pddl").write_text(dom_text)
+        (work / "problem.pddl").write_text(prob_text)
+    timeout = max(0.001, config.timeout_s - (t2 - t0))
+    if path == "text":
+        problem = engines.PddlText(dom_text, prob_text, out_dom, objects, task.name)
+        problem.work_dir = str(work) if work else None
+        with OneshotPlanner(name=engine) as planner:
+            res = planner.solve(problem, timeout=timeout)
+        raw = _steps(res)
+        m = res.metrics or {}
+        call.times["translate"] = float(m.get("translate_time", m.get("translate_wall", 0.0)))
+        call.times["search"] = float(m.get("search_time", m.get("search_wall", 0.0)))
+        if "translate_time" in m and "search_time" in m:
+            call.planner_time = float(m["translate_time"]) + float(m["search_time"])
+        if "operators" in m:
+            call.problem_size["ground_actions"] = int(m["operators"])
+    else:
+        res, raw, up_times = solve_with_up(dom_text, prob_text, engine, timeout)
+        call.times.update(up_times)
+    _finish(call, res, raw, dom, task_dom, task, spec, copies, config, strips)
+
+
+def _finish(
+    call: PlanningCall,
+    res: Any,
+    raw: list[Atom] | None,
+    dom: Domain,
+    task_dom: Domain,
+    task: ProblemSpec,
+    spec: ProblemSpec,
+    copies: dict[str, ExploreCopy],
+    config: PlannerConfig,
+    strips: bool,
+) -> None:
+    status: Status = _STATUS.get(res.status, "error")
+    if status != "solved" or raw is None:
+        call.status = status
+        call.reason = _reason(res)
+        return
+    if strips:
+        raw = [s for s in raw if s[0].lower() != GOAL_ACTION]
+    names = {o.lower(): o for o in {**task_dom.constants, **task.objects}}
+    steps = []
+    for s in raw:
+        a = task_dom.action(s[0])
+        steps.append((a.name if a else s[0], *[names.get(x.lower(), x) for x in s[1:]]))
+    if config.validate_plans:
+        tv = time.perf_counter()
+        ok, why = validate_plan(task_dom, task.objects, task.init, task.goal, steps)
+        call.times["validate"] = time.perf_counter() - tv
+        if not ok:
+            call.status, call.reason = "error", f"plan failed validation: {why}"
+            call.plan = [map_back(s, copies) for s in steps]
+            return
+        call.validated = True
+    call.status = "solved"
+    call.plan = [map_back(s, copies) for s in steps]
+
+
+_STATUS: dict[Any, Status] = {
+    UPStatus.SOLVED_SATISFICING: "solved",
+    UPStatus.SOLVED_OPTIMALLY: "solved",
+    UPStatus.UNSOLVABLE_PROVEN: "unsolvable",
+    UPStatus.UNSOLVABLE_INCOMPLETELY: "unsolvable",
+    UPStatus.TIMEOUT: "timeout",
+}
+
+
+def _reason(res: Any) -> str:
+    if res.status == UPStatus.TIMEOUT:
+        return "the planner hit the time limit"
+    if res.status in (UPStatus.UNSOLVABLE_PROVEN, UPStatus.UNSOLVABLE_INCOMPLETELY):
+        return "the planner found no plan" + (
+            " (search space exhausted)" if res.status.name.endswith("PROVEN") else ""
+        )
+    tail = " | ".join(m.message.strip().splitlines()[-1] for m in res.log_messages or [] if m.message.strip())
+    return f"{res.status.name}: {tail[-300:]}"
+
+
+def _steps(res: Any) -> list[Atom] | None:
+    if res.plan is None:
+        return None
+    return [(ai.action.name, *[str(p) for p in ai.actual_parameters]) for ai in res.plan.actions]
+
+
+def solve_with_up(
+    domain_text: str, problem_text: str, engine: str, timeout: float | None
+) -> tuple[Any, list[Atom] | None, dict[str, float]]:
+    """UP's own path: read the PDDL with UP, compile to the engine's kind, solve, map the plan back."""
+    t0 = time.perf_counter()
+    problem = PDDLReader().parse_problem_string(domain_text, problem_text)
+    t1 = time.perf_counter()
+    factory = up.environment.get_environment().factory
+    cls = factory.engine(engine)
+    compiled = []
+    for kind in _COMPILATIONS:
+        if cls.supports(problem.kind):
+            break
+        with Compiler(problem_kind=problem.kind, compilation_kind=kind) as comp:
+            r = comp.compile(problem, kind)
+        compiled.append(r)
+        problem = r.problem
+    t2 = time.perf_counter()
+    with OneshotPlanner(name=engine) as planner:
+        res = planner.solve(problem, timeout=timeout)
+    t3 = time.perf_counter()
+    plan = res.plan
+    if plan is not None:
+        for r in reversed(compiled):
+            plan = plan.replace_action_instances(r.map_back_action_instance)
+    times = {"write": t1 - t0, "translate": t2 - t1, "search": t3 - t2}
+    if plan is None:
+        return res, None, times
+    return res, [(ai.action.name, *[str(p) for p in ai.actual_parameters]) for ai in plan.actions], times

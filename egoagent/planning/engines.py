@@ -1,0 +1,314 @@
+"""The project's unified-planning engines: they hand tarski-written PDDL text straight to the planner.
+
+UP's own path writes a problem by enumerating every ground fluent, which is where its time goes; these engines
+take a ``PddlText`` problem (domain and problem as text) instead and run Fast Downward's translator and search
+binary, or pyperplan, as child processes. They are registered in UP's factory (``egoagent-fast-downward``,
+``egoagent-pyperplan``), chosen by name through ``OneshotPlanner(name=...)``, and return UP results and plans.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from importlib import resources
+from pathlib import Path
+from typing import IO, Any
+
+import unified_planning as up
+from unified_planning.engines import Credits, Engine, PlanGenerationResult
+from unified_planning.engines import PlanGenerationResultStatus as Status
+from unified_planning.engines.mixins import OneshotPlannerMixin
+from unified_planning.model import AbstractProblem, ProblemKind
+from unified_planning.plans import ActionInstance, SequentialPlan
+
+from egoagent.planning.pddl import Domain
+
+FD_ENGINE = "egoagent-fast-downward"
+PYPERPLAN_ENGINE = "egoagent-pyperplan"
+# Fast Downward's lama-first alias (first solution of LAMA 2011), as its driver spells it.
+LAMA_FIRST = (
+    "let(hlm, eval_modify_costs(landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()),pref=false),"
+    "cost_type=one),let(hff, eval_modify_costs(ff(),cost_type=one),"
+    "lazy_greedy([hff,hlm],preferred=[hff,hlm],cost_type=one,reopen_closed=false)))"
+)
+
+
+class PddlText(AbstractProblem):
+    """A planning problem given as PDDL text, with the domain model its plan's actions are named after."""
+
+    def __init__(
+        self, domain_text: str, problem_text: str, domain: Domain, objects: dict[str, str], name: str
+    ):
+        super().__init__(name)
+        self.domain_text = domain_text
+        self.problem_text = problem_text
+        self.domain = domain
+        self.objects = objects
+        self.work_dir: str | None = None  # where to write the files (a fresh temporary one if None)
+
+    def clone(self) -> PddlText:
+        return PddlText(self.domain_text, self.problem_text, self.domain, dict(self.objects), self.name or "")
+
+    @property
+    def kind(self) -> ProblemKind:
+        kind = ProblemKind(version=2)
+        kind.set_problem_class("ACTION_BASED")
+        kind.set_typing("FLAT_TYPING")
+        kind.set_conditions_kind("NEGATIVE_CONDITIONS")
+        kind.set_conditions_kind("EXISTENTIAL_CONDITIONS")
+        kind.set_conditions_kind("EQUALITIES")
+        return kind
+
+    def has_name(self, name: str) -> bool:
+        return name in self.objects or self.domain.action(name) is not None
+
+    def normalize_plan(self, plan: up.plans.Plan) -> up.plans.Plan:
+        return plan
+
+    def up_plan(self, steps: list[tuple[str, ...]]) -> SequentialPlan:
+        """UP action instances over light UP actions and objects built from the domain model."""
+        env = self.environment
+        types: dict[str, Any] = {}
+
+        def utype(t: str) -> Any:
+            if t not in types:
+                types[t] = env.type_manager.UserType(t)
+            return types[t]
+
+        actions: dict[str, Any] = {}
+        instances = []
+        for step in steps:
+            schema = self.domain.action(step[0])
+            assert schema is not None, step
+            if schema.name not in actions:
+                params = {p.lstrip("?").replace("-", "_"): utype(t) for p, t in schema.parameters}
+                actions[schema.name] = up.model.InstantaneousAction(schema.name, _env=env, **params)
+            objs = [
+                up.model.Object(o, utype(self.objects.get(o, _const_type(self.domain, o))), env)
+                for o in step[1:]
+            ]
+            instances.append(ActionInstance(actions[schema.name], objs))
+        return SequentialPlan(instances, env)
+
+
+def _const_type(domain: Domain, o: str) -> str:
+    for k, v in domain.constants.items():
+        if k.lower() == o.lower():
+            return v
+    return "object"
+
+
+class _TextEngine(Engine, OneshotPlannerMixin):
+    """What both text engines share: files in a working directory, child processes under a deadline."""
+
+    def __init__(self, **options: Any) -> None:
+        Engine.__init__(self)
+        OneshotPlannerMixin.__init__(self)
+        self.options = options
+
+    @staticmethod
+    def supported_kind() -> ProblemKind:
+        return PddlText("", "", Domain("d", [], {}, {}, {}, {}), {}, "k").kind
+
+    @staticmethod
+    def supports(problem_kind: ProblemKind) -> bool:
+        return problem_kind <= _TextEngine.supported_kind()
+
+    @staticmethod
+    def satisfies(optimality_guarantee: Any) -> bool:
+        return False
+
+    def _files(self, problem: PddlText) -> tuple[Path, Path, Path]:
+        work = Path(problem.work_dir or tempfile.mkdtemp(prefix="egoplan-"))
+        work.mkdir(parents=True, exist_ok=True)
+        dom, prob = work / "domain.pddl", work / "problem.pddl"
+        dom.write_text(problem.domain_text)
+        prob.write_text(problem.problem_text)
+        return work, dom, prob
+
+    def _result(
+        self,
+        status: Any,
+        problem: PddlText,
+        steps: list[tuple[str, ...]] | None,
+        metrics: dict[str, str],
+        log: str,
+    ) -> PlanGenerationResult:
+        plan = problem.up_plan(steps) if steps is not None else None
+        messages = [up.engines.LogMessage(up.engines.LogLevel.INFO, log[-4000:])] if log else []
+        return PlanGenerationResult(status, plan, self.name, metrics, messages)
+
+
+def _run(cmd: list[str], deadline: float, **kw: Any) -> tuple[int | None, str]:
+    """Run ``cmd`` until ``deadline`` (perf_counter time); ``(None, output)`` if it had to be killed."""
+    left = deadline - time.perf_counter()
+    if left <= 0:
+        return None, ""
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True, **kw
+    )
+    try:
+        out, _ = proc.communicate(timeout=left)
+        return proc.returncode, out
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        out, _ = proc.communicate()
+        return None, out or ""
+
+
+def fd_search_binary() -> Path:
+    """The ``downward`` search binary that the up_fast_downward package ships."""
+    root = resources.files("up_fast_downward").joinpath("downward/builds/release/bin/downward")
+    return Path(str(root))
+
+
+_DONE = re.compile(r"Done! \[[\d.]+s CPU, ([\d.]+)s wall-clock\]")
+_TOTAL = re.compile(r"Total time: ([\d.]+)s")
+_OPS = re.compile(r"Translator operators: (\d+)")
+_STEP = re.compile(r"^\((.*)\)\s*$")
+
+
+class FastDownwardText(_TextEngine):
+    """Fast Downward (lama-first by default): its Python translator, then its search binary, on our PDDL text."""
+
+    @property
+    def name(self) -> str:
+        return FD_ENGINE
+
+    @staticmethod
+    def get_credits(**kwargs: Any) -> Credits:
+        return Credits(
+            "Fast Downward (egoagent text engine)",
+            "Uni Basel team and contributors",
+            "",
+            "https://www.fast-downward.org",
+            "GPLv3",
+            "Fast Downward run on tarski-written PDDL text.",
+            "The translator and search binary shipped by up_fast_downward, called directly.",
+        )
+
+    def _solve(
+        self,
+        problem: AbstractProblem,
+        heuristic: Callable | None = None,
+        timeout: float | None = None,
+        output_stream: IO[str] | None = None,
+    ) -> PlanGenerationResult:
+        assert isinstance(problem, PddlText)
+        deadline = time.perf_counter() + (timeout if timeout is not None else 1e9)
+        work, dom, prob = self._files(problem)
+        sas = work / "output.sas"
+        t0 = time.perf_counter()
+        code, tlog = _run(
+            [sys.executable, "-m", "fast_downward.translate", str(dom), str(prob), "--sas-file", str(sas)],
+            deadline,
+        )
+        t1 = time.perf_counter()
+        metrics = {"translate_wall": f"{t1 - t0:.6f}"}
+        m = _DONE.search(tlog)
+        if m:
+            metrics["translate_time"] = m.group(1)
+        m = _OPS.search(tlog)
+        if m:
+            metrics["operators"] = m.group(1)
+        if code is None:
+            return self._result(Status.TIMEOUT, problem, None, metrics, tlog)
+        if code != 0:
+            status = Status.UNSOLVABLE_PROVEN if code == 10 else Status.INTERNAL_ERROR
+            return self._result(status, problem, None, metrics, tlog)
+        plan_file = work / "sas_plan"
+        search = str(self.options.get("search", LAMA_FIRST))
+        with open(sas) as stdin:
+            code, slog = _run(
+                [str(fd_search_binary()), "--search", search, "--internal-plan-file", str(plan_file)],
+                deadline,
+                stdin=stdin,
+            )
+        t2 = time.perf_counter()
+        metrics["search_wall"] = f"{t2 - t1:.6f}"
+        m = _TOTAL.search(slog)
+        if m:
+            metrics["search_time"] = m.group(1)
+        log = tlog + slog
+        if code is None:
+            return self._result(Status.TIMEOUT, problem, None, metrics, log)
+        if code in (11, 12):
+            return self._result(Status.UNSOLVABLE_INCOMPLETELY, problem, None, metrics, log)
+        if code == 23:
+            return self._result(Status.TIMEOUT, problem, None, metrics, log)
+        if code != 0 or not plan_file.exists():
+            return self._result(Status.INTERNAL_ERROR, problem, None, metrics, log)
+        steps = []
+        for line in plan_file.read_text().splitlines():
+            mm = _STEP.match(line.strip())
+            if mm:
+                steps.append(tuple(mm.group(1).split()))
+        return self._result(Status.SOLVED_SATISFICING, problem, steps, metrics, log)
+
+
+class PyperplanText(_TextEngine):
+    """pyperplan (greedy best-first search with h^FF by default) on STRIPS PDDL text, in a child process."""
+
+    @property
+    def name(self) -> str:
+        return PYPERPLAN_ENGINE
+
+    @staticmethod
+    def get_credits(**kwargs: Any) -> Credits:
+        return Credits(
+            "pyperplan (egoagent text engine)",
+            "Albert-Ludwigs-Universitaet Freiburg",
+            "",
+            "https://github.com/aibasel/pyperplan",
+            "GPLv3",
+            "pyperplan run on tarski-written STRIPS text.",
+            "pyperplan's parser, grounder and search, in a child process.",
+        )
+
+    def _solve(
+        self,
+        problem: AbstractProblem,
+        heuristic: Callable | None = None,
+        timeout: float | None = None,
+        output_stream: IO[str] | None = None,
+    ) -> PlanGenerationResult:
+        assert isinstance(problem, PddlText)
+        deadline = time.perf_counter() + (timeout if timeout is not None else 1e9)
+        _, dom, prob = self._files(problem)
+        search = str(self.options.get("search", "gbf"))
+        heur = str(self.options.get("heuristic", "hff"))
+        cmd = [sys.executable, "-m", "egoagent.planning.pyperplan_run", str(dom), str(prob), search, heur]
+        code, out = _run(cmd, deadline)
+        if code is None:
+            return self._result(Status.TIMEOUT, problem, None, {}, out)
+        try:
+            res = json.loads(out.strip().splitlines()[-1])
+        except (ValueError, IndexError):
+            return self._result(Status.INTERNAL_ERROR, problem, None, {}, out)
+        metrics = {
+            "translate_time": f"{res['parse'] + res['ground']:.6f}",
+            "search_time": f"{res['search']:.6f}",
+            "operators": str(res["operators"]),
+        }
+        if not res["solved"]:
+            return self._result(Status.UNSOLVABLE_INCOMPLETELY, problem, None, metrics, out)
+        steps = [tuple(s.strip("()").split()) for s in res["plan"]]
+        return self._result(Status.SOLVED_SATISFICING, problem, steps, metrics, out)
+
+
+def register(env: Any = None) -> None:
+    """Add the text engines to UP's factory (once per environment)."""
+    env = env or up.environment.get_environment()
+    env.credits_stream = None  # UP prints engine credits on every call otherwise
+    names = env.factory.engines
+    if FD_ENGINE not in names:
+        env.factory.add_engine(FD_ENGINE, __name__, "FastDownwardText")
+    if PYPERPLAN_ENGINE not in names:
+        env.factory.add_engine(PYPERPLAN_ENGINE, __name__, "PyperplanText")

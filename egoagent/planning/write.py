@@ -1,0 +1,187 @@
+"""Write a domain model and a problem as PDDL text with tarski (no grounding: only the true atoms are written)."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable
+
+import tarski
+import tarski.fstrips as fs
+from tarski.io.fstrips import FstripsWriter
+from tarski.syntax import Constant, Formula, Variable, exists, forall, land, lor, neg
+from tarski.theories import Theory
+
+from egoagent.errors import UserError
+from egoagent.planning.api import Atom
+from egoagent.planning.pddl import Domain, SExpr, parse_sexpr
+
+
+class _Builder:
+    """Turns s-expressions into tarski formulas and effects over one language."""
+
+    def __init__(self, domain: Domain, objects: dict[str, str]) -> None:
+        self.lang = fs.language(domain.name, theories=[Theory.EQUALITY])
+        self.sorts = {"object": self.lang.Object}
+        for t in _topological(domain.types):
+            self.sorts[t] = self.lang.sort(t, self.sorts[domain.types[t]])
+        self.preds = {
+            p.lower(): self.lang.predicate(p, *[self._sort(t) for _, t in params])
+            for p, params in domain.predicates.items()
+        }
+        self.consts: dict[str, Constant] = {}
+        for name, t in {**domain.constants, **objects}.items():
+            if name.lower() in self.consts:
+                continue
+            self.consts[name.lower()] = self.lang.constant(name, self._sort(t))
+        self.domain_constants = [self.consts[c.lower()] for c in domain.constants]
+
+    def _sort(self, t: str):  # noqa: ANN202 - a tarski Sort
+        try:
+            return self.sorts[t]
+        except KeyError:
+            raise UserError(
+                f"unknown PDDL type {t!r}", f"declare it in the domain's :types ({', '.join(self.sorts)})"
+            )
+
+    def term(self, tok: str, scope: dict[str, Variable]):  # noqa: ANN201 - a tarski Term
+        low = tok.lower()
+        if low in scope:
+            return scope[low]
+        if low in self.consts:
+            return self.consts[low]
+        raise UserError(
+            f"unknown object or variable {tok!r} in a PDDL formula", "declare it in the problem's objects"
+        )
+
+    def atom(self, e: list[SExpr], scope: dict[str, Variable]) -> Formula:
+        head = str(e[0])
+        args = [self.term(str(a), scope) for a in e[1:]]
+        if head == "=":
+            return args[0] == args[1]
+        pred = self.preds.get(head.lower())
+        if pred is None:
+            raise UserError(f"unknown predicate {head!r} in a PDDL formula", "use the domain's predicates")
+        return pred(*args)
+
+    def variables(
+        self, decl: SExpr, scope: dict[str, Variable]
+    ) -> tuple[list[Variable], dict[str, Variable]]:
+        from egoagent.planning.pddl import typed_list
+
+        if not isinstance(decl, list):
+            raise UserError(f"bad variable list {decl!r}")
+        vs = [self.lang.variable(n.lstrip("?"), self._sort(t)) for n, t in typed_list(decl)]
+        inner = dict(scope)
+        inner.update({"?" + v.symbol.lower(): v for v in vs})
+        return vs, inner
+
+    def formula(self, e: SExpr, scope: dict[str, Variable]) -> Formula:
+        if isinstance(e, str) or not e:
+            raise UserError(f"bad PDDL formula {e!r}")
+        head = str(e[0]).lower()
+        if head == "and":
+            parts = [self.formula(x, scope) for x in e[1:]]
+            return land(*parts, flat=True) if len(parts) > 1 else (parts[0] if parts else land())
+        if head == "or":
+            parts = [self.formula(x, scope) for x in e[1:]]
+            return lor(*parts, flat=True) if len(parts) > 1 else parts[0]
+        if head == "not":
+            return neg(self.formula(e[1], scope))
+        if head in ("exists", "forall"):
+            vs, inner = self.variables(e[1], scope)
+            body = self.formula(e[2], inner)
+            return exists(*vs, body) if head == "exists" else forall(*vs, body)
+        if head == "imply":
+            return lor(neg(self.formula(e[1], scope)), self.formula(e[2], scope))
+        return self.atom(e, scope)
+
+    def effects(self, e: SExpr, scope: dict[str, Variable]) -> list:
+        if isinstance(e, str) or not e:
+            raise UserError(f"bad PDDL effect {e!r}")
+        head = str(e[0]).lower()
+        if head == "and":
+            return [x for sub in e[1:] for x in self.effects(sub, scope)]
+        if head == "not":
+            return [fs.DelEffect(self.atom(e[1], scope))]  # type: ignore[arg-type]
+        if head == "forall":
+            vs, inner = self.variables(e[1], scope)
+            return [fs.UniversalEffect(vs, self.effects(e[2], inner))]
+        if head == "when":
+            cond = self.formula(e[1], scope)
+            out = []
+            for eff in self.effects(e[2], scope):
+                eff.condition = cond
+                out.append(eff)
+            return out
+        return [fs.AddEffect(self.atom(e, scope))]
+
+
+def _topological(types: dict[str, str]) -> list[str]:
+    done: list[str] = []
+    seen: set[str] = set()
+
+    def visit(t: str, depth: int = 0) -> None:
+        if t in seen or t == "object" or depth > 50:
+            return
+        visit(types.get(t, "object"), depth + 1)
+        seen.add(t)
+        done.append(t)
+
+    for t in types:
+        visit(t)
+    return done
+
+
+def write_pddl(
+    domain: Domain,
+    problem_name: str,
+    objects: dict[str, str],
+    init: Iterable[Atom],
+    goal: str | SExpr,
+    *,
+    with_domain: bool = True,
+) -> tuple[str, str]:
+    """``(domain text, problem text)`` written by tarski; the domain text is empty with ``with_domain=False``."""
+    b = _Builder(domain, objects)
+    prob = fs.create_fstrips_problem(b.lang, problem_name, domain.name)
+    if with_domain:
+        for a in domain.actions.values():
+            params, scope = b.variables(_decl(a.parameters), {})
+            prob.action(a.name, params, b.formula(a.precondition, scope), b.effects(a.effect, scope))
+    model = tarski.model.create(b.lang)
+    for atom in init:
+        pred = b.preds.get(atom[0].lower())
+        if pred is None:
+            raise UserError(f"initial atom {atom} uses an unknown predicate", "use the domain's predicates")
+        model.add(pred, *[b.term(x, {}) for x in atom[1:]])
+    prob.init = model
+    prob.goal = b.formula(parse_sexpr(goal) if isinstance(goal, str) else goal, {})
+    w = FstripsWriter(prob)
+    dom_text = _tidy(_requirements(w.print_domain(b.domain_constants), domain)) if with_domain else ""
+    return dom_text, w.print_instance(b.domain_constants)
+
+
+_EMPTY_SECTION = re.compile(r"\(:(functions|constants)\s*\)")
+_BARE_OBJECT = re.compile(r"\n[ \t]*object[ \t]*\n(?=[ \t]*\))")
+
+
+def _tidy(text: str) -> str:
+    """Drop what tarski always writes and pyperplan rejects: empty sections, a bare ``object`` type line."""
+    return _BARE_OBJECT.sub("\n", _EMPTY_SECTION.sub("", text))
+
+
+def _decl(params: list[tuple[str, str]]) -> list[SExpr]:
+    out: list[SExpr] = []
+    for n, t in params:
+        out += [n, "-", t]
+    return out
+
+
+def _requirements(text: str, domain: Domain) -> str:
+    """tarski writes only :typing/:equality; keep the domain's own requirement list (other readers need it)."""
+    reqs = domain.requirements or [":strips", ":typing"]
+    start = text.find("(:requirements")
+    end = text.find(")", start)
+    if start < 0 or end < 0:
+        return text
+    return text[:start] + "(:requirements " + " ".join(reqs) + text[end:]
