@@ -119,11 +119,11 @@ def resolve_goal(spec: EpisodeSpec, state: _Worker) -> tuple[str | None, dict[st
     return goal_text, info
 
 
-def _trace_version() -> str | None:
+def _trace_version() -> int | None:
     with contextlib.suppress(Exception):
-        from egoagent.agent import trace as agent_trace
+        from egoagent.agent.trace import SCHEMA_VERSION
 
-        return str(agent_trace.SCHEMA_VERSION)
+        return int(SCHEMA_VERSION)
     return None
 
 
@@ -135,14 +135,18 @@ def failed_trace(
     error: dict[str, str] | None,
     elapsed: float,
 ) -> dict[str, Any]:
-    """A trace for an episode that did not run to its end (it raised, timed out, or had no goal)."""
+    """A trace (in the agent's trace schema) for an episode that did not run to its end: it raised, outlived its
+    wall-clock guard, or the language module gave no goal. ``result.error`` holds the traceback."""
     try:
         total = len(alfred_goal(spec.task_type, spec.task_params()).conditions)
     except UserError:
         total = 0
-    doc: dict[str, Any] = {
+    task_doc = (
+        task.model_dump(mode="json") if task is not None else spec.model_dump(mode="json") | {"goal": ""}
+    )
+    return {
         "schema_version": _trace_version(),
-        "task": task.model_dump(mode="json") if task is not None else spec.model_dump(mode="json"),
+        "task": task_doc,
         "config": config.model_dump(mode="json"),
         "seed": spec.seed,
         "iterations": [],
@@ -154,12 +158,11 @@ def failed_trace(
             "expert_path_length": task.expert_path_length if task is not None else None,
             "failures": 0,
             "failure_mode": mode,
+            "reason": error["message"] if error else "the language module gave no goal",
+            "error": error["traceback"] if error else None,
             "times": {"simulator": 0.0, "planning": 0.0, "agent": 0.0, "total": round(elapsed, 3)},
         },
     }
-    if error:
-        doc["error"] = error
-    return doc
 
 
 def make_record(
@@ -175,7 +178,7 @@ def make_record(
     success = bool(res.get("success"))
     mode = None if success else (res.get("failure_mode") or "other")
     if not success and language.get("correct") is False:
-        mode = "language_error"  # the paper gives language errors priority
+        mode = res["failure_mode"] = "language_error"  # the paper gives language errors priority
     if error is not None and mode != "planner_timeout":
         mode = "error"
     return {

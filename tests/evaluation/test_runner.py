@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 from eval_fakes import HERE, episodes, fake_episode, fake_task
 
+from egoagent.agent.trace import validation_errors
 from egoagent.config import REPO_ROOT, Config
 from egoagent.errors import UserError
 from egoagent.evaluation.report import write_reports
@@ -36,7 +37,8 @@ def test_raising_episode_is_recorded_and_run_goes_on(tmp_path: Path) -> None:
     bad = next(r for r in res.records if r["seed"] == 7)
     assert bad["failure_mode"] == "error" and "boom" in bad["error"]
     trace = json.loads(RunDir(tmp_path / "run").trace_path(bad["episode_id"]).read_text())
-    assert "RuntimeError: boom" in trace["error"]["traceback"]
+    assert "RuntimeError: boom" in trace["result"]["error"]
+    assert validation_errors(trace) == []
     metrics = write_reports(res.run)
     assert metrics["episodes"] == 8 and metrics["errors"] == 1
     assert metrics["SR"] == 50.0  # seeds 2, 4, 6, 8

@@ -1,0 +1,168 @@
+"""`egoagent eval` (batch evaluation with a progress bar), `egoagent report` and `egoagent suites`."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.console import Console
+from rich.markdown import Markdown
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
+
+from egoagent.cli.common import ConfigOpt, SetOpt, make_config
+from egoagent.errors import UserError
+
+
+def _episodes(suite: str | None, tasks: Path | None, floor_plans: str | None) -> tuple[str, str, list[Any]]:
+    from egoagent.evaluation import suites as S
+
+    if (suite is None) == (tasks is None):
+        raise UserError(
+            "give exactly one of --suite NAME and --tasks FILE",
+            f"suites: {', '.join([*S.SUITES, *S.DERIVED])}",
+        )
+    plans = S.parse_floor_plans(floor_plans)
+    if suite is not None:
+        eps = S.load_suite(suite)
+        if plans:
+            eps = [e for e in eps if e.floor_plan in plans]
+        return suite, f"suite {suite}", eps
+    assert tasks is not None
+    eps, skipped = S.load_task_list(tasks, plans)
+    for s in skipped:
+        typer.echo(f"warning: task {s['task_id']} skipped: {s['reason']}", err=True)
+    return tasks.stem, f"tasks {tasks}", eps
+
+
+def print_report(md: str) -> None:
+    Console().print(Markdown(md))
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("eval")
+    def eval_cmd(
+        suite: Annotated[
+            str | None, typer.Option("--suite", help="valid_seen, valid_unseen, new_tasks, smoke, ablation")
+        ] = None,
+        tasks: Annotated[Path | None, typer.Option("--tasks", help="JSON-lines ALFRED task list")] = None,
+        limit: Annotated[
+            int | None, typer.Option("--limit", min=1, help="run only the first N episodes")
+        ] = None,
+        workers: Annotated[
+            int | None, typer.Option("--workers", min=1, help="worker processes (eval.workers)")
+        ] = None,
+        config: ConfigOpt = None,
+        set_: SetOpt = None,
+        out: Annotated[
+            Path | None, typer.Option("--out", help="run directory (default: results/<suite>)")
+        ] = None,
+        resume: Annotated[
+            bool, typer.Option("--resume", help="continue the run in --out, skipping finished episodes")
+        ] = False,
+        gt_goal: Annotated[
+            bool, typer.Option("--gt-goal", help="ground-truth goals instead of the language module")
+        ] = False,
+        floor_plans: Annotated[
+            str | None,
+            typer.Option("--floor-plans", help="restrict to these floor plans, e.g. 10,219,308,424"),
+        ] = None,
+    ) -> None:
+        """Run a suite or task list in worker processes; write metrics, tables, a plot and every trace."""
+        from egoagent.evaluation.report import markdown_report, write_reports
+        from egoagent.evaluation.runner import run_batch
+
+        overrides = list(set_ or [])
+        if gt_goal:
+            overrides.append("eval.gt_goal=true")
+        if workers:
+            overrides.append(f"eval.workers={workers}")
+        cfg = make_config(config, overrides)
+        name, source, eps = _episodes(suite, tasks, floor_plans)
+        if limit:
+            eps = eps[:limit]
+        run_dir = out or Path(cfg.eval.out_dir) / name
+        stats = {"done": 0, "ok": 0}
+        with Progress(
+            TextColumn("[bold]{task.description}"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("SR {task.fields[sr]}"),
+            TimeElapsedColumn(),
+            TextColumn("ETA"),
+            TimeRemainingColumn(),
+        ) as bar:
+            job = bar.add_task(name, total=len(eps), sr="-")
+
+            def on_done(record: dict[str, Any]) -> None:
+                stats["done"] += 1
+                stats["ok"] += int(bool(record["success"]))
+                bar.update(job, advance=1, sr=f"{100 * stats['ok'] / stats['done']:.1f}%")
+
+            t0 = time.perf_counter()
+            res = run_batch(eps, cfg, run_dir, name=name, source=source, resume=resume, on_done=on_done)
+            if res.skipped:
+                bar.update(job, completed=len(eps))
+        metrics = write_reports(res.run)
+        print_report(markdown_report(metrics, name))
+        typer.echo(
+            f"{res.ran} episode(s) run in {time.perf_counter() - t0:.0f} s, {res.skipped} already done; "
+            f"results in {run_dir}/"
+        )
+
+    @app.command("report")
+    def report_cmd(
+        run_dir: Annotated[Path, typer.Argument(help="a run directory, or a directory of runs (ablations)")],
+    ) -> None:
+        """Print a run's tables again (and refresh its metrics files); for a directory of runs, one row per run."""
+        from egoagent.evaluation.report import comparison, markdown_report, write_reports
+        from egoagent.evaluation.store import RunDir
+
+        run = RunDir(run_dir)
+        if run.exists():
+            metrics = write_reports(run)
+            print_report(markdown_report(metrics, str(metrics["run"]["name"] or run_dir.name)))
+            return
+        md, _ = comparison(run_dir)
+        print_report(f"## {run_dir.name}\n\nFigures in percent.\n\n" + md)
+
+    suites_app = typer.Typer(
+        help="Evaluation suites: list them, or regenerate their files.", no_args_is_help=True
+    )
+    app.add_typer(suites_app, name="suites")
+
+    @suites_app.command("list")
+    def suites_list() -> None:
+        """Each suite with its episode count and task-type mix."""
+        from collections import Counter
+
+        from egoagent.evaluation.suites import DERIVED, SUITES, load_suite
+
+        for name in (*SUITES, *DERIVED):
+            eps = load_suite(name)
+            mix = Counter(e.task_type for e in eps)
+            plans = len({e.floor_plan for e in eps})
+            typer.echo(f"{name}: {len(eps)} episodes on {plans} floor plans")
+            for t, n in mix.items():
+                typer.echo(f"    {t}: {n}")
+
+    @suites_app.command("generate")
+    def suites_generate(
+        names: Annotated[list[str] | None, typer.Argument(help="suites to write (default: all)")] = None,
+        alfred_valid_seen: Annotated[
+            Path, typer.Option("--alfred-valid-seen", help="ALFRED's valid_seen task list (for valid_seen)")
+        ] = Path("../shared/data/alfred_language/valid_seen.jsonl"),
+    ) -> None:
+        """Rebuild the suite files under egoagent/data/suites/ (deterministic; commit the result)."""
+        from egoagent.evaluation.suites import SUITES, write_suites
+
+        for name, n in write_suites(names or SUITES, alfred_valid_seen).items():
+            typer.echo(f"{name}: {n} episodes")
