@@ -9,3 +9,5 @@ class LanguageConfig(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     min_confidence: float = Field(0.5, ge=0, le=1, description="below this the parser reports alternatives")
+    top_k: int = Field(3, ge=1, le=10, description="how many alternative readings the parser reports")
+    threads: int = Field(1, ge=1, le=8, description="CPU threads the language model may use")

@@ -1,0 +1,623 @@
+"""Training sentences generated from ALFRED's goal templates, its vocabulary and paraphrase patterns, with labels.
+
+Each sentence comes with its task type, parameters and the role of every object name in it (``object``,
+``object2``, ``parent``, ``mrecep``, ``toggle`` or ``other`` for sources, appliances and tools). Seeded: the same
+seed gives the same sentences. Nothing here reads evaluation data.
+"""
+
+from __future__ import annotations
+
+import random
+import re
+from dataclasses import dataclass
+
+from egoagent.goals import TaskParams
+from egoagent.language.vocab import (
+    CLEANABLE,
+    COOLABLE,
+    HEATABLE,
+    LAMPS,
+    MOVABLE_RECEPTACLES,
+    NAMES,
+    PICKUPABLE,
+    RECEPTACLES,
+    SLICEABLE,
+    find_mentions,
+    plural,
+)
+
+ROLES: tuple[str, ...] = ("other", "object", "object2", "parent", "mrecep", "toggle")
+# The task types the parser tells apart. pick_and_place_in_drawer has the same goal as pick_and_place_simple with
+# a Drawer, so the parser reads "put X in a drawer" as the ALFRED type.
+PARSED_TYPES: tuple[str, ...] = (
+    "pick_and_place_simple",
+    "pick_two_obj_and_place",
+    "look_at_obj_in_light",
+    "pick_clean_then_place_in_recep",
+    "pick_heat_then_place_in_recep",
+    "pick_cool_then_place_in_recep",
+    "pick_and_place_with_movable_recep",
+    "pick_two_diff_obj_and_place",
+    "pick_clean_and_heat_then_place_in_recep",
+    "pick_clean_and_cool_then_place_in_recep",
+    "pick_heat_and_cool_then_place_in_recep",
+)
+_WEIGHTS = (1.3, 1.0, 1.0, 1.0, 1.0, 1.0, 1.3, 0.35, 0.25, 0.25, 0.25)
+
+
+@dataclass(frozen=True)
+class Example:
+    """A generated description with its labels; ``roles`` is one role per mention ``find_mentions`` finds."""
+
+    text: str
+    task_type: str
+    params: TaskParams
+    roles: tuple[str, ...]
+
+
+PUT = ["put", "place", "set", "move", "put", "place", "leave", "drop", "bring", "take", "carry", "deposit",
+       "stick", "lay", "store", "position", "return", "transfer", "relocate", "put down", "set down", "insert"]
+IN = ["in", "on", "into", "onto", "inside", "on top of", "in", "on", "inside of", "within", "in to", "to", "at"]
+PICK = ["pick up", "grab", "take", "get", "retrieve", "collect", "pick", "lift", "remove", "find", "fetch",
+        "pick up", "take out"]
+MOVE = ["move", "bring", "take", "carry", "transfer", "relocate", "transport", "shift"]
+STATE = {
+    "heat": (["heat", "warm", "heat up", "warm up", "microwave", "cook", "zap", "nuke", "heat up"],
+             ["heated", "hot", "warm", "warmed", "microwaved", "cooked", "heated up", "warmed up", "heated"],
+             ["heating", "warming", "microwaving", "cooking", "warming up"], "Microwave"),
+    "cool": (["cool", "chill", "cool down", "refrigerate", "freeze", "cool off", "chill"],
+             ["cooled", "cold", "chilled", "cool", "refrigerated", "frozen", "cooled down", "chilled"],
+             ["cooling", "chilling", "refrigerating", "freezing", "cooling down"], "Fridge"),
+    "clean": (["clean", "wash", "rinse", "rinse off", "wash off", "clean off", "scrub", "rinse out", "wash up"],
+              ["cleaned", "clean", "washed", "rinsed", "rinsed off", "wet", "washed off", "sanitized"],
+              ["cleaning", "washing", "rinsing", "rinsing off", "scrubbing"], "SinkBasin"),
+}
+INSTR_PREP = {"heat": ["in", "using", "with"], "cool": ["in", "using", "with"], "clean": ["in", "at", "using", "under"]}
+LOOK = ["examine", "look at", "inspect", "check", "observe", "view", "study", "see", "check out", "look over",
+        "read", "analyze", "scrutinize", "look closely at", "investigate"]
+UNDER = ["under", "by", "in the light of", "using", "with", "beneath", "next to", "near", "by the light of",
+         "underneath", "in", "with the light of", "below", "under the light of"]
+TURNON = ["turn on", "switch on", "light", "turn", "activate", "power on", "use", "flip on", "click on"]
+HOLD = ["hold", "holding", "carry", "grab", "take", "pick up", "hold up", "while holding"]
+COUNT2 = ["two", "2", "both", "a pair of", "a couple of", "two of the", "both of the", "2 of the", "two separate"]
+ADJ = ["", "", "", "", "", "red", "small", "white", "black", "blue", "yellow", "green", "large", "big", "little",
+       "round", "gray", "brown", "dirty", "empty", "old", "closest", "nearest", "first", "tall", "silver", "wooden"]
+PREFIX = ["", "", "", "", "", "", "please ", "you need to ", "go and ", "i want you to ", "the goal is to ",
+          "your task is to ", "try to ", "to ", "can you ", "we need to ", "go ", "now ", "you must "]
+SUFFIX = ["", ".", ".", ".", "!", " please.", " now.", " .", " for me."]
+SRC_PREP = ["from", "off", "off of", "out of", "from", "from the top of", "that is on", "that is in", "sitting on", "lying on"]
+
+
+def _an(word: str) -> str:
+    return "an" if word[:1] in "aeiou" else "a"
+
+
+class _Builder:
+    """Joins text pieces, remembering the span and role of each object name put in."""
+
+    def __init__(self) -> None:
+        self.parts: list[str] = []
+        self.spans: list[tuple[int, int, str]] = []
+        self.pos = 0
+
+    def add(self, text: str, role: str | None = None) -> None:
+        if not text:
+            return
+        if self.parts and not self.parts[-1].endswith(" ") and not text.startswith((",", ".", " ")):
+            self.parts.append(" ")
+            self.pos += 1
+        if role is not None:
+            self.spans.append((self.pos, self.pos + len(text), role))
+        self.parts.append(text)
+        self.pos += len(text)
+
+    def text(self) -> str:
+        return "".join(self.parts)
+
+
+class Generator:
+    """Random labelled descriptions of every parsed task type."""
+
+    def __init__(self, seed: int = 0) -> None:
+        self.rng = random.Random(seed)
+
+    # -- noun phrases ---------------------------------------------------------------------------------------------
+    def name(self, cls: str, pl: bool = False) -> str:
+        names = [n for n in NAMES[cls] if not n.startswith(("throw", "dispose", "discard", "toss"))]
+        # Favour the usual names: the first ones listed.
+        idx = min(int(self.rng.expovariate(0.6)), len(names) - 1)
+        n = names[idx] if self.rng.random() < 0.85 else self.rng.choice(names)
+        if self.rng.random() < 0.04:
+            n = n.replace(" ", "")
+        return plural(n) if pl else n
+
+    def det(self, head: str, definite_ok: bool = True) -> str:
+        r = self.rng.random()
+        if r < 0.42:
+            return _an(head)
+        if r < 0.82 and definite_ok:
+            return "the"
+        if r < 0.9:
+            return ""
+        return self.rng.choice(["one", "some", "a", "that", "this", "your"]) if definite_ok else _an(head)
+
+    def np(self, b: _Builder, cls: str, role: str, state: str = "", sliced: bool = False, pl: bool = False,
+           count: str = "") -> None:
+        """A noun phrase naming ``cls``: "a heated slice of apple", "two pencils", "the red mug"."""
+        rng = self.rng
+        adj = rng.choice(ADJ) if not state else ""
+        name = self.name(cls, pl)
+        if sliced and rng.random() < 0.9:
+            form = rng.random()
+            piece = rng.choice(["slice", "piece", "slice", "wedge", "chunk", "cut"])
+            pieces = piece + "s" if pl else piece
+            if form < 0.35:
+                pre = f"{state} {pieces} of" if state else f"{pieces} of"
+                pre = (count or ("" if pl else self.det(pre))) + " " + pre
+                b.add(pre.strip())
+                b.add(rng.choice(["", "", "sliced", "the"]))
+                b.add(self.name(cls), role)
+            elif form < 0.7:
+                pre = " ".join(w for w in (state, "sliced" if rng.random() < 0.3 else "") if w)
+                head = pre or name
+                b.add((count or ("" if pl else self.det(head))) + (" " + pre if pre else ""))
+                b.add(self.name(cls), role)
+                b.add(pieces)
+            else:
+                pre = " ".join(w for w in (state, rng.choice(["sliced", "cut", "chopped", "sliced"])) if w)
+                b.add((count or ("" if pl else self.det(pre))) + " " + pre)
+                b.add(name, role)
+            return
+        first = state or adj or name
+        d = count if count else ("" if pl and rng.random() < 0.6 else self.det(first))
+        b.add(" ".join(w for w in (d, state, adj) if w))
+        b.add(name, role)
+
+    def rnp(self, b: _Builder, cls: str, role: str) -> None:
+        """A receptacle phrase: "the counter", "a drawer", "the kitchen table"."""
+        name = self.name(cls)
+        b.add(self.rng.choice(["the", "the", "the", "a", "", "the", "your", "one"]) if self.rng.random() < 0.92 else "")
+        b.add(name, role)
+
+    # -- pieces ---------------------------------------------------------------------------------------------------
+    def put_into(self, b: _Builder, parent: str, obj_ref: str | None = "it") -> None:
+        """ "put it in the fridge" (or "throw it away" for the garbage can)."""
+        rng = self.rng
+        if parent == "GarbageCan" and rng.random() < 0.2 and obj_ref:
+            b.add(rng.choice(["throw", "toss"]))
+            b.add(obj_ref)
+            b.add("away")
+            self._relabel_last(b, "GarbageCan", "parent")
+            return
+        b.add(rng.choice(PUT))
+        if obj_ref:
+            b.add(obj_ref)
+        b.add(rng.choice(IN))
+        self.rnp(b, parent, "parent")
+
+    def _relabel_last(self, b: _Builder, cls: str, role: str) -> None:
+        """Mark the whole text from the last verb on as one span (used for "throw it away")."""
+        text = b.text()
+        m = list(re.finditer(r"(throw|toss)\s+\S+\s+away|(throw|toss)\s+(away|out)|dispose", text))
+        if m:
+            b.spans.append((m[-1].start(), m[-1].end(), role))
+
+    def src(self, b: _Builder, avoid: set[str]) -> None:
+        if self.rng.random() < 0.3:
+            choices = sorted(RECEPTACLES - avoid - MOVABLE_RECEPTACLES)
+            b.add(self.rng.choice(SRC_PREP))
+            self.rnp(b, self.rng.choice(choices), "other")
+
+    def instr(self, b: _Builder, kind: str, p: float = 0.5) -> None:
+        if self.rng.random() < p:
+            b.add(self.rng.choice(INSTR_PREP[kind]))
+            self.rnp(b, STATE[kind][3], "other")
+
+    # -- task types -----------------------------------------------------------------------------------------------
+    def example(self) -> Example:
+        task = self.rng.choices(PARSED_TYPES, weights=_WEIGHTS)[0]
+        return getattr(self, "_" + task)()
+
+    def _finish(self, b: _Builder, task: str, params: TaskParams) -> Example | None:
+        rng = self.rng
+        body = b.text()
+        pre = rng.choice(PREFIX)
+        text = pre + body + rng.choice(SUFFIX)
+        shift = len(pre)
+        if rng.random() < 0.6:
+            text = text[:1].upper() + text[1:]
+        elif rng.random() < 0.1:
+            text = text.upper() if rng.random() < 0.2 else text.title()
+        spans = [(s + shift, e + shift, r) for s, e, r in b.spans]
+        roles = []
+        for m in find_mentions(text):
+            role = "other"
+            for s, e, r in spans:
+                if m.start < e and s < m.end:
+                    role = r
+                    break
+            roles.append(role)
+        if not any(r == "object" for r in roles):
+            return None
+        return Example(text, task, params, tuple(roles))
+
+    def _objects(self, pool: frozenset[str], sliced_ok: bool = True) -> tuple[str, bool]:
+        cls = self.rng.choice(sorted(pool))
+        sliced = sliced_ok and cls in SLICEABLE and self.rng.random() < 0.45
+        return cls, sliced
+
+    def _parent(self, avoid: set[str]) -> str:
+        pool = sorted(RECEPTACLES - avoid - {"Toaster", "CoffeeMachine"})
+        common = ["CounterTop", "DiningTable", "Fridge", "GarbageCan", "SinkBasin", "Cabinet", "Drawer", "Shelf",
+                  "SideTable", "Desk", "Dresser", "Bed", "Sofa", "ArmChair", "CoffeeTable", "Microwave"]
+        common = [c for c in common if c not in avoid]
+        return self.rng.choice(common if self.rng.random() < 0.5 else pool)
+
+    def _slice_intro(self, b: _Builder, obj: str) -> bool:
+        """ "slice the apple with a knife," then the object is referred to as "a slice"; True if used."""
+        rng = self.rng
+        if rng.random() > 0.3:
+            return False
+        b.add(rng.choice(["slice", "cut", "cut up", "chop"]))
+        b.add(rng.choice(["the", "a", "an" if obj[0] in "AEIOU" else "a", ""]))
+        b.add(self.name(obj), "object")
+        if rng.random() < 0.6:
+            b.add(rng.choice(["with", "using"]))
+            self.rnp(b, rng.choice(["Knife", "Knife", "ButterKnife"]), "other")
+        b.add(rng.choice([",", " and", ", then", " then"]))
+        return True
+
+    def _simple(self, b: _Builder, obj: str, sliced: bool, parent: str, state: str = "") -> None:
+        rng = self.rng
+        if sliced and self._slice_intro(b, obj):
+            b.add(rng.choice(PUT))
+            b.add(rng.choice(["a slice", "a piece", "one slice", "a slice of it", "it", "a piece of it"]))
+            b.add(rng.choice(IN))
+            self.rnp(b, parent, "parent")
+            return
+        form = rng.random()
+        if form < 0.35:
+            b.add(rng.choice(PUT))
+            self.np(b, obj, "object", state, sliced)
+            self.src(b, {parent})
+            b.add(rng.choice(IN))
+            self.rnp(b, parent, "parent")
+        elif form < 0.55:
+            b.add(rng.choice(PICK))
+            self.np(b, obj, "object", state, sliced)
+            self.src(b, {parent})
+            b.add(rng.choice([" and", ",", ", then", " then", " and then"]))
+            self.put_into(b, parent, rng.choice(["it", "it", "", "them"]))
+        elif form < 0.7:
+            b.add(rng.choice(MOVE))
+            self.np(b, obj, "object", state, sliced)
+            if rng.random() < 0.6:
+                b.add("from")
+                self.rnp(b, rng.choice(sorted(RECEPTACLES - {parent} - MOVABLE_RECEPTACLES)), "other")
+            b.add(rng.choice(["to", "over to", "into", "onto"]))
+            self.rnp(b, parent, "parent")
+        elif form < 0.8:
+            self.np(b, obj, "object", state, sliced)
+            b.add(rng.choice(IN + ["goes in", "goes on", "belongs in", "should go in"]))
+            self.rnp(b, parent, "parent")
+        elif form < 0.88 and parent == "GarbageCan":
+            b.add(rng.choice(["throw away", "throw out", "dispose of", "discard", "trash", "toss out"]), "parent")
+            self.np(b, obj, "object", state, sliced)
+        else:
+            b.add(rng.choice(PUT))
+            self.np(b, obj, "object", state, sliced)
+            b.add(rng.choice(["away", "down", ""]))
+            b.add(rng.choice(IN))
+            self.rnp(b, parent, "parent")
+
+    def _pick_and_place_simple(self) -> Example:
+        while True:
+            obj, sliced = self._objects(PICKUPABLE)
+            parent = self._parent({obj})
+            b = _Builder()
+            self._simple(b, obj, sliced, parent)
+            ex = self._finish(b, "pick_and_place_simple", TaskParams(obj, parent, object_sliced=sliced))
+            if ex and (parent != "GarbageCan" or "parent" in ex.roles or "throw" in ex.text.lower()):
+                if "parent" not in ex.roles:  # "throw away the X": the verb names the garbage can
+                    continue
+                return ex
+
+    def _stateful(self, task: str, kinds: tuple[str, ...]) -> Example:
+        rng = self.rng
+        pools = {"heat": HEATABLE, "cool": COOLABLE, "clean": CLEANABLE}
+        pool = frozenset.intersection(*(pools[k] for k in kinds))
+        while True:
+            obj, sliced = self._objects(pool)
+            avoid = {obj} | {STATE[k][3] for k in kinds}
+            parent = self._parent(avoid)
+            b = _Builder()
+            verbs = [rng.choice(STATE[k][0]) for k in kinds]
+            adjs = [rng.choice(STATE[k][1]) for k in kinds]
+            form = rng.random()
+            if form < 0.3:  # put a heated apple in the garbage can
+                adj = adjs[0] if len(adjs) == 1 else rng.choice([", ", " and ", " "]).join(adjs).replace(" ,", ",")
+                self._simple(b, obj, sliced, parent, state=adj)
+            elif form < 0.6:  # heat an apple (in the microwave) and put it in the garbage can
+                if rng.random() < 0.3:
+                    b.add(rng.choice(PICK))
+                    self.np(b, obj, "object", "", sliced)
+                    self.src(b, {parent})
+                    b.add(rng.choice([",", " and", " then"]))
+                    ref = "it"
+                else:
+                    ref = ""
+                for i, (k, v) in enumerate(zip(kinds, verbs, strict=True)):
+                    if i:
+                        b.add(rng.choice([",", " and", ", then", " then"]))
+                    b.add(v)
+                    if ref or i:
+                        b.add("it")
+                    else:
+                        self.np(b, obj, "object", "", sliced)
+                    self.instr(b, k)
+                b.add(rng.choice([" and", ",", ", then", " then", " and then", ", and", ". then", " before you"]))
+                self.put_into(b, parent, rng.choice(["it", "it", "", "it back"]))
+            elif form < 0.75:  # put an apple in the garbage can after heating it
+                b.add(rng.choice(PUT))
+                self.np(b, obj, "object", "", sliced)
+                b.add(rng.choice(IN))
+                self.rnp(b, parent, "parent")
+                b.add(rng.choice(["after", "once you finish", "after first", "but first"]))
+                for i, k in enumerate(kinds):
+                    if i:
+                        b.add("and")
+                    b.add(rng.choice(STATE[k][2]) if "first" not in b.parts[-1] else rng.choice(STATE[k][0]))
+                    b.add("it")
+                    self.instr(b, k, 0.4)
+            elif form < 0.88:  # put an apple in the microwave (to heat it), then put it in the garbage can
+                b.add(rng.choice(PUT))
+                self.np(b, obj, "object", "", sliced)
+                b.add(rng.choice(["in", "into", "inside"]))
+                self.rnp(b, STATE[kinds[0]][3], "other")
+                if rng.random() < 0.5:
+                    b.add(rng.choice(["to", "and"]))
+                    b.add(verbs[0])
+                    b.add("it")
+                for k, v in zip(kinds[1:], verbs[1:], strict=True):
+                    b.add("and")
+                    b.add(v)
+                    b.add("it")
+                    self.instr(b, k, 0.5)
+                b.add(rng.choice([", then", " and", " then", ", and then", ", take it out and"]))
+                self.put_into(b, parent, rng.choice(["it", "it", ""]))
+            else:  # put an apple that has been heated in the garbage can
+                b.add(rng.choice(PUT))
+                self.np(b, obj, "object", "", sliced)
+                b.add(rng.choice(["that has been", "that was", "that is", "which was", "you have", ""]))
+                b.add(" and ".join(adjs))
+                b.add(rng.choice(IN))
+                self.rnp(b, parent, "parent")
+            ex = self._finish(b, task, TaskParams(obj, parent, object_sliced=sliced))
+            if ex and "parent" in ex.roles:
+                return ex
+
+    def _pick_clean_then_place_in_recep(self) -> Example:
+        return self._stateful("pick_clean_then_place_in_recep", ("clean",))
+
+    def _pick_heat_then_place_in_recep(self) -> Example:
+        return self._stateful("pick_heat_then_place_in_recep", ("heat",))
+
+    def _pick_cool_then_place_in_recep(self) -> Example:
+        return self._stateful("pick_cool_then_place_in_recep", ("cool",))
+
+    def _pick_clean_and_heat_then_place_in_recep(self) -> Example:
+        return self._stateful("pick_clean_and_heat_then_place_in_recep", tuple(self.rng.sample(["clean", "heat"], 2)))
+
+    def _pick_clean_and_cool_then_place_in_recep(self) -> Example:
+        return self._stateful("pick_clean_and_cool_then_place_in_recep", tuple(self.rng.sample(["clean", "cool"], 2)))
+
+    def _pick_heat_and_cool_then_place_in_recep(self) -> Example:
+        return self._stateful("pick_heat_and_cool_then_place_in_recep", tuple(self.rng.sample(["heat", "cool"], 2)))
+
+    def _pick_two_obj_and_place(self) -> Example:
+        rng = self.rng
+        while True:
+            obj, sliced = self._objects(PICKUPABLE)
+            parent = self._parent({obj})
+            b = _Builder()
+            form = rng.random()
+            count = rng.choice(COUNT2)
+            if form < 0.45:
+                b.add(rng.choice(PUT))
+                self.np(b, obj, "object", "", sliced, pl=True, count=count)
+                self.src(b, {parent})
+                b.add(rng.choice(IN))
+                self.rnp(b, parent, "parent")
+            elif form < 0.6:
+                b.add(rng.choice(PICK))
+                self.np(b, obj, "object", "", sliced, pl=True, count=count)
+                self.src(b, {parent})
+                b.add(rng.choice([" and", ",", ", then"]))
+                self.put_into(b, parent, rng.choice(["them", "them", "both", "them both", "each"]))
+            elif form < 0.8:  # put a pencil in the drawer, then put another pencil in the drawer
+                b.add(rng.choice(PUT))
+                self.np(b, obj, "object", "", sliced)
+                b.add(rng.choice(IN))
+                self.rnp(b, parent, "parent")
+                b.add(rng.choice([", then", " and", ". then", ", and then", " then"]))
+                b.add(rng.choice(PUT + PICK[:3]))
+                if rng.random() < 0.5:
+                    b.add(rng.choice(["another", "a second", "one more", "the other", "another one"]))
+                    if rng.random() < 0.6:
+                        b.add(self.name(obj), "object")
+                else:
+                    b.add(rng.choice(["another", "a second", "one more"]))
+                    b.add(self.name(obj), "object")
+                if rng.random() < 0.7:
+                    b.add(rng.choice(IN + ["there", "next to it"]))
+                    if not b.parts[-1].endswith(("there", "it")):
+                        self.rnp(b, parent, "parent")
+            elif form < 0.9:
+                b.add(rng.choice(MOVE))
+                self.np(b, obj, "object", "", sliced, pl=True, count=count)
+                b.add(rng.choice(["to", "onto", "into"]))
+                self.rnp(b, parent, "parent")
+            else:  # bare plural or fragment
+                if rng.random() < 0.5:
+                    b.add(rng.choice(PUT))
+                self.np(b, obj, "object", "", sliced, pl=True, count=count if rng.random() < 0.6 else "")
+                b.add(rng.choice(IN))
+                self.rnp(b, parent, "parent")
+            ex = self._finish(b, "pick_two_obj_and_place", TaskParams(obj, parent, object_sliced=sliced))
+            if ex and "parent" in ex.roles:
+                return ex
+
+    def _pick_two_diff_obj_and_place(self) -> Example:
+        rng = self.rng
+        while True:
+            obj, obj2 = rng.sample(sorted(PICKUPABLE), 2)
+            parent = self._parent({obj, obj2})
+            b = _Builder()
+            if rng.random() < 0.6:
+                b.add(rng.choice(PUT))
+                self.np(b, obj, "object")
+                b.add(rng.choice(["and", "as well as", "along with", "together with", "plus"]))
+                self.np(b, obj2, "object2")
+                b.add(rng.choice(IN))
+                self.rnp(b, parent, "parent")
+            else:
+                b.add(rng.choice(PUT))
+                self.np(b, obj, "object")
+                b.add(rng.choice(IN))
+                self.rnp(b, parent, "parent")
+                b.add(rng.choice([", then", " and", " and also", ", and then"]))
+                b.add(rng.choice(PUT))
+                self.np(b, obj2, "object2")
+                b.add(rng.choice(["there", "in it", "there too", "next to it", "as well"]))
+            ex = self._finish(b, "pick_two_diff_obj_and_place", TaskParams(obj, parent, object2_target=obj2))
+            if ex and "object2" in ex.roles and "parent" in ex.roles:
+                return ex
+
+    def _pick_and_place_with_movable_recep(self) -> Example:
+        rng = self.rng
+        while True:
+            mrecep = rng.choice(sorted(MOVABLE_RECEPTACLES))
+            obj, sliced = self._objects(PICKUPABLE - {mrecep} - {"Pan", "Pot", "Box", "Laptop", "Pillow"})
+            parent = self._parent({obj, mrecep})
+            b = _Builder()
+            form = rng.random()
+            if sliced and rng.random() < 0.3 and self._slice_intro(b, obj):
+                b.add(rng.choice(PUT))
+                b.add(rng.choice(["a slice", "a piece", "it", "a slice of it"]))
+                b.add(rng.choice(["in", "on", "into", "onto"]))
+                self.rnp(b, mrecep, "mrecep")
+                b.add(rng.choice([" and", ", then", " then"]))
+                b.add(rng.choice(PUT + MOVE))
+                b.add(rng.choice(["it", "the " + self.name(mrecep)]))
+                b.add(rng.choice(IN))
+                self.rnp(b, parent, "parent")
+            elif form < 0.35:  # put a pencil in a mug and put the mug on the desk
+                b.add(rng.choice(PUT))
+                self.np(b, obj, "object", "", sliced)
+                self.src(b, {parent, mrecep})
+                b.add(rng.choice(["in", "on", "into", "onto", "inside"]))
+                self.rnp(b, mrecep, "mrecep")
+                b.add(rng.choice([" and", ", then", " then", ", and", " and then"]))
+                b.add(rng.choice(PUT + MOVE))
+                if rng.random() < 0.5:
+                    b.add("the")
+                    b.add(self.name(mrecep), "mrecep")
+                else:
+                    b.add(rng.choice(["it", "them", "both", "it all", "the whole thing"]))
+                b.add(rng.choice(IN))
+                self.rnp(b, parent, "parent")
+            elif form < 0.6:  # put a mug with a pencil (in it) on the desk
+                b.add(rng.choice(PUT + MOVE))
+                self.np(b, mrecep, "mrecep")
+                b.add(rng.choice(["with", "containing", "holding", "that has", "that contains", "of", "with"]))
+                self.np(b, obj, "object", "", sliced)
+                b.add(rng.choice(["", "", "in it", "inside", "inside it", "on it"]))
+                b.add(rng.choice(IN))
+                self.rnp(b, parent, "parent")
+            elif form < 0.75:  # put a pencil in a mug on the desk
+                b.add(rng.choice(PUT))
+                self.np(b, obj, "object", "", sliced)
+                b.add(rng.choice(["in", "on", "into", "inside"]))
+                self.rnp(b, mrecep, "mrecep")
+                b.add(rng.choice(IN))
+                self.rnp(b, parent, "parent")
+            elif form < 0.9:  # pick up the mug, put a pencil in it and put it on the desk
+                b.add(rng.choice(PICK))
+                self.np(b, obj, "object", "", sliced)
+                b.add(rng.choice([",", " and", " then"]))
+                b.add(rng.choice(PUT))
+                b.add("it")
+                b.add(rng.choice(["in", "on", "into", "inside"]))
+                self.rnp(b, mrecep, "mrecep")
+                b.add(rng.choice([",", " and", ", then", " then", ", and then"]))
+                b.add(rng.choice(PUT + MOVE))
+                b.add(rng.choice(["the " + self.name(mrecep), "it", "them", "both"]))
+                b.add(rng.choice(IN))
+                self.rnp(b, parent, "parent")
+            else:  # move the pencil in a mug to the desk
+                b.add(rng.choice(MOVE + PUT))
+                self.np(b, obj, "object", "", sliced)
+                b.add(rng.choice(["in", "on", "inside", "using", "with", "in a"]))
+                self.rnp(b, mrecep, "mrecep")
+                b.add(rng.choice(["to", "onto", "into", "over to"]))
+                self.rnp(b, parent, "parent")
+            params = TaskParams(obj, parent, mrecep_target=mrecep, object_sliced=sliced)
+            ex = self._finish(b, "pick_and_place_with_movable_recep", params)
+            if ex and "parent" in ex.roles and "mrecep" in ex.roles:
+                return ex
+
+    def _look_at_obj_in_light(self) -> Example:
+        rng = self.rng
+        while True:
+            obj = rng.choice(sorted(PICKUPABLE - {"Pan", "Pot"}))
+            lamp = rng.choice(sorted(LAMPS))
+            b = _Builder()
+            form = rng.random()
+            if form < 0.35:  # examine a book under the lamp
+                b.add(rng.choice(LOOK))
+                self.np(b, obj, "object")
+                self.src(b, set())
+                b.add(rng.choice(UNDER))
+                self.rnp(b, lamp, "toggle")
+                if rng.random() < 0.2:
+                    b.add(rng.choice(["light", "lighting", "'s light"]))
+            elif form < 0.6:  # pick up a book and turn on the lamp
+                b.add(rng.choice(PICK + HOLD))
+                self.np(b, obj, "object")
+                self.src(b, set())
+                b.add(rng.choice([" and", ", then", " then", ", and", " and then", " while you"]))
+                b.add(rng.choice(TURNON))
+                self.rnp(b, lamp, "toggle")
+                if rng.random() < 0.2:
+                    b.add(rng.choice(["to look at it", "to examine it", "on", "to see it better"]))
+            elif form < 0.75:  # turn on the lamp while holding a book
+                b.add(rng.choice(TURNON))
+                self.rnp(b, lamp, "toggle")
+                if rng.random() < 0.2:
+                    b.add(rng.choice(["on", "next to", "by"]))
+                    self.rnp(b, rng.choice(["Desk", "SideTable", "Dresser", "Shelf"]), "other")
+                b.add(rng.choice(["while holding", "while carrying", "with", "holding", "and look at", "to examine",
+                                  "and examine", "and hold", "to look at", "to read"]))
+                self.np(b, obj, "object")
+            elif form < 0.9:  # carry a book to the lamp and turn it on
+                b.add(rng.choice(MOVE + HOLD))
+                self.np(b, obj, "object")
+                b.add(rng.choice(["to", "over to", "near", "by", "next to", "towards"]))
+                self.rnp(b, lamp, "toggle")
+                b.add(rng.choice(["and turn it on", "and switch it on", "and turn on the light", "then turn it on",
+                                  "to examine it", "and look at it", ""]))
+            else:  # a book under the lamp / look at a book in the light
+                b.add(rng.choice(LOOK + [""]))
+                self.np(b, obj, "object")
+                b.add(rng.choice(["in the light of", "under", "by", "with", "using", "in"]))
+                self.rnp(b, lamp, "toggle")
+            params = TaskParams(obj, toggle_target=lamp)
+            ex = self._finish(b, "look_at_obj_in_light", params)
+            if ex and "toggle" in ex.roles:
+                return ex
+
+
+def generate(n: int, seed: int = 0) -> list[Example]:
+    """``n`` labelled descriptions, the same for the same seed."""
+    g = Generator(seed)
+    return [g.example() for _ in range(n)]

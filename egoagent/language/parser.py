@@ -1,0 +1,208 @@
+"""Parse a free-form task description into an ALFRED task type, its parameters and the PDDL goal.
+
+``load_parser()`` loads the MiniLM encoder and the trained heads once; ``Parser.parse(text)`` finds the object names
+the vocabulary knows, asks the heads for the task type, sliced and each name's role, and picks the best consistent
+reading (each required parameter filled by a name of a fitting class). Other readings come back as alternatives.
+"""
+
+from __future__ import annotations
+
+import functools
+import itertools
+import json
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import torch
+
+from egoagent.errors import UserError
+from egoagent.goals import Goal, TaskParams, alfred_goal
+from egoagent.language.config import LanguageConfig
+from egoagent.language.generate import PARSED_TYPES, ROLES
+from egoagent.language.model import Encoder, Heads, featurize
+from egoagent.language.vocab import AMBIGUOUS, LAMPS, MOVABLE_RECEPTACLES, PICKUPABLE, RECEPTACLES, SLICEABLE, Mention, find_mentions
+
+# Which roles each task type fills, and which classes may fill them.
+_ROLE_PARAM = {"object": "object_target", "object2": "object2_target", "parent": "parent_target",
+               "mrecep": "mrecep_target", "toggle": "toggle_target"}
+_TYPE_ROLES: dict[str, tuple[str, ...]] = {
+    "look_at_obj_in_light": ("object", "toggle"),
+    "pick_and_place_with_movable_recep": ("object", "mrecep", "parent"),
+    "pick_two_diff_obj_and_place": ("object", "object2", "parent"),
+}
+_FITS = {"object": PICKUPABLE, "object2": PICKUPABLE, "parent": RECEPTACLES, "mrecep": MOVABLE_RECEPTACLES,
+         "toggle": LAMPS}
+_AMBIGUITY_SHARE = 0.25  # how much of a reading's confidence an ambiguous name's other classes get
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One interpretation: task type, parameters, and how likely it is."""
+
+    task_type: str
+    params: TaskParams
+    confidence: float
+
+    def to_json(self) -> dict[str, Any]:
+        p = self.params
+        d: dict[str, Any] = {
+            "task_type": self.task_type,
+            "pddl_params": {
+                "object_target": p.object_target,
+                "parent_target": p.parent_target,
+                "mrecep_target": p.mrecep_target,
+                "toggle_target": p.toggle_target,
+                "object_sliced": p.object_sliced,
+            },
+        }
+        if p.object2_target:
+            d["pddl_params"]["object2_target"] = p.object2_target
+        d["confidence"] = round(self.confidence, 4)
+        return d
+
+
+@dataclass(frozen=True)
+class ParseResult:
+    """The best reading of a description, its goal, and the next best readings."""
+
+    text: str
+    task_type: str
+    params: TaskParams
+    goal: Goal
+    confidence: float
+    alternatives: tuple[Reading, ...] = field(default=())
+
+    def to_json(self) -> dict[str, Any]:
+        """``{"task_type", "pddl_params": {...}, "goal": "<PDDL>", "confidence"}`` as in the shared data file."""
+        d = Reading(self.task_type, self.params, self.confidence).to_json()
+        conf = d.pop("confidence")
+        d["goal"] = self.goal.to_pddl()
+        d["confidence"] = conf
+        return d
+
+    def dumps(self) -> str:
+        return json.dumps(self.to_json())
+
+
+def _type_roles(task_type: str) -> tuple[str, ...]:
+    return _TYPE_ROLES.get(task_type, ("object", "parent"))
+
+
+class Parser:
+    """Description -> ParseResult with the loaded encoder and heads."""
+
+    def __init__(self, encoder: Encoder, heads: Heads, config: LanguageConfig) -> None:
+        self.encoder = encoder
+        self.heads = heads.eval()
+        self.config = config
+
+    def parse(self, text: str) -> ParseResult:
+        """The best reading of ``text``; ``UserError`` if it is empty or names nothing the vocabulary knows."""
+        return self.parse_many([text])[0]
+
+    def parse_many(self, texts: list[str]) -> list[ParseResult]:
+        for t in texts:
+            if not t or not t.strip():
+                raise UserError("the task description is empty", 'describe the task, e.g. "put a heated apple in the garbage can"')
+        mentions = [find_mentions(t) for t in texts]
+        for t, ms in zip(texts, mentions, strict=True):
+            if not ms:
+                raise UserError(
+                    f"the description {t.strip()!r} names no object the vocabulary knows",
+                    "name ALFRED objects, e.g. apple, mug, counter, fridge, desk lamp (see egoagent parse --help)",
+                )
+        feats = featurize(self.encoder, texts, mentions)
+        out = []
+        with torch.no_grad():
+            for t, ms, f in zip(texts, mentions, feats, strict=True):
+                xs = torch.tensor(f.sent[None])
+                p_type = torch.softmax(self.heads.task(xs), -1)[0].numpy()
+                p_sliced = float(torch.sigmoid(self.heads.sliced(xs))[0, 0])
+                p_role = torch.softmax(self.heads.role(torch.tensor(f.mentions)), -1).numpy()
+                out.append(self._decide(t, ms, p_type, p_sliced, p_role))
+        return out
+
+    def _decide(self, text: str, ms: list[Mention], p_type: np.ndarray, p_sliced: float, p_role: np.ndarray) -> ParseResult:
+        readings: list[Reading] = []
+        for ti in np.argsort(-p_type)[: self.config.top_k + 1]:
+            task = PARSED_TYPES[int(ti)]
+            assigned = self._assign(task, ms, p_role)
+            if assigned is None:
+                continue
+            picks, score = assigned
+            vals = {_ROLE_PARAM[r]: ms[i].cls if i >= 0 else "DeskLamp" for r, i in picks.items()}
+            obj = vals.get("object_target")
+            sliced = task != "look_at_obj_in_light" and obj in SLICEABLE and p_sliced > 0.5
+            conf = float(p_type[ti]) * score * (p_sliced if sliced else 1 - p_sliced if obj in SLICEABLE else 1.0)
+            readings.append(Reading(task, TaskParams(object_sliced=sliced, **vals), conf))
+            # The other classes an ambiguous name may mean ("lamp": DeskLamp or FloorLamp).
+            for r, i in picks.items():
+                alts = AMBIGUOUS.get(ms[i].text.lower(), ())[1:] if i >= 0 else ("FloorLamp",)
+                for alt in alts:
+                    if alt in _FITS[r]:
+                        vals2 = dict(vals, **{_ROLE_PARAM[r]: alt})
+                        readings.append(
+                            Reading(task, TaskParams(object_sliced=sliced, **vals2), conf * _AMBIGUITY_SHARE / len(alts))
+                        )
+        if not readings:
+            names = ", ".join(m.text for m in ms)
+            raise UserError(
+                f"cannot read a task from {text.strip()!r}: it names {names} but no object to move and where to",
+                'say what to pick up and where it goes, e.g. "put a mug in the sink"',
+            )
+        readings.sort(key=lambda r: -r.confidence)
+        best = readings[0]
+        return ParseResult(
+            text, best.task_type, best.params, alfred_goal(best.task_type, best.params), best.confidence,
+            tuple(readings[1 : 1 + self.config.top_k]),
+        )
+
+    @staticmethod
+    def _assign(task: str, ms: list[Mention], p_role: np.ndarray) -> tuple[dict[str, int], float] | None:
+        """The names that best fill the task type's roles (one name per role, classes fitting): picks and score."""
+        roles = _type_roles(task)
+        best: tuple[dict[str, int], float] | None = None
+        idx = range(len(ms))
+        for combo in itertools.permutations(idx, len(roles)):
+            picks = dict(zip(roles, combo, strict=True))
+            if any(ms[i].cls not in _FITS[r] for r, i in picks.items()):
+                continue
+            cls = {r: ms[i].cls for r, i in picks.items()}
+            if cls["object"] in (cls.get("parent"), cls.get("mrecep")) or (
+                "mrecep" in cls and cls["mrecep"] == cls["parent"]
+            ):
+                continue
+            if task == "pick_two_diff_obj_and_place" and cls["object"] == cls["object2"]:
+                continue
+            score = math.prod(float(p_role[i, ROLES.index(r)]) for r, i in picks.items())
+            # pick_two: both object names ("a pencil ... another pencil") count as the object
+            if best is None or score > best[1]:
+                best = (picks, score)
+        if best is None and task == "look_at_obj_in_light":
+            # "examine the book in the light" with no lamp named: the usual lamp
+            objs = [i for i in idx if ms[i].cls in PICKUPABLE]
+            if objs:
+                i = max(objs, key=lambda j: p_role[j, ROLES.index("object")])
+                return {"object": i, "toggle": -1}, 0.5 * float(p_role[i, ROLES.index("object")])
+        return best
+
+
+@functools.lru_cache(maxsize=4)
+def _load(config_json: str) -> Parser:
+    from egoagent.language.train import WEIGHTS
+
+    config = LanguageConfig.model_validate_json(config_json)
+    torch.set_num_threads(config.threads)
+    if not WEIGHTS.exists():
+        raise UserError(f"the language heads {WEIGHTS} are missing", "run make train-language")
+    heads = Heads(len(PARSED_TYPES), len(ROLES))
+    state = torch.load(WEIGHTS, map_location="cpu", weights_only=True)
+    heads.load_state_dict({k: v.float() for k, v in state.items()})
+    return Parser(Encoder(), heads, config)
+
+
+def load_parser(config: LanguageConfig | None = None) -> Parser:
+    """The parser for ``config`` (default settings if None), loaded once and cached."""
+    return _load((config or LanguageConfig()).model_dump_json())

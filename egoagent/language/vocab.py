@@ -1,0 +1,248 @@
+"""ALFRED's object classes and the English names people use for them: the lexicon the parser finds mentions with.
+
+Class names are exactly ALFRED's (``alfworld/gen/constants.py``, MIT licence). The surface names are general
+knowledge of how people name household things, written here by hand; plurals are generated.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+# Objects an ALFRED task can ask to pick up (object_target), movable receptacles (mrecep_target), receptacles a
+# task can end in (parent_target) and the lamps of the look-at task (toggle_target); facts from ALFRED.
+PICKUPABLE: frozenset[str] = frozenset(
+    "AlarmClock Apple BaseballBat BasketBall Book Bowl Box Bread ButterKnife Candle CD CellPhone Cloth CreditCard "
+    "Cup DishSponge Egg Fork Glassbottle HandTowel Kettle KeyChain Knife Ladle Laptop Lettuce Mug Newspaper Pan "
+    "PaperTowelRoll Pen Pencil PepperShaker Pillow Plate Plunger Pot Potato RemoteControl SaltShaker ScrubBrush "
+    "SoapBar SoapBottle Spatula Spoon SprayBottle Statue TeddyBear TennisRacket TissueBox ToiletPaper Tomato Towel "
+    "Vase Watch WateringCan WineBottle".split()
+)
+MOVABLE_RECEPTACLES: frozenset[str] = frozenset("Bowl Box Cup Mug Plate Pan Pot".split())
+RECEPTACLES: frozenset[str] = frozenset(
+    "ArmChair BathtubBasin Bed Bowl Box Cabinet Cart CoffeeMachine CoffeeTable CounterTop Cup Desk DiningTable Drawer "
+    "Dresser Fridge GarbageCan HandTowelHolder LaundryHamper Microwave Mug Ottoman Pan Plate Pot Safe Shelf SideTable "
+    "SinkBasin Sofa StoveBurner TVStand Toaster Toilet ToiletPaperHanger TowelHolder".split()
+)
+LAMPS: frozenset[str] = frozenset({"DeskLamp", "FloorLamp"})
+SLICEABLE: frozenset[str] = frozenset("Apple Bread Lettuce Potato Tomato".split())
+HEATABLE: frozenset[str] = frozenset("Apple Bread Cup Egg Mug Plate Potato Tomato".split())
+COOLABLE: frozenset[str] = frozenset("Apple Bowl Bread Cup Egg Lettuce Mug Pan Plate Pot Potato Tomato WineBottle".split())
+CLEANABLE: frozenset[str] = frozenset(
+    "Apple Bowl ButterKnife Cloth Cup DishSponge Egg Fork Kettle Knife Ladle Lettuce Mug Pan Plate Pot Potato SoapBar "
+    "Spatula Spoon Tomato".split()
+)
+# Appliances used on the way (not goal arguments of their task type): where heating, cooling, cleaning happen.
+INSTRUMENTS: frozenset[str] = frozenset({"Microwave", "Fridge", "SinkBasin", "StoveBurner", "Knife", "ButterKnife"})
+
+# Class -> names, the first ones most usual. A name listed under two classes is ambiguous: the first class listed
+# with it (in AMBIGUOUS) is the default reading, the others are alternatives.
+NAMES: dict[str, tuple[str, ...]] = {
+    "AlarmClock": ("alarm clock", "alarmclock", "clock", "alarm"),
+    "Apple": ("apple",),
+    "ArmChair": ("armchair", "arm chair", "chair", "recliner", "easy chair", "lounge chair"),
+    "BaseballBat": ("baseball bat", "bat", "baseballbat"),
+    "BasketBall": ("basketball", "basket ball", "ball"),
+    "BathtubBasin": ("bathtub", "bath tub", "tub", "bath", "bathtub basin", "bathtubbasin", "bathtub drain"),
+    "Bed": ("bed", "mattress"),
+    "Book": ("book", "novel", "textbook", "notebook"),
+    "Bowl": ("bowl",),
+    "Box": ("box", "cardboard box", "carton"),
+    "Bread": ("bread", "loaf", "loaf of bread", "bread loaf"),
+    "ButterKnife": ("butter knife", "butterknife", "dinner knife", "table knife"),
+    "Cabinet": ("cabinet", "cupboard", "cabinets", "cupboards", "kitchen cabinet"),
+    "Candle": ("candle",),
+    "Cart": ("cart", "trolley", "rolling cart"),
+    "CD": ("cd", "disc", "disk", "compact disc", "cd disc", "dvd"),
+    "CellPhone": ("cell phone", "cellphone", "phone", "mobile phone", "smartphone", "smart phone", "cellular phone"),
+    "Cloth": ("cloth", "rag", "washcloth", "wash cloth", "dish cloth", "dishcloth", "cleaning cloth", "dish rag"),
+    "CoffeeMachine": ("coffee machine", "coffee maker", "coffeemaker", "coffee pot", "espresso machine"),
+    "CoffeeTable": ("coffee table", "low table", "living room table", "coffeetable"),
+    "CounterTop": ("counter", "countertop", "counter top", "kitchen counter", "worktop", "island", "kitchen island"),
+    "CreditCard": ("credit card", "creditcard", "card", "debit card", "bank card"),
+    "Cup": ("cup", "glass", "drinking glass", "tumbler"),
+    "Desk": ("desk", "writing desk", "computer desk"),
+    "DeskLamp": ("desk lamp", "desklamp", "lamp", "table lamp", "light", "reading lamp", "lamp light", "lamplight"),
+    "DiningTable": ("dining table", "table", "kitchen table", "dinner table", "diningtable", "dining room table"),
+    "DishSponge": ("sponge", "dish sponge", "dishsponge", "scrubber", "scrub sponge"),
+    "Drawer": ("drawer",),
+    "Dresser": ("dresser", "chest of drawers", "bureau", "dresser top"),
+    "Egg": ("egg",),
+    "FloorLamp": ("floor lamp", "floorlamp", "standing lamp", "tall lamp", "lamp stand", "floor light", "standing light"),
+    "Fork": ("fork",),
+    "Fridge": ("fridge", "refrigerator", "freezer", "icebox", "frig", "refridgerator", "fridge door"),
+    "GarbageCan": (
+        "garbage can", "trash can", "trash", "garbage", "bin", "trash bin", "garbage bin", "waste basket",
+        "wastebasket", "waste bin", "rubbish bin", "dustbin", "trashcan", "garbagecan", "recycling bin",
+        "trash container", "garbage pail", "throw away", "throw it away", "throw them away", "throw out",
+        "throw it out", "dispose", "discard", "toss out", "toss it out",
+    ),
+    "Glassbottle": ("glass bottle", "glassbottle", "bottle", "jar"),
+    "HandTowel": ("hand towel", "handtowel", "small towel"),
+    "HandTowelHolder": ("hand towel holder", "towel ring", "hand towel rack", "hand towel bar", "towel hook"),
+    "Kettle": ("kettle", "tea kettle", "teakettle", "tea pot", "teapot"),
+    "KeyChain": ("keys", "key chain", "keychain", "key", "key ring", "set of keys", "keyring"),
+    "Knife": ("knife", "kitchen knife", "large knife", "chef knife", "bread knife", "blade"),
+    "Ladle": ("ladle", "scoop", "soup ladle"),
+    "Laptop": ("laptop", "computer", "notebook computer", "laptop computer"),
+    "LaundryHamper": ("laundry hamper", "hamper", "laundry basket", "clothes hamper", "laundry bin", "basket"),
+    "Lettuce": ("lettuce", "head of lettuce", "cabbage", "lettuce head"),
+    "Microwave": ("microwave", "microwave oven", "oven"),
+    "Mug": ("mug", "coffee mug", "coffee cup", "tea cup", "teacup"),
+    "Newspaper": ("newspaper", "news paper", "paper", "magazine"),
+    "Ottoman": ("ottoman", "footstool", "foot stool", "pouf", "footrest"),
+    "Pan": ("pan", "frying pan", "skillet", "fry pan", "saute pan"),
+    "PaperTowelRoll": ("paper towel roll", "paper towels", "paper towel", "roll of paper towels"),
+    "Pen": ("pen", "ballpoint pen", "ink pen"),
+    "Pencil": ("pencil",),
+    "PepperShaker": ("pepper shaker", "peppershaker", "pepper", "pepper mill", "pepper grinder", "pepper container"),
+    "Pillow": ("pillow", "cushion", "throw pillow"),
+    "Plate": ("plate", "dish", "saucer", "dinner plate"),
+    "Plunger": ("plunger",),
+    "Pot": ("pot", "saucepan", "sauce pan", "cooking pot", "stock pot", "stockpot"),
+    "Potato": ("potato", "spud"),
+    "RemoteControl": ("remote", "remote control", "remotecontrol", "tv remote", "controller", "clicker"),
+    "Safe": ("safe", "lockbox", "safe box"),
+    "SaltShaker": ("salt shaker", "saltshaker", "salt", "salt container"),
+    "ScrubBrush": ("scrub brush", "scrubbrush", "brush", "toilet brush", "scrubber brush"),
+    "Shelf": ("shelf", "shelving", "bookshelf", "shelves", "book shelf"),
+    "SideTable": ("side table", "end table", "nightstand", "night stand", "bedside table", "night table", "sidetable"),
+    "SinkBasin": ("sink", "sink basin", "kitchen sink", "sinkbasin", "bathroom sink", "basin", "wash basin"),
+    "SoapBar": ("soap", "bar of soap", "soap bar", "soapbar", "bar soap"),
+    "SoapBottle": ("soap bottle", "soapbottle", "soap dispenser", "bottle of soap", "dish soap", "liquid soap", "lotion"),
+    "Sofa": ("sofa", "couch", "loveseat", "love seat", "settee"),
+    "Spatula": ("spatula", "turner", "flipper"),
+    "Spoon": ("spoon", "tablespoon", "teaspoon"),
+    "SprayBottle": ("spray bottle", "spraybottle", "spray", "spritzer", "cleaner bottle", "spray can"),
+    "Statue": ("statue", "figurine", "sculpture", "statuette", "figure", "ornament"),
+    "StoveBurner": ("stove", "burner", "stove burner", "stovetop", "stove top", "range", "cooktop"),
+    "TVStand": ("tv stand", "tvstand", "television stand", "tv table", "entertainment center", "tv cabinet", "media console"),
+    "TeddyBear": ("teddy bear", "teddybear", "teddy", "stuffed animal", "stuffed bear", "bear", "plush"),
+    "TennisRacket": ("tennis racket", "racket", "racquet", "tennis racquet"),
+    "TissueBox": ("tissue box", "tissuebox", "tissues", "box of tissues", "kleenex", "tissue"),
+    "Toaster": ("toaster",),
+    "Toilet": ("toilet", "commode", "toilet seat", "toilet tank", "toilet lid"),
+    "ToiletPaper": ("toilet paper", "toiletpaper", "roll of toilet paper", "toilet roll", "toilet paper roll", "tp"),
+    "ToiletPaperHanger": ("toilet paper holder", "toilet paper hanger", "toilet roll holder", "paper holder", "toilet paper dispenser"),
+    "Tomato": ("tomato",),
+    "Towel": ("towel", "bath towel", "large towel"),
+    "TowelHolder": ("towel holder", "towel rack", "towel bar", "towel rail", "towel hanger"),
+    "Vase": ("vase", "flower vase"),
+    "Watch": ("watch", "wristwatch", "wrist watch"),
+    "WateringCan": ("watering can", "wateringcan", "watering pot", "water can"),
+    "WineBottle": ("wine bottle", "winebottle", "bottle of wine", "wine"),
+}
+
+# Names several classes answer to: default reading first, then the alternatives.
+AMBIGUOUS: dict[str, tuple[str, ...]] = {
+    "lamp": ("DeskLamp", "FloorLamp"),
+    "light": ("DeskLamp", "FloorLamp"),
+    "lamp light": ("DeskLamp", "FloorLamp"),
+    "lamplight": ("DeskLamp", "FloorLamp"),
+    "table": ("DiningTable", "SideTable", "CoffeeTable"),
+    "knife": ("Knife", "ButterKnife"),
+    "towel": ("Towel", "HandTowel"),
+    "bottle": ("Glassbottle", "WineBottle", "SoapBottle", "SprayBottle"),
+    "glass": ("Cup", "Glassbottle"),
+    "chair": ("ArmChair",),
+    "box": ("Box", "TissueBox"),
+    "cup": ("Cup", "Mug"),
+    "paper": ("Newspaper", "ToiletPaper", "PaperTowelRoll"),
+    "basket": ("LaundryHamper", "GarbageCan"),
+    "brush": ("ScrubBrush",),
+    "pot": ("Pot", "Kettle"),
+    "dish": ("Plate", "Bowl"),
+    "basin": ("SinkBasin", "BathtubBasin"),
+    "oven": ("Microwave",),
+    "notebook": ("Book", "Laptop"),
+}
+
+_IRREGULAR = {
+    "knife": "knives", "loaf": "loaves", "shelf": "shelves", "potato": "potatoes", "tomato": "tomatoes",
+    "leaf": "leaves", "keys": "keys", "tissues": "tissues", "paper towels": "paper towels", "shelves": "shelves",
+    "cabinets": "cabinets", "cupboards": "cupboards", "lettuce": "lettuces", "bread": "breads",
+}
+_UNCOUNTABLE_PREFIX = ("chest of", "bar of", "box of", "roll of", "set of", "head of", "loaf of", "bottle of")
+
+
+def plural(name: str) -> str:
+    """English plural of a (possibly multi-word) name: ``butter knife`` -> ``butter knives``."""
+    if name in _IRREGULAR:
+        return _IRREGULAR[name]
+    if name.startswith(_UNCOUNTABLE_PREFIX):
+        head, _, rest = name.partition(" of ")
+        return f"{plural(head)} of {rest}"
+    words = name.split()
+    last = words[-1]
+    if last in _IRREGULAR:
+        p = _IRREGULAR[last]
+    elif re.search(r"(s|x|z|ch|sh)$", last):
+        p = last + "es"
+    elif re.search(r"[^aeiou]y$", last):
+        p = last[:-1] + "ies"
+    elif last.endswith("fe"):
+        p = last[:-2] + "ves"
+    else:
+        p = last + "s"
+    return " ".join(words[:-1] + [p])
+
+
+@dataclass(frozen=True)
+class Mention:
+    """A name of a known class in the text: character span, the classes it may mean (default first), plural."""
+
+    start: int
+    end: int
+    text: str
+    classes: tuple[str, ...]
+    plural: bool
+
+    @property
+    def cls(self) -> str:
+        return self.classes[0]
+
+
+def _build_lexicon() -> dict[tuple[str, ...], tuple[tuple[str, ...], bool]]:
+    lex: dict[tuple[str, ...], tuple[tuple[str, ...], bool]] = {}
+    for cls, names in NAMES.items():
+        for name in names:
+            classes = AMBIGUOUS.get(name, (cls,))
+            for form, is_pl in ((name, False), (plural(name), True)):
+                key = tuple(form.split())
+                if key not in lex or (not is_pl and lex[key][1]):
+                    lex[key] = (classes, is_pl and form != name)
+    return lex
+
+
+LEXICON = _build_lexicon()
+_MAX_WORDS = max(len(k) for k in LEXICON)
+_WORD = re.compile(r"[a-z0-9]+(?:'[a-z]+)?")
+
+
+def words(text: str) -> list[tuple[str, int, int]]:
+    """Lower-case words with their character spans."""
+    return [(m.group(), m.start(), m.end()) for m in _WORD.finditer(text.lower())]
+
+
+def find_mentions(text: str) -> list[Mention]:
+    """Every known name in ``text``, longest match first, left to right, not overlapping."""
+    toks = words(text)
+    out: list[Mention] = []
+    i = 0
+    while i < len(toks):
+        for n in range(min(_MAX_WORDS, len(toks) - i), 0, -1):
+            key = tuple(t[0] for t in toks[i : i + n])
+            hit = LEXICON.get(key)
+            if hit is not None:
+                start, end = toks[i][1], toks[i + n - 1][2]
+                out.append(Mention(start, end, text[start:end], hit[0], hit[1]))
+                i += n
+                break
+        else:
+            i += 1
+    return out
+
+
+def all_classes() -> frozenset[str]:
+    """Every class the lexicon can name."""
+    return frozenset(NAMES)
