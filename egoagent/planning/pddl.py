@@ -16,7 +16,7 @@ from typing import Union
 from egoagent.errors import UserError
 from egoagent.planning.api import Atom, ProblemSpec
 
-SExpr = Union[str, list["SExpr"]]
+SExpr = Union[str, list["SExpr"]]  # noqa: UP007 - a recursive alias needs Union at runtime
 
 _COMMENT = re.compile(r";[^\n]*")
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
@@ -152,7 +152,7 @@ def parse_domain(text: str) -> Domain:
                 )
         else:
             raise ValueError(f"unknown domain section {key}")
-    for t, parent in list(d.types.items()):
+    for parent in list(d.types.values()):
         if parent != "object" and parent not in d.types:
             d.types[parent] = "object"
     return d

@@ -58,7 +58,9 @@ class _World:
     def _exists(self, vs: list[tuple[str, str]], body: SExpr, b: Binding) -> Iterator[Binding]:
         """Bindings of ``vs`` that satisfy ``body``: positive atoms of a conjunction are joined with the state."""
         lits = body[1:] if isinstance(body, list) and body and str(body[0]).lower() == "and" else [body]
-        positives = [x for x in lits if isinstance(x, list) and x and str(x[0]).lower() not in _CONNECTIVES]
+        positives: list[SExpr] = [
+            x for x in lits if isinstance(x, list) and x and str(x[0]).lower() not in _CONNECTIVES
+        ]
         types = dict(vs)
         yield from self._join(positives, lits, types, b)
 

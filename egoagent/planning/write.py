@@ -41,7 +41,7 @@ class _Builder:
         except KeyError:
             raise UserError(
                 f"unknown PDDL type {t!r}", f"declare it in the domain's :types ({', '.join(self.sorts)})"
-            )
+            ) from None
 
     def term(self, tok: str, scope: dict[str, Variable]):  # noqa: ANN201 - a tarski Term
         low = tok.lower()
