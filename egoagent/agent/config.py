@@ -23,6 +23,11 @@ class AgentConfig(BaseModel):
     irreversible_actions: list[str] = Field(
         default_factory=lambda: ["sliceObject", "heatObject", "coolObject", "cleanObject"]
     )
+    look_around_at_start: bool = Field(True, description="turn full circle before the first plan")
+    scan_horizons: list[int] = Field(
+        default_factory=lambda: [30, 0], description="camera horizons of the look-around at a new frontier cell"
+    )
+    frontier_spacing_m: float = Field(1.0, gt=0, description="a frontier cell is this far from every visited cell")
     max_anchors: int = Field(3, ge=1, description="unvisited anchors offered to one exploration problem")
     max_iterations: int = Field(200, ge=1, description="planning iterations before the agent gives up")
     episode_timeout_s: float = Field(300.0, gt=0, description="wall-clock cut-off for one episode")

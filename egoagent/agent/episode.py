@@ -7,7 +7,6 @@ This is the function the CLI (`egoagent run`) and the evaluation runner call; it
 from __future__ import annotations
 
 import time
-from pathlib import Path
 from typing import Any
 
 from egoagent import __version__
@@ -26,14 +25,9 @@ def make_planner(config: Config):  # noqa: ANN201 - returns the agent's Planner 
     pc = config.planner
     if not config.agent.symbolic_planning:
         pc = pc.model_copy(update={"name": "blind-bfs"})
-    save = Path(pc.save_pddl_dir) if pc.save_pddl_dir else None
-    counter = iter(range(10**9))
 
     def call(spec: ProblemSpec, mode: str) -> PlanningCall:
-        cfg = pc
-        if save is not None:
-            cfg = pc.model_copy(update={"save_pddl_dir": str(save / f"{next(counter):03d}_{mode}")})
-        return plan(spec, cfg, mode=mode)
+        return plan(spec, pc, mode=mode)  # type: ignore[arg-type]
 
     return call
 

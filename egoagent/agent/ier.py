@@ -29,7 +29,6 @@ Planner = Callable[[ProblemSpec, str], PlanningCall]  # (problem, mode) -> recor
 Listener = Callable[[str, dict[str, Any]], None]
 
 NEAR_CELLS = 6  # 1.5 m in grid cells: "near" a frontier cell for object preference
-FRONTIER_SPACING = 1.0  # metres a frontier cell must be from every visited cell
 
 
 @dataclass
@@ -54,7 +53,7 @@ class EgocentricAgent:
         self.env, self.cfg, self.planner = env, config, planner
         self.listen = listener or (lambda event, data: None)
         self.ms = MentalState()
-        self.scan = ScanPolicy()
+        self.scan = ScanPolicy(horizons=tuple(config.agent.scan_horizons))
         self.out = Outcome()
         self.given_up: set[str] = set()  # anchors (cell names / receptacle ids) that could not be explored
         self.rng = random.Random(0)
@@ -73,6 +72,10 @@ class EgocentricAgent:
         a = self.cfg.agent
         if a.init_observation_steps:
             self._random_walk(a.init_observation_steps)
+        elif a.look_around_at_start:
+            for action in look_around(self.ms, self.scan):
+                if not self._act(action, None):
+                    break
         while not self.out.success and not self.out.reason:
             if self._limits_reached():
                 break
@@ -199,7 +202,7 @@ class EgocentricAgent:
         """The best-ranked unvisited frontier cells and unopened receptacles, at most ``max_anchors``."""
         a = self.cfg.agent
         dist = self.ms.graph.distances_from(self.ms.pose)
-        cells = [c for c in self.ms.graph.frontier(FRONTIER_SPACING) if c in dist and cell_name(c) not in self.given_up]
+        cells = [c for c in self.ms.graph.frontier(a.frontier_spacing_m) if c in dist and cell_name(c) not in self.given_up]
         missing = self._missing_classes()
         holders = {r for r, objs in vocab.RECEPTACLE_OBJECTS.items() if objs & missing}
         recs = [

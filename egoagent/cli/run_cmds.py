@@ -47,18 +47,37 @@ def resolve_task(text: str, scene: str | None, seed: int, config: Any) -> tuple[
     head = text.split(":", 1)[0]
     if ":" in text and head in REQUIRED_PARAMS:
         task_type, params = parse_structured_goal(text)
-        return tasks.task_from_params(scene or tasks.default_floor_plan(task_type, params), task_type, params, seed), None
+        return tasks.task_from_params(scene or default_floor_plan(task_type, params), task_type, params, seed), None
     if text.startswith("("):
         if not scene:
             raise UserError("a PDDL goal needs --scene", "add e.g. --scene FloorPlan1")
-        return tasks.custom_task(scene, text, seed), None
+        return tasks.task_from_goal(scene, text, seed), None
     from egoagent.language.parser import load_parser
 
     parsed = load_parser(config.language).parse(text)
-    floor_plan = scene or tasks.default_floor_plan(parsed.task_type, parsed.params)
+    if parsed.confidence < config.language.min_confidence:
+        alts = "; ".join(f"{a.task_type} ({a.confidence:.2f})" for a in parsed.alternatives[:3])
+        console.print(f"[yellow]unsure how to read the task[/] (confidence {parsed.confidence:.2f}); alternatives: {alts}")
+    floor_plan = scene or default_floor_plan(parsed.task_type, parsed.params)
     task = tasks.task_from_params(floor_plan, parsed.task_type, parsed.params, seed)
     task = task.model_copy(update={"description": text})
     return task, None
+
+
+def default_floor_plan(task_type: str, params: Any) -> str:
+    """The first floor plan (in ALFRED's order) whose room allows the task type and that holds its classes."""
+    from egoagent.goals import alfred_goal
+    from egoagent.sim import vocab
+    from egoagent.sim.scenes import list_scenes, load_scene
+
+    goal = alfred_goal(task_type, params)
+    rooms = vocab.ALL_GOALS_VALID.get(task_type, frozenset(vocab.ROOM_TYPES))
+    for name in list_scenes():
+        scene = load_scene(name)
+        if scene.room in rooms and goal.types <= (scene.object_classes | scene.receptacle_classes()):
+            return name
+    raise UserError(f"no floor plan holds every class of {task_type} ({', '.join(sorted(goal.types))})",
+                    "name a scene with --scene")
 
 
 def _progress(verbose: bool):  # noqa: ANN202
@@ -118,9 +137,9 @@ def register(app: typer.Typer) -> None:
         cfg = make_config(config, overrides)
         from egoagent.agent.episode import run_episode
         from egoagent.agent.trace import write_trace
-        from egoagent.planning.dispatch import check_planner
+        from egoagent.planning.dispatch import resolve
 
-        check_planner(cfg.planner.name)
+        resolve(cfg.planner.name)  # an unknown planner is bad input: exit 2 before any work
         spec, goal_text = resolve_task(task, scene, seed, cfg)
         console.print(
             f"[bold]{spec.task_type}[/] on {spec.floor_plan} (seed {spec.seed}), planner {cfg.planner.name}\n"
