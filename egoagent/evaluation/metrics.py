@@ -8,7 +8,7 @@ computed per episode and then averaged, as ALFRED's leaderboard does. Figures ar
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 FAILURE_MODES: dict[str, str] = {
@@ -77,7 +77,7 @@ def failure_breakdown(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
     }
 
 
-def aggregate(records: list[Mapping[str, Any]], type_order: Iterable[str] = ()) -> dict[str, Any]:
+def aggregate(records: Sequence[Mapping[str, Any]], type_order: Iterable[str] = ()) -> dict[str, Any]:
     """The content of ``metrics.json``: overall metrics, ``per_type`` metrics and ``failures``."""
     overall = summarize(records)
     order = list(type_order)

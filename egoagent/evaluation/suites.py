@@ -102,7 +102,14 @@ def instantiate(spec: EpisodeSpec) -> TaskSpec:
     from egoagent.sim.tasks import task_from_params
 
     task = task_from_params(spec.floor_plan, spec.task_type, spec.params, spec.seed, task_id=spec.task_id)
-    return task.model_copy(update={"description": spec.description})
+    update: dict[str, Any] = {"description": spec.description}
+    if spec.start_pose is not None and tuple(spec.start_pose) != tuple(task.start_pose):
+        from egoagent.sim.expert import solve  # the suite's start pose is authoritative; re-measure the expert
+
+        plan = solve(task.model_copy(update={"start_pose": spec.start_pose}))
+        if plan is not None:
+            update |= {"start_pose": spec.start_pose, "expert_path_length": len(plan)}
+    return task.model_copy(update=update)
 
 
 def _spec(task: TaskSpec, episode_id: str, description: str, task_id: str | None = None) -> EpisodeSpec:
