@@ -104,7 +104,8 @@ def instantiate(spec: EpisodeSpec) -> TaskSpec:
     task = task_from_params(spec.floor_plan, spec.task_type, spec.params, spec.seed, task_id=spec.task_id)
     update: dict[str, Any] = {"description": spec.description}
     if spec.start_pose is not None and tuple(spec.start_pose) != tuple(task.start_pose):
-        from egoagent.sim.expert import solve  # the suite's start pose is authoritative; re-measure the expert
+        # the suite's start pose is authoritative; re-measure the expert from it
+        from egoagent.sim.expert import solve
 
         plan = solve(task.model_copy(update={"start_pose": spec.start_pose}))
         if plan is not None:
