@@ -1,0 +1,274 @@
+"""Planning benchmark: goal and exploration problems from real floor plans at several stages of exploration.
+
+For each floor plan and stage (a growing fraction of its receptacles known, objects of the scene's classes placed in
+compatible known receptacles, frontier poses as unvisited anchors), one goal problem (an ALFRED task goal valid for
+the room) and one exploration problem (Algorithm 1). Each planner solves every problem through ``plan``; the naive
+path (tarski's PDDL text -> UP PDDLReader -> OneshotPlanner) runs on a subset, each call in a child process under a
+time cap. Prints per planner p50/p90 seconds and the overhead ratio (our wall / the planner's own time).
+"""
+
+from __future__ import annotations
+
+import argparse
+import multiprocessing as mp
+import random
+import statistics
+import time
+from typing import Any
+
+from egoagent.bench.common import emit, percentile
+from egoagent.goals import TaskParams, alfred_goal, type_constant
+from egoagent.planning.api import ExploreSpec, ProblemSpec
+from egoagent.planning.config import PlannerConfig
+from egoagent.planning.dispatch import DEFAULT_DOMAIN, plan
+from egoagent.sim import vocab
+from egoagent.sim.scenes import load_scene
+
+SCENES = (
+    "FloorPlan1",
+    "FloorPlan5",
+    "FloorPlan12",
+    "FloorPlan20",
+    "FloorPlan203",
+    "FloorPlan305",
+    "FloorPlan402",
+)
+STAGES = (0.25, 0.5, 0.75, 1.0)
+MAX_OBJECTS = 40
+FRONTIERS = 4
+
+
+def _name(cls: str, i: int) -> str:
+    return f"{cls.lower()}_{i}"
+
+
+def build_problem(scene_name: str, stage: float, seed: int = 0) -> tuple[ProblemSpec, ProblemSpec]:
+    """(goal problem, exploration problem) for a floor plan with ``stage`` of its receptacles known."""
+    scene = load_scene(scene_name)
+    rnd = random.Random(f"{scene_name}:{stage}:{seed}")
+    recs = list(scene.receptacles)
+    rnd.shuffle(recs)
+    known = recs[: max(1, round(stage * len(recs)))]
+    objects: dict[str, str] = {}
+    init: set[tuple[str, ...]] = set()
+    poses: dict[Any, str] = {}
+    for r in known:
+        poses.setdefault((r.pose.x, r.pose.z, r.pose.rotation), f"loc_{len(poses)}")
+    frontier = [p for p in scene.reachable if all((p[0], p[1]) != (k[0], k[1]) for k in poses)]
+    rnd.shuffle(frontier)
+    anchors = [f"loc_{len(poses) + i}" for i in range(min(FRONTIERS, len(frontier)))] if stage < 1 else []
+    for loc in [*poses.values(), *anchors]:
+        objects[loc] = "location"
+    init.add(("atLocation", "loc_0"))
+    rec_names: list[tuple[str, str, str]] = []
+    for i, r in enumerate(known):
+        rn = _name(r.cls, i)
+        loc = poses[(r.pose.x, r.pose.z, r.pose.rotation)]
+        objects[rn] = "receptacle"
+        rec_names.append((rn, r.cls, loc))
+        init |= {("receptacleAtLocation", rn, loc), ("receptacleType", rn, type_constant(r.cls))}
+        if r.openable:
+            init.add(("openable", rn))
+        for cls, pred in (("Microwave", "heater"), ("Fridge", "cooler"), ("SinkBasin", "cleaner")):
+            if r.cls == cls:
+                init.add((pred, rn))
+    classes = sorted(c for c in scene.object_classes if c in vocab.PICKUPABLE or c in vocab.LAMPS)
+    placed: list[tuple[str, str]] = []
+    for i in range(MAX_OBJECTS):
+        cls = classes[i % len(classes)] if i < len(classes) else rnd.choice(classes)
+        holders = [x for x in rec_names if vocab.accepts(x[1], cls)]
+        if not holders and cls not in vocab.LAMPS:
+            continue
+        if rnd.random() > stage + 0.2:
+            continue  # not seen yet
+        on = _name(cls, 100 + i)
+        objects[on] = "obj"
+        placed.append((on, cls))
+        init.add(("objectType", on, type_constant(cls)))
+        if holders:
+            rn, _, loc = rnd.choice(holders)
+            init |= {("inReceptacle", on, rn), ("isInReceptacle", on), ("objectAtLocation", on, loc)}
+        else:
+            init.add(("objectAtLocation", on, rnd.choice(list(poses.values()))))
+        for members, pred in (
+            (vocab.PICKUPABLE, "pickupable"),
+            (vocab.HEATABLE, "heatable"),
+            (vocab.COOLABLE, "coolable"),
+            (vocab.CLEANABLE, "cleanable"),
+            (vocab.SLICEABLE, "sliceable"),
+            (vocab.TOGGLEABLE, "toggleable"),
+            (vocab.SLICERS, "slicer"),
+            (vocab.MOVABLE_RECEPTACLES, "isReceptacleObject"),
+        ):
+            if cls in members:
+                init.add((pred, on))
+    for on, cls in placed:
+        for rn, rcls, _ in rec_names:
+            if vocab.accepts(rcls, cls):
+                init.add(("canContain", rn, on))
+        for mn, mcls in placed:
+            if mcls in vocab.MOVABLE_RECEPTACLES and vocab.accepts(mcls, cls) and mn != on:
+                init.add(("canContainObject", mn, on))
+    goal = _goal(scene.room, [c for _, c in placed], [c for _, c, _ in rec_names], rnd)
+    for t in {type_constant(c) for c in [*classes, *{x[1] for x in rec_names}]} | set(_constants(goal)):
+        objects[t] = "itemtype"
+    name = f"{scene_name.lower()}-s{int(stage * 100)}"
+    goal_spec = ProblemSpec(name, dict(objects), set(init), goal)
+    closed = [rn for rn, cls, _ in rec_names if cls in vocab.OPENABLE][:2]
+    ex = ExploreSpec(tuple(anchors + closed) or ("loc_0",), {"move": "?to", "openObject": "?r"})
+    explore_spec = ProblemSpec(name + "-explore", dict(objects), set(init), "(and)", ex)
+    return goal_spec, explore_spec
+
+
+def _constants(goal: str) -> list[str]:
+    return [t.strip(")") for t in goal.split() if not t.startswith("(") and t.strip(")").endswith("Type")]
+
+
+def _goal(room: str, objs: list[str], recs: list[str], rnd: random.Random) -> str:
+    """An ALFRED goal valid for the room over classes the scene has (not necessarily all seen yet)."""
+    types = [t for t, rooms in vocab.GOALS_VALID.items() if room in rooms]
+    rnd.shuffle(types)
+    for t in types:
+        cands = [
+            (o, r)
+            for o in sorted(set(objs))
+            for r in sorted(set(recs))
+            if vocab.accepts(r, o) and o in vocab.PICKUPABLE and _fits(t, o, recs)
+        ]
+        if not cands:
+            continue
+        o, r = rnd.choice(cands)
+        if t == "look_at_obj_in_light":
+            lamps = [c for c in objs if c in vocab.LAMPS]
+            if not lamps:
+                continue
+            return alfred_goal(t, TaskParams(object_target=o, toggle_target=lamps[0])).to_pddl()
+        if t == "pick_and_place_with_movable_recep":
+            ms = [
+                m
+                for m in set(objs)
+                if m in vocab.MOVABLE_RECEPTACLES and vocab.accepts(m, o) and vocab.accepts(r, m)
+            ]
+            if not ms:
+                continue
+            return alfred_goal(
+                t, TaskParams(object_target=o, mrecep_target=sorted(ms)[0], parent_target=r)
+            ).to_pddl()
+        return alfred_goal(t, TaskParams(object_target=o, parent_target=r)).to_pddl()
+    o = sorted(set(objs))[0]
+    return alfred_goal("pick_and_place_simple", TaskParams(o, sorted(set(recs))[0])).to_pddl()
+
+
+def _fits(task: str, o: str, recs: list[str]) -> bool:
+    if "heat" in task and (o not in vocab.HEATABLE or "Microwave" not in recs):
+        return False
+    if "cool" in task and (o not in vocab.COOLABLE or "Fridge" not in recs):
+        return False
+    return not ("clean" in task and (o not in vocab.CLEANABLE or "SinkBasin" not in recs))
+
+
+def suite() -> list[ProblemSpec]:
+    out: list[ProblemSpec] = []
+    for s in SCENES:
+        for st in STAGES:
+            g, e = build_problem(s, st)
+            out += [g, e]
+    return out
+
+
+def _naive_child(q: Any, spec: ProblemSpec, engine: str) -> None:
+    from egoagent.planning.dispatch import solve_with_up
+    from egoagent.planning.explore import explore_problem
+    from egoagent.planning.pddl import load_domain
+    from egoagent.planning.write import write_pddl
+
+    dom = load_domain(DEFAULT_DOMAIN)
+    t0 = time.perf_counter()
+    d, task = dom, spec
+    if spec.explore is not None:
+        d, task, _ = explore_problem(dom, spec)
+    dt, pt = write_pddl(d, task.name, task.objects, task.init, task.goal)
+    res, _, _ = solve_with_up(dt, pt, engine, None)
+    q.put((time.perf_counter() - t0, res.status.name))
+
+
+def naive_time(spec: ProblemSpec, engine: str, cap: float) -> tuple[float, str]:
+    """Seconds of UP's own path on ``spec`` (``cap`` and "capped" if it did not finish in time)."""
+    ctx = mp.get_context("fork")
+    q = ctx.Queue()
+    p = ctx.Process(target=_naive_child, args=(q, spec, engine))
+    t0 = time.perf_counter()
+    p.start()
+    p.join(cap)
+    if p.is_alive():
+        p.kill()
+        p.join()
+        return cap, "capped"
+    try:
+        return q.get(timeout=1)
+    except Exception:  # noqa: BLE001 - the child died
+        return time.perf_counter() - t0, "crashed"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--planners", default="fast-downward,pyperplan")
+    ap.add_argument("--naive-n", type=int, default=6, help="problems of the suite timed on the naive path")
+    ap.add_argument("--naive-cap", type=float, default=60.0, help="seconds before a naive call is cut off")
+    ap.add_argument("--limit", type=int, default=0, help="use only the first N problems (0: all)")
+    args = ap.parse_args(argv)
+    problems = suite()
+    if args.limit:
+        problems = problems[: args.limit]
+    print(
+        f"{len(problems)} problems from {len(SCENES)} floor plans x {len(STAGES)} stages (goal + exploration)"
+    )
+    figures: dict[str, Any] = {"problems": len(problems), "planners": {}, "naive": {}}
+    for name in args.planners.split(","):
+        cfg = PlannerConfig(name=name, timeout_s=60)
+        walls, ratios, statuses = [], [], []
+        for spec in problems:
+            call = plan(spec, cfg)
+            statuses.append(call.status)
+            walls.append(call.times["total"])
+            if call.planner_time:
+                ratios.append(call.times["total"] / call.planner_time)
+        solved = statuses.count("solved")
+        f = {
+            "p50_s": round(percentile(walls, 50), 4),
+            "p90_s": round(percentile(walls, 90), 4),
+            "overhead_ratio_p50": round(statistics.median(ratios), 4) if ratios else None,
+            "solved": solved,
+            "calls": len(problems),
+        }
+        figures["planners"][name] = f
+        print(
+            f"{name:14s} p50 {f['p50_s']:.3f}s p90 {f['p90_s']:.3f}s overhead x{f['overhead_ratio_p50']} solved {solved}/{len(problems)}"
+        )
+    step = max(1, len(problems) // max(1, args.naive_n))
+    subset = problems[::step][: args.naive_n]
+    for name in args.planners.split(","):
+        times = []
+        outcomes = []
+        for spec in subset:
+            t, st = naive_time(spec, name, args.naive_cap)
+            times.append(t)
+            outcomes.append(st)
+        p50 = percentile(times, 50)
+        ours = figures["planners"][name]["p50_s"]
+        figures["naive"][name] = {
+            "p50_s": round(p50, 4),
+            "calls": len(subset),
+            "capped": outcomes.count("capped"),
+            "cap_s": args.naive_cap,
+            "speedup_p50": round(p50 / ours, 2) if ours else None,
+        }
+        print(
+            f"naive {name:8s} p50 {p50:.3f}s on {len(subset)} problems (cap {args.naive_cap}s, {outcomes.count('capped')} capped): x{figures['naive'][name]['speedup_p50']} slower"
+        )
+    emit("planning", figures)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

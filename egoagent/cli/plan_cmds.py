@@ -1,0 +1,55 @@
+"""`egoagent plan DOMAIN PROBLEM --planner NAME`: solve a PDDL problem and print the plan and the timing split."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from egoagent.errors import UserError
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("plan")
+    def plan_cmd(
+        domain: Annotated[Path, typer.Argument(help="PDDL domain file (e.g. pddl/alfred.pddl)")],
+        problem: Annotated[Path, typer.Argument(help="PDDL problem file")],
+        planner: Annotated[
+            str,
+            typer.Option("--planner", help="engine: fast-downward, pyperplan, or any installed UP engine"),
+        ] = "fast-downward",
+        timeout: Annotated[float, typer.Option("--timeout", help="seconds for the call")] = 30.0,
+        save_pddl: Annotated[
+            Path | None, typer.Option("--save-pddl", help="keep the written domain and problem here")
+        ] = None,
+        as_json: Annotated[bool, typer.Option("--json", help="print the call record as JSON")] = False,
+    ) -> None:
+        """Solve a PDDL problem with a planner chosen by name; prints the plan and build/write/translate/search times."""
+        from egoagent.planning.config import PlannerConfig
+        from egoagent.planning.dispatch import plan, resolve
+        from egoagent.planning.pddl import load_domain, load_problem
+
+        if timeout <= 0:
+            raise UserError(f"--timeout {timeout} must be positive")
+        resolve(planner)
+        load_domain(domain)
+        spec = load_problem(problem)
+        cfg = PlannerConfig(
+            name=planner, timeout_s=timeout, save_pddl_dir=str(save_pddl) if save_pddl else None
+        )
+        call = plan(spec, cfg, domain=domain)
+        if as_json:
+            typer.echo(json.dumps(call.to_json()))
+        else:
+            typer.echo(f"{call.status}" + (f": {call.reason}" if call.reason else ""))
+            for step in call.plan:
+                typer.echo(f"({' '.join(step)})")
+            split = " ".join(f"{k} {v:.3f}s" for k, v in call.times.items())
+            own = f", planner's own {call.planner_time:.3f}s" if call.planner_time else ""
+            typer.echo(f"times: {split}{own}; validated: {call.validated}")
+            if call.pddl_dir:
+                typer.echo(f"pddl: {call.pddl_dir}")
+        if call.status != "solved":
+            raise typer.Exit(1)
