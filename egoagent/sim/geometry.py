@@ -98,6 +98,7 @@ class SceneGeometry:
     visibility: float
     cells: frozenset[tuple[int, int]] = field(init=False)
     by_id: dict[str, Receptacle] = field(init=False)
+    main: frozenset[tuple[int, int]] = field(init=False)  # the largest 4-connected set of reachable cells
     _seen: dict[tuple[int, int, int, int], tuple[tuple[str, float, tuple[int, int, int, int]], ...]] = field(
         init=False, default_factory=dict
     )
@@ -108,6 +109,29 @@ class SceneGeometry:
     def __post_init__(self) -> None:
         self.cells = frozenset(cell(x, z) for x, z in self.scene.reachable)
         self.by_id = {r.id: r for r in self.scene.receptacles}
+        self.main = self._largest_component()
+
+    def _largest_component(self) -> frozenset[tuple[int, int]]:
+        seen: set[tuple[int, int]] = set()
+        best: set[tuple[int, int]] = set()
+        for start in sorted(self.cells):
+            if start in seen:
+                continue
+            comp, stack = {start}, [start]
+            while stack:
+                cx, cz = stack.pop()
+                for nxt in ((cx + 1, cz), (cx - 1, cz), (cx, cz + 1), (cx, cz - 1)):
+                    if nxt in self.cells and nxt not in comp:
+                        comp.add(nxt)
+                        stack.append(nxt)
+            seen |= comp
+            if len(comp) > len(best):
+                best = comp
+        return frozenset(best)
+
+    def reachable_receptacles(self) -> tuple[Receptacle, ...]:
+        """Receptacles whose interaction pose lies in the main component (ALFRED's grid leaves a few cut off)."""
+        return tuple(r for r in self.scene.receptacles if cell(r.pose.x, r.pose.z) in self.main)
 
     def seen(self, pose: Pose) -> tuple[tuple[str, float, tuple[int, int, int, int]], ...]:
         """(receptacle id, distance, box) of every receptacle visible from ``pose``."""

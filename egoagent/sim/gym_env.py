@@ -40,7 +40,7 @@ class HouseholdGymEnv(gym.Env):
         self.action_space = spaces.Discrete(len(NAV_ACTIONS) + len(INTERACT_ACTIONS) * max_objects)
         self.observation_space = spaces.Dict(
             {
-                "pose": spaces.Box(-100.0, 100.0, shape=(4,), dtype=np.float32),
+                "pose": spaces.Box(-360.0, 360.0, shape=(4,), dtype=np.float32),
                 "objects": spaces.Box(-1e9, 1e9, shape=(max_objects, len(OBS_FIELDS)), dtype=np.float32),
                 "holding": spaces.Discrete(2),
             }

@@ -15,6 +15,7 @@ from egoagent.errors import UserError
 from egoagent.goals import TASK_TYPES, Goal, TaskParams, alfred_goal
 from egoagent.sim import vocab
 from egoagent.sim.api import TaskSpec, TaskSpecParams
+from egoagent.sim.geometry import geometry
 from egoagent.sim.scenes import Scene, load_scene
 from egoagent.sim.world import fixture_hosts, thing_id
 
@@ -49,9 +50,10 @@ def _check_type(scene: Scene, task_type: str) -> None:
 
 def _candidate_params(scene: Scene, task_type: str) -> list[TaskParams]:
     """Every parameter choice the scene supports for the task type (no sliced variants)."""
-    objs = sorted(scene.object_classes & vocab.PICKUPABLE - vocab.MOVABLE_RECEPTACLES)
-    mreceps = sorted(scene.object_classes & vocab.MOVABLE_RECEPTACLES & vocab.PICKUPABLE)
-    recs = sorted(scene.receptacle_classes())
+    recs = sorted({r.cls for r in geometry(scene.name).reachable_receptacles()})
+    placeable = {o for o in scene.object_classes & vocab.PICKUPABLE if any(vocab.accepts(r, o) for r in recs)}
+    objs = sorted(placeable - vocab.MOVABLE_RECEPTACLES)
+    mreceps = sorted(placeable & vocab.MOVABLE_RECEPTACLES)
     lamps = sorted(scene.object_classes & vocab.LAMPS)
     out: list[TaskParams] = []
     if task_type == "look_at_obj_in_light":
@@ -173,9 +175,11 @@ def _build(
     from egoagent.sim.expert import solve  # the expert runs the simulator, which imports this module's users
 
     rng = random.Random(f"{scene.name}/{task_type}/place/{seed}")
+    starts = sorted(geometry(scene.name).main)
     for _ in range(MAX_ATTEMPTS):
         world = place(scene, goal, params, rng)
-        start = rng.choice(scene.reachable)
+        cx, cz = rng.choice(starts)
+        start = (cx * 0.25, cz * 0.25)
         task = TaskSpec(
             task_id=task_id or f"{scene.name}-{task_type}-{seed}",
             task_type=task_type,
@@ -224,10 +228,13 @@ def place(scene: Scene, goal: Goal, params: TaskSpecParams, rng: random.Random) 
     objects: list[dict[str, Any]] = []
     used: set[str] = set()
     for cls in classes:
-        spots = [
-            r for r in scene.receptacles if vocab.accepts(r.cls, cls) and r.cls not in avoid.get(cls, set())
-        ]
+        fits = [r for r in geometry(scene.name).reachable_receptacles() if vocab.accepts(r.cls, cls)]
+        spots = [r for r in fits if r.cls not in avoid.get(cls, set())] or fits
         if not spots:
+            if cls in needed:
+                raise UserError(
+                    f"{scene.name} has no reachable receptacle that can hold a {cls}", "choose another scene"
+                )
             continue
         count = max(needed.get(cls, 0), rng.randint(1, 3))
         for i in range(count):
@@ -240,3 +247,9 @@ def place(scene: Scene, goal: Goal, params: TaskSpecParams, rng: random.Random) 
             state = {"is_dirty": True} if cls in DIRTY else {}
             objects.append({"id": oid, "class": cls, "parent": r.id, "state": state})
     return {"fixtures": fixtures, "objects": objects, "open": [], "toggled": [], "held": None}
+
+
+def supported_task_types(floor_plan: str) -> list[str]:
+    """The task types ALFRED allows in the room whose objects and receptacles the floor plan has."""
+    scene = load_scene(floor_plan)
+    return [t for t in TASK_TYPES if scene.room in vocab.ALL_GOALS_VALID[t] and _candidate_params(scene, t)]

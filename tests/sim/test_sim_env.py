@@ -10,7 +10,19 @@ from egoagent.goals import TaskParams, alfred_goal
 from egoagent.sim.api import VIEW_SIZE, Action, Environment
 from egoagent.sim.config import SimConfig
 from egoagent.sim.env import HouseholdEnv
-from tests.sim.conftest import APPLE, CABINET, COUNTER, FRIDGE, KNIFE, MICROWAVE, MUG, PLATE, SINK, kitchen_task, walk_to
+from tests.sim.conftest import (
+    APPLE,
+    CABINET,
+    COUNTER,
+    FRIDGE,
+    KNIFE,
+    MICROWAVE,
+    MUG,
+    PLATE,
+    SINK,
+    kitchen_task,
+    walk_to,
+)
 
 
 def act(env: HouseholdEnv, name: str, target: str | None = None):  # noqa: ANN201
@@ -20,7 +32,11 @@ def act(env: HouseholdEnv, name: str, target: str | None = None):  # noqa: ANN20
 def snapshot(env: HouseholdEnv) -> tuple:
     w = env.world
     assert w is not None
-    return (w.pose, w.held, tuple((t.id, t.parent, tuple(sorted(t.state().items()))) for t in w.things.values()))
+    return (
+        w.pose,
+        w.held,
+        tuple((t.id, t.parent, tuple(sorted(t.state().items()))) for t in w.things.values()),
+    )
 
 
 def test_protocol_and_observation(env: HouseholdEnv) -> None:
@@ -195,7 +211,9 @@ def test_episode_limits() -> None:
 
 
 def test_goal_progress_counts_conditions() -> None:
-    goal = alfred_goal("pick_heat_then_place_in_recep", TaskParams(object_target="Apple", parent_target="CounterTop"))
+    goal = alfred_goal(
+        "pick_heat_then_place_in_recep", TaskParams(object_target="Apple", parent_target="CounterTop")
+    )
     env = HouseholdEnv()
     env.reset(kitchen_task(goal.to_pddl()))
     assert env.goal_progress() == (1, 2)  # the apple is already on a counter top, not hot
