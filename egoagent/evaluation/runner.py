@@ -210,6 +210,7 @@ def run_one(spec: EpisodeSpec, state: _Worker) -> dict[str, Any]:
     language: dict[str, Any] = {}
     error: dict[str, str] | None = None
     guard = state.config.agent.episode_timeout_s + state.config.eval.timeout_grace_s
+    state.run.mark_running(spec.episode_id, True)
     try:
         task = state.make_task(spec)
         goal_text, language = resolve_goal(spec, state)
@@ -230,12 +231,22 @@ def run_one(spec: EpisodeSpec, state: _Worker) -> dict[str, Any]:
         trace = failed_trace(spec, task, state.config, "other", error, time.perf_counter() - t0)
     record = make_record(spec, trace, language, error, time.perf_counter() - t0)
     state.run.save_episode(record, trace)
+    state.run.mark_running(spec.episode_id, False)
     return record
 
 
 def _work(spec: EpisodeSpec) -> dict[str, Any]:
     assert _STATE is not None, "worker not initialised"
     return run_one(spec, _STATE)
+
+
+def _stop(pool: ProcessPoolExecutor) -> None:
+    """Cancel what has not started and kill this pool's own worker processes."""
+    procs = list(getattr(pool, "_processes", {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in procs:
+        with contextlib.suppress(Exception):
+            proc.kill()
 
 
 @dataclass
@@ -290,6 +301,7 @@ def run_batch(
         raise UserError("the episode list names an episode twice", "give each episode a distinct id")
     run = RunDir(out_dir)
     run.start(manifest_for(name, source, config, episodes), episodes, resume)
+    run.clear_running()
     done = run.done_ids()
     todo = [e for e in episodes if e.episode_id not in done]
     skipped = len(episodes) - len(todo)
@@ -308,9 +320,8 @@ def run_batch(
     while todo:
         by_future: dict[Future[dict[str, Any]], EpisodeSpec] = {}
         broken = False
-        with ProcessPoolExecutor(
-            n_workers, mp_context=ctx, initializer=_init_worker, initargs=(state,)
-        ) as pool:
+        pool = ProcessPoolExecutor(n_workers, mp_context=ctx, initializer=_init_worker, initargs=(state,))
+        try:
             for spec in todo:
                 by_future[pool.submit(_work, spec)] = spec
             pending = set(by_future)
@@ -325,13 +336,20 @@ def run_batch(
                     ran += 1
                     if on_done:
                         on_done(record)
+        except BaseException:
+            _stop(pool)  # Ctrl-C or a failing callback: stop the workers now; finished episodes are saved
+            raise
+        pool.shutdown(wait=True)
         done = run.done_ids()
         todo = [e for e in todo if e.episode_id not in done]
         if not broken:
             break
-        for (
-            spec
-        ) in todo:  # a worker died: blame the unfinished episodes; twice blamed is recorded as an error
+        # A worker died: blame the episodes that were running (not the queued ones); twice blamed is an error.
+        in_flight = run.running_ids()
+        run.clear_running()
+        for spec in todo:
+            if spec.episode_id not in in_flight:
+                continue
             deaths[spec.episode_id] = deaths.get(spec.episode_id, 0) + 1
             if deaths[spec.episode_id] >= 2:
                 err = {

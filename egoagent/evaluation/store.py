@@ -122,6 +122,23 @@ class RunDir:
         )
         return sorted(found.values(), key=lambda r: (order.get(r["episode_id"], len(order)), r["episode_id"]))
 
+    def mark_running(self, episode_id: str, running: bool) -> None:
+        """A marker while a worker runs the episode, so a dead worker's episode can be told from queued ones."""
+        marker = self.path / "running" / safe_name(episode_id)
+        if running:
+            marker.parent.mkdir(parents=True, exist_ok=True)
+            marker.write_text(episode_id)
+        else:
+            marker.unlink(missing_ok=True)
+
+    def running_ids(self) -> set[str]:
+        folder = self.path / "running"
+        return {p.read_text() for p in folder.iterdir()} if folder.exists() else set()
+
+    def clear_running(self) -> None:
+        for episode_id in self.running_ids():
+            self.mark_running(episode_id, False)
+
     def save_episode(self, record: dict[str, Any], trace: dict[str, Any]) -> None:
         """Trace first, then the record that marks the episode done."""
         write_json_atomic(self.trace_path(record["episode_id"]), trace)

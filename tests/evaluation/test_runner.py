@@ -123,3 +123,35 @@ def test_resume_after_sigkill_counts_every_episode_once(tmp_path: Path) -> None:
     finished_before = {n.removesuffix(".json").replace("fake__", "fake-") for n in before}
     assert all(runs[t] == 1 for t in finished_before)  # finished episodes were not run again
     assert sum(runs.values()) <= 12 + 2  # only the (at most 2) in-flight episodes ran twice
+
+
+def _sleepy(task, config, *, goal_text=None):  # type: ignore[no-untyped-def]
+    if task.seed == 1:
+        time.sleep(5)
+    return fake_episode(task, config)
+
+
+def _dies(task, config, *, goal_text=None):  # type: ignore[no-untyped-def]
+    if task.seed == 2:
+        os._exit(3)
+    return fake_episode(task, config)
+
+
+def test_episode_past_its_guard_is_stopped_and_recorded(tmp_path: Path) -> None:
+    cfg = gt_config()
+    cfg.agent.episode_timeout_s = 0.2
+    cfg.eval.timeout_grace_s = 0.0
+    res = run_batch(episodes(3), cfg, tmp_path / "t", episode_fn=_sleepy, make_task=fake_task)
+    slow = res.records[0]
+    assert slow["failure_mode"] == "planner_timeout" and "wall-clock" in slow["error"]
+    assert [r["success"] for r in res.records[1:]] == [True, False]
+
+
+def test_worker_that_dies_is_replaced_and_its_episode_recorded(tmp_path: Path) -> None:
+    res = run_batch(
+        episodes(4), gt_config(), tmp_path / "d", workers=1, episode_fn=_dies, make_task=fake_task
+    )
+    assert len(res.records) == 4
+    dead = next(r for r in res.records if r["seed"] == 2)
+    assert dead["failure_mode"] == "error" and "died" in dead["error"]
+    assert sum(r["success"] for r in res.records) == 1  # seed 4 (seeds 1 and 3 fail)
