@@ -34,7 +34,9 @@ def replay_succeeds(task) -> bool:  # noqa: ANN001
 
 @pytest.mark.parametrize("task_type", TASK_TYPES)
 def test_every_type_samples_a_solvable_task(task_type: str) -> None:
-    room = next(r for r in sorted(vocab.ALL_GOALS_VALID[task_type]) if r != "Bathroom" or "clean" in task_type)
+    room = next(
+        r for r in sorted(vocab.ALL_GOALS_VALID[task_type]) if r != "Bathroom" or "clean" in task_type
+    )
     task = sample_task(SCENE_OF[room], task_type, 1)
     assert task.task_type == task_type and task.expert_path_length and task.expert_path_length > 0
     assert 1 <= len({o["class"] for o in task.world["objects"]})
