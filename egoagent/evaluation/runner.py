@@ -99,8 +99,13 @@ def resolve_goal(spec: EpisodeSpec, state: _Worker) -> tuple[str | None, dict[st
     if not state.parser_loaded:
         from egoagent.language.parser import load_parser
 
-        state.parser = load_parser()
+        try:
+            state.parser = load_parser(state.config.language)
+        except Exception as e:  # noqa: BLE001 - keep the failure: every episode reports it without reloading
+            state.parser = e
         state.parser_loaded = True
+    if isinstance(state.parser, Exception):
+        raise state.parser
     info: dict[str, Any] = {"source": "language", "description": spec.description}
     try:
         parsed = state.parser.parse(spec.description)
@@ -301,6 +306,11 @@ def run_batch(
         raise UserError("the episode list names an episode twice", "give each episode a distinct id")
     run = RunDir(out_dir)
     run.start(manifest_for(name, source, config, episodes), episodes, resume)
+    if (
+        episode_fn is None
+    ):  # import the agent once, before forking, so workers share it instead of each importing
+        import egoagent.agent.episode  # noqa: F401
+        import egoagent.planning.dispatch  # noqa: F401
     run.clear_running()
     done = run.done_ids()
     todo = [e for e in episodes if e.episode_id not in done]

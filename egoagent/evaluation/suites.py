@@ -235,6 +235,11 @@ def suite_episode(ref: str) -> EpisodeSpec:
     return eps[int(idx)]
 
 
+def get_task(name: str, index: int) -> TaskSpec:
+    """The simulator task of episode ``index`` of a suite (``egoagent run --task smoke/3``)."""
+    return instantiate(suite_episode(f"{name}/{index}"))
+
+
 # -- external task lists ---------------------------------------------------------------------------------------
 def _read_tasks(path: Path) -> list[dict[str, Any]]:
     if not path.exists():

@@ -12,6 +12,7 @@ from egoagent.errors import UserError
 from egoagent.evaluation.suites import (
     UNSEEN_FLOOR_PLANS,
     generate_suite,
+    get_task,
     instantiate,
     load_suite,
     load_task_list,
@@ -43,6 +44,7 @@ def test_smoke_generation_is_deterministic_and_replays() -> None:
     task = instantiate(spec)
     assert task.start_pose == spec.start_pose and task.goal == spec.goal_pddl()
     assert task.expert_path_length is not None
+    assert get_task("smoke", 3) == task
 
 
 def test_unknown_suite_and_episode_are_user_errors() -> None:
