@@ -131,10 +131,18 @@ def task_from_params(
     seed: int,
     task_id: str | None = None,
 ) -> TaskSpec:
-    """A task from ALFRED-style parameters (``pddl_params``) on a floor plan, with the needed objects placed."""
+    """A task from ALFRED-style parameters (``pddl_params``) on a floor plan, with the needed objects placed.
+
+    A movable receptacle given as ``parent_target`` with a static one as ``mrecep_target`` (a slip in a few of
+    ALFRED's trials) is read the other way round.
+    """
     scene = load_scene(floor_plan)
     _check_type(scene, task_type)
     p = _as_params(params)
+    if p.mrecep_target in vocab.STATIC_RECEPTACLES and p.parent_target in vocab.MOVABLE_RECEPTACLES:
+        # A few of ALFRED's own trials swap the two; read them the way the task type means them.
+        p = TaskParams(**{**p.__dict__, "mrecep_target": p.parent_target, "parent_target": p.mrecep_target})
+    _check_classes(p)
     goal = alfred_goal(task_type, p)
     for v in goal.variables:
         if v.kind == "receptacle" and v.type not in scene.receptacle_classes():
@@ -156,6 +164,23 @@ def task_from_goal(floor_plan: str, goal_pddl: str, seed: int, task_id: str | No
 def goal_of(task: TaskSpec) -> Goal:
     """The task's goal as a Goal."""
     return Goal.from_pddl(task.goal)
+
+
+def _check_classes(p: TaskParams) -> None:
+    """Each parameter names a class of the right sort (ALFRED's own files sometimes swap mrecep and parent)."""
+    checks = (
+        ("object_target", p.object_target, vocab.PICKUPABLE),
+        ("object2_target", p.object2_target, vocab.PICKUPABLE),
+        ("mrecep_target", p.mrecep_target, vocab.MOVABLE_RECEPTACLES),
+        ("parent_target", p.parent_target, vocab.STATIC_RECEPTACLES),
+        ("toggle_target", p.toggle_target, vocab.LAMPS),
+    )
+    for name, value, allowed in checks:
+        if value is not None and value not in allowed:
+            raise UserError(
+                f"{name} {value!r} is not one of ALFRED's classes for it",
+                f"use one of {', '.join(sorted(allowed))}",
+            )
 
 
 def _as_params(params: TaskParams | TaskSpecParams | dict[str, Any]) -> TaskParams:

@@ -77,6 +77,17 @@ def test_task_from_alfred_params() -> None:
     assert replay_succeeds(task)
 
 
+def test_swapped_alfred_params_are_read_as_meant() -> None:
+    swapped = {
+        "object_target": "Apple",
+        "parent_target": "Pan",
+        "mrecep_target": "CounterTop",
+        "object_sliced": True,
+    }
+    task = task_from_params("FloorPlan1", "pick_and_place_with_movable_recep", swapped, 0)
+    assert (task.params.mrecep_target, task.params.parent_target) == ("Pan", "CounterTop")
+
+
 def test_custom_pddl_goal() -> None:
     pddl = (
         "(exists (?o - obj ?r - receptacle) (and (objectType ?o MugType) (receptacleType ?r CabinetType)"
@@ -98,6 +109,9 @@ def test_bad_input_names_the_choices() -> None:
         task_from_params(
             "FloorPlan1", "pick_and_place_simple", {"object_target": "Apple", "parent_target": "Bed"}, 0
         )
+    wrong = {"object_target": "Apple", "parent_target": "CounterTop", "mrecep_target": "Fridge"}
+    with pytest.raises(UserError, match="Bowl, Box"):
+        task_from_params("FloorPlan1", "pick_and_place_with_movable_recep", wrong, 0)
     with pytest.raises(UserError, match="unknown task parameter"):
         task_from_params("FloorPlan1", "pick_and_place_simple", {"object": "Apple"}, 0)
 
