@@ -3,7 +3,7 @@
 The camera is a 90-degree pinhole over the 300x300 view, 1.5 m above the floor, turned by the agent's heading
 (0 = +z, 90 = +x, as AI2-THOR) and pitched by its horizon (+ is down). A receptacle is seen from a pose when it is
 within the visibility distance (horizontal, to its centre) and its box falls in the view; the pose ALFRED's data
-gives for reaching a receptacle always sees it (a few big receptacles, e.g. long counter tops or a fridge whose
+gives for reaching a receptacle always sees it (63 of 1,755 big receptacles, e.g. long counter tops or a fridge whose
 recorded point is its base, would otherwise fall outside the rule: the data's pose is authoritative for them).
 """
 
