@@ -202,7 +202,12 @@ class EgocentricAgent:
         """The best-ranked unvisited frontier cells and unopened receptacles, at most ``max_anchors``."""
         a = self.cfg.agent
         dist = self.ms.graph.distances_from(self.ms.pose)
-        cells = [c for c in self.ms.graph.frontier(a.frontier_spacing_m) if c in dist and cell_name(c) not in self.given_up]
+        cells: list[Cell] = []
+        # Prefer cells far from everywhere visited; in cramped or sparse layouts fall back to nearer ones.
+        for spacing in (a.frontier_spacing_m, a.frontier_spacing_m / 2, 0.25):
+            cells = [c for c in self.ms.graph.frontier(spacing) if c in dist and cell_name(c) not in self.given_up]
+            if cells:
+                break
         missing = self._missing_classes()
         holders = {r for r, objs in vocab.RECEPTACLE_OBJECTS.items() if objs & missing}
         recs = [

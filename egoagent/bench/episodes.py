@@ -1,0 +1,92 @@
+"""`make bench-episodes`: success rate and episode wall time per planner on 70 fixed sampled tasks.
+
+10 tasks per ALFRED task type, each on a floor plan of a room that allows it (kitchens, living rooms, bedrooms and
+bathrooms in turn), placement seeds fixed, ground-truth perception and goals. Both planners run the same 70.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from typing import Any
+
+from egoagent.bench.common import emit, percentile
+from egoagent.config import load_config
+from egoagent.goals import ALFRED_TASK_TYPES
+from egoagent.sim import vocab
+from egoagent.sim.api import TaskSpec
+from egoagent.sim.scenes import list_scenes
+from egoagent.sim.tasks import sample_task
+
+PER_TYPE = 10
+
+
+def bench_tasks(per_type: int = PER_TYPE) -> list[TaskSpec]:
+    """The fixed task list: for each type, floor plans of its allowed rooms taken in a fixed rotation."""
+    out: list[TaskSpec] = []
+    by_room: dict[str, list[str]] = {}
+    for name in list_scenes():
+        by_room.setdefault(vocab.room_of(name), []).append(name)
+    for t_i, task_type in enumerate(ALFRED_TASK_TYPES):
+        rooms = sorted(vocab.GOALS_VALID[task_type])
+        k = 0
+        while len([x for x in out if x.task_type == task_type]) < per_type:
+            room = rooms[k % len(rooms)]
+            scenes = by_room[room]
+            scene = scenes[(7 * k + 3 * t_i) % len(scenes)]
+            k += 1
+            try:
+                out.append(sample_task(scene, task_type, seed=1000 + k))
+            except Exception:  # noqa: BLE001 - a scene without the objects for this type: take the next
+                if k > 200:
+                    raise
+        # keep going
+    return out
+
+
+def run(planner: str, tasks: list[TaskSpec], overrides: list[str]) -> dict[str, Any]:
+    from egoagent.agent.episode import run_episode
+
+    cfg = load_config(None, [f"planner.name={planner}", *overrides])
+    walls, ok, failed = [], 0, []
+    for i, task in enumerate(tasks):
+        t = time.perf_counter()
+        doc = run_episode(task, cfg)
+        walls.append(time.perf_counter() - t)
+        r = doc["result"]
+        ok += bool(r["success"])
+        if not r["success"]:
+            failed.append(f"{task.task_id}: {r['failure_mode']} ({r['reason']})")
+        print(
+            f"  {planner:<14} {i + 1:>2}/{len(tasks)} {task.task_id:<55} "
+            f"{'ok ' if r['success'] else 'FAIL'} {walls[-1]:6.2f} s  {r['path_length']:>4} steps",
+            flush=True,
+        )
+    for f in failed:
+        print(f"    failed: {f}")
+    return {
+        "success_rate": round(ok / len(tasks), 4),
+        "p50_s": round(percentile(walls, 50), 3),
+        "p90_s": round(percentile(walls, 90), 3),
+        "episodes": len(tasks),
+    }
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--per-type", type=int, default=PER_TYPE)
+    ap.add_argument("--planners", default="fast-downward,pyperplan")
+    ap.add_argument("--set", action="append", default=[], help="config override")
+    args = ap.parse_args(argv)
+    tasks = bench_tasks(args.per_type)
+    print(f"{len(tasks)} tasks: {', '.join(sorted({t.floor_plan for t in tasks}))}")
+    figures: dict[str, Any] = {}
+    for planner in args.planners.split(","):
+        figures[planner] = run(planner, tasks, args.set)
+        f = figures[planner]
+        print(f"{planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s")
+    emit("episodes", figures)
+
+
+if __name__ == "__main__":
+    main()
