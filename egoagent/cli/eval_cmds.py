@@ -43,6 +43,20 @@ def _episodes(suite: str | None, tasks: Path | None, floor_plans: str | None) ->
     return tasks.stem, f"tasks {tasks}", eps
 
 
+def _warn_if_older(run_dir: Path, resume: bool) -> None:
+    from egoagent.evaluation.store import RunDir, git_commit
+
+    run = RunDir(run_dir)
+    if resume and run.exists():
+        then, now = run.manifest().get("git_commit"), git_commit()
+        if then and now and then != now:
+            typer.echo(
+                f"note: continuing the run in {run_dir} started at commit {then} (now {now}); "
+                "delete the directory for a fresh run",
+                err=True,
+            )
+
+
 def print_report(md: str) -> None:
     Console().print(Markdown(md))
 
@@ -90,6 +104,7 @@ def register(app: typer.Typer) -> None:
         if limit:
             eps = eps[:limit]
         run_dir = out or Path(cfg.eval.out_dir) / name
+        _warn_if_older(run_dir, resume)
         stats = {"done": 0, "ok": 0}
         with Progress(
             TextColumn("[bold]{task.description}"),
