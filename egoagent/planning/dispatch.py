@@ -29,9 +29,10 @@ from egoagent.planning.api import Atom, PlanningCall, ProblemSpec, Status
 from egoagent.planning.config import PlannerConfig
 from egoagent.planning.explore import ExploreCopy, explore_problem, map_back
 from egoagent.planning.pddl import Domain, load_domain
+from egoagent.planning.prune import prune as prune_problem
 from egoagent.planning.strips import GOAL_ACTION, NotStrips, to_strips
 from egoagent.planning.validate import validate_plan
-from egoagent.planning.write import write_pddl
+from egoagent.planning.write import domain_text, write_pddl
 
 DEFAULT_DOMAIN = REPO_ROOT / "pddl" / "alfred.pddl"
 # Planner names and the project's text engines behind them; "strips" marks the ones that need STRIPS input.
@@ -94,8 +95,13 @@ def plan(
     *,
     domain: Path | str = DEFAULT_DOMAIN,
     mode: Literal["solve", "explore"] = "solve",
+    prune: bool = True,
 ) -> PlanningCall:
-    """Solve ``spec`` (or its exploration problem) with ``config.name``; every outcome is a ``PlanningCall``."""
+    """Solve ``spec`` (or its exploration problem) with ``config.name``; every outcome is a ``PlanningCall``.
+
+    ``prune`` drops objects that cannot matter to the goal first (``prune.py``); the plan is validated against
+    the problem as given.
+    """
     path, engine, strips = resolve(config.name)
     dom = load_domain(domain)
     explore = spec.explore is not None or mode == "explore"
@@ -109,7 +115,7 @@ def plan(
     if work is None and path == "text":
         tmp = Path(tempfile.mkdtemp(prefix="egoplan-"))
     try:
-        _solve(call, spec, dom, config, path, engine, strips, work or tmp, t0)
+        _solve(call, spec, dom, config, path, engine, strips, work or tmp, t0, prune)
     except (UserError, NotStrips, ValueError) as e:
         call.status, call.reason = "error", f"bad problem: {e}"
     except Exception as e:  # noqa: BLE001 - a planner crash is a status, never the end of an episode
@@ -132,22 +138,29 @@ def _solve(
     strips: bool,
     work: Path | None,
     t0: float,
+    prune: bool,
 ) -> None:
     copies: dict[str, ExploreCopy] = {}
-    task_dom, task = dom, spec
+    pruned = prune_problem(dom, spec) if prune else spec
+    task_dom, task, full = dom, pruned, spec
     if spec.explore is not None:
-        task_dom, task, copies = explore_problem(dom, spec)
+        task_dom, task, copies = explore_problem(dom, pruned)
+        full = explore_problem(dom, spec)[1]
     out_dom, objects, init, goal = task_dom, task.objects, task.init, task.goal
     if strips:
         out_dom, objects, init, goal = to_strips(task_dom, task.objects, task.init, task.goal)  # type: ignore[assignment]
     t1 = time.perf_counter()
-    dom_text, prob_text = write_pddl(out_dom, task.name, objects, init, goal)
+    reuse = out_dom is dom
+    dom_text, prob_text = write_pddl(out_dom, task.name, objects, init, goal, with_domain=not reuse)
+    if reuse:
+        dom_text = domain_text(dom)
     t2 = time.perf_counter()
     call.times.update(build=t1 - t0, write=t2 - t1)
     call.problem_size = {
         "objects": len(task.objects),
         "init_atoms": len(task.init),
         "actions": len(task_dom.actions),
+        "objects_given": len(spec.objects),
     }
     if work is not None:
         (work / "domain.pddl").write_text(dom_text)
@@ -169,7 +182,7 @@ def _solve(
     else:
         res, raw, up_times = solve_with_up(dom_text, prob_text, engine, timeout)
         call.times.update(up_times)
-    _finish(call, res, raw, dom, task_dom, task, spec, copies, config, strips)
+    _finish(call, res, raw, dom, task_dom, full, spec, copies, config, strips)
 
 
 def _finish(
@@ -236,11 +249,11 @@ def _steps(res: Any) -> list[Atom] | None:
 
 
 def solve_with_up(
-    domain_text: str, problem_text: str, engine: str, timeout: float | None
+    dom_text: str, problem_text: str, engine: str, timeout: float | None
 ) -> tuple[Any, list[Atom] | None, dict[str, float]]:
     """UP's own path: read the PDDL with UP, compile to the engine's kind, solve, map the plan back."""
     t0 = time.perf_counter()
-    problem = PDDLReader().parse_problem_string(domain_text, problem_text)
+    problem = PDDLReader().parse_problem_string(dom_text, problem_text)
     t1 = time.perf_counter()
     factory = up.environment.get_environment().factory
     cls = factory.engine(engine)

@@ -22,12 +22,13 @@ from pathlib import Path
 from typing import IO, Any
 
 import unified_planning as up
-from unified_planning.engines import Credits, Engine, PlanGenerationResult
+from unified_planning.engines import Credits, Engine, PlanGenerationResult  # noqa: F401
 from unified_planning.engines import PlanGenerationResultStatus as Status
 from unified_planning.engines.mixins import OneshotPlannerMixin
 from unified_planning.model import AbstractProblem, ProblemKind
 from unified_planning.plans import ActionInstance, SequentialPlan
 
+from egoagent.planning import forkserver
 from egoagent.planning.pddl import Domain
 
 FD_ENGINE = "egoagent-fast-downward"
@@ -163,6 +164,19 @@ def _run(cmd: list[str], deadline: float, **kw: Any) -> tuple[int | None, str]:
         return None, out or ""
 
 
+def python_worker(kind: str, args: list[str], work: Path, deadline: float) -> tuple[int | None, str]:
+    """Run the translator or pyperplan through the fork server (a fresh process if it is disabled or fails)."""
+    if os.environ.get("EGOAGENT_NO_FORKSERVER") != "1":
+        log = work / f"{kind}.log"
+        try:
+            code = forkserver.SERVER.run(kind, args, str(log), deadline)
+            return code, log.read_text() if log.exists() else ""
+        except (OSError, RuntimeError, ValueError):
+            forkserver.SERVER.close()
+    module = "fast_downward.translate" if kind == "translate" else "egoagent.planning.pyperplan_run"
+    return _run([sys.executable, "-m", module, *args], deadline)
+
+
 def fd_search_binary() -> Path:
     """The ``downward`` search binary that the up_fast_downward package ships."""
     root = resources.files("up_fast_downward").joinpath("downward/builds/release/bin/downward")
@@ -183,16 +197,8 @@ class FastDownwardText(_TextEngine):
         return FD_ENGINE
 
     @staticmethod
-    def get_credits(**kwargs: Any) -> Credits:
-        return Credits(
-            "Fast Downward (egoagent text engine)",
-            "Uni Basel team and contributors",
-            "",
-            "https://www.fast-downward.org",
-            "GPLv3",
-            "Fast Downward run on tarski-written PDDL text.",
-            "The translator and search binary shipped by up_fast_downward, called directly.",
-        )
+    def get_credits(**kwargs: Any) -> Credits | None:
+        return None  # credits are in the module docstring; UP inspects the call stack (40 ms) to print them
 
     def _solve(
         self,
@@ -206,10 +212,7 @@ class FastDownwardText(_TextEngine):
         work, dom, prob = self._files(problem)
         sas = work / "output.sas"
         t0 = time.perf_counter()
-        code, tlog = _run(
-            [sys.executable, "-m", "fast_downward.translate", str(dom), str(prob), "--sas-file", str(sas)],
-            deadline,
-        )
+        code, tlog = python_worker("translate", [str(dom), str(prob), "--sas-file", str(sas)], work, deadline)
         t1 = time.perf_counter()
         metrics = {"translate_wall": f"{t1 - t0:.6f}"}
         m = _DONE.search(tlog)
@@ -261,16 +264,8 @@ class PyperplanText(_TextEngine):
         return PYPERPLAN_ENGINE
 
     @staticmethod
-    def get_credits(**kwargs: Any) -> Credits:
-        return Credits(
-            "pyperplan (egoagent text engine)",
-            "Albert-Ludwigs-Universitaet Freiburg",
-            "",
-            "https://github.com/aibasel/pyperplan",
-            "GPLv3",
-            "pyperplan run on tarski-written STRIPS text.",
-            "pyperplan's parser, grounder and search, in a child process.",
-        )
+    def get_credits(**kwargs: Any) -> Credits | None:
+        return None  # credits are in the module docstring; UP inspects the call stack (40 ms) to print them
 
     def _solve(
         self,
@@ -281,11 +276,10 @@ class PyperplanText(_TextEngine):
     ) -> PlanGenerationResult:
         assert isinstance(problem, PddlText)
         deadline = time.perf_counter() + (timeout if timeout is not None else 1e9)
-        _, dom, prob = self._files(problem)
+        work, dom, prob = self._files(problem)
         search = str(self.options.get("search", "gbf"))
         heur = str(self.options.get("heuristic", "hff"))
-        cmd = [sys.executable, "-m", "egoagent.planning.pyperplan_run", str(dom), str(prob), search, heur]
-        code, out = _run(cmd, deadline)
+        code, out = python_worker("pyperplan", [str(dom), str(prob), search, heur], work, deadline)
         if code is None:
             return self._result(Status.TIMEOUT, problem, None, {}, out)
         try:

@@ -185,3 +185,15 @@ def _requirements(text: str, domain: Domain) -> str:
     if start < 0 or end < 0:
         return text
     return text[:start] + "(:requirements " + " ".join(reqs) + text[end:]
+
+
+_DOMAIN_TEXT: dict[int, tuple[Domain, str]] = {}
+
+
+def domain_text(domain: Domain) -> str:
+    """The tarski-written text of a domain that does not change between calls (written once per domain)."""
+    hit = _DOMAIN_TEXT.get(id(domain))
+    if hit is None or hit[0] is not domain:
+        text = write_pddl(domain, "any", {}, (), "(and)")[0]
+        hit = _DOMAIN_TEXT[id(domain)] = (domain, text)
+    return hit[1]

@@ -1,0 +1,60 @@
+"""Relevance pruning for ALFRED problems: drop objects, receptacles and locations that cannot matter to the goal.
+
+Fast Downward's translator grounds every (location, object, receptacle) triple it can reach, so its time grows with
+objects that no plan for the goal touches. An object stays if the goal can be about it (its item type is a goal
+constant, or the goal names it), if the hand holds it, if it holds a kept object, or if it is a tool the goal needs
+(a slicer for isSliced, a movable receptacle for inReceptacleObject). A receptacle stays if the goal can be about
+it, it holds a kept object, it is the appliance a goal condition needs (heater, cooler, cleaner), or it is where a
+held object can be put. A location stays if the agent is there, it is an exploration anchor, or a kept receptacle
+or object is there. The rest, and every atom that mentions them, are dropped. Only for the ALFRED domain (its
+predicates); other domains pass through unchanged.
+"""
+
+from __future__ import annotations
+
+import re
+
+from egoagent.planning.api import Atom, ProblemSpec
+from egoagent.planning.pddl import Domain
+
+_TOKEN = re.compile(r"[^\s()]+")
+_NEEDS = {"isHeated": "heater", "isCooled": "cooler", "isCleaned": "cleaner"}
+
+
+def prune(domain: Domain, spec: ProblemSpec) -> ProblemSpec:
+    """``spec`` without the objects that cannot matter to its goal (ALFRED domain only)."""
+    if domain.name.lower() != "alfred":
+        return spec
+    goal_tokens = set(_TOKEN.findall(spec.goal)) if spec.explore is None else set()
+    by_pred: dict[str, list[Atom]] = {}
+    for a in spec.init:
+        by_pred.setdefault(a[0], []).append(a)
+    held = {a[1] for a in by_pred.get("holds", [])}
+    kinds = {o: t for o, t in spec.objects.items()}
+    keep = {o for o in spec.objects if kinds[o] in ("itemtype",) or o in goal_tokens}
+    for pred in ("objectType", "receptacleType"):
+        keep |= {a[1] for a in by_pred.get(pred, []) if a[2] in goal_tokens}
+    keep |= held
+    if "isSliced" in goal_tokens:
+        keep |= {a[1] for a in by_pred.get("slicer", [])}
+    if "inReceptacleObject" in goal_tokens:
+        keep |= {a[1] for a in by_pred.get("isReceptacleObject", [])}
+    for cond, role in _NEEDS.items():
+        if cond in goal_tokens:
+            keep |= {a[1] for a in by_pred.get(role, [])}
+    if held:  # somewhere to put down what is in hand
+        keep |= {a[1] for a in by_pred.get("canContain", []) if a[2] in held}
+    if spec.explore is not None:
+        keep |= set(spec.explore.anchors)
+    changed = True
+    while changed:  # containers of kept objects, and the objects' own containers
+        before = len(keep)
+        keep |= {a[2] for a in by_pred.get("inReceptacle", []) if a[1] in keep}
+        keep |= {a[2] for a in by_pred.get("inReceptacleObject", []) if a[1] in keep}
+        changed = len(keep) != before
+    keep |= {a[1] for a in by_pred.get("atLocation", [])}
+    keep |= {a[2] for a in by_pred.get("receptacleAtLocation", []) if a[1] in keep}
+    keep |= {a[2] for a in by_pred.get("objectAtLocation", []) if a[1] in keep}
+    objects = {o: t for o, t in spec.objects.items() if o in keep}
+    init = {a for a in spec.init if all(x in keep or x not in kinds for x in a[1:])}
+    return ProblemSpec(spec.name, objects, init, spec.goal, spec.explore)
