@@ -29,11 +29,16 @@ Parse = Callable[[str], tuple[str, TaskParams] | None]
 
 def load_records(path: Path = DATA) -> list[dict[str, Any]]:
     if not path.exists():
-        raise UserError(f"the language evaluation file {path} is missing", "place valid_seen.jsonl there (see DEVELOPERS.md)")
+        raise UserError(
+            f"the language evaluation file {path} is missing",
+            "place valid_seen.jsonl there (see DEVELOPERS.md)",
+        )
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
 
 
-def score(items: list[tuple[str, dict[str, Any]]], parse: Parse) -> tuple[dict[str, Any], list[tuple[str, dict, Any]]]:
+def score(
+    items: list[tuple[str, dict[str, Any]]], parse: Parse
+) -> tuple[dict[str, Any], list[tuple[str, dict, Any]]]:
     """Accuracies of ``parse`` on (text, record) pairs, and the wrong ones."""
     n = len(items)
     hits: dict[str, int] = defaultdict(int)
@@ -47,7 +52,11 @@ def score(items: list[tuple[str, dict[str, Any]]], parse: Parse) -> tuple[dict[s
         for k in PARAMS:
             v = getattr(got[1], k) if got is not None else None
             want = gt.get(k)
-            oks[k] = got is not None and (v or None) == (want or None) if k != "object_sliced" else got is not None and bool(v) == bool(want)
+            oks[k] = (
+                got is not None and (v or None) == (want or None)
+                if k != "object_sliced"
+                else got is not None and bool(v) == bool(want)
+            )
             hits[k] += oks[k]
         exact = ok_type and all(oks.values())
         hits["task_type"] += ok_type
@@ -63,8 +72,10 @@ def score(items: list[tuple[str, dict[str, Any]]], parse: Parse) -> tuple[dict[s
         "task_type_acc": round(hits["task_type"] / n, 4),
         "full_goal_exact": round(hits["full"] / n, 4),
         "param_acc": {k: round(hits[k] / n, 4) for k in PARAMS},
-        "per_type": {k: {"n": v[0], "task_type_acc": round(v[1] / v[0], 4), "full_goal_exact": round(v[2] / v[0], 4)}
-                     for k, v in sorted(per_type.items())},
+        "per_type": {
+            k: {"n": v[0], "task_type_acc": round(v[1] / v[0], 4), "full_goal_exact": round(v[2] / v[0], 4)}
+            for k, v in sorted(per_type.items())
+        },
     }
     return out, wrong
 
@@ -72,7 +83,9 @@ def score(items: list[tuple[str, dict[str, Any]]], parse: Parse) -> tuple[dict[s
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--data", type=Path, default=DATA)
-    ap.add_argument("--errors", type=Path, default=None, help="write the human descriptions parsed wrong here (JSONL)")
+    ap.add_argument(
+        "--errors", type=Path, default=None, help="write the human descriptions parsed wrong here (JSONL)"
+    )
     a = ap.parse_args(argv)
     try:
         records = load_records(a.data)
@@ -106,24 +119,55 @@ def main(argv: list[str] | None = None) -> int:
     pp, _ = score(para, model)
     bh, _ = score(human, baseline)
     br, _ = score(refined, baseline)
-    for name, s in (("human", h), ("refined", rf), ("paraphrases", pp), ("baseline human", bh), ("baseline refined", br)):
-        print(f"{name:17s} n={s['n']:4d} task type {s['task_type_acc']:.3f}  full goal {s['full_goal_exact']:.3f}  "
-              + " ".join(f"{k.split('_')[0]} {v:.3f}" for k, v in s["param_acc"].items()))
+    for name, s in (
+        ("human", h),
+        ("refined", rf),
+        ("paraphrases", pp),
+        ("baseline human", bh),
+        ("baseline refined", br),
+    ):
+        print(
+            f"{name:17s} n={s['n']:4d} task type {s['task_type_acc']:.3f}  full goal {s['full_goal_exact']:.3f}  "
+            + " ".join(f"{k.split('_')[0]} {v:.3f}" for k, v in s["param_acc"].items())
+        )
     for k, v in h["per_type"].items():
-        print(f"  human {k:36s} n={v['n']:3d} task type {v['task_type_acc']:.3f} full goal {v['full_goal_exact']:.3f}")
+        print(
+            f"  human {k:36s} n={v['n']:3d} task type {v['task_type_acc']:.3f} full goal {v['full_goal_exact']:.3f}"
+        )
     print(f"model load {load_s:.1f} s, {ms:.1f} ms per description (one at a time, after loading)")
     if a.errors:
         with a.errors.open("w") as f:
             for text, rec, got in wrong:
-                f.write(json.dumps({"text": text, "task_id": rec["task_id"], "gt_type": rec["task_type"],
-                                    "gt": rec["pddl_params"], "plan": rec.get("expert_high_level"),
-                                    "got_type": got[0] if got else None,
-                                    "got": got[1].__dict__ if got else None}) + "\n")
-    emit("language", {
-        "human": h, "refined": rf, "paraphrases": pp,
-        "baseline": {"human": bh, "refined": br, "task_type_acc": bh["task_type_acc"], "full_goal_exact": bh["full_goal_exact"]},
-        "ms_per_description": round(ms, 2), "load_seconds": round(load_s, 1),
-    })
+                f.write(
+                    json.dumps(
+                        {
+                            "text": text,
+                            "task_id": rec["task_id"],
+                            "gt_type": rec["task_type"],
+                            "gt": rec["pddl_params"],
+                            "plan": rec.get("expert_high_level"),
+                            "got_type": got[0] if got else None,
+                            "got": got[1].__dict__ if got else None,
+                        }
+                    )
+                    + "\n"
+                )
+    emit(
+        "language",
+        {
+            "human": h,
+            "refined": rf,
+            "paraphrases": pp,
+            "baseline": {
+                "human": bh,
+                "refined": br,
+                "task_type_acc": bh["task_type_acc"],
+                "full_goal_exact": bh["full_goal_exact"],
+            },
+            "ms_per_description": round(ms, 2),
+            "load_seconds": round(load_s, 1),
+        },
+    )
     return 0
 
 

@@ -15,9 +15,14 @@ from egoagent.errors import UserError
 def register(app: typer.Typer) -> None:
     @app.command()
     def parse(
-        text: Annotated[str | None, typer.Argument(help='the description, e.g. "Put a heated apple in the garbage can."')] = None,
+        text: Annotated[
+            str | None, typer.Argument(help='the description, e.g. "Put a heated apple in the garbage can."')
+        ] = None,
         as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
-        batch: Annotated[Path | None, typer.Option("--batch", help="read one description a line; write one JSON object a line")] = None,
+        batch: Annotated[
+            Path | None,
+            typer.Option("--batch", help="read one description a line; write one JSON object a line"),
+        ] = None,
         config: ConfigOpt = None,
         set_: SetOpt = None,
     ) -> None:
@@ -29,7 +34,9 @@ def register(app: typer.Typer) -> None:
             if text is not None:
                 raise UserError("give either a description or --batch FILE, not both")
             if not batch.exists():
-                raise UserError(f"batch file {batch} does not exist", "give a text file with one description a line")
+                raise UserError(
+                    f"batch file {batch} does not exist", "give a text file with one description a line"
+                )
             lines = batch.read_text().splitlines()
             parser = load_parser(cfg)
             for i, line in enumerate(lines, 1):
@@ -39,7 +46,9 @@ def register(app: typer.Typer) -> None:
                     typer.echo(json.dumps({"line": i, "error": str(e)}))
             return
         if text is None:
-            raise UserError("no description given", 'write egoagent parse "put a mug in the sink" or use --batch FILE')
+            raise UserError(
+                "no description given", 'write egoagent parse "put a mug in the sink" or use --batch FILE'
+            )
         r = load_parser(cfg).parse(text)
         if as_json:
             typer.echo(r.dumps())

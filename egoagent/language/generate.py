@@ -55,37 +55,195 @@ class Example:
     roles: tuple[str, ...]
 
 
-PUT = ["put", "place", "set", "move", "put", "place", "leave", "drop", "bring", "take", "carry", "deposit",
-       "stick", "lay", "store", "position", "return", "transfer", "relocate", "put down", "set down", "insert"]
-IN = ["in", "on", "into", "onto", "inside", "on top of", "in", "on", "inside of", "within", "in to", "to", "at"]
-PICK = ["pick up", "grab", "take", "get", "retrieve", "collect", "pick", "lift", "remove", "find", "fetch",
-        "pick up", "take out"]
+PUT = [
+    "put",
+    "place",
+    "set",
+    "move",
+    "put",
+    "place",
+    "leave",
+    "drop",
+    "bring",
+    "take",
+    "carry",
+    "deposit",
+    "stick",
+    "lay",
+    "store",
+    "position",
+    "return",
+    "transfer",
+    "relocate",
+    "put down",
+    "set down",
+    "insert",
+]
+IN = [
+    "in",
+    "on",
+    "into",
+    "onto",
+    "inside",
+    "on top of",
+    "in",
+    "on",
+    "inside of",
+    "within",
+    "in to",
+    "to",
+    "at",
+]
+PICK = [
+    "pick up",
+    "grab",
+    "take",
+    "get",
+    "retrieve",
+    "collect",
+    "pick",
+    "lift",
+    "remove",
+    "find",
+    "fetch",
+    "pick up",
+    "take out",
+]
 MOVE = ["move", "bring", "take", "carry", "transfer", "relocate", "transport", "shift"]
 STATE = {
-    "heat": (["heat", "warm", "heat up", "warm up", "microwave", "cook", "zap", "nuke", "heat up"],
-             ["heated", "hot", "warm", "warmed", "microwaved", "cooked", "heated up", "warmed up", "heated"],
-             ["heating", "warming", "microwaving", "cooking", "warming up"], "Microwave"),
-    "cool": (["cool", "chill", "cool down", "refrigerate", "freeze", "cool off", "chill"],
-             ["cooled", "cold", "chilled", "cool", "refrigerated", "frozen", "cooled down", "chilled"],
-             ["cooling", "chilling", "refrigerating", "freezing", "cooling down"], "Fridge"),
-    "clean": (["clean", "wash", "rinse", "rinse off", "wash off", "clean off", "scrub", "rinse out", "wash up"],
-              ["cleaned", "clean", "washed", "rinsed", "rinsed off", "wet", "washed off", "sanitized"],
-              ["cleaning", "washing", "rinsing", "rinsing off", "scrubbing"], "SinkBasin"),
+    "heat": (
+        ["heat", "warm", "heat up", "warm up", "microwave", "cook", "zap", "nuke", "heat up"],
+        ["heated", "hot", "warm", "warmed", "microwaved", "cooked", "heated up", "warmed up", "heated"],
+        ["heating", "warming", "microwaving", "cooking", "warming up"],
+        "Microwave",
+    ),
+    "cool": (
+        ["cool", "chill", "cool down", "refrigerate", "freeze", "cool off", "chill"],
+        ["cooled", "cold", "chilled", "cool", "refrigerated", "frozen", "cooled down", "chilled"],
+        ["cooling", "chilling", "refrigerating", "freezing", "cooling down"],
+        "Fridge",
+    ),
+    "clean": (
+        ["clean", "wash", "rinse", "rinse off", "wash off", "clean off", "scrub", "rinse out", "wash up"],
+        ["cleaned", "clean", "washed", "rinsed", "rinsed off", "wet", "washed off", "sanitized"],
+        ["cleaning", "washing", "rinsing", "rinsing off", "scrubbing"],
+        "SinkBasin",
+    ),
 }
-INSTR_PREP = {"heat": ["in", "using", "with"], "cool": ["in", "using", "with"], "clean": ["in", "at", "using", "under"]}
-LOOK = ["examine", "look at", "inspect", "check", "observe", "view", "study", "see", "check out", "look over",
-        "read", "analyze", "scrutinize", "look closely at", "investigate"]
-UNDER = ["under", "by", "in the light of", "using", "with", "beneath", "next to", "near", "by the light of",
-         "underneath", "in", "with the light of", "below", "under the light of"]
+INSTR_PREP = {
+    "heat": ["in", "using", "with"],
+    "cool": ["in", "using", "with"],
+    "clean": ["in", "at", "using", "under"],
+}
+LOOK = [
+    "examine",
+    "look at",
+    "inspect",
+    "check",
+    "observe",
+    "view",
+    "study",
+    "see",
+    "check out",
+    "look over",
+    "read",
+    "analyze",
+    "scrutinize",
+    "look closely at",
+    "investigate",
+]
+UNDER = [
+    "under",
+    "by",
+    "in the light of",
+    "using",
+    "with",
+    "beneath",
+    "next to",
+    "near",
+    "by the light of",
+    "underneath",
+    "in",
+    "with the light of",
+    "below",
+    "under the light of",
+]
 TURNON = ["turn on", "switch on", "light", "turn", "activate", "power on", "use", "flip on", "click on"]
 HOLD = ["hold", "holding", "carry", "grab", "take", "pick up", "hold up", "while holding"]
-COUNT2 = ["two", "2", "both", "a pair of", "a couple of", "two of the", "both of the", "2 of the", "two separate"]
-ADJ = ["", "", "", "", "", "red", "small", "white", "black", "blue", "yellow", "green", "large", "big", "little",
-       "round", "gray", "brown", "dirty", "empty", "old", "closest", "nearest", "first", "tall", "silver", "wooden"]
-PREFIX = ["", "", "", "", "", "", "please ", "you need to ", "go and ", "i want you to ", "the goal is to ",
-          "your task is to ", "try to ", "to ", "can you ", "we need to ", "go ", "now ", "you must "]
+COUNT2 = [
+    "two",
+    "2",
+    "both",
+    "a pair of",
+    "a couple of",
+    "two of the",
+    "both of the",
+    "2 of the",
+    "two separate",
+]
+ADJ = [
+    "",
+    "",
+    "",
+    "",
+    "",
+    "red",
+    "small",
+    "white",
+    "black",
+    "blue",
+    "yellow",
+    "green",
+    "large",
+    "big",
+    "little",
+    "round",
+    "gray",
+    "brown",
+    "dirty",
+    "empty",
+    "old",
+    "closest",
+    "nearest",
+    "first",
+    "tall",
+    "silver",
+    "wooden",
+]
+PREFIX = [
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "please ",
+    "you need to ",
+    "go and ",
+    "i want you to ",
+    "the goal is to ",
+    "your task is to ",
+    "try to ",
+    "to ",
+    "can you ",
+    "we need to ",
+    "go ",
+    "now ",
+    "you must ",
+]
 SUFFIX = ["", ".", ".", ".", "!", " please.", " now.", " .", " for me."]
-SRC_PREP = ["from", "off", "off of", "out of", "from", "from the top of", "that is on", "that is in", "sitting on", "lying on"]
+SRC_PREP = [
+    "from",
+    "off",
+    "off of",
+    "out of",
+    "from",
+    "from the top of",
+    "that is on",
+    "that is in",
+    "sitting on",
+    "lying on",
+]
 
 
 def _an(word: str) -> str:
@@ -141,8 +299,16 @@ class Generator:
             return ""
         return self.rng.choice(["one", "some", "a", "that", "this", "your"]) if definite_ok else _an(head)
 
-    def np(self, b: _Builder, cls: str, role: str, state: str = "", sliced: bool = False, pl: bool = False,
-           count: str = "") -> None:
+    def np(
+        self,
+        b: _Builder,
+        cls: str,
+        role: str,
+        state: str = "",
+        sliced: bool = False,
+        pl: bool = False,
+        count: str = "",
+    ) -> None:
         """A noun phrase naming ``cls``: "a heated slice of apple", "two pencils", "the red mug"."""
         rng = self.rng
         adj = rng.choice(ADJ) if not state else ""
@@ -176,7 +342,11 @@ class Generator:
     def rnp(self, b: _Builder, cls: str, role: str) -> None:
         """A receptacle phrase: "the counter", "a drawer", "the kitchen table"."""
         name = self.name(cls)
-        b.add(self.rng.choice(["the", "the", "the", "a", "", "the", "your", "one"]) if self.rng.random() < 0.92 else "")
+        b.add(
+            self.rng.choice(["the", "the", "the", "a", "", "the", "your", "one"])
+            if self.rng.random() < 0.92
+            else ""
+        )
         b.add(name, role)
 
     # -- pieces ---------------------------------------------------------------------------------------------------
@@ -248,8 +418,24 @@ class Generator:
 
     def _parent(self, avoid: set[str]) -> str:
         pool = sorted(RECEPTACLES - avoid - {"Toaster", "CoffeeMachine"})
-        common = ["CounterTop", "DiningTable", "Fridge", "GarbageCan", "SinkBasin", "Cabinet", "Drawer", "Shelf",
-                  "SideTable", "Desk", "Dresser", "Bed", "Sofa", "ArmChair", "CoffeeTable", "Microwave"]
+        common = [
+            "CounterTop",
+            "DiningTable",
+            "Fridge",
+            "GarbageCan",
+            "SinkBasin",
+            "Cabinet",
+            "Drawer",
+            "Shelf",
+            "SideTable",
+            "Desk",
+            "Dresser",
+            "Bed",
+            "Sofa",
+            "ArmChair",
+            "CoffeeTable",
+            "Microwave",
+        ]
         common = [c for c in common if c not in avoid]
         return self.rng.choice(common if self.rng.random() < 0.5 else pool)
 
@@ -301,7 +487,10 @@ class Generator:
             b.add(rng.choice(IN + ["goes in", "goes on", "belongs in", "should go in"]))
             self.rnp(b, parent, "parent")
         elif form < 0.88 and parent == "GarbageCan":
-            b.add(rng.choice(["throw away", "throw out", "dispose of", "discard", "trash", "toss out"]), "parent")
+            b.add(
+                rng.choice(["throw away", "throw out", "dispose of", "discard", "trash", "toss out"]),
+                "parent",
+            )
             self.np(b, obj, "object", state, sliced)
         else:
             b.add(rng.choice(PUT))
@@ -335,7 +524,11 @@ class Generator:
             adjs = [rng.choice(STATE[k][1]) for k in kinds]
             form = rng.random()
             if form < 0.3:  # put a heated apple in the garbage can
-                adj = adjs[0] if len(adjs) == 1 else rng.choice([", ", " and ", " "]).join(adjs).replace(" ,", ",")
+                adj = (
+                    adjs[0]
+                    if len(adjs) == 1
+                    else rng.choice([", ", " and ", " "]).join(adjs).replace(" ,", ",")
+                )
                 self._simple(b, obj, sliced, parent, state=adj)
             elif form < 0.6:  # heat an apple (in the microwave) and put it in the garbage can
                 if rng.random() < 0.3:
@@ -355,7 +548,11 @@ class Generator:
                     else:
                         self.np(b, obj, "object", "", sliced)
                     self.instr(b, k)
-                b.add(rng.choice([" and", ",", ", then", " then", " and then", ", and", ". then", " before you"]))
+                b.add(
+                    rng.choice(
+                        [" and", ",", ", then", " then", " and then", ", and", ". then", " before you"]
+                    )
+                )
                 self.put_into(b, parent, rng.choice(["it", "it", "", "it back"]))
             elif form < 0.75:  # put an apple in the garbage can after heating it
                 b.add(rng.choice(PUT))
@@ -406,13 +603,19 @@ class Generator:
         return self._stateful("pick_cool_then_place_in_recep", ("cool",))
 
     def _pick_clean_and_heat_then_place_in_recep(self) -> Example:
-        return self._stateful("pick_clean_and_heat_then_place_in_recep", tuple(self.rng.sample(["clean", "heat"], 2)))
+        return self._stateful(
+            "pick_clean_and_heat_then_place_in_recep", tuple(self.rng.sample(["clean", "heat"], 2))
+        )
 
     def _pick_clean_and_cool_then_place_in_recep(self) -> Example:
-        return self._stateful("pick_clean_and_cool_then_place_in_recep", tuple(self.rng.sample(["clean", "cool"], 2)))
+        return self._stateful(
+            "pick_clean_and_cool_then_place_in_recep", tuple(self.rng.sample(["clean", "cool"], 2))
+        )
 
     def _pick_heat_and_cool_then_place_in_recep(self) -> Example:
-        return self._stateful("pick_heat_and_cool_then_place_in_recep", tuple(self.rng.sample(["heat", "cool"], 2)))
+        return self._stateful(
+            "pick_heat_and_cool_then_place_in_recep", tuple(self.rng.sample(["heat", "cool"], 2))
+        )
 
     def _pick_two_obj_and_place(self) -> Example:
         rng = self.rng
@@ -529,7 +732,9 @@ class Generator:
             elif form < 0.6:  # put a mug with a pencil (in it) on the desk
                 b.add(rng.choice(PUT + MOVE))
                 self.np(b, mrecep, "mrecep")
-                b.add(rng.choice(["with", "containing", "holding", "that has", "that contains", "of", "with"]))
+                b.add(
+                    rng.choice(["with", "containing", "holding", "that has", "that contains", "of", "with"])
+                )
                 self.np(b, obj, "object", "", sliced)
                 b.add(rng.choice(["", "", "in it", "inside", "inside it", "on it"]))
                 b.add(rng.choice(IN))
@@ -596,16 +801,41 @@ class Generator:
                 if rng.random() < 0.2:
                     b.add(rng.choice(["on", "next to", "by"]))
                     self.rnp(b, rng.choice(["Desk", "SideTable", "Dresser", "Shelf"]), "other")
-                b.add(rng.choice(["while holding", "while carrying", "with", "holding", "and look at", "to examine",
-                                  "and examine", "and hold", "to look at", "to read"]))
+                b.add(
+                    rng.choice(
+                        [
+                            "while holding",
+                            "while carrying",
+                            "with",
+                            "holding",
+                            "and look at",
+                            "to examine",
+                            "and examine",
+                            "and hold",
+                            "to look at",
+                            "to read",
+                        ]
+                    )
+                )
                 self.np(b, obj, "object")
             elif form < 0.9:  # carry a book to the lamp and turn it on
                 b.add(rng.choice(MOVE + HOLD))
                 self.np(b, obj, "object")
                 b.add(rng.choice(["to", "over to", "near", "by", "next to", "towards"]))
                 self.rnp(b, lamp, "toggle")
-                b.add(rng.choice(["and turn it on", "and switch it on", "and turn on the light", "then turn it on",
-                                  "to examine it", "and look at it", ""]))
+                b.add(
+                    rng.choice(
+                        [
+                            "and turn it on",
+                            "and switch it on",
+                            "and turn on the light",
+                            "then turn it on",
+                            "to examine it",
+                            "and look at it",
+                            "",
+                        ]
+                    )
+                )
             else:  # a book under the lamp / look at a book in the light
                 b.add(rng.choice(LOOK + [""]))
                 self.np(b, obj, "object")

@@ -23,15 +23,23 @@ from egoagent.language.vocab import INSTRUMENTS, LAMPS, MOVABLE_RECEPTACLES, PIC
 DIM = 384
 # Cue words of English (not of any data set): which state change, count, or looking the text speaks of.
 CUES: dict[str, str] = {
-    "heat": r"\b(heat\w*|hot|warm\w*|microwav\w*|cook\w*|zap\w*|nuke\w*|toast\w*)\b",
-    "cool": r"\b(cool\w*|cold\w*|chill\w*|refrigerat\w*|fridge|freez\w*|frozen|icy|ice)\b",
-    "clean": r"\b(clean\w*|wash\w*|rins\w*|scrub\w*|wet|sanitiz\w*|soak\w*|water)\b",
-    "two": r"\b(two|2|both|pair|couple|another|second|other|twice|second one|each)\b",
-    "look": r"\b(look\w*|examin\w*|inspect\w*|check\w*|observ\w*|view\w*|stud\w*|see|read\w*|light\w*|lamp\w*|"
-    r"turn\w*|switch\w*)\b",
-    "slice": r"\b(slic\w*|piece\w*|cut\w*|chop\w*|wedge\w*|chunk\w*|half|halves|knife|knives)\b",
-    "with": r"\b(with|containing|holding|inside|contains)\b",
+    "heat": r"\b(heat\w*|hot|warm\w*|microwaved|microwaving|cook\w*|zap\w*|nuk\w*|toast\w*)\b",
+    "cool": r"\b(cool\w*|cold\w*|chill\w*|refrigerat\w*|freez\w*|frozen|icy|ice)\b",
+    "clean": r"\b(clean\w*|wash\w*|rins\w*|scrub\w*|wet|sanitiz\w*|soak\w*)\b",
+    "microwave": r"\b(microwave|oven|stove)\b",
+    "fridge": r"\b(fridge|refrigerator|freezer|icebox)\b",
+    "sink": r"\b(sink|faucet|tap|water|basin)\b",
+    "two": r"\b(two|2|both|pair|couple|another|second|other|twice|each)\b",
+    "look": r"\b(look\w*|examin\w*|inspect\w*|check\w*|observ\w*|view\w*|stud\w*|see|read\w*)\b",
+    "light": r"\b(light\w*|lamp\w*|turn\w*|switch\w*|illuminat\w*)\b",
+    "slice": r"\b(slic\w*|piece\w*|cut\w*|chop\w*|wedge\w*|chunk\w*|half|halves)\b",
+    "knife": r"\b(knife|knives)\b",
+    "with": r"\b(with|containing|holding|inside|contains|of)\b",
+    "then": r"\b(then|and|after|before|first)\b",
 }
+# The words that say an object's state is to change (without the appliance names): a type that combines two
+# changes is only read if both are said.
+STATE_WORDS = {k: re.compile(CUES[k]) for k in ("heat", "cool", "clean")}
 _CUE_RE = {k: re.compile(v) for k, v in CUES.items()}
 N_CUES = len(CUES) + 4
 N_MENTION = 6 + 4
@@ -72,7 +80,11 @@ class Encoder:
     ) -> tuple[np.ndarray, list[np.ndarray]]:
         """Sentence embeddings ``[n, 384]`` and, per text, one ``[mentions, 384]`` array of mention embeddings."""
         enc = self.tokenizer(
-            list(texts), return_tensors="pt", padding=True, truncation=True, max_length=96,
+            list(texts),
+            return_tensors="pt",
+            padding=True,
+            truncation=True,
+            max_length=96,
             return_offsets_mapping=True,
         )
         offsets = enc.pop("offset_mapping").numpy()
@@ -99,7 +111,9 @@ def cue_features(text: str, mentions: Sequence[Mention]) -> np.ndarray:
     n_pl = sum(1 for m in mentions if m.plural and m.cls in PICKUPABLE)
     n_mov = sum(1 for m in mentions if m.cls in MOVABLE_RECEPTACLES)
     n_lamp = sum(1 for m in mentions if m.cls in LAMPS)
-    return np.array(cues + [len(mentions) / 4, float(n_pl > 0), n_mov / 2, float(n_lamp > 0)], dtype=np.float32)
+    return np.array(
+        cues + [len(mentions) / 4, float(n_pl > 0), n_mov / 2, float(n_lamp > 0)], dtype=np.float32
+    )
 
 
 def mention_features(mentions: Sequence[Mention]) -> np.ndarray:
@@ -108,11 +122,20 @@ def mention_features(mentions: Sequence[Mention]) -> np.ndarray:
     rows = []
     for i, m in enumerate(mentions):
         c = m.cls
-        rows.append([
-            float(c in PICKUPABLE), float(c in RECEPTACLES), float(c in MOVABLE_RECEPTACLES), float(c in LAMPS),
-            float(c in INSTRUMENTS), float(m.plural),
-            i / max(n - 1, 1), float(i == 0), float(i == n - 1), sum(1 for x in mentions[:i] if x.cls == c) / 2,
-        ])
+        rows.append(
+            [
+                float(c in PICKUPABLE),
+                float(c in RECEPTACLES),
+                float(c in MOVABLE_RECEPTACLES),
+                float(c in LAMPS),
+                float(c in INSTRUMENTS),
+                float(m.plural),
+                i / max(n - 1, 1),
+                float(i == 0),
+                float(i == n - 1),
+                sum(1 for x in mentions[:i] if x.cls == c) / 2,
+            ]
+        )
     return np.array(rows, dtype=np.float32).reshape(n, N_MENTION)
 
 
@@ -121,10 +144,15 @@ class Heads(nn.Module):
 
     def __init__(self, n_types: int, n_roles: int, hidden: int = 256) -> None:
         super().__init__()
-        self.task = nn.Sequential(nn.Linear(DIM + N_CUES, hidden), nn.ReLU(), nn.Dropout(0.1), nn.Linear(hidden, n_types))
+        self.task = nn.Sequential(
+            nn.Linear(DIM + N_CUES, hidden), nn.ReLU(), nn.Dropout(0.1), nn.Linear(hidden, n_types)
+        )
         self.sliced = nn.Sequential(nn.Linear(DIM + N_CUES, 64), nn.ReLU(), nn.Linear(64, 1))
         self.role = nn.Sequential(
-            nn.Linear(2 * DIM + N_CUES + N_MENTION, hidden), nn.ReLU(), nn.Dropout(0.1), nn.Linear(hidden, n_roles)
+            nn.Linear(2 * DIM + N_CUES + N_MENTION, hidden),
+            nn.ReLU(),
+            nn.Dropout(0.1),
+            nn.Linear(hidden, n_roles),
         )
 
 
@@ -136,15 +164,27 @@ class Featurized:
     mentions: np.ndarray  # [m, 2*384 + cues + mention features]
 
 
-def featurize(encoder: Encoder, texts: Sequence[str], mentions: Sequence[Sequence[Mention]]) -> list[Featurized]:
+def featurize(
+    encoder: Encoder, texts: Sequence[str], mentions: Sequence[Sequence[Mention]]
+) -> list[Featurized]:
     sent, per = encoder.features(texts, mentions)
     out = []
     for i, text in enumerate(texts):
         cues = cue_features(text, mentions[i])
         s = np.concatenate([sent[i], cues])
         n = len(mentions[i])
-        m = np.concatenate(
-            [per[i], np.repeat(sent[i][None], n, 0), np.repeat(cues[None], n, 0), mention_features(mentions[i])], 1
-        ) if n else np.zeros((0, 2 * DIM + N_CUES + N_MENTION), dtype=np.float32)
+        m = (
+            np.concatenate(
+                [
+                    per[i],
+                    np.repeat(sent[i][None], n, 0),
+                    np.repeat(cues[None], n, 0),
+                    mention_features(mentions[i]),
+                ],
+                1,
+            )
+            if n
+            else np.zeros((0, 2 * DIM + N_CUES + N_MENTION), dtype=np.float32)
+        )
         out.append(Featurized(s, m.astype(np.float32)))
     return out

@@ -21,19 +21,43 @@ from egoagent.errors import UserError
 from egoagent.goals import Goal, TaskParams, alfred_goal
 from egoagent.language.config import LanguageConfig
 from egoagent.language.generate import PARSED_TYPES, ROLES
-from egoagent.language.model import Encoder, Heads, featurize
-from egoagent.language.vocab import AMBIGUOUS, LAMPS, MOVABLE_RECEPTACLES, PICKUPABLE, RECEPTACLES, SLICEABLE, Mention, find_mentions
+from egoagent.language.model import STATE_WORDS, Encoder, Heads, featurize
+from egoagent.language.vocab import (
+    AMBIGUOUS,
+    LAMPS,
+    MOVABLE_RECEPTACLES,
+    PICKUPABLE,
+    RECEPTACLES,
+    SLICEABLE,
+    Mention,
+    find_mentions,
+)
 
 # Which roles each task type fills, and which classes may fill them.
-_ROLE_PARAM = {"object": "object_target", "object2": "object2_target", "parent": "parent_target",
-               "mrecep": "mrecep_target", "toggle": "toggle_target"}
+_ROLE_PARAM = {
+    "object": "object_target",
+    "object2": "object2_target",
+    "parent": "parent_target",
+    "mrecep": "mrecep_target",
+    "toggle": "toggle_target",
+}
 _TYPE_ROLES: dict[str, tuple[str, ...]] = {
     "look_at_obj_in_light": ("object", "toggle"),
     "pick_and_place_with_movable_recep": ("object", "mrecep", "parent"),
     "pick_two_diff_obj_and_place": ("object", "object2", "parent"),
 }
-_FITS = {"object": PICKUPABLE, "object2": PICKUPABLE, "parent": RECEPTACLES, "mrecep": MOVABLE_RECEPTACLES,
-         "toggle": LAMPS}
+_FITS = {
+    "object": PICKUPABLE,
+    "object2": PICKUPABLE,
+    "parent": RECEPTACLES,
+    "mrecep": MOVABLE_RECEPTACLES,
+    "toggle": LAMPS,
+}
+_COMBINED = {
+    "pick_clean_and_heat_then_place_in_recep": ("clean", "heat"),
+    "pick_clean_and_cool_then_place_in_recep": ("clean", "cool"),
+    "pick_heat_and_cool_then_place_in_recep": ("heat", "cool"),
+}
 _AMBIGUITY_SHARE = 0.25  # how much of a reading's confidence an ambiguous name's other classes get
 
 
@@ -105,7 +129,10 @@ class Parser:
     def parse_many(self, texts: list[str]) -> list[ParseResult]:
         for t in texts:
             if not t or not t.strip():
-                raise UserError("the task description is empty", 'describe the task, e.g. "put a heated apple in the garbage can"')
+                raise UserError(
+                    "the task description is empty",
+                    'describe the task, e.g. "put a heated apple in the garbage can"',
+                )
         mentions = [find_mentions(t) for t in texts]
         for t, ms in zip(texts, mentions, strict=True):
             if not ms:
@@ -124,10 +151,16 @@ class Parser:
                 out.append(self._decide(t, ms, p_type, p_sliced, p_role))
         return out
 
-    def _decide(self, text: str, ms: list[Mention], p_type: np.ndarray, p_sliced: float, p_role: np.ndarray) -> ParseResult:
+    def _decide(
+        self, text: str, ms: list[Mention], p_type: np.ndarray, p_sliced: float, p_role: np.ndarray
+    ) -> ParseResult:
         readings: list[Reading] = []
-        for ti in np.argsort(-p_type)[: self.config.top_k + 1]:
+        low = text.lower()
+        said = {k: bool(r.search(low)) for k, r in STATE_WORDS.items()}
+        for ti in np.argsort(-p_type)[: self.config.top_k + 2]:
             task = PARSED_TYPES[int(ti)]
+            if task in _COMBINED and not all(said[k] for k in _COMBINED[task]):
+                continue
             assigned = self._assign(task, ms, p_role)
             if assigned is None:
                 continue
@@ -135,7 +168,11 @@ class Parser:
             vals = {_ROLE_PARAM[r]: ms[i].cls if i >= 0 else "DeskLamp" for r, i in picks.items()}
             obj = vals.get("object_target")
             sliced = task != "look_at_obj_in_light" and obj in SLICEABLE and p_sliced > 0.5
-            conf = float(p_type[ti]) * score * (p_sliced if sliced else 1 - p_sliced if obj in SLICEABLE else 1.0)
+            conf = (
+                float(p_type[ti])
+                * score
+                * (p_sliced if sliced else 1 - p_sliced if obj in SLICEABLE else 1.0)
+            )
             readings.append(Reading(task, TaskParams(object_sliced=sliced, **vals), conf))
             # The other classes an ambiguous name may mean ("lamp": DeskLamp or FloorLamp).
             for r, i in picks.items():
@@ -144,7 +181,11 @@ class Parser:
                     if alt in _FITS[r]:
                         vals2 = dict(vals, **{_ROLE_PARAM[r]: alt})
                         readings.append(
-                            Reading(task, TaskParams(object_sliced=sliced, **vals2), conf * _AMBIGUITY_SHARE / len(alts))
+                            Reading(
+                                task,
+                                TaskParams(object_sliced=sliced, **vals2),
+                                conf * _AMBIGUITY_SHARE / len(alts),
+                            )
                         )
         if not readings:
             names = ", ".join(m.text for m in ms)
@@ -155,7 +196,11 @@ class Parser:
         readings.sort(key=lambda r: -r.confidence)
         best = readings[0]
         return ParseResult(
-            text, best.task_type, best.params, alfred_goal(best.task_type, best.params), best.confidence,
+            text,
+            best.task_type,
+            best.params,
+            alfred_goal(best.task_type, best.params),
+            best.confidence,
             tuple(readings[1 : 1 + self.config.top_k]),
         )
 
@@ -205,4 +250,4 @@ def _load(config_json: str) -> Parser:
 
 def load_parser(config: LanguageConfig | None = None) -> Parser:
     """The parser for ``config`` (default settings if None), loaded once and cached."""
-    return _load((config or LanguageConfig()).model_dump_json())
+    return _load((config or LanguageConfig.model_validate({})).model_dump_json())

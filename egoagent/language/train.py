@@ -74,10 +74,25 @@ def train(n: int = 16000, epochs: int = 25, seed: int = 0, threads: int = 1, out
     heads.eval()
     with torch.no_grad():
         hx = torch.tensor(np.stack([f.sent for f in held_feats]))
-        task_acc = float((heads.task(hx).argmax(-1) == torch.tensor([PARSED_TYPES.index(e.task_type) for e in held])).float().mean())
-        sl_acc = float(((heads.sliced(hx).squeeze(-1) > 0).float() == torch.tensor([float(e.params.object_sliced) for e in held])).float().mean())
+        task_acc = float(
+            (heads.task(hx).argmax(-1) == torch.tensor([PARSED_TYPES.index(e.task_type) for e in held]))
+            .float()
+            .mean()
+        )
+        sl_acc = float(
+            (
+                (heads.sliced(hx).squeeze(-1) > 0).float()
+                == torch.tensor([float(e.params.object_sliced) for e in held])
+            )
+            .float()
+            .mean()
+        )
         hm = torch.tensor(np.concatenate([f.mentions for f in held_feats]))
-        role_acc = float((heads.role(hm).argmax(-1) == torch.tensor([ROLES.index(r) for e in held for r in e.roles])).float().mean())
+        role_acc = float(
+            (heads.role(hm).argmax(-1) == torch.tensor([ROLES.index(r) for e in held for r in e.roles]))
+            .float()
+            .mean()
+        )
     out.parent.mkdir(parents=True, exist_ok=True)
     torch.save({k: v.half() for k, v in heads.state_dict().items()}, out)
     meta = {
@@ -88,7 +103,11 @@ def train(n: int = 16000, epochs: int = 25, seed: int = 0, threads: int = 1, out
         "train_sentences": n,
         "epochs": epochs,
         "seed": seed,
-        "held_out_generated": {"task_type_acc": round(task_acc, 4), "sliced_acc": round(sl_acc, 4), "role_acc": round(role_acc, 4)},
+        "held_out_generated": {
+            "task_type_acc": round(task_acc, 4),
+            "sliced_acc": round(sl_acc, 4),
+            "role_acc": round(role_acc, 4),
+        },
         "seconds": {"encode": round(t_enc, 1), "total": round(time.time() - t0, 1)},
     }
     out.with_suffix(".json").write_text(json.dumps(meta, indent=2) + "\n")
@@ -100,7 +119,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--n", type=int, default=16000, help="generated training sentences")
     ap.add_argument("--epochs", type=int, default=25)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--threads", type=int, default=1, help="CPU threads (the machine is shared)")
+    ap.add_argument("--threads", type=int, default=1, help="CPU threads to use")
     ap.add_argument("--out", type=Path, default=WEIGHTS)
     a = ap.parse_args(argv)
     print(json.dumps(train(a.n, a.epochs, a.seed, a.threads, a.out)))

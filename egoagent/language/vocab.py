@@ -27,13 +27,17 @@ RECEPTACLES: frozenset[str] = frozenset(
 LAMPS: frozenset[str] = frozenset({"DeskLamp", "FloorLamp"})
 SLICEABLE: frozenset[str] = frozenset("Apple Bread Lettuce Potato Tomato".split())
 HEATABLE: frozenset[str] = frozenset("Apple Bread Cup Egg Mug Plate Potato Tomato".split())
-COOLABLE: frozenset[str] = frozenset("Apple Bowl Bread Cup Egg Lettuce Mug Pan Plate Pot Potato Tomato WineBottle".split())
+COOLABLE: frozenset[str] = frozenset(
+    "Apple Bowl Bread Cup Egg Lettuce Mug Pan Plate Pot Potato Tomato WineBottle".split()
+)
 CLEANABLE: frozenset[str] = frozenset(
     "Apple Bowl ButterKnife Cloth Cup DishSponge Egg Fork Kettle Knife Ladle Lettuce Mug Pan Plate Pot Potato SoapBar "
     "Spatula Spoon Tomato".split()
 )
 # Appliances used on the way (not goal arguments of their task type): where heating, cooling, cleaning happen.
-INSTRUMENTS: frozenset[str] = frozenset({"Microwave", "Fridge", "SinkBasin", "StoveBurner", "Knife", "ButterKnife"})
+INSTRUMENTS: frozenset[str] = frozenset(
+    {"Microwave", "Fridge", "SinkBasin", "StoveBurner", "Knife", "ButterKnife"}
+)
 
 # Class -> names, the first ones most usual. A name listed under two classes is ambiguous: the first class listed
 # with it (in AMBIGUOUS) is the default reading, the others are alternatives.
@@ -54,28 +58,99 @@ NAMES: dict[str, tuple[str, ...]] = {
     "Candle": ("candle",),
     "Cart": ("cart", "trolley", "rolling cart"),
     "CD": ("cd", "disc", "disk", "compact disc", "cd disc", "dvd"),
-    "CellPhone": ("cell phone", "cellphone", "phone", "mobile phone", "smartphone", "smart phone", "cellular phone"),
-    "Cloth": ("cloth", "rag", "washcloth", "wash cloth", "dish cloth", "dishcloth", "cleaning cloth", "dish rag"),
+    "CellPhone": (
+        "cell phone",
+        "cellphone",
+        "phone",
+        "mobile phone",
+        "smartphone",
+        "smart phone",
+        "cellular phone",
+    ),
+    "Cloth": (
+        "cloth",
+        "rag",
+        "washcloth",
+        "wash cloth",
+        "dish cloth",
+        "dishcloth",
+        "cleaning cloth",
+        "dish rag",
+    ),
     "CoffeeMachine": ("coffee machine", "coffee maker", "coffeemaker", "coffee pot", "espresso machine"),
     "CoffeeTable": ("coffee table", "low table", "living room table", "coffeetable"),
-    "CounterTop": ("counter", "countertop", "counter top", "kitchen counter", "worktop", "island", "kitchen island"),
+    "CounterTop": (
+        "counter",
+        "countertop",
+        "counter top",
+        "kitchen counter",
+        "worktop",
+        "island",
+        "kitchen island",
+    ),
     "CreditCard": ("credit card", "creditcard", "card", "debit card", "bank card"),
     "Cup": ("cup", "glass", "drinking glass", "tumbler"),
     "Desk": ("desk", "writing desk", "computer desk"),
-    "DeskLamp": ("desk lamp", "desklamp", "lamp", "table lamp", "light", "reading lamp", "lamp light", "lamplight"),
-    "DiningTable": ("dining table", "table", "kitchen table", "dinner table", "diningtable", "dining room table"),
+    "DeskLamp": (
+        "desk lamp",
+        "desklamp",
+        "lamp",
+        "table lamp",
+        "light",
+        "reading lamp",
+        "lamp light",
+        "lamplight",
+    ),
+    "DiningTable": (
+        "dining table",
+        "table",
+        "kitchen table",
+        "dinner table",
+        "diningtable",
+        "dining room table",
+    ),
     "DishSponge": ("sponge", "dish sponge", "dishsponge", "scrubber", "scrub sponge"),
     "Drawer": ("drawer",),
-    "Dresser": ("dresser", "chest of drawers", "bureau", "dresser top"),
+    "Dresser": ("dresser", "chest of drawers", "bureau", "dresser top", "chest"),
     "Egg": ("egg",),
-    "FloorLamp": ("floor lamp", "floorlamp", "standing lamp", "tall lamp", "lamp stand", "floor light", "standing light"),
+    "FloorLamp": (
+        "floor lamp",
+        "floorlamp",
+        "standing lamp",
+        "tall lamp",
+        "lamp stand",
+        "floor light",
+        "standing light",
+    ),
     "Fork": ("fork",),
     "Fridge": ("fridge", "refrigerator", "freezer", "icebox", "frig", "refridgerator", "fridge door"),
     "GarbageCan": (
-        "garbage can", "trash can", "trash", "garbage", "bin", "trash bin", "garbage bin", "waste basket",
-        "wastebasket", "waste bin", "rubbish bin", "dustbin", "trashcan", "garbagecan", "recycling bin",
-        "trash container", "garbage pail", "throw away", "throw it away", "throw them away", "throw out",
-        "throw it out", "dispose", "discard", "toss out", "toss it out",
+        "garbage can",
+        "trash can",
+        "trash",
+        "garbage",
+        "bin",
+        "trash bin",
+        "garbage bin",
+        "waste basket",
+        "wastebasket",
+        "waste bin",
+        "rubbish bin",
+        "dustbin",
+        "trashcan",
+        "garbagecan",
+        "recycling bin",
+        "trash container",
+        "garbage pail",
+        "throw away",
+        "throw it away",
+        "throw them away",
+        "throw out",
+        "throw it out",
+        "dispose",
+        "discard",
+        "toss out",
+        "toss it out",
     ),
     "Glassbottle": ("glass bottle", "glassbottle", "bottle", "jar"),
     "HandTowel": ("hand towel", "handtowel", "small towel"),
@@ -83,9 +158,25 @@ NAMES: dict[str, tuple[str, ...]] = {
     "Kettle": ("kettle", "tea kettle", "teakettle", "tea pot", "teapot"),
     "KeyChain": ("keys", "key chain", "keychain", "key", "key ring", "set of keys", "keyring"),
     "Knife": ("knife", "kitchen knife", "large knife", "chef knife", "bread knife", "blade"),
-    "Ladle": ("ladle", "scoop", "soup ladle"),
+    "Ladle": (
+        "ladle",
+        "scoop",
+        "soup ladle",
+        "serving spoon",
+        "soup spoon",
+        "big spoon",
+        "large spoon",
+        "dipper",
+    ),
     "Laptop": ("laptop", "computer", "notebook computer", "laptop computer"),
-    "LaundryHamper": ("laundry hamper", "hamper", "laundry basket", "clothes hamper", "laundry bin", "basket"),
+    "LaundryHamper": (
+        "laundry hamper",
+        "hamper",
+        "laundry basket",
+        "clothes hamper",
+        "laundry bin",
+        "basket",
+    ),
     "Lettuce": ("lettuce", "head of lettuce", "cabbage", "lettuce head"),
     "Microwave": ("microwave", "microwave oven", "oven"),
     "Mug": ("mug", "coffee mug", "coffee cup", "tea cup", "teacup"),
@@ -95,7 +186,14 @@ NAMES: dict[str, tuple[str, ...]] = {
     "PaperTowelRoll": ("paper towel roll", "paper towels", "paper towel", "roll of paper towels"),
     "Pen": ("pen", "ballpoint pen", "ink pen"),
     "Pencil": ("pencil",),
-    "PepperShaker": ("pepper shaker", "peppershaker", "pepper", "pepper mill", "pepper grinder", "pepper container"),
+    "PepperShaker": (
+        "pepper shaker",
+        "peppershaker",
+        "pepper",
+        "pepper mill",
+        "pepper grinder",
+        "pepper container",
+    ),
     "Pillow": ("pillow", "cushion", "throw pillow"),
     "Plate": ("plate", "dish", "saucer", "dinner plate"),
     "Plunger": ("plunger",),
@@ -106,28 +204,77 @@ NAMES: dict[str, tuple[str, ...]] = {
     "SaltShaker": ("salt shaker", "saltshaker", "salt", "salt container"),
     "ScrubBrush": ("scrub brush", "scrubbrush", "brush", "toilet brush", "scrubber brush"),
     "Shelf": ("shelf", "shelving", "bookshelf", "shelves", "book shelf"),
-    "SideTable": ("side table", "end table", "nightstand", "night stand", "bedside table", "night table", "sidetable"),
+    "SideTable": (
+        "side table",
+        "end table",
+        "nightstand",
+        "night stand",
+        "bedside table",
+        "night table",
+        "sidetable",
+    ),
     "SinkBasin": ("sink", "sink basin", "kitchen sink", "sinkbasin", "bathroom sink", "basin", "wash basin"),
     "SoapBar": ("soap", "bar of soap", "soap bar", "soapbar", "bar soap"),
-    "SoapBottle": ("soap bottle", "soapbottle", "soap dispenser", "bottle of soap", "dish soap", "liquid soap", "lotion"),
+    "SoapBottle": (
+        "soap bottle",
+        "soapbottle",
+        "soap dispenser",
+        "bottle of soap",
+        "dish soap",
+        "liquid soap",
+        "lotion",
+    ),
     "Sofa": ("sofa", "couch", "loveseat", "love seat", "settee"),
     "Spatula": ("spatula", "turner", "flipper"),
     "Spoon": ("spoon", "tablespoon", "teaspoon"),
-    "SprayBottle": ("spray bottle", "spraybottle", "spray", "spritzer", "cleaner bottle", "spray can"),
+    "SprayBottle": (
+        "spray bottle",
+        "spraybottle",
+        "spray",
+        "spritzer",
+        "cleaner bottle",
+        "spray can",
+        "cleaner",
+        "glass cleaner",
+        "spray cleaner",
+        "cleaning spray",
+        "cleaning bottle",
+    ),
     "Statue": ("statue", "figurine", "sculpture", "statuette", "figure", "ornament"),
     "StoveBurner": ("stove", "burner", "stove burner", "stovetop", "stove top", "range", "cooktop"),
-    "TVStand": ("tv stand", "tvstand", "television stand", "tv table", "entertainment center", "tv cabinet", "media console"),
+    "TVStand": (
+        "tv stand",
+        "tvstand",
+        "television stand",
+        "tv table",
+        "entertainment center",
+        "tv cabinet",
+        "media console",
+    ),
     "TeddyBear": ("teddy bear", "teddybear", "teddy", "stuffed animal", "stuffed bear", "bear", "plush"),
     "TennisRacket": ("tennis racket", "racket", "racquet", "tennis racquet"),
     "TissueBox": ("tissue box", "tissuebox", "tissues", "box of tissues", "kleenex", "tissue"),
     "Toaster": ("toaster",),
     "Toilet": ("toilet", "commode", "toilet seat", "toilet tank", "toilet lid"),
-    "ToiletPaper": ("toilet paper", "toiletpaper", "roll of toilet paper", "toilet roll", "toilet paper roll", "tp"),
-    "ToiletPaperHanger": ("toilet paper holder", "toilet paper hanger", "toilet roll holder", "paper holder", "toilet paper dispenser"),
+    "ToiletPaper": (
+        "toilet paper",
+        "toiletpaper",
+        "roll of toilet paper",
+        "toilet roll",
+        "toilet paper roll",
+        "tp",
+    ),
+    "ToiletPaperHanger": (
+        "toilet paper holder",
+        "toilet paper hanger",
+        "toilet roll holder",
+        "paper holder",
+        "toilet paper dispenser",
+    ),
     "Tomato": ("tomato",),
     "Towel": ("towel", "bath towel", "large towel"),
     "TowelHolder": ("towel holder", "towel rack", "towel bar", "towel rail", "towel hanger"),
-    "Vase": ("vase", "flower vase"),
+    "Vase": ("vase", "flower vase", "pitcher", "urn", "jug"),
     "Watch": ("watch", "wristwatch", "wrist watch"),
     "WateringCan": ("watering can", "wateringcan", "watering pot", "water can"),
     "WineBottle": ("wine bottle", "winebottle", "bottle of wine", "wine"),
@@ -158,9 +305,20 @@ AMBIGUOUS: dict[str, tuple[str, ...]] = {
 }
 
 _IRREGULAR = {
-    "knife": "knives", "loaf": "loaves", "shelf": "shelves", "potato": "potatoes", "tomato": "tomatoes",
-    "leaf": "leaves", "keys": "keys", "tissues": "tissues", "paper towels": "paper towels", "shelves": "shelves",
-    "cabinets": "cabinets", "cupboards": "cupboards", "lettuce": "lettuces", "bread": "breads",
+    "knife": "knives",
+    "loaf": "loaves",
+    "shelf": "shelves",
+    "potato": "potatoes",
+    "tomato": "tomatoes",
+    "leaf": "leaves",
+    "keys": "keys",
+    "tissues": "tissues",
+    "paper towels": "paper towels",
+    "shelves": "shelves",
+    "cabinets": "cabinets",
+    "cupboards": "cupboards",
+    "lettuce": "lettuces",
+    "bread": "breads",
 }
 _UNCOUNTABLE_PREFIX = ("chest of", "bar of", "box of", "roll of", "set of", "head of", "loaf of", "bottle of")
 
@@ -224,9 +382,72 @@ def words(text: str) -> list[tuple[str, int, int]]:
     return [(m.group(), m.start(), m.end()) for m in _WORD.finditer(text.lower())]
 
 
+_KNOWN_WORDS = frozenset(w for key in LEXICON for w in key)
+# Everyday words a typo corrector must leave alone (they are one letter away from a name: place/plate, pick/sink).
+COMMON_WORDS = frozenset(
+    """a an the and then than them they this that these those there their it its it's is are was were be been being
+    to too two of off on onto in into inside out over under from with without by at for near next before after
+    put puts place places placed placing set sets move moves moved take takes took get gets got bring brings
+    carry carries drop leave lay store hold holds holding pick picks picked grab grabs turn turns turned switch
+    look looks looked see sees view check examine inspect read study find found walk walks go goes going make
+    makes made use used using open opens close closes shut back front top bottom left right side middle center
+    room rooms kitchen bathroom bedroom living floor wall corner edge first second third last other another one
+    some any each both all few many more most little small large big tall short long high low round white black
+    red blue green yellow brown gray grey pink purple orange gold silver clear empty full dirty wooden metal
+    plastic glass paper tissue light lights lamp lamps heat heats heated warm warms cool cools cooled cold chill
+    chilled clean cleans cleaned wash washes washed rinse rinsed wet slice slices sliced piece pieces cut cuts
+    chop chopped half halves sure please need needs want wants while when where which what who how here now just
+    then also again away down up near nearby beside besides between behind across toward towards around through
+    like cake face lace pace race rice nice mice dice hand band land sand fork work word cork pork park dark mark
+    cane lane line fine mine nine wine pine dine shine spine pound round sound found mound wound ground turn burn
+    sink link pink rink think drink wink stink pick tick sick lick kick trick brick thick stick quick slick
+    bowl howl fowl soul foul boil coil foil soil toil cook took book look hook nook rook shook brook crook
+    plant plank plane plans plate plates late later mate rate gate date hate fate skate state states crate grate
+    shelf self pelf cape tape nape shape drape grape grapes ape apes apex sofa soda coda boda
+    cart card care core cure dart part mart tart wart cars bars jars tars wars pan pen pin pun pot put pit pat
+    bed bad bid bud bag beg big bog bug box fox cox lox mop top hop pop cop shop stop drop crop prop
+    cup pup sup cap tap map lap nap rap sap gap egg eggs keg leg peg""".split()
+)
+
+
+def _edit1(a: str, b: str, limit: int) -> int:
+    """Levenshtein distance of a and b, or limit + 1 if it exceeds limit."""
+    if abs(len(a) - len(b)) > limit:
+        return limit + 1
+    prev = list(range(len(b) + 1))
+    for i, ca in enumerate(a, 1):
+        cur = [i] + [0] * len(b)
+        for j, cb in enumerate(b, 1):
+            cur[j] = min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (ca != cb))
+        if min(cur) > limit:
+            return limit + 1
+        prev = cur
+    return prev[-1]
+
+
+def correct(word: str) -> str:
+    """A misspelt name ("tomatoe", "refridgerator", "countertp") -> the known word it is closest to, else itself."""
+    if word in _KNOWN_WORDS or word in COMMON_WORDS or len(word) < 5 or not word.isalpha():
+        return word
+    limit = 1 if len(word) < 8 else 2
+    best: list[tuple[int, str]] = []
+    for k in _KNOWN_WORDS:
+        if len(k) >= 4 and k[0] == word[0]:
+            d = _edit1(word, k, limit)
+            if d <= limit:
+                best.append((d, k))
+    if not best:
+        return word
+    best.sort()
+    ties = {LEXICON.get((k,), ((k,), False))[0] for d, k in best if d == best[0][0]}
+    if len(ties) > 1:
+        return word  # names of different classes equally close: do not guess
+    return best[0][1]
+
+
 def find_mentions(text: str) -> list[Mention]:
-    """Every known name in ``text``, longest match first, left to right, not overlapping."""
-    toks = words(text)
+    """Every known name in ``text`` (typos of names corrected), longest match first, left to right, not overlapping."""
+    toks = [(correct(w), a, b) for w, a, b in words(text)]
     out: list[Mention] = []
     i = 0
     while i < len(toks):

@@ -1,0 +1,112 @@
+"""The trained parser on generated and hand-written sentences of every task type, and its bad-input errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from egoagent.cli import main
+from egoagent.errors import UserError
+from egoagent.language.generate import generate
+from egoagent.language.parser import Parser, load_parser
+
+pytestmark = pytest.mark.slow  # loads MiniLM (a few seconds)
+
+
+@pytest.fixture(scope="session")
+def parser() -> Parser:
+    return load_parser()
+
+
+@pytest.mark.parametrize(
+    ("text", "task_type", "params"),
+    [
+        (
+            "Put a heated apple in the garbage can.",
+            "pick_heat_then_place_in_recep",
+            {"object_target": "Apple", "parent_target": "GarbageCan"},
+        ),
+        (
+            "Put a chilled tomato on the dining table.",
+            "pick_cool_then_place_in_recep",
+            {"object_target": "Tomato", "parent_target": "DiningTable"},
+        ),
+        (
+            "Rinse off a ladle and put it on the counter.",
+            "pick_clean_then_place_in_recep",
+            {"object_target": "Ladle", "parent_target": "CounterTop"},
+        ),
+        (
+            "Put two pencils in the drawer.",
+            "pick_two_obj_and_place",
+            {"object_target": "Pencil", "parent_target": "Drawer"},
+        ),
+        (
+            "Examine a book under the desk lamp.",
+            "look_at_obj_in_light",
+            {"object_target": "Book", "toggle_target": "DeskLamp"},
+        ),
+        (
+            "Put a pencil in a mug and put the mug on the desk.",
+            "pick_and_place_with_movable_recep",
+            {"object_target": "Pencil", "mrecep_target": "Mug", "parent_target": "Desk"},
+        ),
+        (
+            "Move the remote control to the sofa.",
+            "pick_and_place_simple",
+            {"object_target": "RemoteControl", "parent_target": "Sofa"},
+        ),
+        (
+            "Put a slice of apple in the fridge.",
+            "pick_and_place_simple",
+            {"object_target": "Apple", "parent_target": "Fridge", "object_sliced": True},
+        ),
+    ],
+)
+def test_hand_written(parser: Parser, text: str, task_type: str, params: dict) -> None:
+    r = parser.parse(text)
+    assert r.task_type == task_type
+    d = r.to_json()
+    for k, v in params.items():
+        assert d["pddl_params"][k] == v
+    assert d["goal"].startswith("(exists") and 0 < d["confidence"] <= 1
+    assert set(d) == {"task_type", "pddl_params", "goal", "confidence"}
+
+
+def test_generated_sentences_every_type(parser: Parser) -> None:
+    examples = generate(220, seed=12345)  # a seed the training never used
+    results = parser.parse_many([e.text for e in examples])
+    by_type: dict[str, list[int]] = {}
+    for e, r in zip(examples, results, strict=True):
+        by_type.setdefault(e.task_type, []).append(int(r.task_type == e.task_type and r.params == e.params))
+    assert len(by_type) == 11
+    total = sum(sum(v) for v in by_type.values()) / len(examples)
+    assert total > 0.8
+    for t in ("pick_and_place_simple", "pick_heat_then_place_in_recep", "look_at_obj_in_light"):
+        assert sum(by_type[t]) / len(by_type[t]) > 0.6, t
+
+
+def test_bad_input(parser: Parser) -> None:
+    with pytest.raises(UserError, match="empty"):
+        parser.parse("   ")
+    with pytest.raises(UserError, match="names no object"):
+        parser.parse("do the thing with the flux capacitor")
+
+
+def test_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["parse", "--json", "Put a heated apple in the garbage can."]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert (
+        d["task_type"] == "pick_heat_then_place_in_recep"
+        and d["pddl_params"]["parent_target"] == "GarbageCan"
+    )
+    f = tmp_path / "in.txt"
+    f.write_text("Put two pencils in the drawer.\nExamine a book under the desk lamp.\n")
+    assert main(["parse", "--batch", str(f)]) == 0
+    lines = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+    assert [x["task_type"] for x in lines] == ["pick_two_obj_and_place", "look_at_obj_in_light"]
+    assert main(["parse", ""]) == 2
+    assert main(["parse", "sing me a song"]) == 2
+    assert "names no object" in capsys.readouterr().err
