@@ -135,12 +135,28 @@ def register(app: typer.Typer) -> None:
 
     @app.command("report")
     def report_cmd(
-        run_dir: Annotated[Path, typer.Argument(help="a run directory, or a directory of runs (ablations)")],
+        run_dirs: Annotated[
+            list[Path],
+            typer.Argument(help="a run directory, a directory of runs (ablations), or several runs"),
+        ],
     ) -> None:
-        """Print a run's tables again (and refresh its metrics files); for a directory of runs, one row per run."""
-        from egoagent.evaluation.report import comparison, markdown_report, write_reports
+        """Print a run's tables again (refreshing its metrics files); for a directory of runs, one row per run; for
+        several runs, the per-type SR and GC of each side by side."""
+        from egoagent.evaluation.report import (
+            comparison,
+            markdown_report,
+            per_type_side_by_side,
+            write_reports,
+        )
         from egoagent.evaluation.store import RunDir
 
+        if len(run_dirs) > 1:
+            runs = [RunDir(p) for p in run_dirs]
+            for r in runs:
+                r.manifest()  # a UserError for a directory that holds no run
+            print_report("Figures in percent.\n\n" + per_type_side_by_side(runs))
+            return
+        run_dir = run_dirs[0]
         run = RunDir(run_dir)
         if run.exists():
             metrics = write_reports(run)

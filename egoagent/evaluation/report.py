@@ -159,5 +159,21 @@ def comparison(path: Path) -> tuple[str, dict[str, Any]]:
     return md, docs
 
 
+def per_type_side_by_side(runs: list[RunDir]) -> str:
+    """The paper's per-task table: one row per task type, SR and GC of each run side by side (Markdown)."""
+    metrics = [(r.path.name, run_metrics(r)) for r in runs]
+    types = [t for t in TASK_TYPES if any(t in m["per_type"] for _, m in metrics)]
+    header = ["Task type"] + [f"{name} {c}" for name, _ in metrics for c in ("SR", "GC")]
+    rows: list[list[Any]] = []
+    for t in types:
+        row: list[Any] = [t]
+        for _, m in metrics:
+            pt = m["per_type"].get(t)
+            row += [pt["SR"], pt["GC"]] if pt else ["-", "-"]
+        rows.append(row)
+    rows.append(["overall"] + [x for _, m in metrics for x in (m["SR"], m["GC"])])
+    return _markdown(header, rows) + "\n"
+
+
 def load_metrics(path: Path) -> dict[str, Any]:
     return json.loads((path / "metrics.json").read_text())

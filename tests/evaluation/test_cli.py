@@ -31,6 +31,8 @@ def test_report_prints_tables_of_a_run_and_of_runs(
     assert "Per task type" in out and "pick_heat_then_place_in_recep" in out and "Object not found" in out
     assert main(["report", str(tmp_path)]) == 0
     assert "other" in capsys.readouterr().out and (tmp_path / "ablations.md").exists()
+    assert main(["report", str(tmp_path / "base"), str(tmp_path / "other")]) == 0
+    assert "base SR" in capsys.readouterr().out
     assert main(["report", str(tmp_path / "missing")]) == 2
 
 
