@@ -114,12 +114,16 @@ def resolve_goal(spec: EpisodeSpec, state: _Worker) -> tuple[str | None, dict[st
     except UserError as e:
         info.update(correct=False, error=str(e))
         return "", info
+    try:  # compare in one normal form: the goal ALFRED's definition gives the parsed type and parameters
+        canonical = alfred_goal(parsed.task_type, parsed.params).to_pddl()
+    except (UserError, TypeError, AttributeError):
+        canonical = goal_text
     info.update(
         task_type=parsed.task_type,
         params=vars(parsed.params) if parsed.params is not None else None,
         confidence=getattr(parsed, "confidence", None),
         goal=goal_text,
-        correct=parsed.task_type == spec.task_type and goal_text == spec.goal_pddl(),
+        correct=parsed.task_type == spec.task_type and canonical == spec.goal_pddl(),
     )
     return goal_text, info
 
