@@ -42,6 +42,7 @@ def run_episode(
 ) -> dict[str, Any]:
     """Run ``task`` with the egocentric agent; ``goal_text`` (a PDDL goal) replaces the task's goal, e.g. one
     parsed from language. Returns the trace (see ``egoagent/schemas/trace.schema.json``)."""
+    planner = make_planner(config)  # imports unified-planning once per process: not charged to the episode
     t0 = time.perf_counter()
     goal_pddl = goal_text or task.goal
     goal = Goal.from_pddl(goal_pddl)
@@ -49,7 +50,7 @@ def run_episode(
         from egoagent.sim.env import HouseholdEnv
 
         env = HouseholdEnv(config.sim)
-    agent = EgocentricAgent(env, config, make_planner(config), listener)
+    agent = EgocentricAgent(env, config, planner, listener)
     out = agent.run(task, goal)
     total = time.perf_counter() - t0
     return build_trace(task, config, goal_pddl, out, env, total)

@@ -29,6 +29,7 @@ Planner = Callable[[ProblemSpec, str], PlanningCall]  # (problem, mode) -> recor
 Listener = Callable[[str, dict[str, Any]], None]
 
 NEAR_CELLS = 6  # 1.5 m in grid cells: "near" a frontier cell for object preference
+SCAN_COST = 8  # primitive steps of a look-around on arriving at a frontier cell
 
 
 @dataclass
@@ -199,50 +200,64 @@ class EgocentricAgent:
 
     # -- exploration anchors -------------------------------------------------------------------------------------
     def _anchors(self) -> tuple[list[Cell], list[Belief]]:
-        """The best-ranked unvisited frontier cells and unopened receptacles, at most ``max_anchors``."""
+        """The next unvisited anchors to offer the planner: frontier cells or unopened receptacles.
+
+        Candidates are ranked by cost (steps to get there, plus a look-around or an open) less, with object
+        preference, a bonus for being near objects of interest (cells) or able to hold a missing class
+        (receptacles). Far frontier cells and promising receptacles come first; nearer cells and the other
+        receptacles only when those run out. Anchors of one kind are offered together (at most ``max_anchors``),
+        so the planner's shortest plan cannot override the ranking by preferring the cheaper kind.
+        """
         a = self.cfg.agent
         dist = self.ms.graph.distances_from(self.ms.pose)
-        cells: list[Cell] = []
-        # Prefer cells far from everywhere visited; in cramped or sparse layouts fall back to nearer ones.
-        for spacing in (a.frontier_spacing_m, a.frontier_spacing_m / 2, 0.25):
-            cells = [c for c in self.ms.graph.frontier(spacing) if c in dist and cell_name(c) not in self.given_up]
-            if cells:
-                break
         missing = self._missing_classes()
         holders = {r for r, objs in vocab.RECEPTACLE_OBJECTS.items() if objs & missing}
-        recs = [
+        interest = interest_classes(self.goal)
+        known = [(b.pose.cell, b.cls) for b in self.ms.objects.values() if b.pose is not None]
+        use_cells = "location" in a.anchor_types
+        closed = [
             b
             for b in self.ms.objects.values()
-            if b.is_receptacle
+            if "receptacle" in a.anchor_types
+            and b.is_receptacle
             and "openable" in b.properties
             and not b.inspected
             and b.pose is not None
             and b.object_id not in self.given_up
             and b.pose.cell in dist
-            and (b.cls in holders or not missing)
         ]
-        if "receptacle" not in a.anchor_types:
-            recs = []
-        if "location" not in a.anchor_types:
-            cells = []
-        scored: list[tuple[float, int, Any]] = []
-        interest = interest_classes(self.goal)
-        known = [(b.pose.cell, b.cls) for b in self.ms.objects.values() if b.pose is not None]
-        for i, c in enumerate(cells):
-            score = float(dist[c])
+
+        def cells_at(spacing: float) -> list[Cell]:
+            if not use_cells:
+                return []
+            return [c for c in self.ms.graph.frontier(spacing) if c in dist and cell_name(c) not in self.given_up]
+
+        def cell_cost(c: Cell) -> float:
+            cost = dist[c] + SCAN_COST
             if a.object_preference:
                 near = [cls for (kc, cls) in known if abs(kc[0] - c[0]) + abs(kc[1] - c[1]) <= NEAR_CELLS]
-                score -= 4.0 * sum(1 for cls in near if cls in interest) + 0.5 * len(near)
-            scored.append((score, i, c))
-        for j, b in enumerate(recs):
+                cost -= 3.0 * min(4, sum(1 for cls in near if cls in interest)) + 0.5 * min(6, len(near))
+            return cost
+
+        def rec_cost(b: Belief) -> float:
             assert b.pose is not None
-            score = float(dist[b.pose.cell]) + 2.0
-            if a.object_preference and b.cls in holders:
-                score -= 6.0
-            scored.append((score, len(cells) + j, b))
-        scored.sort(key=lambda t: (t[0], t[1]))
-        best = [x for _, _, x in scored[: a.max_anchors]]
-        return [x for x in best if isinstance(x, tuple)], [x for x in best if isinstance(x, Belief)]
+            return dist[b.pose.cell] + 1.0 - (3.0 if a.object_preference and b.cls in holders else 0.0)
+
+        promising = [b for b in closed if b.cls in holders or not missing]
+        tiers: list[list[tuple[float, Any]]] = [
+            [(cell_cost(c), c) for c in cells_at(a.frontier_spacing_m)] + [(rec_cost(b), b) for b in promising],
+            [(cell_cost(c), c) for c in cells_at(a.frontier_spacing_m / 2)],
+            [(cell_cost(c), c) for c in cells_at(0.25)],
+            [(rec_cost(b), b) for b in closed if b not in promising],
+        ]
+        for tier in tiers:
+            if not tier:
+                continue
+            tier.sort(key=lambda t: (t[0], str(t[1])))
+            kind = type(tier[0][1])
+            best = [x for _, x in tier if type(x) is kind][: a.max_anchors]
+            return [x for x in best if isinstance(x, tuple)], [x for x in best if isinstance(x, Belief)]
+        return [], []
 
     def _missing_classes(self) -> set[str]:
         """Relevant classes of which no instance is known and reachable."""

@@ -214,7 +214,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--planners", default="fast-downward,pyperplan")
     ap.add_argument("--naive-n", type=int, default=6, help="problems of the suite timed on the naive path")
-    ap.add_argument("--naive-cap", type=float, default=60.0, help="seconds before a naive call is cut off")
+    ap.add_argument("--naive-cap", type=float, default=30.0, help="seconds before a naive call is cut off")
+    ap.add_argument("--unpruned-timeout", type=float, default=20.0, help="per-call limit without pruning")
     ap.add_argument("--limit", type=int, default=0, help="use only the first N problems (0: all)")
     args = ap.parse_args(argv)
     problems = suite()
@@ -223,48 +224,59 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"{len(problems)} problems from {len(SCENES)} floor plans x {len(STAGES)} stages (goal + exploration)"
     )
-    figures: dict[str, Any] = {"problems": len(problems), "planners": {}, "naive": {}}
-    for name in args.planners.split(","):
-        cfg = PlannerConfig(name=name, timeout_s=60)
-        walls, ratios, statuses = [], [], []
-        for spec in problems:
-            call = plan(spec, cfg)
-            statuses.append(call.status)
-            walls.append(call.times["total"])
-            if call.planner_time:
-                ratios.append(call.times["total"] / call.planner_time)
-        solved = statuses.count("solved")
-        f = {
-            "p50_s": round(percentile(walls, 50), 4),
-            "p90_s": round(percentile(walls, 90), 4),
-            "overhead_ratio_p50": round(statistics.median(ratios), 4) if ratios else None,
-            "solved": solved,
-            "calls": len(problems),
-        }
-        figures["planners"][name] = f
-        print(
-            f"{name:14s} p50 {f['p50_s']:.3f}s p90 {f['p90_s']:.3f}s overhead x{f['overhead_ratio_p50']} solved {solved}/{len(problems)}"
-        )
+    figures: dict[str, Any] = {"problems": len(problems), "planners": {}, "unpruned": {}, "naive": {}}
     step = max(1, len(problems) // max(1, args.naive_n))
-    subset = problems[::step][: args.naive_n]
+    subset = list(range(0, len(problems), step))[: args.naive_n]
+    walls: dict[tuple[str, bool], list[float]] = {}
     for name in args.planners.split(","):
-        times = []
-        outcomes = []
-        for spec in subset:
-            t, st = naive_time(spec, name, args.naive_cap)
+        for pruned in (True, False):
+            cfg = PlannerConfig(name=name, timeout_s=60 if pruned else args.unpruned_timeout)
+            ws, ratios, statuses = [], [], []
+            for spec in problems:
+                call = plan(spec, cfg, prune=pruned)
+                statuses.append(call.status)
+                ws.append(call.times["total"])
+                if call.planner_time:
+                    ratios.append(call.times["total"] / call.planner_time)
+            walls[(name, pruned)] = ws
+            f = {
+                "p50_s": round(percentile(ws, 50), 4),
+                "p90_s": round(percentile(ws, 90), 4),
+                "overhead_ratio_p50": round(statistics.median(ratios), 4) if ratios else None,
+                "solved": statuses.count("solved"),
+                "unsolvable": statuses.count("unsolvable"),
+                "timeout": statuses.count("timeout"),
+                "calls": len(problems),
+            }
+            figures["planners" if pruned else "unpruned"][name] = f
+            label = name + ("" if pruned else " (no pruning)")
+            print(
+                f"{label:28s} p50 {f['p50_s']:.3f}s p90 {f['p90_s']:.3f}s overhead x{f['overhead_ratio_p50']} "
+                f"solved {f['solved']} unsolvable {f['unsolvable']} timeout {f['timeout']} of {len(problems)}"
+            )
+    for name in args.planners.split(","):
+        times, outcomes = [], []
+        for i in subset:
+            t, st = naive_time(problems[i], name, args.naive_cap)
             times.append(t)
             outcomes.append(st)
         p50 = percentile(times, 50)
-        ours = figures["planners"][name]["p50_s"]
+        ours = percentile([walls[(name, True)][i] for i in subset], 50)
+        ours_np = percentile([walls[(name, False)][i] for i in subset], 50)
         figures["naive"][name] = {
             "p50_s": round(p50, 4),
             "calls": len(subset),
             "capped": outcomes.count("capped"),
             "cap_s": args.naive_cap,
-            "speedup_p50": round(p50 / ours, 2) if ours else None,
+            "ours_p50_s_same_problems": round(ours, 4),
+            "speedup_p50": round(p50 / ours, 1) if ours else None,
+            "speedup_p50_unpruned": round(p50 / ours_np, 1) if ours_np else None,
         }
+        n = figures["naive"][name]
         print(
-            f"naive {name:8s} p50 {p50:.3f}s on {len(subset)} problems (cap {args.naive_cap}s, {outcomes.count('capped')} capped): x{figures['naive'][name]['speedup_p50']} slower"
+            f"naive {name:14s} p50 {p50:.3f}s on {len(subset)} of the problems (cap {args.naive_cap}s, "
+            f"{n['capped']} capped, a capped call counts as the cap): ours x{n['speedup_p50']} faster "
+            f"(x{n['speedup_p50_unpruned']} without pruning)"
         )
     emit("planning", figures)
     return 0
