@@ -88,6 +88,8 @@ def fits(floor_plan: str, task_type: str, p: TaskParams) -> bool:
     scene = load_scene(floor_plan)
     if scene.room not in vocab.ALL_GOALS_VALID.get(task_type, frozenset()):
         return False
+    if p.mrecep_target in vocab.STATIC_RECEPTACLES and p.parent_target in vocab.MOVABLE_RECEPTACLES:
+        p = TaskParams(**{**p.__dict__, "mrecep_target": p.parent_target, "parent_target": p.mrecep_target})
     objects = {c for c in (p.object_target, p.mrecep_target, p.toggle_target, p.object2_target) if c}
     receptacles = {c for c in (p.parent_target,) if c} | set(STATE_RECEPTACLES.get(task_type, ()))
     if task_type == "pick_and_place_in_drawer":
