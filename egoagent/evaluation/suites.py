@@ -1,11 +1,11 @@
 """Evaluation suites and external task lists: deterministic, versioned episode lists built from the simulator.
 
-Suites (files under ``egoagent/data/suites/``, generated once by ``egoagent eval --generate-suites`` and committed):
-``valid_seen`` (ALFRED's 251 validation-seen tasks with their 820 human descriptions, instantiated on ALFRED's
-training floor plans), ``valid_unseen`` (821 generated episodes on ALFRED's unseen validation floor plans 10, 219,
-308 and 424, in ALFRED's task-type mix, with template descriptions), ``new_tasks`` (the paper's 5 new task types,
-20 each, on training floor plans) and ``smoke`` (2 per ALFRED type). ``ablation`` is the first 20 episodes of each
-ALFRED type of ``valid_unseen``.
+Suites (files under ``egoagent/data/suites/``, generated once by ``egoagent suites generate`` and committed):
+``valid_seen`` (those of ALFRED's 251 validation-seen tasks the simulator can place, one episode per human
+description, on ALFRED's training floor plans), ``valid_unseen`` (821 generated episodes on ALFRED's unseen
+validation floor plans 10, 219, 308 and 424, in ALFRED's task-type mix, with template descriptions), ``new_tasks``
+(the paper's 5 new task types, 20 each, on training floor plans) and ``smoke`` (2 per ALFRED type). ``ablation`` is
+the first 20 episodes of each ALFRED type of ``valid_unseen``.
 
 An external task list (``--tasks FILE.jsonl``) holds ALFRED tasks one a line (``task_id``, ``task_type``,
 ``pddl_params``, ``descriptions``, optional ``floor_plan``); each task is placed on its floor plan or on one chosen
