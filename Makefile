@@ -36,6 +36,54 @@ lint: setup
 	$(BIN)/ruff format --check egoagent
 	$(BIN)/mypy egoagent
 
+# ---- benchmarks: readable lines, then one JSON line (also in results/bench/<name>.json) -------------------
+bench-sim: setup
+	$(BIN)/python -m egoagent.bench.sim
+
+bench-planning: setup
+	$(BIN)/python -m egoagent.bench.planning
+
+bench-episodes: setup
+	$(BIN)/python -m egoagent.bench.episodes
+
+bench-eval: setup
+	$(BIN)/python -m egoagent.bench.eval
+
+bench-language: setup
+	$(BIN)/python -m egoagent.bench.language
+
+# ---- evaluation runs (resumable: add ARGS=--resume) ---------------------------------------------------------
+eval-smoke: setup
+	$(EGO) eval --suite smoke --workers 2 --out results/smoke $(ARGS)
+
+eval-seen: setup
+	$(EGO) eval --suite valid_seen --workers 2 --out results/valid_seen $(ARGS)
+
+eval-unseen: setup
+	$(EGO) eval --suite valid_unseen --workers 2 --out results/valid_unseen $(ARGS)
+
+eval-new-tasks: setup
+	$(EGO) eval --suite new_tasks --workers 2 --out results/new_tasks $(ARGS)
+
+# The paper's ablation table on a fixed subset of valid_unseen (20 episodes per task type), one run per preset.
+ablations: setup
+	for p in configs/ablations/*.yaml; do \
+	  n=$$(basename $$p .yaml); \
+	  $(EGO) eval --suite ablation --config $$p --workers 2 --out results/ablations/$$n $(ARGS) || exit 1; \
+	done
+	$(EGO) report results/ablations
+
+# ---- language model ------------------------------------------------------------------------------------------
+train-language: setup
+	$(BIN)/python -m egoagent.language.train
+
+# ---- data: re-derive egoagent/data from the alfworld 0.4.2 wheel (MIT), read without its dependencies ------
+data: setup
+	mkdir -p build/alfworld
+	$(BIN)/pip download --quiet --no-deps alfworld==0.4.2 -d build/alfworld
+	$(BIN)/python -m zipfile -e build/alfworld/alfworld-0.4.2-py3-none-any.whl build/alfworld/x
+	$(BIN)/python scripts/convert_alfred.py build/alfworld/x/alfworld
+
 # Regenerate configs/default.yaml from the pydantic models (a test checks they agree).
 config-defaults: setup
 	$(BIN)/python -c "from egoagent.config import dump_defaults; print(dump_defaults(), end='')" > configs/default.yaml
