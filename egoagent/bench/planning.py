@@ -188,8 +188,11 @@ def _naive_child(q: Any, spec: ProblemSpec, engine: str) -> None:
     if spec.explore is not None:
         d, task, _ = explore_problem(dom, spec)
     dt, pt = write_pddl(d, task.name, task.objects, task.init, task.goal)
-    res, _, _ = solve_with_up(dt, pt, engine, None)
-    q.put((time.perf_counter() - t0, res.status.name))
+    try:
+        res, _, _ = solve_with_up(dt, pt, engine, None)
+        q.put((time.perf_counter() - t0, res.status.name))
+    except Exception as e:  # noqa: BLE001 - reported as an outcome
+        q.put((time.perf_counter() - t0, f"error: {type(e).__name__}"))
 
 
 def naive_time(spec: ProblemSpec, engine: str, cap: float) -> tuple[float, str]:
@@ -267,6 +270,7 @@ def main(argv: list[str] | None = None) -> int:
             "p50_s": round(p50, 4),
             "calls": len(subset),
             "capped": outcomes.count("capped"),
+            "errors": sum(1 for o in outcomes if o.startswith("error") or o == "crashed"),
             "cap_s": args.naive_cap,
             "ours_p50_s_same_problems": round(ours, 4),
             "speedup_p50": round(p50 / ours, 1) if ours else None,

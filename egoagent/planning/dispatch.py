@@ -258,7 +258,7 @@ def solve_with_up(
     factory = up.environment.get_environment().factory
     cls = factory.engine(engine)
     compiled = []
-    for kind in _COMPILATIONS:
+    for kind in (*_COMPILATIONS, CompilationKind.GROUNDING):
         if cls.supports(problem.kind):
             break
         with Compiler(problem_kind=problem.kind, compilation_kind=kind) as comp:
