@@ -233,7 +233,8 @@ def main(argv: list[str] | None = None) -> int:
     walls: dict[tuple[str, bool], list[float]] = {}
     for name in args.planners.split(","):
         for pruned in (True, False):
-            cfg = PlannerConfig(name=name, timeout_s=60 if pruned else args.unpruned_timeout)
+            limit = 60.0 if pruned else args.unpruned_timeout
+            cfg = PlannerConfig(name=name, timeout_s=limit, validate_plans=True, save_pddl_dir=None)
             ws, ratios, statuses = [], [], []
             for spec in problems:
                 call = plan(spec, cfg, prune=pruned)

@@ -37,7 +37,10 @@ def register(app: typer.Typer) -> None:
         load_domain(domain)
         spec = load_problem(problem)
         cfg = PlannerConfig(
-            name=planner, timeout_s=timeout, save_pddl_dir=str(save_pddl) if save_pddl else None
+            name=planner,
+            timeout_s=timeout,
+            validate_plans=True,
+            save_pddl_dir=str(save_pddl) if save_pddl else None,
         )
         call = plan(spec, cfg, domain=domain)
         if as_json:
