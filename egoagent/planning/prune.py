@@ -31,7 +31,7 @@ def prune(domain: Domain, spec: ProblemSpec) -> ProblemSpec:
         by_pred.setdefault(a[0], []).append(a)
     held = {a[1] for a in by_pred.get("holds", [])}
     kinds = {o: t for o, t in spec.objects.items()}
-    keep = {o for o in spec.objects if kinds[o] in ("itemtype",) or o in goal_tokens}
+    keep = {o for o in spec.objects if o in goal_tokens}
     for pred in ("objectType", "receptacleType"):
         keep |= {a[1] for a in by_pred.get(pred, []) if a[2] in goal_tokens}
     keep |= held
@@ -55,6 +55,8 @@ def prune(domain: Domain, spec: ProblemSpec) -> ProblemSpec:
     keep |= {a[1] for a in by_pred.get("atLocation", [])}
     keep |= {a[2] for a in by_pred.get("receptacleAtLocation", []) if a[1] in keep}
     keep |= {a[2] for a in by_pred.get("objectAtLocation", []) if a[1] in keep}
+    for pred in ("objectType", "receptacleType"):  # the item types of what is kept
+        keep |= {a[2] for a in by_pred.get(pred, []) if a[1] in keep}
     objects = {o: t for o, t in spec.objects.items() if o in keep}
     init = {a for a in spec.init if all(x in keep or x not in kinds for x in a[1:])}
     return ProblemSpec(spec.name, objects, init, spec.goal, spec.explore)

@@ -117,3 +117,62 @@ def test_unknown_planner_lists_installed_engines() -> None:
     with pytest.raises(UserError) as e:
         resolve("no-such-planner")
     assert "fast-downward" in str(e.value) and "pyperplan" in str(e.value)
+
+
+def test_pruning_keeps_what_the_goal_needs_and_plans_still_validate() -> None:
+    from egoagent.planning.prune import prune
+
+    d = load_domain(DEFAULT_DOMAIN)
+    goal = alfred_goal("pick_heat_then_place_in_recep", TaskParams("Potato", "CounterTop")).to_pddl()
+    objs = {
+        "loc_0": "location",
+        "loc_1": "location",
+        "loc_2": "location",
+        "potato_1": "obj",
+        "mug_1": "obj",
+        "countertop_1": "receptacle",
+        "microwave_1": "receptacle",
+        "shelf_1": "receptacle",
+        "PotatoType": "itemtype",
+        "MugType": "itemtype",
+        "CounterTopType": "itemtype",
+        "ShelfType": "itemtype",
+        "MicrowaveType": "itemtype",
+    }
+    init = {
+        ("atLocation", "loc_0"),
+        ("objectType", "potato_1", "PotatoType"),
+        ("objectType", "mug_1", "MugType"),
+        ("receptacleType", "countertop_1", "CounterTopType"),
+        ("receptacleType", "shelf_1", "ShelfType"),
+        ("receptacleType", "microwave_1", "MicrowaveType"),
+        ("heater", "microwave_1"),
+        ("heatable", "potato_1"),
+        ("pickupable", "potato_1"),
+        ("pickupable", "mug_1"),
+        ("receptacleAtLocation", "countertop_1", "loc_0"),
+        ("receptacleAtLocation", "microwave_1", "loc_1"),
+        ("receptacleAtLocation", "shelf_1", "loc_2"),
+        ("inReceptacle", "potato_1", "shelf_1"),
+        ("isInReceptacle", "potato_1"),
+        ("objectAtLocation", "potato_1", "loc_2"),
+        ("objectAtLocation", "mug_1", "loc_0"),
+        ("canContain", "countertop_1", "potato_1"),
+    }
+    spec = ProblemSpec("p", objs, init, goal)
+    small = prune(d, spec)
+    assert {"potato_1", "countertop_1", "microwave_1", "shelf_1", "loc_0", "loc_1", "loc_2"} <= set(
+        small.objects
+    )
+    assert "mug_1" not in small.objects and "MugType" not in small.objects
+    assert all("mug_1" not in a for a in small.init)
+    plan = [
+        ("move", "loc_0", "loc_2"),
+        ("pickupObjectFrom", "loc_2", "potato_1", "shelf_1"),
+        ("move", "loc_2", "loc_1"),
+        ("heatObject", "loc_1", "potato_1", "microwave_1"),
+        ("move", "loc_1", "loc_0"),
+        ("putObject", "loc_0", "potato_1", "countertop_1"),
+    ]
+    assert validate_plan(d, small.objects, small.init, goal, plan)[0]
+    assert validate_plan(d, objs, init, goal, plan)[0]
