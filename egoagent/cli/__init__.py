@@ -50,7 +50,7 @@ for _name in COMMAND_MODULES:
 def main(argv: list[str] | None = None) -> int:
     """Entry point: bad input is one line on stderr and exit code 2, never a traceback."""
     try:
-        app(args=argv, standalone_mode=False)
+        rv = app(args=argv, standalone_mode=False)  # without standalone mode, typer.Exit comes back as a code
     except UserError as e:
         typer.echo(f"error: {e}", err=True)
         return 2
@@ -65,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
     except _ClickException as e:  # usage errors (unknown option, missing argument)
         e.show()
         return 2
-    return 0
+    return rv if isinstance(rv, int) else 0
 
 
 if __name__ == "__main__":

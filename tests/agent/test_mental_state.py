@@ -1,0 +1,91 @@
+"""Mental state updates from perception and the problem written from it (relevance pruning, key locations)."""
+
+from __future__ import annotations
+
+from egoagent.agent.mental_state import MentalState
+from egoagent.agent.problem import build_problem
+from egoagent.goals import TaskParams, alfred_goal
+from egoagent.planning.api import ExploreSpec
+from egoagent.sim import vocab
+from egoagent.sim.api import Observation, ObjectState, ObjectView, Pose
+
+
+def view(oid: str, cls: str, parent: str | None = None, dist: float = 1.0, **state: bool) -> ObjectView:
+    return ObjectView(
+        object_id=oid,
+        object_type=cls,
+        distance=dist,
+        bbox=(10, 10, 20, 20),
+        state=ObjectState(**state),
+        parent_id=parent,
+        is_receptacle=cls in vocab.STATIC_RECEPTACLES,
+        properties=vocab.properties(cls),
+    )
+
+
+P0 = Pose(0.0, 0.0, 0, 30)
+P1 = Pose(0.5, 0.0, 90, 0)
+
+
+def kitchen() -> MentalState:
+    ms = MentalState()
+    ms.update(
+        Observation(
+            pose=P0,
+            held_object=None,
+            objects=(
+                view("Apple|1", "Apple", "CounterTop|1"),
+                view("CounterTop|1", "CounterTop"),
+                view("Fridge|1", "Fridge", is_open=False),
+                view("Statue|1", "Statue", "CounterTop|1"),
+            ),
+            navigable=((0.0, 0.25), (0.5, 0.0), (0.25, 0.0)),
+        )
+    )
+    return ms
+
+
+def test_objects_get_stable_names_and_poses() -> None:
+    ms = kitchen()
+    assert ms.objects["Apple|1"].name == "apple_1" and ms.objects["Apple|1"].parent == "CounterTop|1"
+    assert not ms.objects["Fridge|1"].inspected and ms.objects["CounterTop|1"].inspected
+    ms.update(Observation(pose=P1, held_object=None, objects=(view("Apple|2", "Apple", "CounterTop|1", dist=0.5),)))
+    assert ms.objects["Apple|2"].name == "apple_2"
+
+
+def test_an_object_missing_from_where_it_was_seen_loses_its_pose() -> None:
+    ms = kitchen()
+    ms.update(Observation(pose=P0, held_object=None, objects=(view("CounterTop|1", "CounterTop"),)))
+    assert ms.objects["Apple|1"].pose is None and ms.objects["CounterTop|1"].pose is not None
+
+
+def test_held_object_and_belief_of_goal() -> None:
+    ms = kitchen()
+    g = alfred_goal("pick_and_place_simple", TaskParams("Apple", "CounterTop"))
+    assert ms.believes(g)
+    ms.update(Observation(pose=P0, held_object="Apple|1", objects=(view("CounterTop|1", "CounterTop"),)))
+    assert ms.held == "Apple|1" and not ms.believes(g)
+
+
+def test_problem_keeps_only_what_the_goal_needs() -> None:
+    ms = kitchen()
+    g = alfred_goal("pick_cool_then_place_in_recep", TaskParams("Apple", "CounterTop"))
+    bp = build_problem(ms, g, "p")
+    names = set(bp.spec.objects)
+    assert {"apple_1", "countertop_1", "fridge_1", "AppleType", "CounterTopType"} <= names
+    assert "statue_1" not in names  # irrelevant to the goal
+    init = bp.spec.init
+    assert ("inReceptacle", "apple_1", "countertop_1") in init
+    assert ("cooler", "fridge_1") in init and ("openable", "fridge_1") in init
+    assert ("canContain", "fridge_1", "apple_1") in init and ("coolable", "apple_1") in init
+    assert sum(1 for a in init if a[0] == "atLocation") == 1
+    assert bp.spec.goal == g.to_pddl()
+
+
+def test_explore_problem_marks_anchors_unvisited() -> None:
+    ms = kitchen()
+    g = alfred_goal("pick_heat_then_place_in_recep", TaskParams("Potato", "CounterTop"))
+    spec = ExploreSpec(anchors=("c_2_0", "fridge_1"), actions={"move": "?to", "openObject": "?r"})
+    bp = build_problem(ms, g, "e", anchors_cells=[(2, 0)], anchor_receptacles=[ms.objects["Fridge|1"]], explore=spec)
+    assert bp.spec.objects["c_2_0"] == "location" and bp.cells["c_2_0"] == (2, 0)
+    assert ("unvisited", "c_2_0") in bp.spec.init and ("unvisited", "fridge_1") in bp.spec.init
