@@ -95,6 +95,11 @@ class HouseholdEnv:
             self._goal_cache = (key, self.goal.evaluate(self.candidates(), self.truth))
         return self._goal_cache[1]
 
+    def hidden_classes(self) -> set[str]:
+        """Classes with an instance inside a closed receptacle now (for diagnosing "object not found")."""
+        w = self._require()
+        return {t.cls for t in w.things.values() if t.kind == "object" and w.enclosed(t.id)}
+
     def candidates(self) -> dict[str, list[str]]:
         out: dict[str, list[str]] = {}
         for t in self._require().things.values():
