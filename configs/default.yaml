@@ -24,12 +24,20 @@ agent:
   - heatObject
   - coolObject
   - cleanObject
+  look_around_at_start: true
+  scan_horizons:
+  - 30
+  - 0
+  frontier_spacing_m: 1.0
   max_anchors: 3
   max_iterations: 200
   episode_timeout_s: 300.0
 language:
   min_confidence: 0.5
+  top_k: 3
+  threads: 1
 eval:
   workers: 1
   out_dir: results
-
+  gt_goal: false
+  timeout_grace_s: 30.0
