@@ -30,7 +30,7 @@ from egoagent.errors import UserError
 from egoagent.evaluation.episodes import EpisodeSpec
 from egoagent.evaluation.store import RunDir, config_hash, git_commit
 from egoagent.goals import alfred_goal
-from egoagent.sim.api import TaskSpec
+from egoagent.sim.api import TaskSpec, TaskSpecParams
 
 EpisodeFn = Callable[..., dict[str, Any]]  # (task, config, *, goal_text=None) -> trace
 MakeTask = Callable[[EpisodeSpec], TaskSpec]
@@ -244,6 +244,22 @@ def run_one(spec: EpisodeSpec, state: _Worker) -> dict[str, Any]:
     return record
 
 
+def _preflight() -> str | None:
+    """Load the language module in a worker (it stays loaded there); the error text if it cannot be loaded."""
+    assert _STATE is not None, "worker not initialised"
+    if _STATE.config.eval.gt_goal:
+        return None
+    probe = EpisodeSpec(
+        episode_id="preflight", task_id="preflight", task_type="pick_and_place_simple", floor_plan="FloorPlan1",
+        seed=0, params=TaskSpecParams(object_target="Apple", parent_target="CounterTop"), description="put an apple on the counter",
+    )  # fmt: skip
+    try:
+        resolve_goal(probe, _STATE)
+    except Exception as e:  # noqa: BLE001 - reported to the parent, which stops the run
+        return f"{type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}"
+    return None
+
+
 def _work(spec: EpisodeSpec) -> dict[str, Any]:
     assert _STATE is not None, "worker not initialised"
     return run_one(spec, _STATE)
@@ -336,6 +352,12 @@ def run_batch(
         broken = False
         pool = ProcessPoolExecutor(n_workers, mp_context=ctx, initializer=_init_worker, initargs=(state,))
         try:
+            problem = pool.submit(_preflight).result()
+            if problem:  # every episode would fail the same way: stop before recording any of them
+                raise UserError(
+                    f"the language module cannot be loaded ({problem})",
+                    "fix it, or give the agent ground-truth goals with --gt-goal",
+                )
             for spec in todo:
                 by_future[pool.submit(_work, spec)] = spec
             pending = set(by_future)

@@ -155,3 +155,20 @@ def test_worker_that_dies_is_replaced_and_its_episode_recorded(tmp_path: Path) -
     dead = next(r for r in res.records if r["seed"] == 2)
     assert dead["failure_mode"] == "error" and "died" in dead["error"]
     assert sum(r["success"] for r in res.records) == 1  # seed 4 (seeds 1 and 3 fail)
+
+
+def test_language_module_that_cannot_load_stops_the_run_before_any_record(tmp_path: Path) -> None:
+    class Broken:
+        def parse(self, text: str) -> None:
+            raise RuntimeError("size mismatch in the checkpoint")
+
+    with pytest.raises(UserError, match="language module cannot be loaded.*size mismatch"):
+        run_batch(
+            episodes(3),
+            Config(),
+            tmp_path / "b",
+            episode_fn=fake_episode,
+            make_task=fake_task,
+            parser=Broken(),
+        )
+    assert not (tmp_path / "b" / "records").exists()
