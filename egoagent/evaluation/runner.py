@@ -325,6 +325,7 @@ def run_batch(
     if len(set(ids)) != len(ids):
         raise UserError("the episode list names an episode twice", "give each episode a distinct id")
     run = RunDir(out_dir)
+    fresh = not run.exists()
     run.start(manifest_for(name, source, config, episodes), episodes, resume)
     if (
         episode_fn is None
@@ -354,6 +355,8 @@ def run_batch(
         try:
             problem = pool.submit(_preflight).result()
             if problem:  # every episode would fail the same way: stop before recording any of them
+                if fresh:
+                    run.discard()
                 raise UserError(
                     f"the language module cannot be loaded ({problem})",
                     "fix it, or give the agent ground-truth goals with --gt-goal",

@@ -9,6 +9,7 @@ done, and a resumed run counts every episode exactly once.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -99,6 +100,14 @@ class RunDir:
         self.path.mkdir(parents=True, exist_ok=True)
         write_jsonl(self.path / "episodes.jsonl", episodes)
         write_json_atomic(self.manifest_path, manifest)
+
+    def discard(self) -> None:
+        """Undo :meth:`start` of a run that recorded nothing (its own two files, then the folders if empty)."""
+        for name in ("run.json", "episodes.jsonl"):
+            (self.path / name).unlink(missing_ok=True)
+        for folder in (self.path / "running", self.path):
+            with contextlib.suppress(OSError):
+                folder.rmdir()
 
     def done_ids(self) -> set[str]:
         """Ids of the episodes whose record is on disk."""

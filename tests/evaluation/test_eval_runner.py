@@ -171,4 +171,6 @@ def test_language_module_that_cannot_load_stops_the_run_before_any_record(tmp_pa
             make_task=fake_task,
             parser=Broken(),
         )
-    assert not (tmp_path / "b" / "records").exists()
+    assert not (
+        tmp_path / "b"
+    ).exists()  # nothing left behind: the same command works once the module is fixed
