@@ -211,41 +211,21 @@ class FastDownwardText(_TextEngine):
         deadline = time.perf_counter() + (timeout if timeout is not None else 1e9)
         work, dom, prob = self._files(problem)
         sas = work / "output.sas"
-        t0 = time.perf_counter()
-        code, tlog = python_worker("translate", [str(dom), str(prob), "--sas-file", str(sas)], work, deadline)
-        t1 = time.perf_counter()
-        metrics = {"translate_wall": f"{t1 - t0:.6f}"}
-        m = _DONE.search(tlog)
-        if m:
-            metrics["translate_time"] = m.group(1)
-        m = _OPS.search(tlog)
-        if m:
-            metrics["operators"] = m.group(1)
-        if code is None:
-            return self._result(Status.TIMEOUT, problem, None, metrics, tlog)
-        if code != 0:
-            status = Status.UNSOLVABLE_PROVEN if code == 10 else Status.INTERNAL_ERROR
-            return self._result(status, problem, None, metrics, tlog)
         plan_file = work / "sas_plan"
         search = str(self.options.get("search", LAMA_FIRST))
-        with open(sas) as stdin:
-            code, slog = _run(
-                [str(fd_search_binary()), "--search", search, "--internal-plan-file", str(plan_file)],
-                deadline,
-                stdin=stdin,
-            )
-        t2 = time.perf_counter()
-        metrics["search_wall"] = f"{t2 - t1:.6f}"
-        m = _TOTAL.search(slog)
-        if m:
-            metrics["search_time"] = m.group(1)
-        log = tlog + slog
-        if code is None:
+        t0 = time.perf_counter()
+        code, log = self._run_fd(dom, prob, sas, plan_file, search, work, deadline)
+        metrics = {"planner_wall": f"{time.perf_counter() - t0:.6f}"}
+        for key, rx in (("translate_time", _DONE), ("search_time", _TOTAL), ("operators", _OPS)):
+            m = rx.search(log)
+            if m:
+                metrics[key] = m.group(1)
+        if code is None or code in (21, 23):
             return self._result(Status.TIMEOUT, problem, None, metrics, log)
+        if code == 10:
+            return self._result(Status.UNSOLVABLE_PROVEN, problem, None, metrics, log)
         if code in (11, 12):
             return self._result(Status.UNSOLVABLE_INCOMPLETELY, problem, None, metrics, log)
-        if code == 23:
-            return self._result(Status.TIMEOUT, problem, None, metrics, log)
         if code != 0 or not plan_file.exists():
             return self._result(Status.INTERNAL_ERROR, problem, None, metrics, log)
         steps = []
@@ -254,6 +234,38 @@ class FastDownwardText(_TextEngine):
             if mm:
                 steps.append(tuple(mm.group(1).split()))
         return self._result(Status.SOLVED_SATISFICING, problem, steps, metrics, log)
+
+    @staticmethod
+    def _run_fd(
+        dom: Path, prob: Path, sas: Path, plan_file: Path, search: str, work: Path, deadline: float
+    ) -> tuple[int | None, str]:
+        """Translator and search in one fork-server worker; two fresh processes if the server is off or fails."""
+        binary = str(fd_search_binary())
+        if os.environ.get("EGOAGENT_NO_FORKSERVER") != "1":
+            log = work / "fd.log"
+            args = [str(dom), str(prob), str(sas), str(plan_file), search, binary]
+            try:
+                code = forkserver.SERVER.run("fd", args, str(log), deadline)
+                return code, log.read_text() if log.exists() else ""
+            except (OSError, RuntimeError, ValueError):
+                forkserver.SERVER.close()
+        translate = [
+            sys.executable,
+            "-m",
+            "fast_downward.translate",
+            str(dom),
+            str(prob),
+            "--sas-file",
+            str(sas),
+        ]
+        code, tlog = _run(translate, deadline)
+        if code != 0:
+            return code, tlog
+        with open(sas) as stdin:
+            code, slog = _run(
+                [binary, "--search", search, "--internal-plan-file", str(plan_file)], deadline, stdin=stdin
+            )
+        return code, tlog + slog
 
 
 class PyperplanText(_TextEngine):

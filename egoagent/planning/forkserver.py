@@ -22,6 +22,15 @@ from typing import Any
 
 
 def _work(kind: str, args: list[str]) -> int:
+    if kind == "fd":  # translate, then become the search binary (one worker for the whole planner call)
+        domain, problem, sas, plan_file, search, binary = args
+        code = _work("translate", [domain, problem, "--sas-file", sas])
+        if code != 0:
+            return code
+        sys.stdout.flush()
+        fd = os.open(sas, os.O_RDONLY)
+        os.dup2(fd, 0)
+        os.execv(binary, [binary, "--search", search, "--internal-plan-file", plan_file])
     if kind == "translate":
         from fast_downward.translate import pddl_parser
         from fast_downward.translate.main import main
