@@ -8,13 +8,19 @@ from pydantic import BaseModel, ConfigDict, Field
 class AgentConfig(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    init_observation_steps: int = Field(0, ge=0, description="random exploration steps before planning (paper: 500)")
-    object_preference: bool = Field(True, description="rank unvisited anchors by objects of interest seen near them")
+    init_observation_steps: int = Field(
+        0, ge=0, description="random exploration steps before planning (paper: 500)"
+    )
+    object_preference: bool = Field(
+        True, description="rank unvisited anchors by objects of interest seen near them"
+    )
     fault_recovery: bool = Field(True, description="replan after a failed action instead of giving up")
     irreversible_after_goal_plan: bool = Field(
         True, description="slice/heat/cool/clean only inside a plan projected to reach the goal"
     )
-    symbolic_planning: bool = Field(True, description="false: blind breadth-first search instead of the planner")
+    symbolic_planning: bool = Field(
+        True, description="false: blind breadth-first search instead of the planner"
+    )
     anchor_types: list[str] = Field(default_factory=lambda: ["location", "receptacle"])
     exploration_actions: dict[str, str] = Field(
         default_factory=lambda: {"move": "?to", "openObject": "?r"},
@@ -25,9 +31,12 @@ class AgentConfig(BaseModel):
     )
     look_around_at_start: bool = Field(True, description="turn full circle before the first plan")
     scan_horizons: list[int] = Field(
-        default_factory=lambda: [30, 0], description="camera horizons of the look-around at a new frontier cell"
+        default_factory=lambda: [30, 0],
+        description="camera horizons of the look-around at a new frontier cell",
     )
-    frontier_spacing_m: float = Field(1.0, gt=0, description="a frontier cell is this far from every visited cell")
+    frontier_spacing_m: float = Field(
+        1.0, gt=0, description="a frontier cell is this far from every visited cell"
+    )
     max_anchors: int = Field(3, ge=1, description="unvisited anchors offered to one exploration problem")
     max_iterations: int = Field(200, ge=1, description="planning iterations before the agent gives up")
     episode_timeout_s: float = Field(300.0, gt=0, description="wall-clock cut-off for one episode")

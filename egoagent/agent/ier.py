@@ -29,6 +29,7 @@ Planner = Callable[[ProblemSpec, str], PlanningCall]  # (problem, mode) -> recor
 Listener = Callable[[str, dict[str, Any]], None]
 
 NEAR_CELLS = 6  # 1.5 m in grid cells: "near" a frontier cell for object preference
+REPEAT_LIMIT = 3  # the same goal plan made this often without success ends the episode
 SCAN_COST = 8  # primitive steps of a look-around on arriving at a frontier cell
 
 
@@ -57,6 +58,8 @@ class EgocentricAgent:
         self.scan = ScanPolicy(horizons=tuple(config.agent.scan_horizons))
         self.out = Outcome()
         self.given_up: set[str] = set()  # anchors (cell names / receptacle ids) that could not be explored
+        self.distrust: set[Atom] = set()  # facts dropped after a skill ran without its effect
+        self.plans_seen: dict[tuple[Atom, ...], int] = {}
         self.rng = random.Random(0)
         self.started = 0.0
 
@@ -80,9 +83,16 @@ class EgocentricAgent:
         while not self.out.success and not self.out.reason:
             if self._limits_reached():
                 break
-            bp = build_problem(self.ms, goal, f"solve{len(self.out.iterations)}")
+            bp = build_problem(self.ms, goal, f"solve{len(self.out.iterations)}", distrust=self.distrust)
             call = self._plan(bp, "solve")
             if call.status == "solved":
+                key = tuple(call.plan)
+                self.plans_seen[key] = self.plans_seen.get(key, 0) + 1
+                if self.plans_seen[key] > REPEAT_LIMIT:
+                    self._fail(
+                        f"the same plan was made {REPEAT_LIMIT} times without reaching the goal", "other"
+                    )
+                    break
                 done = self._execute(call, bp, explore=False)
                 if done and self.ms.believes(goal):
                     self.out.success = True
@@ -110,6 +120,7 @@ class EgocentricAgent:
             anchors_cells=cells,
             anchor_receptacles=recs,
             explore=spec,
+            distrust=self.distrust,
         )
         call = self._plan(bp, "explore")
         if call.status != "solved":
@@ -156,12 +167,42 @@ class EgocentricAgent:
                     if not self._act(action, step):
                         return False
             except SkillError as e:
-                self.out.steps.append({"plan_step": " ".join(step), "action": None, "success": False, "error": str(e)})
-                self.listen("skill_error", {"step": " ".join(step), "error": str(e)})
+                self._skill_failed(step, str(e))
+                return False
+            missed = self._missed_effect(step, bp)
+            if missed:
+                self._skill_failed(step, missed)
                 return False
             if self._limits_reached():
                 return False
         return True
+
+    def _skill_failed(self, step: Atom, error: str) -> None:
+        self.out.steps.append({"plan_step": " ".join(step), "action": None, "success": False, "error": error})
+        self.listen("skill_error", {"step": " ".join(step), "error": error})
+
+    def _missed_effect(self, step: Atom, bp: BuiltProblem) -> str | None:
+        """After a state-changing skill, check its main effect in what the agent now perceives.
+
+        An appliance that ran without effect (a sink whose faucet does not wet it, say) is distrusted from then on,
+        so the next plan uses another one."""
+        name = step[0].lower()
+        flag = {
+            "heatobject": ("is_hot", "heater"),
+            "coolobject": ("is_cool", "cooler"),
+            "cleanobject": ("is_clean", "cleaner"),
+            "sliceobject": ("is_sliced", None),
+            "toggleon": ("is_toggled", None),
+        }.get(name)
+        if flag is None:
+            return None
+        obj = bp.objects.get(step[2])
+        belief = self.ms.objects.get(obj.object_id) if obj else None
+        if belief is None or getattr(belief.state, flag[0]):
+            return None
+        if flag[1] is not None and len(step) > 3:
+            self.distrust.add((flag[1], step[3]))
+        return f"{' '.join(step)} ran but {step[2]} is not {flag[0].removeprefix('is_')}"
 
     def _act(self, action: Action, step: Atom | None) -> bool:
         t = time.perf_counter()
@@ -230,7 +271,9 @@ class EgocentricAgent:
         def cells_at(spacing: float) -> list[Cell]:
             if not use_cells:
                 return []
-            return [c for c in self.ms.graph.frontier(spacing) if c in dist and cell_name(c) not in self.given_up]
+            return [
+                c for c in self.ms.graph.frontier(spacing) if c in dist and cell_name(c) not in self.given_up
+            ]
 
         def cell_cost(c: Cell) -> float:
             cost = dist[c] + SCAN_COST
@@ -245,7 +288,8 @@ class EgocentricAgent:
 
         promising = [b for b in closed if b.cls in holders or not missing]
         tiers: list[list[tuple[float, Any]]] = [
-            [(cell_cost(c), c) for c in cells_at(a.frontier_spacing_m)] + [(rec_cost(b), b) for b in promising],
+            [(cell_cost(c), c) for c in cells_at(a.frontier_spacing_m)]
+            + [(rec_cost(b), b) for b in promising],
             [(cell_cost(c), c) for c in cells_at(a.frontier_spacing_m / 2)],
             [(cell_cost(c), c) for c in cells_at(0.25)],
             [(rec_cost(b), b) for b in closed if b not in promising],
@@ -269,7 +313,10 @@ class EgocentricAgent:
         a = self.cfg.agent
         obs = self.out.last_obs
         if obs is not None and obs.done:
-            self._fail(f"simulator limit reached after {obs.step} steps, {obs.failures} failures", "step_or_failure_limit")
+            self._fail(
+                f"simulator limit reached after {obs.step} steps, {obs.failures} failures",
+                "step_or_failure_limit",
+            )
         elif len(self.out.iterations) >= a.max_iterations:
             self._fail(f"{a.max_iterations} planning iterations without reaching the goal", "other")
         elif time.perf_counter() - self.started > a.episode_timeout_s:

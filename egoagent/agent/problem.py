@@ -70,7 +70,10 @@ def build_problem(
     anchors_cells: list[Cell] | None = None,
     anchor_receptacles: list[Belief] | None = None,
     explore: ExploreSpec | None = None,
+    distrust: set[Atom] | None = None,
 ) -> BuiltProblem:
+    """The planning problem of the mental state; ``distrust`` lists facts the agent no longer relies on (an
+    appliance whose skill ran but did not take effect)."""
     need = relevant_classes(goal)
     chosen: dict[str, Belief] = {}
     for b in ms.objects.values():
@@ -100,7 +103,9 @@ def build_problem(
         for b in options[:PUT_DOWN_CHOICES]:
             chosen[b.object_id] = b
 
-    bp = BuiltProblem(spec=ProblemSpec(name=name, objects={}, init=set(), goal=goal.to_pddl(), explore=explore))
+    bp = BuiltProblem(
+        spec=ProblemSpec(name=name, objects={}, init=set(), goal=goal.to_pddl(), explore=explore)
+    )
     objs, init = bp.spec.objects, bp.spec.init
     here = PoseKey.of(ms.pose)
     here_name = pose_name(here)
@@ -135,6 +140,8 @@ def build_problem(
         objs[loc] = "location"
     if explore is not None:
         init.update(("unvisited", a) for a in explore.anchors)
+    if distrust:
+        init.difference_update(distrust)
     return bp
 
 

@@ -80,7 +80,8 @@ def expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> I
         yield Action("PickupObject", o)
     elif name == "cleanobject":
         o, sink = target(1), target(2)
-        faucet = next((i for i in ms.visible_now if ms.objects[i].cls == "Faucet"), None)
+        faucets = sorted(i for i in ms.visible_now if ms.objects[i].cls == "Faucet")
+        faucet = next((i for i in faucets if ms.objects[i].parent == sink), faucets[0] if faucets else None)
         if faucet is None:
             raise SkillError("no faucet in view at the sink")
         yield Action("PutObject", sink)

@@ -61,7 +61,9 @@ class SpatialGraph:
     blocked: set[tuple[Cell, Cell]] = field(default_factory=set)  # moves that failed
     seen_from: dict[PoseKey, set[str]] = field(default_factory=dict)
 
-    def observe(self, pose: Pose, navigable: Iterable[tuple[float, float]], object_ids: Iterable[str]) -> None:
+    def observe(
+        self, pose: Pose, navigable: Iterable[tuple[float, float]], object_ids: Iterable[str]
+    ) -> None:
         here = pose_cell(pose)
         self.free.add(here)
         self.visited.add(here)

@@ -28,7 +28,9 @@ def validation_errors(trace: dict[str, Any]) -> list[str]:
     import jsonschema
 
     v = jsonschema.Draft202012Validator(schema())
-    return [f"{'/'.join(str(p) for p in e.absolute_path) or '(top)'}: {e.message}" for e in v.iter_errors(trace)]
+    return [
+        f"{'/'.join(str(p) for p in e.absolute_path) or '(top)'}: {e.message}" for e in v.iter_errors(trace)
+    ]
 
 
 def write_trace(trace: dict[str, Any], path: str | Path) -> Path:

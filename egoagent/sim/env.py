@@ -181,7 +181,8 @@ class HouseholdEnv:
                     state=ObjectState(
                         t.is_open, t.is_toggled, t.is_hot, t.is_cool, t.is_clean, t.is_dirty, t.is_sliced
                     ),
-                    parent_id=t.parent if t.kind == "object" else None,
+                    # objects: their container; fixtures (faucets, lamps): the receptacle they stand at
+                    parent_id=t.parent if t.kind == "object" else t.host,
                     is_receptacle=t.kind == "receptacle",
                     properties=props,
                 )
