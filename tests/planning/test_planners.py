@@ -77,3 +77,12 @@ def test_cli_unknown_planner_exits_2(tmp_path, capsys) -> None:
     assert "unknown planner" in err and "pyperplan" in err
     assert main(["plan", str(DEFAULT_DOMAIN), str(problem), "--planner", "fast-downward"]) == 0
     assert "(move loc_0 loc_1)" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_other_up_engines_go_through_ups_own_path() -> None:
+    spec, expected = skill_problem("putObject")
+    for name in ("fast-downward-opt", "up:fast-downward"):
+        call = plan(spec, PlannerConfig(name=name))
+        assert call.status == "solved", call.reason
+        assert call.plan == expected and call.validated
