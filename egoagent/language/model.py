@@ -42,7 +42,15 @@ CUES: dict[str, str] = {
 STATE_WORDS = {k: re.compile(CUES[k]) for k in ("heat", "cool", "clean")}
 _CUE_RE = {k: re.compile(v) for k, v in CUES.items()}
 N_CUES = len(CUES) + 4
-N_MENTION = 6 + 4
+N_MENTION = 6 + 4 + 6
+N_SUMMARY = 7
+_DEST = {"in", "into", "inside", "on", "onto", "to", "at", "within", "of", "top"}
+_SOURCE = {"from", "off", "out"}
+_TOOL = {"with", "using", "under", "by", "beneath", "near", "underneath", "below", "light"}
+_STATE_VERB = re.compile(CUES["heat"] + "|" + CUES["cool"] + "|" + CUES["clean"])
+_PLACE_VERB = re.compile(
+    r"\b(put|place|set|move|leave|drop|bring|take|carry|deposit|stick|lay|store|return|throw|toss)\b"
+)
 
 
 def model_dir() -> Path:
@@ -116,12 +124,30 @@ def cue_features(text: str, mentions: Sequence[Mention]) -> np.ndarray:
     )
 
 
-def mention_features(mentions: Sequence[Mention]) -> np.ndarray:
-    """Per name: what its class can be (pickable, receptacle, movable, lamp, appliance), plural, and its position."""
+def mention_features(text: str, mentions: Sequence[Mention]) -> np.ndarray:
+    """Per name: what its class can be (pickable, receptacle, movable, lamp, appliance), plural, its position, the
+    word before it and the verb that last came before it (a state change or a placing)."""
     n = len(mentions)
     rows = []
+    low = text.lower()
     for i, m in enumerate(mentions):
         c = m.cls
+        before = low[: m.start].split()
+        prev = before[-1] if before else ""
+        prev2 = before[-2] if len(before) > 1 else ""
+        prev = prev2 if prev in ("the", "a", "an", "some", "your", "one") else prev
+        last_state = max((x.end() for x in _STATE_VERB.finditer(low, 0, m.start)), default=-1)
+        last_place = max((x.end() for x in _PLACE_VERB.finditer(low, 0, m.start)), default=-1)
+        after = low[m.end :].split()
+        nxt = after[0] if after else ""
+        extra = [
+            float(prev in _DEST),
+            float(prev in _SOURCE),
+            float(prev in _TOOL),
+            float(last_state > last_place),
+            float(last_place > last_state),
+            float(nxt in ("and", "then", "to", "before", "after") or nxt.startswith(",")),
+        ]
         rows.append(
             [
                 float(c in PICKUPABLE),
@@ -134,6 +160,7 @@ def mention_features(mentions: Sequence[Mention]) -> np.ndarray:
                 float(i == 0),
                 float(i == n - 1),
                 sum(1 for x in mentions[:i] if x.cls == c) / 2,
+                *extra,
             ]
         )
     return np.array(rows, dtype=np.float32).reshape(n, N_MENTION)
@@ -145,7 +172,10 @@ class Heads(nn.Module):
     def __init__(self, n_types: int, n_roles: int, hidden: int = 256) -> None:
         super().__init__()
         self.task = nn.Sequential(
-            nn.Linear(DIM + N_CUES, hidden), nn.ReLU(), nn.Dropout(0.1), nn.Linear(hidden, n_types)
+            nn.Linear(DIM + N_CUES + N_SUMMARY, hidden),
+            nn.ReLU(),
+            nn.Dropout(0.1),
+            nn.Linear(hidden, n_types),
         )
         self.sliced = nn.Sequential(nn.Linear(DIM + N_CUES, 64), nn.ReLU(), nn.Linear(64, 1))
         self.role = nn.Sequential(
@@ -165,9 +195,13 @@ class Featurized:
 
 
 def featurize(
-    encoder: Encoder, texts: Sequence[str], mentions: Sequence[Sequence[Mention]]
+    encoder: Encoder,
+    texts: Sequence[str],
+    mentions: Sequence[Sequence[Mention]],
+    encoded: tuple[np.ndarray, list[np.ndarray]] | None = None,
 ) -> list[Featurized]:
-    sent, per = encoder.features(texts, mentions)
+    """Head inputs of each text; ``encoded`` reuses encoder outputs computed before."""
+    sent, per = encoded if encoded is not None else encoder.features(texts, mentions)
     out = []
     for i, text in enumerate(texts):
         cues = cue_features(text, mentions[i])
@@ -179,7 +213,7 @@ def featurize(
                     per[i],
                     np.repeat(sent[i][None], n, 0),
                     np.repeat(cues[None], n, 0),
-                    mention_features(mentions[i]),
+                    mention_features(text, mentions[i]),
                 ],
                 1,
             )
@@ -188,3 +222,27 @@ def featurize(
         )
         out.append(Featurized(s, m.astype(np.float32)))
     return out
+
+
+def role_summary(mentions: Sequence[Mention], p_role: np.ndarray) -> np.ndarray:
+    """What the role head says about a sentence, for the task head: is the microwave, fridge or sink only passed
+    through (an appliance used on the way), is a movable receptacle carrying something, how many objects, a lamp."""
+
+    def most(classes: set[str], role: int) -> float:
+        vals = [float(p_role[i, role]) for i, m in enumerate(mentions) if m.cls in classes]
+        return max(vals, default=0.0)
+
+    other, obj, mrecep, toggle = 0, 1, 4, 5
+    n_obj = float(p_role[:, obj].sum()) if len(mentions) else 0.0
+    return np.array(
+        [
+            most({"Microwave", "StoveBurner"}, other),
+            most({"Fridge"}, other),
+            most({"SinkBasin", "BathtubBasin"}, other),
+            most(set(MOVABLE_RECEPTACLES), mrecep),
+            min(n_obj, 3.0) / 2,
+            most(set(LAMPS), toggle),
+            most({"Knife", "ButterKnife"}, other),
+        ],
+        dtype=np.float32,
+    )

@@ -20,10 +20,10 @@ import torch
 from egoagent.errors import UserError
 from egoagent.goals import Goal, TaskParams, alfred_goal
 from egoagent.language.config import LanguageConfig
+from egoagent.language.context import best_reading
 from egoagent.language.generate import PARSED_TYPES, ROLES
-from egoagent.language.model import STATE_WORDS, Encoder, Heads, featurize
+from egoagent.language.model import STATE_WORDS, Encoder, Heads, featurize, role_summary
 from egoagent.language.vocab import (
-    AMBIGUOUS,
     LAMPS,
     MOVABLE_RECEPTACLES,
     PICKUPABLE,
@@ -58,7 +58,9 @@ _COMBINED = {
     "pick_clean_and_cool_then_place_in_recep": ("clean", "cool"),
     "pick_heat_and_cool_then_place_in_recep": ("heat", "cool"),
 }
-_AMBIGUITY_SHARE = 0.25  # how much of a reading's confidence an ambiguous name's other classes get
+_CONTEXT_MARGIN = (
+    1.5  # the rooms must favour another reading of an ambiguous name this much to overrule its usual one
+)
 
 
 @dataclass(frozen=True)
@@ -145,9 +147,10 @@ class Parser:
         with torch.no_grad():
             for t, ms, f in zip(texts, mentions, feats, strict=True):
                 xs = torch.tensor(f.sent[None])
-                p_type = torch.softmax(self.heads.task(xs), -1)[0].numpy()
-                p_sliced = float(torch.sigmoid(self.heads.sliced(xs))[0, 0])
                 p_role = torch.softmax(self.heads.role(torch.tensor(f.mentions)), -1).numpy()
+                xt = torch.cat([xs, torch.tensor(role_summary(ms, p_role)[None])], 1)
+                p_type = torch.softmax(self.heads.task(xt), -1)[0].numpy()
+                p_sliced = float(torch.sigmoid(self.heads.sliced(xs))[0, 0])
                 out.append(self._decide(t, ms, p_type, p_sliced, p_role))
         return out
 
@@ -165,7 +168,16 @@ class Parser:
             if assigned is None:
                 continue
             picks, score = assigned
-            vals = {_ROLE_PARAM[r]: ms[i].cls if i >= 0 else "DeskLamp" for r, i in picks.items()}
+            vals: dict[str, str] = {}
+            alts: dict[str, list[tuple[str, float]]] = {}
+            named = [m.cls for m in ms]
+            for r, i in picks.items():
+                cands = [c for c in (ms[i].classes if i >= 0 else ("DeskLamp", "FloorLamp")) if c in _FITS[r]]
+                ranked = best_reading(cands, [c for j, c in enumerate(named) if j != i])
+                default = next(p for c, p in ranked if c == cands[0])
+                choice = ranked[0][0] if ranked[0][1] >= _CONTEXT_MARGIN * default else cands[0]
+                vals[_ROLE_PARAM[r]] = choice
+                alts[r] = [(c, p) for c, p in ranked if c != choice]
             obj = vals.get("object_target")
             sliced = task != "look_at_obj_in_light" and obj in SLICEABLE and p_sliced > 0.5
             conf = (
@@ -175,18 +187,10 @@ class Parser:
             )
             readings.append(Reading(task, TaskParams(object_sliced=sliced, **vals), conf))
             # The other classes an ambiguous name may mean ("lamp": DeskLamp or FloorLamp).
-            for r, i in picks.items():
-                alts = AMBIGUOUS.get(ms[i].text.lower(), ())[1:] if i >= 0 else ("FloorLamp",)
-                for alt in alts:
-                    if alt in _FITS[r]:
-                        vals2 = dict(vals, **{_ROLE_PARAM[r]: alt})
-                        readings.append(
-                            Reading(
-                                task,
-                                TaskParams(object_sliced=sliced, **vals2),
-                                conf * _AMBIGUITY_SHARE / len(alts),
-                            )
-                        )
+            for r, others in alts.items():
+                for alt, p_alt in others:
+                    vals2 = dict(vals, **{_ROLE_PARAM[r]: alt})
+                    readings.append(Reading(task, TaskParams(object_sliced=sliced, **vals2), conf * p_alt))
         if not readings:
             names = ", ".join(m.text for m in ms)
             raise UserError(
