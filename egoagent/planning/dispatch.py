@@ -39,7 +39,12 @@ DEFAULT_DOMAIN = REPO_ROOT / "pddl" / "alfred.pddl"
 TEXT_ENGINES: dict[str, tuple[str, bool]] = {
     "fast-downward": (engines.FD_ENGINE, False),
     "pyperplan": (engines.PYPERPLAN_ENGINE, True),
+    "blind-bfs": (engines.FD_ENGINE, False),
 }
+# Search options of text-engine names that are a search configuration rather than a planner of their own.
+# blind-bfs is the paper's "w/o symbolic planning" ablation: breadth-first search with no heuristic (Fast Downward's
+# search binary with a blind A*, which on unit costs expands states in breadth-first order).
+ENGINE_PARAMS: dict[str, dict[str, str]] = {"blind-bfs": {"search": "astar(blind())"}}
 _COMPILATIONS = (
     CompilationKind.QUANTIFIERS_REMOVING,
     CompilationKind.CONDITIONAL_EFFECTS_REMOVING,
@@ -169,7 +174,7 @@ def _solve(
     if path == "text":
         problem = engines.PddlText(dom_text, prob_text, out_dom, objects, task.name)
         problem.work_dir = str(work) if work else None
-        with OneshotPlanner(name=engine) as planner:
+        with OneshotPlanner(name=engine, params=ENGINE_PARAMS.get(config.name)) as planner:
             res = planner.solve(problem, timeout=timeout)
         raw = _steps(res)
         m = res.metrics or {}

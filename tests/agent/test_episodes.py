@@ -110,3 +110,10 @@ def test_run_rejects_bad_input_with_exit_2(capsys: pytest.CaptureFixture[str]) -
     assert main(["run", "--task", "x", "--planner", "no-such-planner"]) == 2
     assert "installed engines" in capsys.readouterr().err
     assert main(["run", "--task", "missing.json"]) == 2
+
+
+@pytest.mark.slow
+def test_without_symbolic_planning_the_agent_uses_blind_search(heat_task: TaskSpec) -> None:
+    doc = run_episode(heat_task, load_config(None, ["agent.symbolic_planning=false"]))
+    assert {it["call"]["planner"] for it in doc["iterations"]} == {"blind-bfs"}
+    assert doc["result"]["success"], doc["result"]["reason"]
