@@ -31,7 +31,7 @@ def load_records(path: Path = DATA) -> list[dict[str, Any]]:
     if not path.exists():
         raise UserError(
             f"the language evaluation file {path} is missing",
-            "place valid_seen.jsonl there (see DEVELOPERS.md)",
+            "the bench reads <repo>/../shared/data/alfred_language/valid_seen.jsonl; put the shared data beside the repository or pass --data FILE",
         )
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
 
