@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, ValidationError
 
 from egoagent.agent.config import AgentConfig
 from egoagent.errors import UserError
@@ -26,11 +26,11 @@ DEFAULT_CONFIG = REPO_ROOT / "configs" / "default.yaml"
 class Config(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    sim: SimConfig = Field(default_factory=SimConfig)
-    planner: PlannerConfig = Field(default_factory=PlannerConfig)
-    agent: AgentConfig = Field(default_factory=AgentConfig)
-    language: LanguageConfig = Field(default_factory=LanguageConfig)
-    eval: EvalConfig = Field(default_factory=EvalConfig)
+    sim: SimConfig = SimConfig()  # pydantic copies model defaults per instance
+    planner: PlannerConfig = PlannerConfig()  # pydantic copies model defaults per instance
+    agent: AgentConfig = AgentConfig()  # pydantic copies model defaults per instance
+    language: LanguageConfig = LanguageConfig()  # pydantic copies model defaults per instance
+    eval: EvalConfig = EvalConfig()  # pydantic copies model defaults per instance
 
 
 def _model_at(path: tuple[str | int, ...]) -> type[BaseModel] | None:
@@ -68,7 +68,9 @@ def _deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
 def parse_override(text: str) -> dict[str, Any]:
     """``agent.max_anchors=5`` -> ``{"agent": {"max_anchors": 5}}`` (the value is read as YAML)."""
     if "=" not in text:
-        raise UserError(f"--set {text!r} has no '='", "write --set section.key=value, e.g. --set planner.name=pyperplan")
+        raise UserError(
+            f"--set {text!r} has no '='", "write --set section.key=value, e.g. --set planner.name=pyperplan"
+        )
     key, _, raw = text.partition("=")
     parts = [p for p in key.strip().split(".") if p]
     if not parts:

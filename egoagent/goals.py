@@ -153,7 +153,9 @@ class Goal:
         try:
             tree = _parse_sexpr(text)
         except ValueError as e:
-            raise UserError(f"cannot read PDDL goal: {e}", "write (exists (?o - obj ...) (and ...))") from None
+            raise UserError(
+                f"cannot read PDDL goal: {e}", "write (exists (?o - obj ...) (and ...))"
+            ) from None
         if not (isinstance(tree, list) and tree and tree[0] == "exists" and len(tree) == 3):
             raise UserError("a PDDL goal must be (exists (VARIABLES) (and CONDITIONS))")
         decl, body = tree[1], tree[2]
@@ -301,7 +303,10 @@ def alfred_goal(task_type: str, p: TaskParams) -> Goal:
         return Goal((o, o2, place), sliced + (put, Condition("inReceptacle", ("o2", "r"))), (("o", "o2"),))
     if task_type == "look_at_obj_in_light":
         lamp = Var("lamp", "obj", p.toggle_target or "")
-        return Goal((o, lamp), (Condition("holds", ("o",)), Condition("isToggled", ("lamp",)), Condition("near", ("lamp",))))
+        return Goal(
+            (o, lamp),
+            (Condition("holds", ("o",)), Condition("isToggled", ("lamp",)), Condition("near", ("lamp",))),
+        )
     if task_type == "pick_and_place_with_movable_recep":
         m = Var("m", "obj", p.mrecep_target or "")
         return Goal(

@@ -276,7 +276,7 @@ class EgocentricAgent:
             ]
 
         def cell_cost(c: Cell) -> float:
-            cost = dist[c] + SCAN_COST
+            cost = float(dist[c] + SCAN_COST)
             if a.object_preference:
                 near = [cls for (kc, cls) in known if abs(kc[0] - c[0]) + abs(kc[1] - c[1]) <= NEAR_CELLS]
                 cost -= 3.0 * min(4, sum(1 for cls in near if cls in interest)) + 0.5 * min(6, len(near))

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from egoagent.agent.spatial_graph import PoseKey, SpatialGraph
 from egoagent.goals import Goal
 from egoagent.sim import vocab
-from egoagent.sim.api import Observation, ObjectState, ObjectView, Pose
+from egoagent.sim.api import ObjectState, ObjectView, Observation, Pose
 
 
 @dataclass

@@ -12,7 +12,7 @@ from egoagent.errors import UserError
 try:  # typer >= 0.29 vendors click
     from typer._click.exceptions import ClickException as _ClickException
 except ImportError:  # pragma: no cover
-    from click.exceptions import ClickException as _ClickException
+    from click.exceptions import ClickException as _ClickException  # type: ignore[assignment]
 
 app = typer.Typer(
     name="egoagent",
@@ -26,6 +26,7 @@ app = typer.Typer(
 @app.callback()
 def _root() -> None:
     """Egocentric planning for embodied agents: solve household tasks in partially observed homes."""
+
 
 # Each module registers its commands on `app`.
 COMMAND_MODULES = (

@@ -24,12 +24,14 @@ def resolve_task(text: str, scene: str | None, seed: int, config: Any) -> tuple[
     (``(exists ...)``, on ``--scene``); or an English description, parsed by the language module.
     """
     from egoagent.goals import REQUIRED_PARAMS, parse_structured_goal
-    from egoagent.sim.api import TaskSpec
     from egoagent.sim import tasks
+    from egoagent.sim.api import TaskSpec
 
     text = text.strip()
     if not text:
-        raise UserError("--task is empty", "give a description, a structured goal, a suite id or a task JSON file")
+        raise UserError(
+            "--task is empty", "give a description, a structured goal, a suite id or a task JSON file"
+        )
     p = Path(text)
     if text.endswith(".json"):
         if not p.exists():
@@ -47,7 +49,9 @@ def resolve_task(text: str, scene: str | None, seed: int, config: Any) -> tuple[
     head = text.split(":", 1)[0]
     if ":" in text and head in REQUIRED_PARAMS:
         task_type, params = parse_structured_goal(text)
-        return tasks.task_from_params(scene or default_floor_plan(task_type, params), task_type, params, seed), None
+        return tasks.task_from_params(
+            scene or default_floor_plan(task_type, params), task_type, params, seed
+        ), None
     if text.startswith("("):
         if not scene:
             raise UserError("a PDDL goal needs --scene", "add e.g. --scene FloorPlan1")
@@ -57,7 +61,9 @@ def resolve_task(text: str, scene: str | None, seed: int, config: Any) -> tuple[
     parsed = load_parser(config.language).parse(text)
     if parsed.confidence < config.language.min_confidence:
         alts = "; ".join(f"{a.task_type} ({a.confidence:.2f})" for a in parsed.alternatives[:3])
-        console.print(f"[yellow]unsure how to read the task[/] (confidence {parsed.confidence:.2f}); alternatives: {alts}")
+        console.print(
+            f"[yellow]unsure how to read the task[/] (confidence {parsed.confidence:.2f}); alternatives: {alts}"
+        )
     floor_plan = scene or default_floor_plan(parsed.task_type, parsed.params)
     task = tasks.task_from_params(floor_plan, parsed.task_type, parsed.params, seed)
     task = task.model_copy(update={"description": text})
@@ -76,8 +82,10 @@ def default_floor_plan(task_type: str, params: Any) -> str:
         scene = load_scene(name)
         if scene.room in rooms and goal.types <= (scene.object_classes | scene.receptacle_classes()):
             return name
-    raise UserError(f"no floor plan holds every class of {task_type} ({', '.join(sorted(goal.types))})",
-                    "name a scene with --scene")
+    raise UserError(
+        f"no floor plan holds every class of {task_type} ({', '.join(sorted(goal.types))})",
+        "name a scene with --scene",
+    )
 
 
 def _progress(verbose: bool):  # noqa: ANN202
@@ -101,7 +109,8 @@ def _progress(verbose: bool):  # noqa: ANN202
             if not data["success"]:
                 state["failures"] += 1
                 console.print(
-                    f"          [red]failed[/] {data['action']}({data['target'] or ''}): {data['error']}", style="dim"
+                    f"          [red]failed[/] {data['action']}({data['target'] or ''}): {data['error']}",
+                    style="dim",
                 )
         elif event == "skill_error":
             console.print(f"          [red]cannot execute[/] {data['step']}: {data['error']}", style="dim")
@@ -115,14 +124,18 @@ def register(app: typer.Typer) -> None:
 
     @app.command("run")
     def run(
-        task: Annotated[str, typer.Option("--task", help="description, type:Obj:Recep, PDDL goal, suite/N or task.json")],
+        task: Annotated[
+            str, typer.Option("--task", help="description, type:Obj:Recep, PDDL goal, suite/N or task.json")
+        ],
         scene: Annotated[str | None, typer.Option("--scene", help="floor plan, e.g. FloorPlan1")] = None,
         seed: Annotated[int, typer.Option("--seed", help="placement seed")] = 0,
         planner: Annotated[str | None, typer.Option("--planner", help="planner engine name")] = None,
         config: ConfigOpt = None,
         set_: SetOpt = None,
         trace: Annotated[Path | None, typer.Option("--trace", help="where to write the JSON trace")] = None,
-        save_pddl: Annotated[Path | None, typer.Option("--save-pddl", help="keep every PDDL domain/problem here")] = None,
+        save_pddl: Annotated[
+            Path | None, typer.Option("--save-pddl", help="keep every PDDL domain/problem here")
+        ] = None,
         max_steps: Annotated[int | None, typer.Option("--max-steps", help="primitive step limit")] = None,
         verbose: Annotated[bool, typer.Option("--verbose", "-v", help="print every plan")] = False,
     ) -> None:
@@ -150,7 +163,9 @@ def register(app: typer.Typer) -> None:
         out = trace or Path("results") / "runs" / f"{spec.task_id}.json"
         write_trace(doc, out)
         gc = r["goal_conditions"]
-        verdict = "[green]SUCCESS[/]" if r["success"] else f"[red]FAILED[/] ({r['failure_mode']}: {r['reason']})"
+        verdict = (
+            "[green]SUCCESS[/]" if r["success"] else f"[red]FAILED[/] ({r['failure_mode']}: {r['reason']})"
+        )
         t = r["times"]
         console.print(
             f"{verdict}  goal conditions {gc['met']}/{gc['total']}  path {r['path_length']} steps "
@@ -185,7 +200,9 @@ def register(app: typer.Typer) -> None:
         if steps:
             for s in doc.get("steps", []):
                 mark = "ok " if s.get("success") else "ERR"
-                console.print(f"{mark} {s.get('index', '')!s:>4} {s.get('action')} {s.get('target') or ''} {s.get('error') or ''}")
+                console.print(
+                    f"{mark} {s.get('index', '')!s:>4} {s.get('action')} {s.get('target') or ''} {s.get('error') or ''}"
+                )
         console.print(json.dumps(r, indent=1))
 
     @trace_app.command("validate")
