@@ -374,12 +374,12 @@ def _build_lexicon() -> dict[tuple[str, ...], tuple[tuple[str, ...], bool]]:
 
 LEXICON = _build_lexicon()
 _MAX_WORDS = max(len(k) for k in LEXICON)
-_WORD = re.compile(r"[a-z0-9]+(?:'[a-z]+)?")
+_WORD = re.compile(r"([a-z0-9]+)(?:'[a-z]*)?")
 
 
 def words(text: str) -> list[tuple[str, int, int]]:
-    """Lower-case words with their character spans."""
-    return [(m.group(), m.start(), m.end()) for m in _WORD.finditer(text.lower())]
+    """Lower-case words with their character spans; a possessive or contraction ending ("toilet's") is dropped."""
+    return [(m.group(1), m.start(1), m.end(1)) for m in _WORD.finditer(text.lower())]
 
 
 _KNOWN_WORDS = frozenset(w for key in LEXICON for w in key)
