@@ -13,9 +13,10 @@ from __future__ import annotations
 import itertools
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 from egoagent.errors import UserError
+from egoagent.planning.pddl import parse_sexpr
 
 Kind = Literal["obj", "receptacle"]
 
@@ -68,6 +69,17 @@ REQUIRED_PARAMS: dict[str, tuple[str, ...]] = {
     "pick_heat_and_cool_then_place_in_recep": ("object_target", "parent_target"),
     "pick_and_place_in_drawer": ("object_target",),
 }
+
+# The state changes each task type asks of its object, and the appliance ALFRED makes each one with.
+STATE_CONDITIONS: dict[str, tuple[str, ...]] = {
+    "pick_clean_then_place_in_recep": ("isCleaned",),
+    "pick_heat_then_place_in_recep": ("isHeated",),
+    "pick_cool_then_place_in_recep": ("isCooled",),
+    "pick_clean_and_heat_then_place_in_recep": ("isCleaned", "isHeated"),
+    "pick_clean_and_cool_then_place_in_recep": ("isCleaned", "isCooled"),
+    "pick_heat_and_cool_then_place_in_recep": ("isHeated", "isCooled"),
+}
+APPLIANCE: dict[str, str] = {"isCleaned": "SinkBasin", "isHeated": "Microwave", "isCooled": "Fridge"}
 
 
 @dataclass(frozen=True)
@@ -151,7 +163,7 @@ class Goal:
     def from_pddl(cls, text: str) -> Goal:
         """Read ``(exists (?o - obj ?r - receptacle) (and (objectType ?o PotatoType) ... ))``."""
         try:
-            tree = _parse_sexpr(text)
+            tree: Any = parse_sexpr(text)
         except ValueError as e:
             raise UserError(
                 f"cannot read PDDL goal: {e}", "write (exists (?o - obj ...) (and ...))"
@@ -282,14 +294,7 @@ def alfred_goal(task_type: str, p: TaskParams) -> Goal:
     sliced = (Condition("isSliced", ("o",)),) if p.object_sliced else ()
     place = Var("r", "receptacle", p.parent_target or "")
     put = Condition("inReceptacle", ("o", "r"))
-    state = {
-        "pick_clean_then_place_in_recep": ("isCleaned",),
-        "pick_heat_then_place_in_recep": ("isHeated",),
-        "pick_cool_then_place_in_recep": ("isCooled",),
-        "pick_clean_and_heat_then_place_in_recep": ("isCleaned", "isHeated"),
-        "pick_clean_and_cool_then_place_in_recep": ("isCleaned", "isCooled"),
-        "pick_heat_and_cool_then_place_in_recep": ("isHeated", "isCooled"),
-    }
+    state = STATE_CONDITIONS
     if task_type == "pick_and_place_simple":
         return Goal((o, place), sliced + (put,))
     if task_type in state:
@@ -339,23 +344,3 @@ def parse_structured_goal(text: str) -> tuple[str, TaskParams]:
             f"write {task_type}:{':'.join('<' + n + '>' for n in names)}[:sliced]",
         )
     return task_type, TaskParams(object_sliced=sliced, **dict(zip(names, fields, strict=True)))
-
-
-def _parse_sexpr(text: str) -> list | str:
-    tokens = text.replace("(", " ( ").replace(")", " ) ").split()
-    if not tokens:
-        raise ValueError("empty goal")
-    stack: list[list] = [[]]
-    for tok in tokens:
-        if tok == "(":
-            stack.append([])
-        elif tok == ")":
-            if len(stack) == 1:
-                raise ValueError("unbalanced ')'")
-            done = stack.pop()
-            stack[-1].append(done)
-        else:
-            stack[-1].append(tok)
-    if len(stack) != 1 or len(stack[0]) != 1:
-        raise ValueError("unbalanced parentheses or trailing text")
-    return stack[0][0]

@@ -12,18 +12,15 @@ from dataclasses import dataclass, field
 
 from egoagent.agent.mental_state import Belief, MentalState
 from egoagent.agent.spatial_graph import Cell, PoseKey
-from egoagent.goals import Goal, type_constant
+from egoagent.goals import APPLIANCE, Goal, type_constant
 from egoagent.planning.api import Atom, ExploreSpec, ProblemSpec
 from egoagent.sim import vocab
 
 # The tool classes each goal predicate needs besides the goal's own classes.
-TOOLS: dict[str, frozenset[str]] = {
-    "isHeated": frozenset({"Microwave"}),
-    "isCooled": frozenset({"Fridge"}),
-    "isCleaned": frozenset({"SinkBasin"}),
-    "isSliced": vocab.SLICERS,
+TOOLS: dict[str, frozenset[str]] = {pred: frozenset({cls}) for pred, cls in APPLIANCE.items()} | {
+    "isSliced": vocab.SLICERS
 }
-HEATERS, COOLERS, CLEANERS = frozenset({"Microwave"}), frozenset({"Fridge"}), frozenset({"SinkBasin"})
+HEATERS, COOLERS, CLEANERS = (frozenset({APPLIANCE[p]}) for p in ("isHeated", "isCooled", "isCleaned"))
 PUT_DOWN_CHOICES = 3  # receptacles offered for putting the held object down before exploring
 
 

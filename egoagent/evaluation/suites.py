@@ -23,7 +23,14 @@ from typing import Any
 from egoagent.errors import UserError
 from egoagent.evaluation.episodes import EpisodeSpec, read_jsonl, write_jsonl
 from egoagent.evaluation.templates import describe
-from egoagent.goals import ALFRED_TASK_TYPES, NEW_TASK_TYPES, TaskParams, alfred_goal
+from egoagent.goals import (
+    ALFRED_TASK_TYPES,
+    APPLIANCE,
+    NEW_TASK_TYPES,
+    STATE_CONDITIONS,
+    TaskParams,
+    alfred_goal,
+)
 from egoagent.sim.api import TaskSpec, TaskSpecParams
 
 SUITE_DIR = Path(__file__).resolve().parent.parent / "data" / "suites"
@@ -42,14 +49,7 @@ ALFRED_MIX = {
     "pick_heat_then_place_in_recep": 107,
     "look_at_obj_in_light": 94,
 }
-STATE_RECEPTACLES = {
-    "pick_clean_then_place_in_recep": ("SinkBasin",),
-    "pick_heat_then_place_in_recep": ("Microwave",),
-    "pick_cool_then_place_in_recep": ("Fridge",),
-    "pick_clean_and_heat_then_place_in_recep": ("SinkBasin", "Microwave"),
-    "pick_clean_and_cool_then_place_in_recep": ("SinkBasin", "Fridge"),
-    "pick_heat_and_cool_then_place_in_recep": ("Microwave", "Fridge"),
-}
+STATE_RECEPTACLES = {t: tuple(APPLIANCE[c] for c in cs) for t, cs in STATE_CONDITIONS.items()}
 
 
 def seen_floor_plans() -> list[str]:

@@ -12,7 +12,7 @@ import random
 from typing import Any
 
 from egoagent.errors import UserError
-from egoagent.goals import TASK_TYPES, Goal, TaskParams, alfred_goal
+from egoagent.goals import APPLIANCE, STATE_CONDITIONS, TASK_TYPES, Goal, TaskParams, alfred_goal
 from egoagent.sim import vocab
 from egoagent.sim.api import TaskSpec, TaskSpecParams
 from egoagent.sim.geometry import geometry
@@ -24,15 +24,8 @@ DIRTY = frozenset(
 )  # start dirty, as AI2-THOR's dirtyable dishes
 MAX_ATTEMPTS = 8
 START_HORIZON = 30  # ALFRED's initial camera horizon
-STATE_RECEPTACLE = {"isCleaned": "SinkBasin", "isHeated": "Microwave", "isCooled": "Fridge"}
-TYPE_STATES = {
-    "pick_clean_then_place_in_recep": ("isCleaned",),
-    "pick_heat_then_place_in_recep": ("isHeated",),
-    "pick_cool_then_place_in_recep": ("isCooled",),
-    "pick_clean_and_heat_then_place_in_recep": ("isCleaned", "isHeated"),
-    "pick_clean_and_cool_then_place_in_recep": ("isCleaned", "isCooled"),
-    "pick_heat_and_cool_then_place_in_recep": ("isHeated", "isCooled"),
-}
+STATE_RECEPTACLE = APPLIANCE
+TYPE_STATES = STATE_CONDITIONS
 STATE_SET = {"isCleaned": vocab.CLEANABLE, "isHeated": vocab.HEATABLE, "isCooled": vocab.COOLABLE}
 
 
