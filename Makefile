@@ -52,24 +52,24 @@ bench-eval: setup
 bench-language: setup
 	$(BIN)/python -m egoagent.bench.language
 
-# ---- evaluation runs (resumable: add ARGS=--resume) ---------------------------------------------------------
+# ---- evaluation runs (resumable: an interrupted target carries on where it stopped) ---------------------------------------------------------
 eval-smoke: setup
-	$(EGO) eval --suite smoke --workers 2 --out results/smoke $(ARGS)
+	$(EGO) eval --suite smoke --workers 2 --out results/smoke --resume $(ARGS)
 
 eval-seen: setup
-	$(EGO) eval --suite valid_seen --workers 2 --out results/valid_seen $(ARGS)
+	$(EGO) eval --suite valid_seen --workers 2 --out results/valid_seen --resume $(ARGS)
 
 eval-unseen: setup
-	$(EGO) eval --suite valid_unseen --workers 2 --out results/valid_unseen $(ARGS)
+	$(EGO) eval --suite valid_unseen --workers 2 --out results/valid_unseen --resume $(ARGS)
 
 eval-new-tasks: setup
-	$(EGO) eval --suite new_tasks --workers 2 --out results/new_tasks $(ARGS)
+	$(EGO) eval --suite new_tasks --workers 2 --out results/new_tasks --resume $(ARGS)
 
 # The paper's ablation table on a fixed subset of valid_unseen (20 episodes per task type), one run per preset.
 ablations: setup
 	for p in configs/ablations/*.yaml; do \
 	  n=$$(basename $$p .yaml); \
-	  $(EGO) eval --suite ablation --config $$p --workers 2 --out results/ablations/$$n $(ARGS) || exit 1; \
+	  $(EGO) eval --suite ablation --config $$p --workers 2 --out results/ablations/$$n --resume $(ARGS) || exit 1; \
 	done
 	$(EGO) report results/ablations
 
