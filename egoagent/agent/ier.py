@@ -93,7 +93,7 @@ class EgocentricAgent:
                         f"the same plan was made {REPEAT_LIMIT} times without reaching the goal", "other"
                     )
                     break
-                done = self._execute(call, bp, explore=False)
+                done = self._execute(call, bp)
                 if done and self.ms.believes(goal):
                     self.out.success = True
                 elif not done and not a.fault_recovery:
@@ -127,10 +127,10 @@ class EgocentricAgent:
             # These anchors cannot be reached by any plan: set them aside and try the others next iteration.
             self.given_up.update(names_cells)
             self.given_up.update(r.object_id for r in recs)
-            if call.status == "timeout" and not (self._anchors()[0] or self._anchors()[1]):
+            if call.status == "timeout" and self._anchors() == ([], []):
                 self._fail("the planner timed out", "planner_timeout")
             return
-        done = self._execute(call, bp, explore=True)
+        done = self._execute(call, bp)
         for step in call.plan:
             for arg in step[1:]:
                 if arg in names_cells:
@@ -159,7 +159,7 @@ class EgocentricAgent:
         return call
 
     # -- execution -----------------------------------------------------------------------------------------------
-    def _execute(self, call: PlanningCall, bp: BuiltProblem, *, explore: bool) -> bool:
+    def _execute(self, call: PlanningCall, bp: BuiltProblem) -> bool:
         """Run the plan's steps; False at the first failed action, impossible step or simulator limit."""
         for step in call.plan:
             try:
