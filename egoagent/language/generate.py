@@ -246,6 +246,68 @@ SRC_PREP = [
 ]
 
 
+# Landmarks people use to say which receptacle they mean ("the cabinet under the sink"), with the prepositions that
+# fit: fixed furniture and appliances of kitchens, bathrooms, bedrooms and living rooms.
+LANDMARKS = (
+    "SinkBasin",
+    "StoveBurner",
+    "Fridge",
+    "Microwave",
+    "Toilet",
+    "CounterTop",
+    "Bed",
+    "Sofa",
+    "Desk",
+    "Dresser",
+    "TVStand",
+    "CoffeeMachine",
+    "Toaster",
+    "BathtubBasin",
+    "DiningTable",
+    "SideTable",
+    "Cabinet",
+    "Drawer",
+    "Shelf",
+    "GarbageCan",
+    "ArmChair",
+)
+NEAR = [
+    "next to",
+    "beside",
+    "by",
+    "near",
+    "left of",
+    "right of",
+    "to the left of",
+    "to the right of",
+    "closest to",
+    "nearest to",
+    "nearest the",
+    "across from",
+    "in front of",
+    "opposite",
+    "close to",
+    "that is next to",
+    "that is by",
+    "which is beside",
+    "on the left of",
+    "on the right side of",
+    "just left of",
+]
+BELOW = ["under", "below", "beneath", "underneath", "that is under", "right under", "directly below", "under"]
+ABOVE = ["above", "over", "that is above", "right above", "directly above"]
+# Receptacles found under or above fixed things; the others only beside them.
+_VERTICAL = {
+    "Cabinet",
+    "Drawer",
+    "Shelf",
+    "GarbageCan",
+    "TowelHolder",
+    "HandTowelHolder",
+    "ToiletPaperHanger",
+}
+
+
 def _an(word: str) -> str:
     return "an" if word[:1] in "aeiou" else "a"
 
@@ -339,8 +401,8 @@ class Generator:
         b.add(" ".join(w for w in (d, state, adj) if w))
         b.add(name, role)
 
-    def rnp(self, b: _Builder, cls: str, role: str) -> None:
-        """A receptacle phrase: "the counter", "a drawer", "the kitchen table"."""
+    def rnp(self, b: _Builder, cls: str, role: str, landmark: float = -1.0) -> None:
+        """A receptacle phrase: "the counter", "a drawer", "the kitchen table", "the cabinet under the sink"."""
         name = self.name(cls)
         b.add(
             self.rng.choice(["the", "the", "the", "a", "", "the", "your", "one"])
@@ -348,6 +410,29 @@ class Generator:
             else ""
         )
         b.add(name, role)
+        if landmark < 0:
+            landmark = {"parent": 0.2, "mrecep": 0.04}.get(role, 0.0)
+        if role in ("parent", "other", "mrecep") and self.rng.random() < landmark:
+            self.landmark(b, cls)
+
+    def landmark(self, b: _Builder, cls: str) -> None:
+        """ "under the sink", "to the left of the stove", "of the dresser": which one of ``cls`` is meant."""
+        rng = self.rng
+        marks = [c for c in LANDMARKS if c != cls]
+        if cls in ("Drawer", "Shelf", "Cabinet") and rng.random() < 0.25:
+            b.add(rng.choice(["of the", "in the", "on the", "of", "in"]))
+            self.rnp(
+                b, rng.choice(["Desk", "Dresser", "SideTable", "TVStand", "CounterTop", "Cabinet"]), "other"
+            )
+            return
+        if cls in _VERTICAL and rng.random() < 0.6:
+            prep = rng.choice(BELOW if rng.random() < 0.6 else ABOVE)
+        else:
+            prep = rng.choice(NEAR)
+        b.add(prep)
+        if not prep.endswith(" the"):
+            b.add(rng.choice(["the", "the", "the", "a", ""]))
+        b.add(self.name(rng.choice(marks)), "other")
 
     # -- pieces ---------------------------------------------------------------------------------------------------
     def put_into(self, b: _Builder, parent: str, obj_ref: str | None = "it") -> None:
@@ -376,7 +461,7 @@ class Generator:
         if self.rng.random() < 0.3:
             choices = sorted(RECEPTACLES - avoid - MOVABLE_RECEPTACLES)
             b.add(self.rng.choice(SRC_PREP))
-            self.rnp(b, self.rng.choice(choices), "other")
+            self.rnp(b, self.rng.choice(choices), "other", landmark=0.15)
 
     def instr(self, b: _Builder, kind: str, p: float = 0.5) -> None:
         if self.rng.random() < p:
@@ -523,7 +608,9 @@ class Generator:
             verbs = [rng.choice(STATE[k][0]) for k in kinds]
             adjs = [rng.choice(STATE[k][1]) for k in kinds]
             form = rng.random()
-            if form < 0.3:  # put a heated apple in the garbage can
+            if rng.random() < 0.3:
+                self._state_more(b, obj, sliced, parent, kinds)
+            elif form < 0.3:  # put a heated apple in the garbage can
                 adj = (
                     adjs[0]
                     if len(adjs) == 1
@@ -592,6 +679,101 @@ class Generator:
             ex = self._finish(b, task, TaskParams(obj, parent, object_sliced=sliced))
             if ex and "parent" in ex.roles:
                 return ex
+
+    def _state_more(self, b: _Builder, obj: str, sliced: bool, parent: str, kinds: tuple[str, ...]) -> None:
+        """More ways people say an object is heated, cooled or cleaned on its way to the receptacle."""
+        rng = self.rng
+        phrase = {
+            "heat": [
+                "heat {it} up",
+                "warm {it} up",
+                "make {it} hot",
+                "make {it} warm",
+                "get {it} hot",
+                "cook {it}",
+                "microwave {it}",
+                "heat {it} in the microwave",
+                "warm {it} in the microwave",
+                "cook {it} in the microwave",
+                "put {it} in the microwave and turn it on",
+                "zap {it} in the microwave",
+                "let {it} heat up in the microwave",
+                "give {it} a quick heat",
+            ],
+            "cool": [
+                "cool {it} down",
+                "chill {it}",
+                "make {it} cold",
+                "get {it} cold",
+                "let {it} cool in the fridge",
+                "put {it} in the fridge to chill",
+                "chill {it} in the fridge",
+                "cool {it} in the refrigerator",
+                "put {it} in the fridge for a while",
+                "refrigerate {it}",
+                "freeze {it}",
+                "let {it} get cold in the freezer",
+                "put {it} in the freezer to cool",
+            ],
+            "clean": [
+                "rinse {it} off",
+                "wash {it} off",
+                "rinse {it}",
+                "wash {it}",
+                "clean {it} off",
+                "give {it} a rinse",
+                "give {it} a wash",
+                "run {it} under the water",
+                "rinse {it} under the faucet",
+                "wash {it} in the sink",
+                "clean {it} in the sink",
+                "rinse {it} in the sink",
+                "run {it} under the tap",
+                "rinse {it} with water",
+                "put {it} in the sink and turn on the water",
+                "scrub {it} in the sink",
+            ],
+        }
+        form = rng.random()
+        if form < 0.45:  # warm the apple up in the microwave, then put it on the table
+            for i, k in enumerate(kinds):
+                if i:
+                    b.add(rng.choice([",", " and", ", then", " then", ", and then"]))
+                pre, _, post = rng.choice(phrase[k]).partition("{it}")
+                b.add(pre.strip())
+                if i == 0:
+                    self.np(b, obj, "object", "", sliced)
+                else:
+                    b.add("it")
+                b.add(post.strip())
+            b.add(
+                rng.choice([" and", ",", ", then", " then", " and then", ", and", ". then", ", after that"])
+            )
+            self.put_into(b, parent, rng.choice(["it", "it", "", "it back", "it down"]))
+        elif form < 0.75:  # pick up an apple, warm it up and put it on the table
+            b.add(rng.choice(PICK))
+            self.np(b, obj, "object", "", sliced)
+            self.src(b, {parent})
+            for k in kinds:
+                b.add(rng.choice([",", " and", ", then", " then"]))
+                b.add(rng.choice(phrase[k]).format(it="it"))
+            b.add(rng.choice([" and", ",", ", then", " then", " and then", ", and", " before you"]))
+            self.put_into(b, parent, rng.choice(["it", "it", "", "it back"]))
+        else:  # put an apple on the table once you have warmed it up / after making it cold
+            b.add(rng.choice(PUT))
+            good = {
+                "heat": {"hot", "warm", "heated"},
+                "cool": {"cold", "chilled"},
+                "clean": {"clean", "wet", "rinsed", "washed"},
+            }
+            kind_adj = [rng.choice(sorted(good[k])) for k in kinds]
+            use_adj = rng.random() < 0.4
+            self.np(b, obj, "object", " and ".join(kind_adj) if use_adj else "", sliced)
+            b.add(rng.choice(IN))
+            self.rnp(b, parent, "parent")
+            if not use_adj:
+                b.add(rng.choice(["after you", "once you", "but first", "after you have", "when you"]))
+                b.add(" and ".join(rng.choice(phrase[k]).format(it="it") for k in kinds))
 
     def _pick_clean_then_place_in_recep(self) -> Example:
         return self._stateful("pick_clean_then_place_in_recep", ("clean",))
@@ -704,7 +886,9 @@ class Generator:
             parent = self._parent({obj, mrecep})
             b = _Builder()
             form = rng.random()
-            if sliced and rng.random() < 0.3 and self._slice_intro(b, obj):
+            if rng.random() < 0.4:
+                self._mrecep_more(b, obj, mrecep, parent, sliced)
+            elif sliced and rng.random() < 0.3 and self._slice_intro(b, obj):
                 b.add(rng.choice(PUT))
                 b.add(rng.choice(["a slice", "a piece", "it", "a slice of it"]))
                 b.add(rng.choice(["in", "on", "into", "onto"]))
@@ -771,6 +955,84 @@ class Generator:
             if ex and "parent" in ex.roles and "mrecep" in ex.roles:
                 return ex
 
+    def _mrecep_more(self, b: _Builder, obj: str, mrecep: str, parent: str, sliced: bool) -> None:
+        """More ways of saying an object travels in a movable receptacle."""
+        rng = self.rng
+        form = rng.random()
+        if form < 0.3:  # place the pot holding a potato in the fridge / a bowl with a key in it on the table
+            b.add(rng.choice(PUT + MOVE))
+            self.np(b, mrecep, "mrecep")
+            b.add(
+                rng.choice(
+                    [
+                        "with",
+                        "holding",
+                        "containing",
+                        "that holds",
+                        "that has",
+                        "that contains",
+                        "with",
+                        "carrying",
+                        "filled with",
+                        "that has got",
+                        "which holds",
+                        "which contains",
+                        "with",
+                    ]
+                )
+            )
+            self.np(b, obj, "object", "", sliced)
+            b.add(
+                rng.choice(["in it", "inside", "inside it", "in it", "", "on it", "inside of it", "in there"])
+            )
+            b.add(rng.choice(IN + ["over to", "to"]))
+            self.rnp(b, parent, "parent")
+        elif form < 0.5:  # carry the pencil in a mug to the desk / bring a key in a bowl over to the table
+            b.add(rng.choice(MOVE + ["put", "place", "set"]))
+            self.np(b, obj, "object", "", sliced)
+            b.add(rng.choice(["in", "inside", "on", "in", "within", "using", "with", "by way of", "via"]))
+            self.rnp(b, mrecep, "mrecep")
+            b.add(rng.choice(["to", "over to", "onto", "into", "to", "on", "in"]))
+            self.rnp(b, parent, "parent")
+        elif form < 0.65:  # using a bowl, move a key to the table
+            b.add(rng.choice(["using", "with", "in", "with the help of", "by means of"]))
+            self.rnp(b, mrecep, "mrecep")
+            b.add(",")
+            b.add(rng.choice(MOVE + PUT))
+            self.np(b, obj, "object", "", sliced)
+            b.add(rng.choice(["to", "onto", "into", "over to", "on", "in"]))
+            self.rnp(b, parent, "parent")
+        elif form < 0.8:  # pick up a bowl, put a key in it, and put it on the table
+            b.add(rng.choice(PICK))
+            self.np(b, mrecep, "mrecep")
+            b.add(rng.choice([",", " and", " then", ", then"]))
+            b.add(rng.choice(PUT))
+            self.np(b, obj, "object", "", sliced)
+            b.add(rng.choice(["in it", "inside it", "on it", "into it", "inside"]))
+            b.add(rng.choice([",", " and", ", then", " then", ", and"]))
+            b.add(rng.choice(PUT + MOVE))
+            b.add(rng.choice(["it", "the " + self.name(mrecep), "both", "them", "everything"]))
+            b.add(rng.choice(IN + ["over to"]))
+            self.rnp(b, parent, "parent")
+        else:  # put a key in a bowl, then put it on the table / the bowl with the key goes on the table
+            if rng.random() < 0.5:
+                b.add(rng.choice(PUT + PICK[:3]))
+                self.np(b, obj, "object", "", sliced)
+                b.add(rng.choice(["in", "into", "inside", "on"]))
+                self.rnp(b, mrecep, "mrecep")
+                b.add(rng.choice([", then", " and", " then", ". then", ", and", " before you"]))
+                b.add(rng.choice(PUT + MOVE))
+                b.add(rng.choice(["it", "the " + self.name(mrecep), "them", "the two", "it all"]))
+                b.add(rng.choice(IN + ["over to"]))
+                self.rnp(b, parent, "parent")
+            else:
+                self.np(b, mrecep, "mrecep")
+                b.add(rng.choice(["with", "containing", "holding"]))
+                self.np(b, obj, "object", "", sliced)
+                b.add(rng.choice(["goes", "belongs", "should go", "must go", "needs to go"]))
+                b.add(rng.choice(IN))
+                self.rnp(b, parent, "parent")
+
     def _look_at_obj_in_light(self) -> Example:
         rng = self.rng
         while True:
@@ -778,7 +1040,9 @@ class Generator:
             lamp = rng.choice(sorted(LAMPS))
             b = _Builder()
             form = rng.random()
-            if form < 0.35:  # examine a book under the lamp
+            if rng.random() < 0.35:
+                self._look_more(b, obj, lamp)
+            elif form < 0.35:  # examine a book under the lamp
                 b.add(rng.choice(LOOK))
                 self.np(b, obj, "object")
                 self.src(b, set())
@@ -836,15 +1100,115 @@ class Generator:
                         ]
                     )
                 )
-            else:  # a book under the lamp / look at a book in the light
+            elif form < 0.93:  # a book under the lamp / look at a book in the light
                 b.add(rng.choice(LOOK + [""]))
                 self.np(b, obj, "object")
                 b.add(rng.choice(["in the light of", "under", "by", "with", "using", "in"]))
                 self.rnp(b, lamp, "toggle")
+            else:
+                self._look_more(b, obj, lamp)
             params = TaskParams(obj, toggle_target=lamp)
             ex = self._finish(b, "look_at_obj_in_light", params)
             if ex and "toggle" in ex.roles:
                 return ex
+
+    def lamp_np(self, b: _Builder, lamp: str) -> None:
+        """The lamp, often just "the light" or "the lamp"."""
+        rng = self.rng
+        if rng.random() < 0.4:
+            b.add(rng.choice(["the", "the", "a", ""]))
+            b.add(rng.choice(["light", "lamp", "lamp", "lamp light", "lamplight"]), "toggle")
+        else:
+            self.rnp(b, lamp, "toggle")
+
+    def _look_more(self, b: _Builder, obj: str, lamp: str) -> None:
+        """More ways of saying: look at an object by the light of a lamp."""
+        rng = self.rng
+        form = rng.random()
+        if form < 0.2:  # look at a book by lamp light / under the light
+            b.add(rng.choice(LOOK))
+            self.np(b, obj, "object")
+            b.add(
+                rng.choice(
+                    ["by", "under", "by the light of", "in the light of", "under the light of", "in", "with"]
+                )
+            )
+            self.lamp_np(b, lamp)
+            b.add(rng.choice(["", "", "light", "'s light", "turned on", "on"]))
+        elif form < 0.4:  # with a book in hand, turn on the lamp / holding a book, switch the lamp on
+            if rng.random() < 0.5:
+                b.add("with")
+                self.np(b, obj, "object")
+                b.add(rng.choice(["in hand", "in your hand", "in hand,", "in your hands,"]))
+            else:
+                b.add(rng.choice(["holding", "while holding", "carrying", "while carrying"]))
+                self.np(b, obj, "object")
+                b.add(",")
+            if rng.random() < 0.5:
+                b.add(rng.choice(TURNON))
+                self.lamp_np(b, lamp)
+            else:
+                b.add(rng.choice(["turn", "switch", "flip"]))
+                self.lamp_np(b, lamp)
+                b.add("on")
+        elif form < 0.6:  # turn the lamp on while holding a book / turn on the light and look at the book
+            if rng.random() < 0.5:
+                b.add(rng.choice(["turn", "switch", "flip"]))
+                self.lamp_np(b, lamp)
+                b.add("on")
+            else:
+                b.add(rng.choice(TURNON))
+                self.lamp_np(b, lamp)
+            b.add(
+                rng.choice(
+                    [
+                        "while holding",
+                        "while you hold",
+                        "while carrying",
+                        "and look at",
+                        "and examine",
+                        "and inspect",
+                        "to look at",
+                        "to read",
+                        "and check",
+                        "with",
+                        "holding",
+                    ]
+                )
+            )
+            self.np(b, obj, "object")
+        elif form < 0.8:  # pick up a book and look at it under the lamp / with the lamp on
+            b.add(rng.choice(PICK + HOLD))
+            self.np(b, obj, "object")
+            self.src(b, set())
+            b.add(rng.choice([" and", ", then", " then", ", and", ","]))
+            b.add(rng.choice(LOOK))
+            b.add("it")
+            if rng.random() < 0.5:
+                b.add(rng.choice(["under", "by", "in the light of", "by the light of", "near", "beneath"]))
+                self.lamp_np(b, lamp)
+            else:
+                b.add(rng.choice(["with", "after turning on", "after switching on", "once you turn on"]))
+                self.lamp_np(b, lamp)
+                if b.parts[-1] != "on" and "turn" not in " ".join(b.parts[-3:]):
+                    b.add(rng.choice(["on", "turned on", "switched on", "lit"]))
+        else:  # go to the lamp with a book, turn it on / hold a book up to the light
+            b.add(rng.choice(["hold", "hold up", "carry", "bring", "take"]))
+            self.np(b, obj, "object")
+            b.add(rng.choice(["up to", "to", "over to", "under", "near", "next to", "close to"]))
+            self.lamp_np(b, lamp)
+            b.add(
+                rng.choice(
+                    [
+                        "",
+                        "and turn it on",
+                        ", switch it on",
+                        "and turn on the light",
+                        "and look at it",
+                        "to see it",
+                    ]
+                )
+            )
 
 
 def generate(n: int, seed: int = 0) -> list[Example]:

@@ -42,12 +42,19 @@ CUES: dict[str, str] = {
 STATE_WORDS = {k: re.compile(CUES[k]) for k in ("heat", "cool", "clean")}
 _CUE_RE = {k: re.compile(v) for k, v in CUES.items()}
 N_CUES = len(CUES) + 4
-N_MENTION = 6 + 4 + 6
+N_MENTION = 6 + 4 + 6 + 2
 N_SUMMARY = 7
 _DEST = {"in", "into", "inside", "on", "onto", "to", "at", "within", "of", "top"}
 _SOURCE = {"from", "off", "out"}
 _TOOL = {"with", "using", "under", "by", "beneath", "near", "underneath", "below", "light"}
 _STATE_VERB = re.compile(CUES["heat"] + "|" + CUES["cool"] + "|" + CUES["clean"])
+# "the cabinet under the sink": a name right after another receptacle's name and a place preposition is a landmark.
+_LANDMARK_PREP = re.compile(
+    r"\b(under|underneath|beneath|below|above|over|beside|besides|next to|near|nearest|nearest to|closest to|by|"
+    r"behind|left of|right of|in front of|across from|opposite|close to|adjacent to|between|past|beyond|facing)"
+    r"\s+(the\s+|a\s+|an\s+|your\s+)?$"
+)
+_HOLDING = {"with", "holding", "containing", "contains", "has", "holds", "carrying", "inside", "filled"}
 _PLACE_VERB = re.compile(
     r"\b(put|place|set|move|leave|drop|bring|take|carry|deposit|stick|lay|store|return|throw|toss)\b"
 )
@@ -140,7 +147,14 @@ def mention_features(text: str, mentions: Sequence[Mention]) -> np.ndarray:
         last_place = max((x.end() for x in _PLACE_VERB.finditer(low, 0, m.start)), default=-1)
         after = low[m.end :].split()
         nxt = after[0] if after else ""
+        pm = mentions[i - 1] if i else None
+        near_prev = pm is not None and m.start - pm.end < 40
+        landmark = near_prev and pm is not None and pm.cls in RECEPTACLES
+        landmark = landmark and bool(_LANDMARK_PREP.search(low[: m.start]))
+        in_mrecep = near_prev and pm is not None and pm.cls in MOVABLE_RECEPTACLES and prev in _HOLDING
         extra = [
+            float(landmark),
+            float(in_mrecep),
             float(prev in _DEST),
             float(prev in _SOURCE),
             float(prev in _TOOL),

@@ -31,6 +31,7 @@ from egoagent.language.vocab import (
     SLICEABLE,
     Mention,
     find_mentions,
+    fits,
 )
 
 # Which roles each task type fills, and which classes may fill them.
@@ -58,6 +59,7 @@ _COMBINED = {
     "pick_clean_and_cool_then_place_in_recep": ("clean", "cool"),
     "pick_heat_and_cool_then_place_in_recep": ("heat", "cool"),
 }
+_MISFIT = 0.05  # a reading that puts an object where ALFRED never puts it counts this much less
 _CONTEXT_MARGIN = (
     1.5  # the rooms must favour another reading of an ambiguous name this much to overrule its usual one
 )
@@ -114,6 +116,25 @@ class ParseResult:
 
 def _type_roles(task_type: str) -> tuple[str, ...]:
     return _TYPE_ROLES.get(task_type, ("object", "parent"))
+
+
+def _compatible(role: str, cls: str, picks: dict[str, int], ms: list[Mention]) -> bool:
+    """Whether ``cls`` in ``role`` fits some reading of the other picked names (ALFRED's receptacle table)."""
+
+    def others(r: str) -> tuple[str, ...]:
+        i = picks.get(r, -1)
+        return ms[i].classes if i >= 0 else ()
+
+    if role in ("object", "object2"):
+        holder = others("mrecep") or others("parent")
+        return not holder or any(fits(cls, h) for h in holder)
+    if role == "mrecep":
+        ok_obj = not others("object") or any(fits(o, cls) for o in others("object"))
+        return ok_obj and (not others("parent") or any(fits(cls, p) for p in others("parent")))
+    if role == "parent":
+        inner = others("mrecep") or others("object")
+        return not inner or any(fits(o, cls) for o in inner)
+    return True
 
 
 class Parser:
@@ -173,6 +194,8 @@ class Parser:
             named = [m.cls for m in ms]
             for r, i in picks.items():
                 cands = [c for c in (ms[i].classes if i >= 0 else ("DeskLamp", "FloorLamp")) if c in _FITS[r]]
+                fitting = [c for c in cands if _compatible(r, c, picks, ms)]
+                cands = fitting or cands
                 ranked = best_reading(cands, [c for j, c in enumerate(named) if j != i])
                 default = next(p for c, p in ranked if c == cands[0])
                 choice = ranked[0][0] if ranked[0][1] >= _CONTEXT_MARGIN * default else cands[0]
@@ -226,6 +249,8 @@ class Parser:
             if task == "pick_two_diff_obj_and_place" and cls["object"] == cls["object2"]:
                 continue
             score = math.prod(float(p_role[i, ROLES.index(r)]) for r, i in picks.items())
+            if not all(any(_compatible(r, c, picks, ms) for c in ms[i].classes) for r, i in picks.items()):
+                score *= _MISFIT
             # pick_two: both object names ("a pencil ... another pencil") count as the object
             if best is None or score > best[1]:
                 best = (picks, score)

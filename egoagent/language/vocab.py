@@ -6,8 +6,11 @@ knowledge of how people name household things, written here by hand; plurals are
 
 from __future__ import annotations
 
+import functools
+import json
 import re
 from dataclasses import dataclass
+from pathlib import Path
 
 # Objects an ALFRED task can ask to pick up (object_target), movable receptacles (mrecep_target), receptacles a
 # task can end in (parent_target) and the lamps of the look-at task (toggle_target); facts from ALFRED.
@@ -54,7 +57,22 @@ NAMES: dict[str, tuple[str, ...]] = {
     "Box": ("box", "cardboard box", "carton"),
     "Bread": ("bread", "loaf", "loaf of bread", "bread loaf"),
     "ButterKnife": ("butter knife", "butterknife", "dinner knife", "table knife"),
-    "Cabinet": ("cabinet", "cupboard", "cabinets", "cupboards", "kitchen cabinet"),
+    "Cabinet": (
+        "cabinet",
+        "cupboard",
+        "cabinets",
+        "cupboards",
+        "kitchen cabinet",
+        "sink cabinet",
+        "bathroom cabinet",
+        "medicine cabinet",
+        "vanity cabinet",
+        "wall cabinet",
+        "lower cabinet",
+        "upper cabinet",
+        "cabinet door",
+        "pantry",
+    ),
     "Candle": ("candle",),
     "Cart": ("cart", "trolley", "rolling cart"),
     "CD": ("cd", "disc", "disk", "compact disc", "cd disc", "dvd"),
@@ -110,7 +128,18 @@ NAMES: dict[str, tuple[str, ...]] = {
         "dining room table",
     ),
     "DishSponge": ("sponge", "dish sponge", "dishsponge", "scrubber", "scrub sponge"),
-    "Drawer": ("drawer",),
+    "Drawer": (
+        "drawer",
+        "desk drawer",
+        "dresser drawer",
+        "nightstand drawer",
+        "kitchen drawer",
+        "top drawer",
+        "bottom drawer",
+        "middle drawer",
+        "counter drawer",
+        "cabinet drawer",
+    ),
     "Dresser": ("dresser", "chest of drawers", "bureau", "dresser top", "chest"),
     "Egg": ("egg",),
     "FloorLamp": (
@@ -203,7 +232,21 @@ NAMES: dict[str, tuple[str, ...]] = {
     "Safe": ("safe", "lockbox", "safe box"),
     "SaltShaker": ("salt shaker", "saltshaker", "salt", "salt container"),
     "ScrubBrush": ("scrub brush", "scrubbrush", "brush", "toilet brush", "scrubber brush"),
-    "Shelf": ("shelf", "shelving", "bookshelf", "shelves", "book shelf"),
+    "Shelf": (
+        "shelf",
+        "shelving",
+        "bookshelf",
+        "shelves",
+        "book shelf",
+        "bookcase",
+        "book case",
+        "wall shelf",
+        "shelving unit",
+        "shelf unit",
+        "top shelf",
+        "bottom shelf",
+        "middle shelf",
+    ),
     "SideTable": (
         "side table",
         "end table",
@@ -315,6 +358,7 @@ _IRREGULAR = {
     "tissues": "tissues",
     "paper towels": "paper towels",
     "shelves": "shelves",
+    "pantry": "pantries",
     "cabinets": "cabinets",
     "cupboards": "cupboards",
     "lettuce": "lettuces",
@@ -462,6 +506,22 @@ def find_mentions(text: str) -> list[Mention]:
         else:
             i += 1
     return out
+
+
+_COMPAT = Path(__file__).resolve().parent.parent / "data" / "language" / "receptacle_objects.json"
+
+
+@functools.lru_cache(maxsize=1)
+def receptacle_objects() -> dict[str, frozenset[str]]:
+    """Which object classes each receptacle class may hold in ALFRED (its ``VAL_RECEPTACLE_OBJECTS``, MIT)."""
+    d = json.loads(_COMPAT.read_text())["receptacle_objects"]
+    return {r: frozenset(v) for r, v in d.items()}
+
+
+def fits(obj: str, recep: str) -> bool:
+    """Can ``obj`` be put in or on ``recep`` in ALFRED (true for classes the table does not list)."""
+    table = receptacle_objects()
+    return recep not in table or obj in table[recep]
 
 
 def all_classes() -> frozenset[str]:

@@ -110,3 +110,87 @@ def test_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["parse", ""]) == 2
     assert main(["parse", "sing me a song"]) == 2
     assert "names no object" in capsys.readouterr().err
+
+
+# Sentences written for the patterns the generator was extended with (landmarks, movable receptacles, verb and
+# adjective cues, lamp phrasing, ambiguous names read through ALFRED's receptacle table).
+_S, _M, _L = "pick_and_place_simple", "pick_and_place_with_movable_recep", "look_at_obj_in_light"
+
+
+@pytest.mark.parametrize(
+    ("text", "task_type", "params"),
+    [
+        (
+            "Put the soap bar in the cabinet under the sink.",
+            _S,
+            {"object_target": "SoapBar", "parent_target": "Cabinet"},
+        ),
+        (
+            "Place the keys in the drawer to the right of the stove.",
+            _S,
+            {"object_target": "KeyChain", "parent_target": "Drawer"},
+        ),
+        (
+            "Put a roll of toilet paper on the shelf above the toilet.",
+            _S,
+            {"object_target": "ToiletPaper", "parent_target": "Shelf"},
+        ),
+        (
+            "Set the mug on the counter next to the coffee maker.",
+            _S,
+            {"object_target": "Mug", "parent_target": "CounterTop"},
+        ),
+        (
+            "Put a plate with an apple on it on the kitchen table.",
+            _M,
+            {"object_target": "Apple", "mrecep_target": "Plate", "parent_target": "DiningTable"},
+        ),
+        (
+            "Carry the pen in a cup over to the desk.",
+            _M,
+            {
+                "object_target": "Pen",
+                "mrecep_target": "Mug",
+                "parent_target": "Desk",
+            },  # cups by desks are Mugs,
+        ),
+        (
+            "Place the pan holding an egg in the refrigerator.",
+            _M,
+            {"object_target": "Egg", "mrecep_target": "Pan", "parent_target": "Fridge"},
+        ),
+        (
+            "Wash the fork and put it in the drawer.",
+            "pick_clean_then_place_in_recep",
+            {"object_target": "Fork", "parent_target": "Drawer"},
+        ),
+        (
+            "Warm up a potato and set it on the counter.",
+            "pick_heat_then_place_in_recep",
+            {"object_target": "Potato", "parent_target": "CounterTop"},
+        ),
+        ("Put a cold tomato on the table.", "pick_cool_then_place_in_recep", {"object_target": "Tomato"}),
+        (
+            "Give the plate a rinse, then put it in the cupboard.",
+            "pick_clean_then_place_in_recep",
+            {"object_target": "Plate", "parent_target": "Cabinet"},
+        ),
+        ("Look at the watch by lamp light.", _L, {"object_target": "Watch"}),
+        (
+            "Turn on the floor lamp while holding the pillow.",
+            _L,
+            {"object_target": "Pillow", "toggle_target": "FloorLamp"},
+        ),
+        (
+            "With the remote in hand, switch on the floor lamp.",
+            _L,
+            {"object_target": "RemoteControl", "toggle_target": "FloorLamp"},
+        ),
+        ("Put the towel in the cabinet.", _S, {"object_target": "HandTowel", "parent_target": "Cabinet"}),
+        ("Hang the towel on the towel rack.", _S, {"object_target": "Towel", "parent_target": "TowelHolder"}),
+    ],
+)
+def test_new_patterns(parser: Parser, text: str, task_type: str, params: dict) -> None:
+    r = parser.parse(text)
+    d = r.to_json()
+    assert (r.task_type, {k: d["pddl_params"][k] for k in params}) == (task_type, params)

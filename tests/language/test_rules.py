@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import ast
+import functools
+import re
 from pathlib import Path
 
 import pytest
@@ -203,3 +205,84 @@ def test_training_does_not_open_the_evaluation_file_at_run_time(monkeypatch: pyt
     generate(200, 3)
     assert not [f for f in opened if "valid_seen" in f or "alfred_language" in f]
     assert opened == []
+
+
+@pytest.mark.parametrize(
+    ("text", "classes"),
+    [
+        ("put the spoon in the desk drawer", ["Spoon", "Drawer"]),
+        ("set the vase on the bookcase", ["Vase", "Shelf"]),
+        ("store the soap in the sink cabinet", ["SoapBar", "Cabinet"]),
+        ("put the salt on the top shelf", ["SaltShaker", "Shelf"]),
+    ],
+)
+def test_furniture_part_names(text: str, classes: list[str]) -> None:
+    assert [m.cls for m in find_mentions(text)] == classes
+
+
+def test_receptacle_table() -> None:
+    from egoagent.language.vocab import fits
+
+    assert fits("HandTowel", "Cabinet") and not fits("Towel", "Cabinet")
+    assert fits("Towel", "TowelHolder") and fits("Apple", "Fridge") and not fits("Sofa", "Fridge")
+    assert fits("Apple", "Statue")  # a class the table does not list is not ruled out
+
+
+@functools.lru_cache(maxsize=1)
+def _generated() -> list:
+    return generate(3000, 11)
+
+
+def _some(examples: list, task: str, pattern: str) -> list:
+    return [e for e in examples if e.task_type == task and re.search(pattern, e.text.lower())]
+
+
+def test_generator_landmarks_are_not_destinations() -> None:
+    ex = _generated()
+    marked = [
+        e
+        for e in ex
+        if re.search(r"\b(under|next to|left of|right of|beside|above|below) (the |a )?\w", e.text.lower())
+        and e.roles[-1] == "other"
+        and "parent" in e.roles
+    ]
+    assert len(marked) > 50
+    for e in marked[:50]:
+        ms = find_mentions(e.text)
+        last_parent = max(i for i, r in enumerate(e.roles) if r == "parent")
+        assert ms[last_parent].cls in RECEPTACLES
+
+
+def test_generator_movable_receptacle_constructions() -> None:
+    ex = _generated()
+    task = "pick_and_place_with_movable_recep"
+    holding = _some(ex, task, r"\b(holding|containing|with|filled with)\b")
+    assert len(holding) > 40
+    # "a pot holding an egg": the container named first is the movable receptacle, the thing inside the object
+    first = [e for e in holding if e.roles[0] == "mrecep" and e.roles[1] == "object"]
+    assert len(first) > 20
+    assert _some(ex, task, r"^(using|with) ")
+
+
+@pytest.mark.parametrize(
+    ("task", "pattern"),
+    [
+        ("pick_heat_then_place_in_recep", r"\b(warm \w+ up|heat \w+ up|make \w+ hot|warm it up)\b"),
+        ("pick_cool_then_place_in_recep", r"\b(make \w+ cold|get \w+ cold|chill \w+|cool \w+ down)\b"),
+        ("pick_clean_then_place_in_recep", r"\b(rinse \w+ off|give \w+( \w+)? a rinse|run \w+ under)\b"),
+        ("look_at_obj_in_light", r"\b(in hand|turn the \w+ on|by (the )?lamp ?light|under the light)\b"),
+    ],
+)
+def test_generator_verb_and_adjective_cues(task: str, pattern: str) -> None:
+    assert len(_some(_generated(), task, pattern)) >= 3
+
+
+def test_landmark_feature() -> None:
+    from egoagent.language.model import mention_features
+
+    text = "put the soap in the cabinet under the sink"
+    f = mention_features(text, find_mentions(text))
+    assert list(f[:, -8]) == [0.0, 0.0, 1.0]  # only the sink is a landmark
+    text = "place a pot holding an egg in the fridge"
+    f = mention_features(text, find_mentions(text))
+    assert list(f[:, -7]) == [0.0, 1.0, 0.0]  # the egg is inside the pot
