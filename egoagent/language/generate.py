@@ -375,7 +375,7 @@ class Generator:
         rng = self.rng
         adj = rng.choice(ADJ) if not state else ""
         name = self.name(cls, pl)
-        if sliced and rng.random() < 0.9:
+        if sliced:  # always said: a sliced label on a sentence that does not say so would teach noise
             form = rng.random()
             piece = rng.choice(["slice", "piece", "slice", "wedge", "chunk", "cut"])
             pieces = piece + "s" if pl else piece

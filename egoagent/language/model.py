@@ -21,11 +21,13 @@ from egoagent.errors import UserError
 from egoagent.language.vocab import INSTRUMENTS, LAMPS, MOVABLE_RECEPTACLES, PICKUPABLE, RECEPTACLES, Mention
 
 DIM = 384
-# Cue words of English (not of any data set): which state change, count, or looking the text speaks of.
+# Cue words of English (not of any data set): which state change, count, or looking the text speaks of. The state
+# words are whole verb forms so that names built on them ("refrigerator", "washcloth", "cleaner", "toaster",
+# "cooktop", "scrubber") do not count.
 CUES: dict[str, str] = {
-    "heat": r"\b(heat\w*|hot|warm\w*|microwaved|microwaving|cook\w*|zap\w*|nuk\w*|toast\w*)\b",
-    "cool": r"\b(cool\w*|cold\w*|chill\w*|refrigerat\w*|freez\w*|frozen|icy|ice)\b",
-    "clean": r"\b(clean\w*|wash\w*|rins\w*|scrub\w*|wet|sanitiz\w*|soak\w*)\b",
+    "heat": r"\b(heat(s|ed|ing|up)?|hot|warm(s|ed|ing|er)?|microwaved|microwaving|cook(s|ed|ing)?|zap\w*|nuk\w*|toast(s|ed|ing)?)\b",
+    "cool": r"\b(cool(s|ed|ing|er)?|cold\w*|chill\w*|refrigerat(e|es|ed|ing)|freez(e|es|ing)|frozen|icy|ice)\b",
+    "clean": r"\b(clean(s|ed|ing)?|wash(es|ed|ing)?|rins\w*|scrub(s|bed|bing)?|wet|sanitiz\w*|soak\w*)\b",
     "microwave": r"\b(microwave|oven|stove)\b",
     "fridge": r"\b(fridge|refrigerator|freezer|icebox)\b",
     "sink": r"\b(sink|faucet|tap|water|basin)\b",
@@ -39,7 +41,14 @@ CUES: dict[str, str] = {
 }
 # The words that say an object's state is to change (without the appliance names): a type that combines two
 # changes is only read if both are said.
-STATE_WORDS = {k: re.compile(CUES[k]) for k in ("heat", "cool", "clean")}
+# Ways of saying the change with the appliance only: "microwave the egg", "in the fridge to chill" is caught by the
+# cue word, "put it in the microwave and turn it on", "run it under the tap".
+_SAID_BY_USE = {
+    "heat": r"|\bmicrowave (it|the|a|an|them|your|this|that|some|one)\b|\bmicrowave and (turn|switch|start)",
+    "cool": r"|\b(fridge|refrigerator|freezer) (to|for a|for some)\b",
+    "clean": r"|\b(turn|switch) on the (water|faucet|tap)\b|\bunder the (water|faucet|tap)\b",
+}
+STATE_WORDS = {k: re.compile(CUES[k] + _SAID_BY_USE[k]) for k in ("heat", "cool", "clean")}
 _CUE_RE = {k: re.compile(v) for k, v in CUES.items()}
 N_CUES = len(CUES) + 4
 N_MENTION = 6 + 4 + 6 + 2

@@ -59,6 +59,16 @@ _COMBINED = {
     "pick_clean_and_cool_then_place_in_recep": ("clean", "cool"),
     "pick_heat_and_cool_then_place_in_recep": ("heat", "cool"),
 }
+_SINGLE = {
+    "pick_heat_then_place_in_recep": "heat",
+    "pick_cool_then_place_in_recep": "cool",
+    "pick_clean_then_place_in_recep": "clean",
+}
+_APPLIANCES = {
+    "heat": {"Microwave", "StoveBurner"},
+    "cool": {"Fridge"},
+    "clean": {"SinkBasin", "BathtubBasin"},
+}
 _MISFIT = 0.05  # a reading that puts an object where ALFRED never puts it counts this much less
 _CONTEXT_MARGIN = (
     1.5  # the rooms must favour another reading of an ambiguous name this much to overrule its usual one
@@ -116,6 +126,12 @@ class ParseResult:
 
 def _type_roles(task_type: str) -> tuple[str, ...]:
     return _TYPE_ROLES.get(task_type, ("object", "parent"))
+
+
+def _passes_through(task: str, ms: list[Mention], picks: dict[str, int]) -> bool:
+    """Whether the object goes by the appliance of the task's change on its way (it is named, not as the goal)."""
+    used = set(picks.values())
+    return any(m.cls in _APPLIANCES[_SINGLE[task]] and i not in used for i, m in enumerate(ms))
 
 
 def _compatible(role: str, cls: str, picks: dict[str, int], ms: list[Mention]) -> bool:
@@ -189,6 +205,8 @@ class Parser:
             if assigned is None:
                 continue
             picks, score = assigned
+            if task in _SINGLE and not said[_SINGLE[task]] and not _passes_through(task, ms, picks):
+                continue
             vals: dict[str, str] = {}
             alts: dict[str, list[tuple[str, float]]] = {}
             named = [m.cls for m in ms]

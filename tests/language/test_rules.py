@@ -286,3 +286,29 @@ def test_landmark_feature() -> None:
     text = "place a pot holding an egg in the fridge"
     f = mention_features(text, find_mentions(text))
     assert list(f[:, -7]) == [0.0, 1.0, 0.0]  # the egg is inside the pot
+
+
+def test_state_said_by_using_the_appliance() -> None:
+    from egoagent.language.model import STATE_WORDS
+
+    def said(text: str) -> set[str]:
+        return {k for k, r in STATE_WORDS.items() if r.search(text)}
+
+    assert said("microwave the potato and rinse it") == {"heat", "clean"}
+    assert said("leave the egg in the fridge for a while, then run it under the tap") == {"cool", "clean"}
+    assert said("put the mug in the microwave") == set()  # a destination, not a change
+
+
+def test_names_built_on_state_words_are_not_state_words() -> None:
+    from egoagent.language.model import STATE_WORDS
+
+    for text in (
+        "the refrigerator",
+        "a washcloth",
+        "the freezer",
+        "the glass cleaner",
+        "the toaster",
+        "the cooktop",
+    ):
+        assert not any(r.search(text) for r in STATE_WORDS.values()), text
+    assert STATE_WORDS["cool"].search("refrigerate it") and STATE_WORDS["clean"].search("scrubbed")
