@@ -6,6 +6,7 @@ planner:
   name: fast-downward
   timeout_s: 30.0
   validate_plans: true
+  prune: true
   save_pddl_dir: null
 agent:
   init_observation_steps: 0

@@ -27,7 +27,7 @@ def make_planner(config: Config):  # noqa: ANN201 - returns the agent's Planner 
         pc = pc.model_copy(update={"name": "blind-bfs"})
 
     def call(spec: ProblemSpec, mode: str) -> PlanningCall:
-        return plan(spec, pc, mode=mode)  # type: ignore[arg-type]
+        return plan(spec, pc, mode=mode, prune=pc.prune)  # type: ignore[arg-type]
 
     return call
 

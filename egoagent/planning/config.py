@@ -13,4 +13,5 @@ class PlannerConfig(BaseModel):
     )
     timeout_s: float = Field(30.0, gt=0, description="per-call wall-clock limit")
     validate_plans: bool = Field(True, description="check every plan against domain and problem before use")
+    prune: bool = Field(True, description="relevance pruning before the planner (objects that cannot matter)")
     save_pddl_dir: str | None = Field(None, description="keep each call's domain and problem files here")
