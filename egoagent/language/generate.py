@@ -11,7 +11,7 @@ import random
 import re
 from dataclasses import dataclass
 
-from egoagent.goals import TaskParams
+from egoagent.goals import TASK_TYPES, TaskParams
 from egoagent.language.vocab import (
     CLEANABLE,
     COOLABLE,
@@ -29,19 +29,7 @@ from egoagent.language.vocab import (
 ROLES: tuple[str, ...] = ("other", "object", "object2", "parent", "mrecep", "toggle")
 # The task types the parser tells apart. pick_and_place_in_drawer has the same goal as pick_and_place_simple with
 # a Drawer, so the parser reads "put X in a drawer" as the ALFRED type.
-PARSED_TYPES: tuple[str, ...] = (
-    "pick_and_place_simple",
-    "pick_two_obj_and_place",
-    "look_at_obj_in_light",
-    "pick_clean_then_place_in_recep",
-    "pick_heat_then_place_in_recep",
-    "pick_cool_then_place_in_recep",
-    "pick_and_place_with_movable_recep",
-    "pick_two_diff_obj_and_place",
-    "pick_clean_and_heat_then_place_in_recep",
-    "pick_clean_and_cool_then_place_in_recep",
-    "pick_heat_and_cool_then_place_in_recep",
-)
+PARSED_TYPES: tuple[str, ...] = tuple(t for t in TASK_TYPES if t != "pick_and_place_in_drawer")
 _WEIGHTS = (1.3, 1.0, 1.0, 1.0, 1.0, 1.0, 1.3, 0.35, 0.25, 0.25, 0.25)
 
 

@@ -109,6 +109,10 @@ def _const_type(domain: Domain, o: str) -> str:
 class _TextEngine(Engine, OneshotPlannerMixin):
     """What both text engines share: files in a working directory, child processes under a deadline."""
 
+    @staticmethod
+    def get_credits(**kwargs: Any) -> Credits | None:
+        return None  # credits are in the module docstring; UP inspects the call stack (40 ms) to print them
+
     def __init__(self, **options: Any) -> None:
         Engine.__init__(self)
         OneshotPlannerMixin.__init__(self)
@@ -196,10 +200,6 @@ class FastDownwardText(_TextEngine):
     def name(self) -> str:
         return FD_ENGINE
 
-    @staticmethod
-    def get_credits(**kwargs: Any) -> Credits | None:
-        return None  # credits are in the module docstring; UP inspects the call stack (40 ms) to print them
-
     def _solve(
         self,
         problem: AbstractProblem,
@@ -274,10 +274,6 @@ class PyperplanText(_TextEngine):
     @property
     def name(self) -> str:
         return PYPERPLAN_ENGINE
-
-    @staticmethod
-    def get_credits(**kwargs: Any) -> Credits | None:
-        return None  # credits are in the module docstring; UP inspects the call stack (40 ms) to print them
 
     def _solve(
         self,
