@@ -1,0 +1,112 @@
+"""The skill layer: each abstract plan step becomes the right primitive actions."""
+
+from __future__ import annotations
+
+import pytest
+
+from egoagent.agent.mental_state import MentalState
+from egoagent.agent.problem import BuiltProblem, build_problem
+from egoagent.agent.skills import ScanPolicy, SkillError, expand
+from egoagent.agent.spatial_graph import PoseKey
+from egoagent.goals import TaskParams, alfred_goal
+from egoagent.sim import vocab
+from egoagent.sim.api import ObjectState, ObjectView, Observation, Pose
+
+P0 = Pose(0.0, 0.0, 0, 30)
+
+
+def view(oid: str, cls: str, parent: str | None = None, **state: bool) -> ObjectView:
+    return ObjectView(
+        oid,
+        cls,
+        1.0,
+        (0, 0, 10, 10),
+        ObjectState(**state),
+        parent,
+        cls in vocab.STATIC_RECEPTACLES,
+        vocab.properties(cls),
+    )
+
+
+def kitchen(*views: ObjectView, held: str | None = None) -> tuple[MentalState, BuiltProblem]:
+    ms = MentalState()
+    ms.update(Observation(pose=P0, held_object=held, objects=views, navigable=((0.0, 0.25), (0.0, 0.5))))
+    goal = alfred_goal("pick_heat_then_place_in_recep", TaskParams("Potato", "CounterTop"))
+    return ms, build_problem(ms, goal, "t")
+
+
+def names(ms: MentalState, step: tuple[str, ...], bp: BuiltProblem) -> list[str]:
+    return [str(a) for a in expand(step, bp, ms, ScanPolicy())]
+
+
+def test_heat_is_the_microwave_routine() -> None:
+    ms, bp = kitchen(view("Potato|1", "Potato"), view("Microwave|1", "Microwave"), held="Potato|1")
+    loc = next(iter(bp.poses))
+    got = names(ms, ("heatObject", loc, "potato_1", "microwave_1"), bp)
+    assert got == [
+        "OpenObject(Microwave|1)",
+        "PutObject(Microwave|1)",
+        "CloseObject(Microwave|1)",
+        "ToggleObjectOn(Microwave|1)",
+        "ToggleObjectOff(Microwave|1)",
+        "OpenObject(Microwave|1)",
+        "PickupObject(Potato|1)",
+    ]
+
+
+def test_put_into_a_closed_fridge_opens_it_first_but_not_an_open_one() -> None:
+    ms, bp = kitchen(view("Potato|1", "Potato"), view("Fridge|1", "Fridge"), held="Potato|1")
+    bp.objects["fridge_1"] = ms.objects["Fridge|1"]
+    loc = next(iter(bp.poses))
+    assert names(ms, ("putObject", loc, "potato_1", "fridge_1"), bp) == [
+        "OpenObject(Fridge|1)",
+        "PutObject(Fridge|1)",
+    ]
+    ms2, bp2 = kitchen(view("Potato|1", "Potato"), view("Fridge|1", "Fridge", is_open=True), held="Potato|1")
+    bp2.objects["fridge_1"] = ms2.objects["Fridge|1"]
+    assert names(ms2, ("putObject", loc, "potato_1", "fridge_1"), bp2) == ["PutObject(Fridge|1)"]
+
+
+def test_clean_uses_the_faucet_of_that_basin() -> None:
+    ms, bp = kitchen(
+        view("Potato|1", "Potato"),
+        view("SinkBasin|a", "SinkBasin"),
+        view("Faucet|b", "Faucet", parent="SinkBasin|b"),
+        view("Faucet|a", "Faucet", parent="SinkBasin|a"),
+        held="Potato|1",
+    )
+    bp.objects["sinkbasin_1"] = ms.objects["SinkBasin|a"]
+    loc = next(iter(bp.poses))
+    got = names(ms, ("cleanObject", loc, "potato_1", "sinkbasin_1"), bp)
+    assert got == [
+        "PutObject(SinkBasin|a)",
+        "ToggleObjectOn(Faucet|a)",
+        "ToggleObjectOff(Faucet|a)",
+        "PickupObject(Potato|1)",
+    ]
+
+
+def test_move_walks_the_graph_and_a_frontier_cell_gets_a_look_around() -> None:
+    ms, bp = kitchen(view("Potato|1", "Potato"))
+    bp.poses["far"] = PoseKey(0, 2, 0, 30)
+    assert names(ms, ("move", "here", "far"), bp) == ["MoveAhead", "MoveAhead"]
+    bp.cells["c_0_2"] = (0, 2)
+    got = names(ms, ("move", "here", "c_0_2"), bp)
+    assert (
+        got[:2] == ["MoveAhead", "MoveAhead"]
+        and got.count("RotateRight") == 3
+        and got.count("RotateLeft") == 3
+    )
+
+
+def test_steps_it_cannot_carry_out_are_skill_errors() -> None:
+    ms, bp = kitchen(view("Potato|1", "Potato"))
+    bp.poses["island"] = PoseKey(9, 9, 0, 0)
+    for step, why in [
+        (("move", "here", "nowhere"), "does not have"),
+        (("pickupObject", "x", "ghost_1"), "does not have"),
+        (("fly", "x"), "no skill"),
+        (("move", "here", "island"), "no known path"),
+    ]:
+        with pytest.raises(SkillError, match=why):
+            names(ms, step, bp)
