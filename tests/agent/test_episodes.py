@@ -19,7 +19,10 @@ from egoagent.sim.tasks import task_from_params
 @pytest.fixture(scope="module")
 def heat_task() -> TaskSpec:
     return task_from_params(
-        "FloorPlan1", "pick_heat_then_place_in_recep", {"object_target": "Potato", "parent_target": "CounterTop"}, 1
+        "FloorPlan1",
+        "pick_heat_then_place_in_recep",
+        {"object_target": "Potato", "parent_target": "CounterTop"},
+        1,
     )
 
 
@@ -36,7 +39,11 @@ class FlakyEnv(HouseholdEnv):
             self.extra += 1
             last = self._last  # the observation before this step
             failed = dataclasses.replace(
-                last, success=False, error=f"{a.name} failed (injected)", last_action=a.name, failures=last.failures + 1
+                last,
+                success=False,
+                error=f"{a.name} failed (injected)",
+                last_action=a.name,
+                failures=last.failures + 1,
             )
             met, total = self.goal_progress()
             return failed, 1.0, StepInfo(False, failed.error, met, total)
@@ -89,8 +96,19 @@ def test_agent_recovers_from_a_failed_action_by_replanning(heat_task: TaskSpec) 
 def test_a_failed_episode_leaves_a_valid_trace_and_exit_code_1(tmp_path: Path) -> None:
     out = tmp_path / "fail.json"
     code = main(
-        ["run", "--task", "pick_heat_then_place_in_recep:Potato:CounterTop", "--scene", "FloorPlan1",
-         "--seed", "1", "--max-steps", "5", "--trace", str(out)]
+        [
+            "run",
+            "--task",
+            "pick_heat_then_place_in_recep:Potato:CounterTop",
+            "--scene",
+            "FloorPlan1",
+            "--seed",
+            "1",
+            "--max-steps",
+            "5",
+            "--trace",
+            str(out),
+        ]
     )
     assert code == 1
     doc = read_trace(out)

@@ -7,7 +7,7 @@ from egoagent.agent.problem import build_problem
 from egoagent.goals import TaskParams, alfred_goal
 from egoagent.planning.api import ExploreSpec
 from egoagent.sim import vocab
-from egoagent.sim.api import Observation, ObjectState, ObjectView, Pose
+from egoagent.sim.api import ObjectState, ObjectView, Observation, Pose
 
 
 def view(oid: str, cls: str, parent: str | None = None, dist: float = 1.0, **state: bool) -> ObjectView:
@@ -49,7 +49,9 @@ def test_objects_get_stable_names_and_poses() -> None:
     ms = kitchen()
     assert ms.objects["Apple|1"].name == "apple_1" and ms.objects["Apple|1"].parent == "CounterTop|1"
     assert not ms.objects["Fridge|1"].inspected and ms.objects["CounterTop|1"].inspected
-    ms.update(Observation(pose=P1, held_object=None, objects=(view("Apple|2", "Apple", "CounterTop|1", dist=0.5),)))
+    ms.update(
+        Observation(pose=P1, held_object=None, objects=(view("Apple|2", "Apple", "CounterTop|1", dist=0.5),))
+    )
     assert ms.objects["Apple|2"].name == "apple_2"
 
 
@@ -86,6 +88,8 @@ def test_explore_problem_marks_anchors_unvisited() -> None:
     ms = kitchen()
     g = alfred_goal("pick_heat_then_place_in_recep", TaskParams("Potato", "CounterTop"))
     spec = ExploreSpec(anchors=("c_2_0", "fridge_1"), actions={"move": "?to", "openObject": "?r"})
-    bp = build_problem(ms, g, "e", anchors_cells=[(2, 0)], anchor_receptacles=[ms.objects["Fridge|1"]], explore=spec)
+    bp = build_problem(
+        ms, g, "e", anchors_cells=[(2, 0)], anchor_receptacles=[ms.objects["Fridge|1"]], explore=spec
+    )
     assert bp.spec.objects["c_2_0"] == "location" and bp.cells["c_2_0"] == (2, 0)
     assert ("unvisited", "c_2_0") in bp.spec.init and ("unvisited", "fridge_1") in bp.spec.init
