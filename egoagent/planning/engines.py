@@ -130,6 +130,24 @@ class _TextEngine(Engine, OneshotPlannerMixin):
     def satisfies(optimality_guarantee: Any) -> bool:
         return False
 
+    def _solve(
+        self,
+        problem: AbstractProblem,
+        heuristic: Callable | None = None,
+        timeout: float | None = None,
+        output_stream: IO[str] | None = None,
+    ) -> PlanGenerationResult:
+        assert isinstance(problem, PddlText)
+        deadline = time.perf_counter() + (timeout if timeout is not None else 1e9)
+        work, dom, prob = self._files(problem)
+        return self._plan(problem, work, dom, prob, deadline)
+
+    def _plan(
+        self, problem: PddlText, work: Path, dom: Path, prob: Path, deadline: float
+    ) -> PlanGenerationResult:
+        """Run the planner on the problem's files in ``work`` before ``deadline``; each engine defines it."""
+        raise NotImplementedError
+
     def _files(self, problem: PddlText) -> tuple[Path, Path, Path]:
         work = Path(problem.work_dir or tempfile.mkdtemp(prefix="egoplan-"))
         work.mkdir(parents=True, exist_ok=True)
@@ -200,16 +218,9 @@ class FastDownwardText(_TextEngine):
     def name(self) -> str:
         return FD_ENGINE
 
-    def _solve(
-        self,
-        problem: AbstractProblem,
-        heuristic: Callable | None = None,
-        timeout: float | None = None,
-        output_stream: IO[str] | None = None,
+    def _plan(
+        self, problem: PddlText, work: Path, dom: Path, prob: Path, deadline: float
     ) -> PlanGenerationResult:
-        assert isinstance(problem, PddlText)
-        deadline = time.perf_counter() + (timeout if timeout is not None else 1e9)
-        work, dom, prob = self._files(problem)
         sas = work / "output.sas"
         plan_file = work / "sas_plan"
         search = str(self.options.get("search", LAMA_FIRST))
@@ -275,16 +286,9 @@ class PyperplanText(_TextEngine):
     def name(self) -> str:
         return PYPERPLAN_ENGINE
 
-    def _solve(
-        self,
-        problem: AbstractProblem,
-        heuristic: Callable | None = None,
-        timeout: float | None = None,
-        output_stream: IO[str] | None = None,
+    def _plan(
+        self, problem: PddlText, work: Path, dom: Path, prob: Path, deadline: float
     ) -> PlanGenerationResult:
-        assert isinstance(problem, PddlText)
-        deadline = time.perf_counter() + (timeout if timeout is not None else 1e9)
-        work, dom, prob = self._files(problem)
         search = str(self.options.get("search", "gbf"))
         heur = str(self.options.get("heuristic", "hff"))
         code, out = python_worker("pyperplan", [str(dom), str(prob), search, heur], work, deadline)
