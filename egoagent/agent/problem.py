@@ -142,6 +142,26 @@ def build_problem(
     return bp
 
 
+AFFORDANCES = (
+    "pickupable",
+    "toggleable",
+    "heatable",
+    "coolable",
+    "cleanable",
+    "sliceable",
+)  # same-named predicates
+
+
+def object_predicates(cls: str, properties: frozenset[str]) -> list[str]:
+    """The domain's static unary predicates of an object of ALFRED class ``cls`` with these affordances."""
+    preds = [p for p in AFFORDANCES if p in properties]
+    if cls in vocab.MOVABLE_RECEPTACLES:
+        preds.append("isReceptacleObject")
+    if cls in vocab.SLICERS:
+        preds.append("slicer")
+    return preds
+
+
 def _facts(b: Belief, ms: MentalState, goal: Goal) -> set[Atom]:
     out: set[Atom] = set()
     n, props, s = b.name, b.properties, b.state
@@ -165,20 +185,7 @@ def _facts(b: Belief, ms: MentalState, goal: Goal) -> set[Atom]:
     if parent is not None and parent.pose is not None:
         out.add(("inReceptacle" if parent.is_receptacle else "inReceptacleObject", n, parent.name))
         out.add(("isInReceptacle", n))
-    for prop, pred in (
-        ("pickupable", "pickupable"),
-        ("toggleable", "toggleable"),
-        ("heatable", "heatable"),
-        ("coolable", "coolable"),
-        ("cleanable", "cleanable"),
-        ("sliceable", "sliceable"),
-    ):
-        if prop in props:
-            out.add((pred, n))
-    if b.is_movable_receptacle:
-        out.add(("isReceptacleObject", n))
-    if b.cls in vocab.SLICERS:
-        out.add(("slicer", n))
+    out.update((pred, n) for pred in object_predicates(b.cls, props))
     for flag, pred in (
         (s.is_toggled, "isToggled"),
         (s.is_hot, "isHeated"),

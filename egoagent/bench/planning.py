@@ -16,6 +16,7 @@ import statistics
 import time
 from typing import Any
 
+from egoagent.agent.problem import object_predicates
 from egoagent.bench.common import emit, percentile
 from egoagent.goals import TaskParams, alfred_goal, type_constant
 from egoagent.planning.api import ExploreSpec, ProblemSpec
@@ -90,18 +91,7 @@ def build_problem(scene_name: str, stage: float, seed: int = 0) -> tuple[Problem
             init |= {("inReceptacle", on, rn), ("isInReceptacle", on), ("objectAtLocation", on, loc)}
         else:
             init.add(("objectAtLocation", on, rnd.choice(list(poses.values()))))
-        for members, pred in (
-            (vocab.PICKUPABLE, "pickupable"),
-            (vocab.HEATABLE, "heatable"),
-            (vocab.COOLABLE, "coolable"),
-            (vocab.CLEANABLE, "cleanable"),
-            (vocab.SLICEABLE, "sliceable"),
-            (vocab.TOGGLEABLE, "toggleable"),
-            (vocab.SLICERS, "slicer"),
-            (vocab.MOVABLE_RECEPTACLES, "isReceptacleObject"),
-        ):
-            if cls in members:
-                init.add((pred, on))
+        init.update((pred, on) for pred in object_predicates(cls, vocab.properties(cls)))
     for on, cls in placed:
         for rn, rcls, _ in rec_names:
             if vocab.accepts(rcls, cls):
