@@ -54,3 +54,14 @@ def env() -> HouseholdEnv:
     e = HouseholdEnv()
     e.reset(kitchen_task())
     return e
+
+
+def snapshot(env: HouseholdEnv) -> tuple:
+    """Everything a step may change: pose, held object, and each thing's place and state."""
+    w = env.world
+    assert w is not None
+    return (
+        w.pose,
+        w.held,
+        tuple((t.id, t.parent, tuple(sorted(t.state().items()))) for t in w.things.values()),
+    )

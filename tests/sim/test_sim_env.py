@@ -21,22 +21,13 @@ from tests.sim.conftest import (
     PLATE,
     SINK,
     kitchen_task,
+    snapshot,
     walk_to,
 )
 
 
 def act(env: HouseholdEnv, name: str, target: str | None = None):  # noqa: ANN201
     return env.step(Action(name, target))
-
-
-def snapshot(env: HouseholdEnv) -> tuple:
-    w = env.world
-    assert w is not None
-    return (
-        w.pose,
-        w.held,
-        tuple((t.id, t.parent, tuple(sorted(t.state().items()))) for t in w.things.values()),
-    )
 
 
 def test_protocol_and_observation(env: HouseholdEnv) -> None:

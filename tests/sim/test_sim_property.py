@@ -8,18 +8,9 @@ from hypothesis import strategies as st
 from egoagent.sim.api import ACTIONS, NAV_ACTIONS, Action
 from egoagent.sim.env import HouseholdEnv
 from egoagent.sim.tasks import sample_task
+from tests.sim.conftest import snapshot
 
 TASK = sample_task("FloorPlan1", "pick_heat_then_place_in_recep", 0)
-
-
-def snapshot(env: HouseholdEnv) -> tuple:
-    w = env.world
-    assert w is not None
-    return (
-        w.pose,
-        w.held,
-        tuple((t.id, t.parent, tuple(sorted(t.state().items()))) for t in w.things.values()),
-    )
 
 
 @settings(max_examples=40, deadline=None)
