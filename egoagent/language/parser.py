@@ -11,6 +11,7 @@ import functools
 import itertools
 import json
 import math
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -22,7 +23,7 @@ from egoagent.goals import Goal, TaskParams, alfred_goal
 from egoagent.language.config import LanguageConfig
 from egoagent.language.context import best_reading
 from egoagent.language.generate import PARSED_TYPES, ROLES
-from egoagent.language.model import STATE_WORDS, Encoder, Heads, featurize, role_summary
+from egoagent.language.model import CUES, STATE_WORDS, Encoder, Heads, featurize, role_summary
 from egoagent.language.vocab import (
     LAMPS,
     MOVABLE_RECEPTACLES,
@@ -73,6 +74,16 @@ _MISFIT = 0.05  # a reading that puts an object where ALFRED never puts it count
 _CONTEXT_MARGIN = (
     1.5  # the rooms must favour another reading of an ambiguous name this much to overrule its usual one
 )
+# A look-at reading needs a word of looking or of light ("examine", "lamp", "turn on"): without one, a sentence
+# whose place the vocabulary lacks ("put a towel near the television") is not a look-at task.
+_LOOK_OR_LIGHT = re.compile(CUES["look"] + "|" + CUES["light"])
+# English's "a <container> with/holding <thing> (in it)": the container carries the thing. Between the two names
+# only articles, counts, adjectives and "slice of" may stand (at most three words, none a conjunction or place word).
+_CARRIES = re.compile(
+    r"^\s*(with|containing|holding|carrying|filled with|that (has|holds|contains|carries)|which (has|holds|contains))"
+    r"((\s+(?!(and|then|to|in|on|into|onto|from|at|by|near|next)\b)[\w'-]+){0,3})?\s*$"
+)
+_CARRIES_WEIGHT = 0.1  # how much less another task type counts when a container is said to carry the object
 
 
 @dataclass(frozen=True)
@@ -122,6 +133,19 @@ class ParseResult:
 
     def dumps(self) -> str:
         return json.dumps(self.to_json())
+
+
+def _carried(text: str, ms: list[Mention]) -> tuple[int, int] | None:
+    """``(container, thing)`` mention indices if the text says a movable receptacle carries a pickable thing."""
+    for i in range(len(ms) - 1):
+        a, b = ms[i], ms[i + 1]
+        if a.cls not in MOVABLE_RECEPTACLES or b.cls not in PICKUPABLE or b.cls == a.cls:
+            continue
+        if _CARRIES.match(text[a.end : b.start].lower()) and any(
+            fits(o, c) for o in b.classes for c in a.classes
+        ):
+            return i, i + 1
+    return None
 
 
 def _type_roles(task_type: str) -> tuple[str, ...]:
@@ -197,8 +221,18 @@ class Parser:
         readings: list[Reading] = []
         low = text.lower()
         said = {k: bool(r.search(low)) for k, r in STATE_WORDS.items()}
+        looks = bool(_LOOK_OR_LIGHT.search(low)) or any(m.cls in LAMPS for m in ms)
+        carried = _carried(text, ms)
+        if carried is not None:
+            mov = PARSED_TYPES.index("pick_and_place_with_movable_recep")
+            p_type = np.where(np.arange(len(p_type)) == mov, p_type, p_type * _CARRIES_WEIGHT)
+            p_type = p_type / p_type.sum()
+            p_role = p_role.copy()
+            p_role[carried[0]] = np.eye(len(ROLES))[ROLES.index("mrecep")]
         for ti in np.argsort(-p_type)[: self.config.top_k + 2]:
             task = PARSED_TYPES[int(ti)]
+            if task == "look_at_obj_in_light" and not looks:
+                continue
             if task in _COMBINED and not all(said[k] for k in _COMBINED[task]):
                 continue
             assigned = self._assign(task, ms, p_role)

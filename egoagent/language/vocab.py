@@ -53,7 +53,7 @@ NAMES: dict[str, tuple[str, ...]] = {
     "BathtubBasin": ("bathtub", "bath tub", "tub", "bath", "bathtub basin", "bathtubbasin", "bathtub drain"),
     "Bed": ("bed", "mattress"),
     "Book": ("book", "novel", "textbook", "notebook"),
-    "Bowl": ("bowl",),
+    "Bowl": ("bowl", "container"),
     "Box": ("box", "cardboard box", "carton"),
     "Bread": ("bread", "loaf", "loaf of bread", "bread loaf"),
     "ButterKnife": ("butter knife", "butterknife", "dinner knife", "table knife"),
@@ -74,7 +74,7 @@ NAMES: dict[str, tuple[str, ...]] = {
         "pantry",
     ),
     "Candle": ("candle",),
-    "Cart": ("cart", "trolley", "rolling cart"),
+    "Cart": ("cart", "trolley", "rolling cart", "metal rack", "wire rack", "rolling rack", "shelving cart"),
     "CD": ("cd", "disc", "disk", "compact disc", "cd disc", "dvd"),
     "CellPhone": (
         "cell phone",
@@ -197,7 +197,7 @@ NAMES: dict[str, tuple[str, ...]] = {
         "large spoon",
         "dipper",
     ),
-    "Laptop": ("laptop", "computer", "notebook computer", "laptop computer"),
+    "Laptop": ("laptop", "lap top", "computer", "notebook computer", "laptop computer"),
     "LaundryHamper": (
         "laundry hamper",
         "hamper",
@@ -255,6 +255,7 @@ NAMES: dict[str, tuple[str, ...]] = {
         "bedside table",
         "night table",
         "sidetable",
+        "stand",
     ),
     "SinkBasin": ("sink", "sink basin", "kitchen sink", "sinkbasin", "bathroom sink", "basin", "wash basin"),
     "SoapBar": ("soap", "bar of soap", "soap bar", "soapbar", "bar soap"),
@@ -284,7 +285,19 @@ NAMES: dict[str, tuple[str, ...]] = {
         "cleaning bottle",
     ),
     "Statue": ("statue", "figurine", "sculpture", "statuette", "figure", "ornament"),
-    "StoveBurner": ("stove", "burner", "stove burner", "stovetop", "stove top", "range", "cooktop"),
+    "StoveBurner": (
+        "stove",
+        "burner",
+        "stove burner",
+        "stovetop",
+        "stove top",
+        "range",
+        "cooktop",
+        "gas stove",
+        "gas cooker",
+        "cooker",
+        "hob",
+    ),
     "TVStand": (
         "tv stand",
         "tvstand",
@@ -298,7 +311,7 @@ NAMES: dict[str, tuple[str, ...]] = {
     "TennisRacket": ("tennis racket", "racket", "racquet", "tennis racquet"),
     "TissueBox": ("tissue box", "tissuebox", "tissues", "box of tissues", "kleenex", "tissue"),
     "Toaster": ("toaster",),
-    "Toilet": ("toilet", "commode", "toilet seat", "toilet tank", "toilet lid"),
+    "Toilet": ("toilet", "commode", "toilet seat", "toilet tank", "toilet lid", "toilet bowl", "water tank"),
     "ToiletPaper": (
         "toilet paper",
         "toiletpaper",
@@ -345,6 +358,8 @@ AMBIGUOUS: dict[str, tuple[str, ...]] = {
     "basin": ("SinkBasin", "BathtubBasin"),
     "oven": ("Microwave",),
     "notebook": ("Book", "Laptop"),
+    "container": ("Bowl", "Box", "Pot", "Pan", "Cup", "Mug", "Plate"),
+    "stand": ("SideTable", "TVStand"),
 }
 
 _IRREGULAR = {

@@ -194,3 +194,40 @@ def test_new_patterns(parser: Parser, text: str, task_type: str, params: dict) -
     r = parser.parse(text)
     d = r.to_json()
     assert (r.task_type, {k: d["pddl_params"][k] for k in params}) == (task_type, params)
+
+
+# "A <container> with <thing> in it" makes the container carry the thing; a look-at reading needs a word of
+# looking or light; names added for general English (written for this test, not taken from evaluation data).
+@pytest.mark.parametrize(
+    ("text", "task_type", "params"),
+    [
+        (
+            "Put a bowl with a sponge in it in the sink.",
+            _M,
+            {"object_target": "DishSponge", "mrecep_target": "Bowl", "parent_target": "SinkBasin"},
+        ),
+        (
+            "Set a pot containing a slice of potato on the counter.",
+            _M,
+            {"object_target": "Potato", "mrecep_target": "Pot", "object_sliced": True},
+        ),
+        (
+            "Bring a container with a spatula in it to the dining table.",
+            _M,
+            {"object_target": "Spatula", "parent_target": "DiningTable"},
+        ),
+        ("Put the lap top on the bed.", _S, {"object_target": "Laptop", "parent_target": "Bed"}),
+        ("Put a pan on the gas stove.", _S, {"object_target": "Pan", "parent_target": "StoveBurner"}),
+    ],
+)
+def test_carrying_and_names(parser: Parser, text: str, task_type: str, params: dict) -> None:
+    r = parser.parse(text)
+    d = r.to_json()
+    assert (r.task_type, {k: d["pddl_params"][k] for k in params}) == (task_type, params)
+
+
+def test_look_at_needs_a_word_of_looking_or_light(parser: Parser) -> None:
+    # the place is unknown to the vocabulary: no reading moves the towel, and nothing speaks of light
+    with pytest.raises(UserError, match="cannot read a task"):
+        parser.parse("Put a towel near the television.")
+    assert parser.parse("Hold the towel up to the light.").task_type == _L
