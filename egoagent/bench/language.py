@@ -2,7 +2,10 @@
 
 ``python -m egoagent.bench.language`` (``make bench-language``) reads ``<repo>/../shared/data/alfred_language/
 valid_seen.jsonl`` and reports task-type accuracy, each parameter's accuracy and full-goal exact match, per task
-type, on the human descriptions, the refined commands and their paraphrases; and the time per description.
+type, on the human descriptions, the refined commands and their paraphrases; and the time per description. It
+also screens the human descriptions (``language_screen``) for those that cannot yield their record's goal, reports
+the same accuracies on the rest, and lists every human description parsed wrong, with its screen reason, in
+``results/bench/language_errors.jsonl``.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from egoagent.bench.common import emit
+from egoagent.bench.language_screen import REASONS, screen
 from egoagent.config import REPO_ROOT
 from egoagent.errors import UserError
 from egoagent.goals import TaskParams
@@ -84,7 +88,10 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--data", type=Path, default=DATA)
     ap.add_argument(
-        "--errors", type=Path, default=None, help="write the human descriptions parsed wrong here (JSONL)"
+        "--errors",
+        type=Path,
+        default=REPO_ROOT / "results" / "bench" / "language_errors.jsonl",
+        help="where to list the human descriptions parsed wrong (JSONL)",
     )
     a = ap.parse_args(argv)
     try:
@@ -115,33 +122,49 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     h, wrong = score(human, model)
     ms = 1000 * (time.perf_counter() - t0) / len(human)
+    reasons = [screen(d, r) for d, r in human]
+    kept = [x for x, why in zip(human, reasons, strict=True) if why is None]
+    consistent, _ = score(kept, model)
+    consistent["screened_out"] = {k: reasons.count(k) for k in REASONS}
     rf, _ = score(refined, model)
     pp, _ = score(para, model)
     bh, _ = score(human, baseline)
     br, _ = score(refined, baseline)
+    bs, _ = score(kept, baseline)
     for name, s in (
         ("human", h),
+        ("human, screened", consistent),
         ("refined", rf),
         ("paraphrases", pp),
         ("baseline human", bh),
+        ("baseline screened", bs),
         ("baseline refined", br),
     ):
         print(
             f"{name:17s} n={s['n']:4d} task type {s['task_type_acc']:.3f}  full goal {s['full_goal_exact']:.3f}  "
-            + " ".join(f"{k.split('_')[0]} {v:.3f}" for k, v in s["param_acc"].items())
+            + " ".join(
+                f"{k.replace('_target', '').replace('object_', '')} {v:.3f}"
+                for k, v in s["param_acc"].items()
+            )
         )
     for k, v in h["per_type"].items():
         print(
             f"  human {k:36s} n={v['n']:3d} task type {v['task_type_acc']:.3f} full goal {v['full_goal_exact']:.3f}"
         )
+    print(
+        "screened out (cannot yield the record's goal): "
+        + ", ".join(f"{k} {v}" for k, v in consistent["screened_out"].items())
+    )
     print(f"model load {load_s:.1f} s, {ms:.1f} ms per description (one at a time, after loading)")
     if a.errors:
+        a.errors.parent.mkdir(parents=True, exist_ok=True)
         with a.errors.open("w") as f:
             for text, rec, got in wrong:
                 f.write(
                     json.dumps(
                         {
                             "text": text,
+                            "screen": screen(text, rec),
                             "task_id": rec["task_id"],
                             "gt_type": rec["task_type"],
                             "gt": rec["pddl_params"],
@@ -156,11 +179,13 @@ def main(argv: list[str] | None = None) -> int:
         "language",
         {
             "human": h,
+            "human_screened": consistent,
             "refined": rf,
             "paraphrases": pp,
             "baseline": {
                 "human": bh,
                 "refined": br,
+                "human_screened": bs,
                 "task_type_acc": bh["task_type_acc"],
                 "full_goal_exact": bh["full_goal_exact"],
             },
