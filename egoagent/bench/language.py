@@ -40,6 +40,11 @@ def load_records(path: Path = DATA) -> list[dict[str, Any]]:
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
 
 
+def matches(got: tuple[str, TaskParams], rec: dict[str, Any]) -> bool:
+    """Whether a parse is the record's exact goal (task type and every parameter)."""
+    return score([("", rec)], lambda _: got)[0]["full_goal_exact"] == 1.0
+
+
 def score(
     items: list[tuple[str, dict[str, Any]]], parse: Parse
 ) -> tuple[dict[str, Any], list[tuple[str, dict, Any]]]:
@@ -106,11 +111,14 @@ def main(argv: list[str] | None = None) -> int:
     load_s = time.perf_counter() - t0
     parser.parse("put a mug in the sink")  # warm-up
 
+    alternatives: dict[str, list[tuple[str, TaskParams]]] = {}
+
     def model(text: str) -> tuple[str, TaskParams] | None:
         try:
             r = parser.parse(text)
         except UserError:
             return None
+        alternatives[text] = [(a.task_type, a.params) for a in r.alternatives]
         return r.task_type, r.params
 
     def baseline(text: str) -> tuple[str, TaskParams] | None:
@@ -124,7 +132,12 @@ def main(argv: list[str] | None = None) -> int:
     ms = 1000 * (time.perf_counter() - t0) / len(human)
     reasons = [screen(d, r) for d, r in human]
     kept = [x for x, why in zip(human, reasons, strict=True) if why is None]
-    consistent, _ = score(kept, model)
+    consistent, kept_wrong = score(kept, model)
+    # wrong, but the record's goal is among the parser's alternatives: an ambiguous name ("lamp", "knife") read in
+    # its other sense, which only the scene can settle
+    consistent["wrong_but_among_alternatives"] = sum(
+        any(matches(alt, rec) for alt in alternatives.get(text, ())) for text, rec, _ in kept_wrong
+    )
     consistent["screened_out"] = {k: reasons.count(k) for k in REASONS}
     rf, _ = score(refined, model)
     pp, _ = score(para, model)
@@ -154,6 +167,7 @@ def main(argv: list[str] | None = None) -> int:
     print(
         "screened out (cannot yield the record's goal): "
         + ", ".join(f"{k} {v}" for k, v in consistent["screened_out"].items())
+        + f"; wrong on the rest but among the alternatives: {consistent['wrong_but_among_alternatives']}"
     )
     print(f"model load {load_s:.1f} s, {ms:.1f} ms per description (one at a time, after loading)")
     if a.errors:
@@ -165,6 +179,7 @@ def main(argv: list[str] | None = None) -> int:
                         {
                             "text": text,
                             "screen": screen(text, rec),
+                            "among_alternatives": any(matches(x, rec) for x in alternatives.get(text, ())),
                             "task_id": rec["task_id"],
                             "gt_type": rec["task_type"],
                             "gt": rec["pddl_params"],

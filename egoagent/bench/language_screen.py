@@ -8,6 +8,7 @@ a description could not yield its record's exact goal, or None:
   movable receptacle is not one of ALFRED's movable classes, or equals the final receptacle or the object);
 - ``type_unsaid``: the text has no word for the step that sets the task type apart (heating and no heat word nor
   microwave or stove; two objects and no count word nor plural; a movable-receptacle task and no container named);
+- ``sliced_unsaid``: the goal wants the object sliced and the text has no word of cutting ("slice", "piece");
 - ``argument_unnamed``: some goal argument's class is named by none of the text's names, as the lexicon
   (``egoagent/language/vocab.py``) reads them ("spoon" for a Ladle, "rack" for a Shelf). This depends on the
   lexicon: a name it lacks counts here too, so the benchmark lists every screened description for a reader.
@@ -21,9 +22,9 @@ import re
 from typing import Any
 
 from egoagent.language.model import CUES, STATE_WORDS
-from egoagent.language.vocab import LAMPS, MOVABLE_RECEPTACLES, find_mentions
+from egoagent.language.vocab import LAMPS, MOVABLE_RECEPTACLES, find_mentions, without_names
 
-REASONS = ("gt_malformed", "type_unsaid", "argument_unnamed")
+REASONS = ("gt_malformed", "type_unsaid", "sliced_unsaid", "argument_unnamed")
 _SAYS = {k: re.compile(v) for k, v in CUES.items()}
 _APPLIANCE = {
     "heat": {"Microwave", "StoveBurner"},
@@ -50,7 +51,7 @@ def _type_said(text: str, task_type: str, p: dict[str, Any]) -> bool:
     named = {c for m in ms for c in m.classes}
     if task_type in _STEP:
         step = _STEP[task_type]
-        return bool(STATE_WORDS[step].search(low)) or bool(named & _APPLIANCE[step])
+        return bool(STATE_WORDS[step].search(without_names(low, ms))) or bool(named & _APPLIANCE[step])
     if task_type == "look_at_obj_in_light":
         return bool(_SAYS["look"].search(low) or _SAYS["light"].search(low)) or bool(named & LAMPS)
     if task_type == "pick_two_obj_and_place":
@@ -76,6 +77,8 @@ def screen(text: str, record: dict[str, Any]) -> str | None:
         return "gt_malformed"
     if not _type_said(text, task_type, p):
         return "type_unsaid"
+    if p.get("object_sliced") and not _SAYS["slice"].search(text.lower()):
+        return "sliced_unsaid"
     if not _arguments_named(text, task_type, p):
         return "argument_unnamed"
     return None

@@ -33,6 +33,7 @@ from egoagent.language.vocab import (
     Mention,
     find_mentions,
     fits,
+    without_names,
 )
 
 # Which roles each task type fills, and which classes may fill them.
@@ -220,7 +221,8 @@ class Parser:
     ) -> ParseResult:
         readings: list[Reading] = []
         low = text.lower()
-        said = {k: bool(r.search(low)) for k, r in STATE_WORDS.items()}
+        unnamed = without_names(low, ms)
+        said = {k: bool(r.search(unnamed)) for k, r in STATE_WORDS.items()}
         looks = bool(_LOOK_OR_LIGHT.search(low)) or any(m.cls in LAMPS for m in ms)
         carried = _carried(text, ms)
         if carried is not None:

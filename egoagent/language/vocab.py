@@ -74,7 +74,16 @@ NAMES: dict[str, tuple[str, ...]] = {
         "pantry",
     ),
     "Candle": ("candle",),
-    "Cart": ("cart", "trolley", "rolling cart", "metal rack", "wire rack", "rolling rack", "shelving cart"),
+    "Cart": (
+        "cart",
+        "trolley",
+        "rolling cart",
+        "metal rack",
+        "wire rack",
+        "rolling rack",
+        "shelving cart",
+        "rack",
+    ),
     "CD": ("cd", "disc", "disk", "compact disc", "cd disc", "dvd"),
     "CellPhone": (
         "cell phone",
@@ -267,6 +276,12 @@ NAMES: dict[str, tuple[str, ...]] = {
         "dish soap",
         "liquid soap",
         "lotion",
+        "soap container",
+        "soap pump",
+        "pump bottle",
+        "hand soap",
+        "hand soap bottle",
+        "dispenser",
     ),
     "Sofa": ("sofa", "couch", "loveseat", "love seat", "settee"),
     "Spatula": ("spatula", "turner", "flipper"),
@@ -326,6 +341,7 @@ NAMES: dict[str, tuple[str, ...]] = {
         "toilet roll holder",
         "paper holder",
         "toilet paper dispenser",
+        "holder",
     ),
     "Tomato": ("tomato",),
     "Towel": ("towel", "bath towel", "large towel"),
@@ -360,6 +376,7 @@ AMBIGUOUS: dict[str, tuple[str, ...]] = {
     "notebook": ("Book", "Laptop"),
     "container": ("Bowl", "Box", "Pot", "Pan", "Cup", "Mug", "Plate"),
     "stand": ("SideTable", "TVStand"),
+    "holder": ("ToiletPaperHanger", "TowelHolder", "HandTowelHolder"),
 }
 
 _IRREGULAR = {
@@ -521,6 +538,15 @@ def find_mentions(text: str) -> list[Mention]:
         else:
             i += 1
     return out
+
+
+def without_names(text: str, mentions: list[Mention]) -> str:
+    """``text`` with the named things blanked out, so that a cue word inside a name ("cleaning spray", "ice
+    cream scoop") does not count as said."""
+    out = list(text)
+    for m in mentions:
+        out[m.start : m.end] = " " * (m.end - m.start)
+    return "".join(out)
 
 
 _COMPAT = Path(__file__).resolve().parent.parent / "data" / "language" / "receptacle_objects.json"

@@ -23,6 +23,8 @@ def rec(task_type: str, obj: str, parent: str, mrecep: str | None = None) -> dic
 
 
 HEAT = rec("pick_heat_then_place_in_recep", "Apple", "GarbageCan")
+SLICED = rec("pick_and_place_simple", "Apple", "Fridge")
+SLICED["pddl_params"] = dict(SLICED["pddl_params"], object_sliced=True)
 MOV = rec("pick_and_place_with_movable_recep", "Pencil", "Desk", "Mug")
 
 
@@ -45,6 +47,8 @@ MOV = rec("pick_and_place_with_movable_recep", "Pencil", "Desk", "Mug")
             rec("pick_and_place_with_movable_recep", "Cup", "Cup", "SinkBasin"),
             "gt_malformed",
         ),
+        ("Put an apple slice in the fridge.", dict(SLICED), None),
+        ("Put an apple in the fridge.", dict(SLICED), "sliced_unsaid"),
         ("Put two pencils in the drawer.", rec("pick_two_obj_and_place", "Pencil", "Drawer"), None),
         ("Put a pencil in the drawer.", rec("pick_two_obj_and_place", "Pencil", "Drawer"), "type_unsaid"),
     ],
