@@ -32,8 +32,8 @@ test-fast: setup
 	$(PYTEST) -n 2 -q -m "not slow"
 
 lint: setup
-	$(BIN)/ruff check egoagent
-	$(BIN)/ruff format --check egoagent
+	$(BIN)/ruff check egoagent tests
+	$(BIN)/ruff format --check egoagent tests
 	$(BIN)/mypy egoagent
 
 # ---- benchmarks: readable lines, then one JSON line (also in results/bench/<name>.json) -------------------

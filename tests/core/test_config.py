@@ -20,7 +20,9 @@ def test_default_yaml_holds_every_default() -> None:
 
 def test_overrides_are_typed_yaml() -> None:
     cfg = load_config(None, ["planner.name=pyperplan", "agent.max_anchors=5", "agent.fault_recovery=false"])
-    assert cfg.planner.name == "pyperplan" and cfg.agent.max_anchors == 5 and cfg.agent.fault_recovery is False
+    assert (
+        cfg.planner.name == "pyperplan" and cfg.agent.max_anchors == 5 and cfg.agent.fault_recovery is False
+    )
     assert parse_override("a.b.c=1") == {"a": {"b": {"c": 1}}}
 
 

@@ -80,7 +80,13 @@ def test_structured_goal() -> None:
 
 @pytest.mark.parametrize(
     "text",
-    ["bogus_type:Apple", "pick_and_place_simple:Apple", "(exists (?o - obj) (and (flying ?o)))", "(exists (?o", ""],
+    [
+        "bogus_type:Apple",
+        "pick_and_place_simple:Apple",
+        "(exists (?o - obj) (and (flying ?o)))",
+        "(exists (?o",
+        "",
+    ],
 )
 def test_bad_goals_are_user_errors(text: str) -> None:
     with pytest.raises(UserError):
