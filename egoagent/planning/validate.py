@@ -10,6 +10,9 @@ from egoagent.planning.pddl import Domain, SExpr, parse_sexpr, typed_list
 Binding = dict[str, str]
 
 
+_SEP = "\0"  # ground atoms are keys "predicate\0arg\0arg", lower-cased (one string op per atom, not per name)
+
+
 class _World:
     def __init__(self, domain: Domain, objects: dict[str, str], init: Iterable[Atom]) -> None:
         self.domain = domain
@@ -18,10 +21,13 @@ class _World:
         for o, t in self.objects.items():
             for anc in domain.ancestors(t):
                 self.by_type.setdefault(anc, []).append(o)
-        self.state: set[tuple[str, ...]] = {tuple(x.lower() for x in a) for a in init}
+        self.state: set[str] = {_SEP.join(a).lower() for a in init}
 
-    def ground(self, atom: list[SExpr], b: Binding) -> tuple[str, ...]:
-        return (str(atom[0]).lower(), *[b.get(str(x).lower(), str(x).lower()) for x in atom[1:]])
+    def parts(self, atom: list[SExpr], b: Binding) -> list[str]:
+        return [str(atom[0]).lower(), *[b.get(str(x).lower(), str(x).lower()) for x in atom[1:]]]
+
+    def ground(self, atom: list[SExpr], b: Binding) -> str:
+        return _SEP.join(self.parts(atom, b))
 
     def holds(self, e: SExpr, b: Binding) -> bool:
         if isinstance(e, str) or not e:
@@ -43,7 +49,7 @@ class _World:
                 return next(self._exists(vs, e[2], b), None) is not None
             return all(self.holds(e[2], nb) for nb in self._enumerate(vs, b))
         if head == "=":
-            g = self.ground(e, b)
+            g = self.parts(e, b)
             return g[1] == g[2]
         return self.ground(e, b) in self.state
 
@@ -80,8 +86,12 @@ class _World:
         assert isinstance(atom, list)
         pred = str(atom[0]).lower()
         args = [str(x).lower() for x in atom[1:]]
-        for fact in self.state:
-            if fact[0] != pred or len(fact) != len(args) + 1:
+        prefix = pred + _SEP
+        for key in self.state:
+            if not key.startswith(prefix):
+                continue
+            fact = key.split(_SEP)
+            if len(fact) != len(args) + 1:
                 continue
             nb = dict(b)
             ok = True
@@ -145,10 +155,11 @@ def validate_plan(
             b[p.lower()] = arg.lower()
         if not w.holds(a.precondition, b):
             return False, f"step {i} {step}: precondition does not hold"
-        adds: set[tuple[str, ...]] = set()
-        dels: set[tuple[str, ...]] = set()
+        adds: set[str] = set()
+        dels: set[str] = set()
         w.effects(a.effect, b, adds, dels)
-        w.state = (w.state - dels) | adds
+        w.state -= dels
+        w.state |= adds
     g = parse_sexpr(goal) if isinstance(goal, str) else goal
     if not w.holds(g, {}):
         return False, "the plan does not reach the goal"
