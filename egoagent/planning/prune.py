@@ -58,5 +58,6 @@ def prune(domain: Domain, spec: ProblemSpec) -> ProblemSpec:
     for pred in ("objectType", "receptacleType"):  # the item types of what is kept
         keep |= {a[2] for a in by_pred.get(pred, []) if a[1] in keep}
     objects = {o: t for o, t in spec.objects.items() if o in keep}
-    init = {a for a in spec.init if all(x in keep or x not in kinds for x in a[1:])}
+    dropped = kinds.keys() - keep
+    init = {a for a in spec.init if dropped.isdisjoint(a[1:])}
     return ProblemSpec(spec.name, objects, init, spec.goal, spec.explore)
