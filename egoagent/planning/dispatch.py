@@ -156,7 +156,7 @@ def _solve(
         out_dom, objects, init, goal = to_strips(task_dom, task.objects, task.init, task.goal)  # type: ignore[assignment]
     t1 = time.perf_counter()
     reuse = out_dom is dom
-    dom_text, prob_text = write_pddl(out_dom, task.name, objects, init, goal, with_domain=not reuse)
+    dom_text, prob_text = write_pddl(out_dom, task.name, objects, init, goal, with_domain=not reuse, base=dom)
     if reuse:
         dom_text = domain_text(dom)
     t2 = time.perf_counter()

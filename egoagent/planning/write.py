@@ -140,14 +140,25 @@ def write_pddl(
     goal: str | SExpr,
     *,
     with_domain: bool = True,
+    base: Domain | None = None,
 ) -> tuple[str, str]:
-    """``(domain text, problem text)`` written by tarski; the domain text is empty with ``with_domain=False``."""
+    """``(domain text, problem text)`` written by tarski; the domain text is empty with ``with_domain=False``.
+
+    ``base``: a domain that ``domain`` extends (an exploration domain's original); the actions they share are
+    not written again, their text is the one tarski wrote for ``base``.
+    """
     b = _Builder(domain, objects)
     prob = fs.create_fstrips_problem(b.lang, problem_name, domain.name)
+    texts: list[str] = []
     if with_domain:
+        shared = _action_texts(base) if base is not None and _extends(domain, base) else {}
         for a in domain.actions.values():
+            if a.name in shared and base is not None and base.actions.get(a.name) is a:
+                texts.append(shared[a.name])
+                continue
             params, scope = b.variables(_decl(a.parameters), {})
-            prob.action(a.name, params, b.formula(a.precondition, scope), b.effects(a.effect, scope))
+            act = prob.action(a.name, params, b.formula(a.precondition, scope), b.effects(a.effect, scope))
+            texts.append(FstripsWriter.get_action(act))
     model = tarski.model.create(b.lang)
     for atom in init:
         pred = b.preds.get(atom[0].lower())
@@ -156,9 +167,47 @@ def write_pddl(
         model.add(pred, *[b.term(x, {}) for x in atom[1:]])
     prob.init = model
     prob.goal = b.formula(parse_sexpr(goal) if isinstance(goal, str) else goal, {})
-    w = FstripsWriter(prob)
+    w = _Writer(prob, texts)
     dom_text = _tidy(_requirements(w.print_domain(b.domain_constants), domain)) if with_domain else ""
     return dom_text, w.print_instance(b.domain_constants)
+
+
+class _Writer(FstripsWriter):
+    """tarski's writer with the actions' text given (some written by it for an earlier domain)."""
+
+    def __init__(self, problem: fs.Problem, action_texts: list[str]) -> None:
+        super().__init__(problem)
+        self.action_texts = action_texts
+
+    def get_actions(self) -> str:
+        return "\n".join(self.action_texts)
+
+
+def _extends(domain: Domain, base: Domain) -> bool:
+    """Whether ``domain`` has ``base``'s types, and its predicates and constants with the same signatures."""
+    return (
+        domain.types == base.types
+        and all(domain.predicates.get(p) == sig for p, sig in base.predicates.items())
+        and all(domain.constants.get(c) == t for c, t in base.constants.items())
+    )
+
+
+_ACTION_TEXT: dict[int, tuple[Domain, dict[str, str]]] = {}
+
+
+def _action_texts(domain: Domain) -> dict[str, str]:
+    """The tarski-written text of each action of a domain that does not change between calls (written once)."""
+    hit = _ACTION_TEXT.get(id(domain))
+    if hit is None or hit[0] is not domain:
+        b = _Builder(domain, {})
+        prob = fs.create_fstrips_problem(b.lang, "any", domain.name)
+        texts = {}
+        for a in domain.actions.values():
+            params, scope = b.variables(_decl(a.parameters), {})
+            act = prob.action(a.name, params, b.formula(a.precondition, scope), b.effects(a.effect, scope))
+            texts[a.name] = FstripsWriter.get_action(act)
+        hit = _ACTION_TEXT[id(domain)] = (domain, texts)
+    return hit[1]
 
 
 _EMPTY_SECTION = re.compile(r"\(:(functions|constants)\s*\)")

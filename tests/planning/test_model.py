@@ -46,6 +46,30 @@ def test_validator_rejects_inapplicable_steps() -> None:
     assert not ok and "no action" in why
 
 
+def test_validator_ignores_case_and_applies_deletes() -> None:
+    d = load_domain(DEFAULT_DOMAIN)
+    objs = {"Loc_0": "location", "LOC_1": "location"}
+    init = {("ATLOCATION", "Loc_0")}
+    assert validate_plan(d, objs, init, "(atLocation loc_1)", [("MOVE", "loc_0", "Loc_1")])[0]
+    back_twice = [("move", "loc_0", "loc_1"), ("move", "loc_0", "loc_1")]  # (atLocation loc_0) is gone
+    ok, why = validate_plan(d, objs, init, "(atLocation loc_1)", back_twice)
+    assert not ok and "step 2" in why
+
+
+def test_exploration_domain_reuses_the_original_actions_text() -> None:
+    """Writing an exploration domain with its original as ``base`` gives the text written from scratch."""
+    d = load_domain(DEFAULT_DOMAIN)
+    spec, _ = skill_problem("openObject")
+    spec.objects["loc_2"] = "location"
+    spec.explore = ExploreSpec(("loc_2", "fridge_1"), {"move": "?to", "openObject": "?r"})
+    ed, ep, _ = explore_problem(d, spec)
+    fresh = write_pddl(ed, ep.name, ep.objects, ep.init, ep.goal)
+    assert write_pddl(ed, ep.name, ep.objects, ep.init, ep.goal, base=d) == fresh
+    assert "move__explore__loc_2" in fresh[0] and "(:action openObject" in fresh[0]
+    other = load_domain(DATA / "gripper_rooms.pddl")  # not a base of ed: everything is written
+    assert write_pddl(ed, ep.name, ep.objects, ep.init, ep.goal, base=other) == fresh
+
+
 def test_existential_goal_is_checked_by_binding_variables() -> None:
     d = load_domain(DEFAULT_DOMAIN)
     goal = alfred_goal("pick_and_place_simple", TaskParams("Apple", "CounterTop")).to_pddl()
