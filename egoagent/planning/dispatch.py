@@ -10,8 +10,6 @@ UP, compile it to the engine's supported kind, solve, map the plan back).
 from __future__ import annotations
 
 import itertools
-import shutil
-import tempfile
 import time
 from pathlib import Path
 from typing import Any, Literal
@@ -115,19 +113,13 @@ def plan(
         call.reason = "mode 'explore' needs spec.explore (anchors and exploration actions)"
         return call
     t0 = time.perf_counter()
-    work = _save_dir(config, spec.name)
-    tmp = None
-    if work is None and path == "text":
-        tmp = Path(tempfile.mkdtemp(prefix="egoplan-"))
+    work = _save_dir(config, spec.name)  # None: the text engines use their scratch directory
     try:
-        _solve(call, spec, dom, config, path, engine, strips, work or tmp, t0, prune)
+        _solve(call, spec, dom, config, path, engine, strips, work, t0, prune)
     except (UserError, NotStrips, ValueError) as e:
         call.status, call.reason = "error", f"bad problem: {e}"
     except Exception as e:  # noqa: BLE001 - a planner crash is a status, never the end of an episode
         call.status, call.reason = "error", f"{type(e).__name__}: {e}"
-    finally:
-        if tmp is not None:
-            shutil.rmtree(tmp, ignore_errors=True)
     call.pddl_dir = str(work) if work else None
     call.times["total"] = time.perf_counter() - t0
     return call
@@ -180,8 +172,8 @@ def _solve(
         m = res.metrics or {}
         call.times["translate"] = float(m.get("translate_time", m.get("translate_wall", 0.0)))
         call.times["search"] = float(m.get("search_time", m.get("search_wall", 0.0)))
-        if "translate_time" in m and "search_time" in m:
-            call.planner_time = float(m["translate_time"]) + float(m["search_time"])
+        if "planner_time" in m:
+            call.planner_time = float(m["planner_time"])
         if "operators" in m:
             call.problem_size["ground_actions"] = int(m["operators"])
     else:
@@ -241,7 +233,7 @@ def _reason(res: Any) -> str:
         return "the planner hit the time limit"
     if res.status in (UPStatus.UNSOLVABLE_PROVEN, UPStatus.UNSOLVABLE_INCOMPLETELY):
         return "the planner found no plan" + (
-            " (search space exhausted)" if res.status.name.endswith("PROVEN") else ""
+            " (it proved that none exists)" if res.status.name.endswith("PROVEN") else ""
         )
     tail = " | ".join(m.message.strip().splitlines()[-1] for m in res.log_messages or [] if m.message.strip())
     return f"{res.status.name}: {tail[-300:]}"

@@ -14,7 +14,6 @@ import re
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 from collections.abc import Callable
 from importlib import resources
@@ -30,6 +29,7 @@ from unified_planning.plans import ActionInstance, SequentialPlan
 
 from egoagent.planning import forkserver
 from egoagent.planning.pddl import Domain
+from egoagent.planning.scratch import scratch_dir
 
 FD_ENGINE = "egoagent-fast-downward"
 PYPERPLAN_ENGINE = "egoagent-pyperplan"
@@ -52,7 +52,7 @@ class PddlText(AbstractProblem):
         self.problem_text = problem_text
         self.domain = domain
         self.objects = objects
-        self.work_dir: str | None = None  # where to write the files (a fresh temporary one if None)
+        self.work_dir: str | None = None  # where to write the files (a reused scratch directory if None)
 
     def clone(self) -> PddlText:
         return PddlText(self.domain_text, self.problem_text, self.domain, dict(self.objects), self.name or "")
@@ -149,8 +149,11 @@ class _TextEngine(Engine, OneshotPlannerMixin):
         raise NotImplementedError
 
     def _files(self, problem: PddlText) -> tuple[Path, Path, Path]:
-        work = Path(problem.work_dir or tempfile.mkdtemp(prefix="egoplan-"))
-        work.mkdir(parents=True, exist_ok=True)
+        if problem.work_dir:
+            work = Path(problem.work_dir)
+            work.mkdir(parents=True, exist_ok=True)
+        else:
+            work = scratch_dir()
         dom, prob = work / "domain.pddl", work / "problem.pddl"
         dom.write_text(problem.domain_text)
         prob.write_text(problem.problem_text)
@@ -187,7 +190,10 @@ def _run(cmd: list[str], deadline: float, **kw: Any) -> tuple[int | None, str]:
 
 
 def python_worker(kind: str, args: list[str], work: Path, deadline: float) -> tuple[int | None, str]:
-    """Run the translator or pyperplan through the fork server (a fresh process if it is disabled or fails)."""
+    """Run the translator or pyperplan through the fork server (a fresh process if it is disabled or fails).
+
+    The fresh process runs the same worker code.
+    """
     if os.environ.get("EGOAGENT_NO_FORKSERVER") != "1":
         log = work / f"{kind}.log"
         try:
@@ -195,8 +201,12 @@ def python_worker(kind: str, args: list[str], work: Path, deadline: float) -> tu
             return code, log.read_text() if log.exists() else ""
         except (OSError, RuntimeError, ValueError):
             forkserver.SERVER.close()
-    module = "fast_downward.translate" if kind == "translate" else "egoagent.planning.pyperplan_run"
-    return _run([sys.executable, "-m", module, *args], deadline)
+    return fresh_worker(kind, args, deadline)
+
+
+def fresh_worker(kind: str, args: list[str], deadline: float) -> tuple[int | None, str]:
+    """The fork server's worker code in a fresh Python process (``forkserver --once``)."""
+    return _run([sys.executable, "-m", "egoagent.planning.forkserver", "--once", kind, *args], deadline)
 
 
 def fd_search_binary() -> Path:
@@ -231,11 +241,16 @@ class FastDownwardText(_TextEngine):
             m = rx.search(log)
             if m:
                 metrics[key] = m.group(1)
+        if "translate_time" in metrics and (
+            "search_time" in metrics or code == forkserver.TRANSLATE_UNSOLVABLE
+        ):
+            own = float(metrics["translate_time"]) + float(metrics.get("search_time", 0.0))
+            metrics["planner_time"] = f"{own:.6f}"  # the translator's and the search's own timers
         if code is None or code in (21, 23):
             return self._result(Status.TIMEOUT, problem, None, metrics, log)
-        if code == 10:
+        if code in (forkserver.TRANSLATE_UNSOLVABLE, 11):  # the translator, or an exhausted search, proved it
             return self._result(Status.UNSOLVABLE_PROVEN, problem, None, metrics, log)
-        if code in (11, 12):
+        if code == 12:
             return self._result(Status.UNSOLVABLE_INCOMPLETELY, problem, None, metrics, log)
         if code != 0 or not plan_file.exists():
             return self._result(Status.INTERNAL_ERROR, problem, None, metrics, log)
@@ -253,23 +268,14 @@ class FastDownwardText(_TextEngine):
         """Translator and search in one fork-server worker; two fresh processes if the server is off or fails."""
         binary = str(fd_search_binary())
         if os.environ.get("EGOAGENT_NO_FORKSERVER") != "1":
-            log = work / "fd.log"
-            args = [str(dom), str(prob), str(sas), str(plan_file), search, binary]
+            log, search_log = work / "fd.log", work / "search.log"
+            args = [str(dom), str(prob), str(sas), str(plan_file), search, binary, str(search_log)]
             try:
                 code = forkserver.SERVER.run("fd", args, str(log), deadline)
-                return code, log.read_text() if log.exists() else ""
+                return code, "".join(f.read_text() for f in (log, search_log) if f.exists())
             except (OSError, RuntimeError, ValueError):
                 forkserver.SERVER.close()
-        translate = [
-            sys.executable,
-            "-m",
-            "fast_downward.translate",
-            str(dom),
-            str(prob),
-            "--sas-file",
-            str(sas),
-        ]
-        code, tlog = _run(translate, deadline)
+        code, tlog = fresh_worker("translate", [str(dom), str(prob), str(sas)], deadline)
         if code != 0:
             return code, tlog
         with open(sas) as stdin:
@@ -301,6 +307,7 @@ class PyperplanText(_TextEngine):
         metrics = {
             "translate_time": f"{res['parse'] + res['ground']:.6f}",
             "search_time": f"{res['search']:.6f}",
+            "planner_time": f"{res['parse'] + res['ground'] + res['search']:.6f}",
             "operators": str(res["operators"]),
         }
         if not res["solved"]:

@@ -1,0 +1,159 @@
+"""The planner processes: fork server and its fallback, unsolvable-by-translator, errors, timeouts, scratch files."""
+
+from __future__ import annotations
+
+import threading
+import time
+from pathlib import Path
+
+import pytest
+from unified_planning.engines import PlanGenerationResultStatus as UPStatus
+from unified_planning.shortcuts import OneshotPlanner
+
+from egoagent.planning import engines, forkserver
+from egoagent.planning.config import PlannerConfig
+from egoagent.planning.dispatch import DEFAULT_DOMAIN, plan
+from egoagent.planning.pddl import load_domain
+from egoagent.planning.scratch import scratch_dir
+from egoagent.planning.write import domain_text
+
+from .conftest import skill_problem
+
+MODES = ("server", "fallback")
+
+
+@pytest.fixture(params=MODES)
+def mode(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
+    """Each test once through the fork server and once with it turned off (a fresh process per call)."""
+    if request.param == "fallback":
+        monkeypatch.setenv("EGOAGENT_NO_FORKSERVER", "1")
+    else:
+        monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+    return str(request.param)
+
+
+def _unsolvable_open() -> object:
+    spec, _ = skill_problem("openObject")
+    spec.init.discard(("openable", "fridge_1"))
+    return spec
+
+
+@pytest.mark.parametrize("planner", ("fast-downward", "pyperplan"))
+def test_both_modes_solve_and_report_the_planners_time(planner: str, mode: str) -> None:
+    spec, expected = skill_problem("putObject")
+    call = plan(spec, PlannerConfig(name=planner))
+    assert call.status == "solved", call.reason
+    assert call.plan == expected and call.validated
+    assert call.planner_time and call.planner_time > 0
+
+
+def test_translator_proof_of_unsolvability_skips_the_search(mode: str) -> None:
+    call = plan(_unsolvable_open(), PlannerConfig(name="fast-downward"))  # type: ignore[arg-type]
+    assert call.status == "unsolvable" and call.plan == []
+    assert "proved" in call.reason
+    assert call.times["search"] == 0.0 and call.planner_time == call.times["translate"]
+    res = _engine_on(_problem_text(_unsolvable_open()))
+    assert res.status == UPStatus.UNSOLVABLE_PROVEN  # type: ignore[attr-defined]
+    log = " ".join(m.message for m in res.log_messages)  # type: ignore[attr-defined]
+    assert "Generating unsolvable task" in log and "Total time" not in log
+    assert "search_time" not in res.metrics  # type: ignore[attr-defined]
+
+
+def _problem_text(spec: object) -> str:
+    from egoagent.planning.write import write_pddl
+
+    s = spec  # a ProblemSpec
+    return write_pddl(load_domain(DEFAULT_DOMAIN), s.name, s.objects, s.init, s.goal, with_domain=False)[1]  # type: ignore[attr-defined]
+
+
+def test_a_search_that_runs_then_a_translator_proof(mode: str) -> None:
+    """Consecutive calls share the scratch directory: the second must not see the first one's plan."""
+    cfg = PlannerConfig(name="fast-downward")
+    assert plan(skill_problem("move")[0], cfg).status == "solved"
+    call = plan(_unsolvable_open(), cfg)  # type: ignore[arg-type]
+    assert call.status == "unsolvable" and call.plan == []
+
+
+def test_tiny_timeout(mode: str) -> None:
+    call = plan(skill_problem("putObject")[0], PlannerConfig(name="fast-downward", timeout_s=0.001))
+    assert call.status == "timeout"
+
+
+def _engine_on(problem_text: str, planner: str = engines.FD_ENGINE) -> object:
+    dom = load_domain(DEFAULT_DOMAIN)
+    problem = engines.PddlText(domain_text(dom), problem_text, dom, {}, "broken")
+    with OneshotPlanner(name=planner) as p:
+        return p.solve(problem, timeout=30)
+
+
+def test_translator_input_error_is_an_internal_error_with_its_message(mode: str) -> None:
+    res = _engine_on(
+        "(define (problem p) (:domain alfred) (:objects loc_0 - nosuchtype) (:init) (:goal (and)))"
+    )
+    assert res.status == UPStatus.INTERNAL_ERROR  # type: ignore[attr-defined]
+    log = " ".join(m.message for m in res.log_messages)  # type: ignore[attr-defined]
+    assert "nosuchtype" in log
+
+
+def test_pyperplan_crash_is_an_internal_error(mode: str) -> None:
+    res = _engine_on("(define (problem p) (:domain alfred)", engines.PYPERPLAN_ENGINE)
+    assert res.status == UPStatus.INTERNAL_ERROR  # type: ignore[attr-defined]
+
+
+def _children(pid: int) -> list[int]:
+    path = Path(f"/proc/{pid}/task/{pid}/children")
+    if not path.exists():
+        pytest.skip("needs Linux /proc children lists")
+    return [int(x) for x in path.read_text().split()]
+
+
+def test_server_reaps_killed_workers_and_keeps_one_spare(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+    cfg = PlannerConfig(name="fast-downward")
+    for timeout in (0.001, 0.02, 0.05):
+        plan(skill_problem("heatObject")[0], cfg.model_copy(update={"timeout_s": timeout}))
+    assert plan(skill_problem("move")[0], cfg).status == "solved"
+    proc = forkserver.SERVER._proc
+    assert proc is not None
+    for _ in range(100):  # the server reaps and forks its next spare after it has answered
+        if len(_children(proc.pid)) == 1:
+            break
+        time.sleep(0.05)
+    assert len(_children(proc.pid)) == 1  # the spare; no zombies of killed workers or their searches
+
+
+def test_server_that_died_is_replaced(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+    cfg = PlannerConfig(name="fast-downward")
+    assert plan(skill_problem("move")[0], cfg).status == "solved"
+    proc = forkserver.SERVER._proc
+    assert proc is not None
+    proc.kill()
+    proc.wait()
+    call = plan(skill_problem("putObject")[0], cfg)
+    assert call.status == "solved", call.reason
+
+
+def test_scratch_dir_is_emptied_and_per_thread() -> None:
+    d = scratch_dir()
+    (d / "sas_plan").write_text("(move loc_0 loc_1)\n")
+    (d / "sub").mkdir()
+    assert scratch_dir() == d and list(d.iterdir()) == []
+    other: list[Path] = []
+    t = threading.Thread(target=lambda: other.append(scratch_dir()))
+    t.start()
+    t.join()
+    assert other[0] != d and other[0].is_dir()
+
+
+def test_once_mode_runs_the_worker_code(tmp_path: Path) -> None:
+    """The fallback's entry point: an unknown kind is exit code 2; a translation writes its SAS file."""
+    assert forkserver.main(["--once", "nosuchkind"]) == 2
+    call = plan(skill_problem("move")[0], PlannerConfig(name="fast-downward", save_pddl_dir=str(tmp_path)))
+    assert call.pddl_dir is not None
+    d, sas = Path(call.pddl_dir), tmp_path / "again.sas"
+    assert (
+        forkserver.main(["--once", "translate", str(d / "domain.pddl"), str(d / "problem.pddl"), str(sas)])
+        == 0
+    )
+    assert sas.read_text().startswith("begin_version")
