@@ -506,9 +506,11 @@ def correct(word: str) -> str:
     if word in _KNOWN_WORDS or word in COMMON_WORDS or len(word) < 5 or not word.isalpha():
         return word
     limit = 1 if len(word) < 8 else 2
+    # a verb form ("scrubbed", "polishing") is not a misspelt name that lacks its ending ("scrubber")
+    ending = next((e for e in ("ed", "ing") if word.endswith(e)), "")
     best: list[tuple[int, str]] = []
     for k in _KNOWN_WORDS:
-        if len(k) >= 4 and k[0] == word[0]:
+        if len(k) >= 4 and k[0] == word[0] and k.endswith(ending):
             d = _edit1(word, k, limit)
             if d <= limit:
                 best.append((d, k))

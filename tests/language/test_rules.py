@@ -152,6 +152,8 @@ def test_plurals_and_typos() -> None:
     assert find_mentions("two pencils")[0].plural
     assert correct("place") == "place"  # an everyday word is not "corrected" into a name
     assert correct("micowave") == "microwave"
+    assert correct("scrubbed") == "scrubbed"  # a verb form is not a name missing its ending ("scrubber")
+    assert [m.cls for m in find_mentions("Store a scrubbed plate in the fridge.")] == ["Plate", "Fridge"]
 
 
 def test_generator_is_seeded_and_labels_every_type() -> None:
