@@ -188,19 +188,7 @@ _S, _M, _L = "pick_and_place_simple", "pick_and_place_with_movable_recep", "look
         ),
         ("Put the towel in the cabinet.", _S, {"object_target": "HandTowel", "parent_target": "Cabinet"}),
         ("Hang the towel on the towel rack.", _S, {"object_target": "Towel", "parent_target": "TowelHolder"}),
-    ],
-)
-def test_new_patterns(parser: Parser, text: str, task_type: str, params: dict) -> None:
-    r = parser.parse(text)
-    d = r.to_json()
-    assert (r.task_type, {k: d["pddl_params"][k] for k in params}) == (task_type, params)
-
-
-# "A <container> with <thing> in it" makes the container carry the thing; a look-at reading needs a word of
-# looking or light; names added for general English (written for this test, not taken from evaluation data).
-@pytest.mark.parametrize(
-    ("text", "task_type", "params"),
-    [
+        # "a <container> with <thing> in it" makes the container carry the thing; general names added later
         (
             "Put a bowl with a sponge in it in the sink.",
             _M,
@@ -220,7 +208,7 @@ def test_new_patterns(parser: Parser, text: str, task_type: str, params: dict) -
         ("Put a pan on the gas stove.", _S, {"object_target": "Pan", "parent_target": "StoveBurner"}),
     ],
 )
-def test_carrying_and_names(parser: Parser, text: str, task_type: str, params: dict) -> None:
+def test_new_patterns(parser: Parser, text: str, task_type: str, params: dict) -> None:
     r = parser.parse(text)
     d = r.to_json()
     assert (r.task_type, {k: d["pddl_params"][k] for k in params}) == (task_type, params)
