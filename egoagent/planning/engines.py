@@ -8,6 +8,7 @@ binary, or pyperplan, as child processes. They are registered in UP's factory (`
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import re
@@ -209,6 +210,7 @@ def fresh_worker(kind: str, args: list[str], deadline: float) -> tuple[int | Non
     return _run([sys.executable, "-m", "egoagent.planning.forkserver", "--once", kind, *args], deadline)
 
 
+@functools.lru_cache(maxsize=1)
 def fd_search_binary() -> Path:
     """The ``downward`` search binary that the up_fast_downward package ships."""
     root = resources.files("up_fast_downward").joinpath("downward/builds/release/bin/downward")

@@ -25,6 +25,7 @@ import threading
 import time
 from typing import Any
 
+GRACE_S = 2.0  # how long the server may take to answer what it owes at once (a pid; a killed worker's code)
 # Fast Downward's exit code when the translator proves the task unsolvable (driver/returncodes.py).
 TRANSLATE_UNSOLVABLE = 10
 _PROVEN_UNSOLVABLE: list[str] = []  # why the translator proved this worker's task unsolvable
@@ -310,9 +311,17 @@ def serve() -> None:
 
 
 class ForkServer:
-    """The client side: one server per process, used by one call at a time."""
+    """The client side: one server per process, used by one call at a time.
+
+    A call that ends in the middle of the exchange (an exception, e.g. from a signal handler) kills the worker and
+    the server, so that no answer is left for the next call; a forked child of ours starts its own server.
+    """
 
     def __init__(self) -> None:
+        self._forget()
+        os.register_at_fork(after_in_child=self._forget)
+
+    def _forget(self) -> None:
         self._proc: subprocess.Popen[bytes] | None = None
         self._lock = threading.Lock()
         self._buf = b""
@@ -329,12 +338,12 @@ class ForkServer:
             atexit.register(self.close)
         return self._proc
 
-    def _line(self, proc: subprocess.Popen[bytes], deadline: float | None) -> dict[str, Any] | None:
+    def _line(self, proc: subprocess.Popen[bytes], deadline: float) -> dict[str, Any] | None:
         assert proc.stdout is not None
         fd = proc.stdout.fileno()
         while b"\n" not in self._buf:
-            left = None if deadline is None else deadline - time.perf_counter()
-            if left is not None and left <= 0:
+            left = deadline - time.perf_counter()
+            if left <= 0:
                 return None
             ready, _, _ = select.select([fd], [], [], left)
             if not ready:
@@ -346,25 +355,39 @@ class ForkServer:
         line, _, self._buf = self._buf.partition(b"\n")
         return json.loads(line)
 
+    def _must(self, proc: subprocess.Popen[bytes], deadline: float) -> dict[str, Any]:
+        """An answer the server owes right away (a worker's pid; its exit code once it is killed)."""
+        msg = self._line(proc, max(deadline, time.perf_counter()) + GRACE_S)
+        if msg is None:
+            raise RuntimeError("planner fork server did not answer")
+        return msg
+
     def run(self, kind: str, args: list[str], log: str, deadline: float) -> int | None:
         """Run a worker; its exit code, or None if it was killed at ``deadline``."""
         with self._lock:
             proc = self._start()
             assert proc.stdin is not None
-            proc.stdin.write((json.dumps({"kind": kind, "args": args, "log": log}) + "\n").encode())
-            proc.stdin.flush()
-            first = self._line(proc, None)
-            assert first is not None
-            pid = int(first["pid"])
-            done = self._line(proc, deadline)
-            if done is None:
-                try:
-                    os.killpg(pid, signal.SIGKILL)  # the worker and the search binary it started
-                except ProcessLookupError:
-                    pass
-                self._line(proc, None)
-                return None
-            return int(done["code"])
+            pid = None
+            try:
+                proc.stdin.write((json.dumps({"kind": kind, "args": args, "log": log}) + "\n").encode())
+                proc.stdin.flush()
+                pid = int(self._must(proc, deadline)["pid"])
+                done = self._line(proc, deadline)
+                if done is None:
+                    _kill_group(pid)  # the worker and the search binary it started
+                    self._must(proc, deadline)
+                    return None
+                return int(done["code"])
+            except BaseException:
+                _kill_group(pid)
+                self._abandon()
+                raise
+
+    def _abandon(self) -> None:
+        if self._proc is not None and self._proc.poll() is None:
+            self._proc.kill()
+            self._proc.wait()
+        self._proc = None
 
     def close(self) -> None:
         if self._proc is not None and self._proc.poll() is None:
@@ -375,6 +398,14 @@ class ForkServer:
             except subprocess.TimeoutExpired:
                 self._proc.kill()
         self._proc = None
+
+
+def _kill_group(pid: int | None) -> None:
+    if pid is not None:
+        try:
+            os.killpg(pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            pass
 
 
 SERVER = ForkServer()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import threading
 import time
 from pathlib import Path
@@ -132,6 +133,58 @@ def test_server_that_died_is_replaced(monkeypatch: pytest.MonkeyPatch) -> None:
     proc.wait()
     call = plan(skill_problem("putObject")[0], cfg)
     assert call.status == "solved", call.reason
+
+
+def test_server_survives_timeouts_and_errors(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The same server process answers a run of calls that time out, fail and succeed."""
+    monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+    cfg = PlannerConfig(name="fast-downward")
+    assert plan(skill_problem("move")[0], cfg).status == "solved"
+    proc = forkserver.SERVER._proc
+    for _ in range(10):
+        plan(skill_problem("heatObject")[0], cfg.model_copy(update={"timeout_s": 0.001}))
+        _engine_on("(define (problem p) (:domain alfred)")
+        assert plan(skill_problem("move")[0], cfg).status == "solved"
+    assert forkserver.SERVER._proc is proc and proc is not None and proc.poll() is None
+
+
+class _Boom(Exception):
+    pass
+
+
+def test_call_cut_short_drops_the_server(monkeypatch: pytest.MonkeyPatch) -> None:
+    """An exception between the worker's pid and its exit code (a signal handler's) leaves no stale answer."""
+    monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+    cfg = PlannerConfig(name="fast-downward")
+    assert plan(skill_problem("move")[0], cfg).status == "solved"
+    line = forkserver.ForkServer._line
+    calls: list[int] = []
+
+    def cut(self: forkserver.ForkServer, proc: object, deadline: float) -> object:
+        calls.append(1)
+        if len(calls) == 2:  # the exit code's turn
+            raise _Boom("interrupted")
+        return line(self, proc, deadline)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(forkserver.ForkServer, "_line", cut)
+    call = plan(skill_problem("putObject")[0], cfg)
+    assert call.status == "error" and "interrupted" in call.reason
+    assert forkserver.SERVER._proc is None
+    monkeypatch.setattr(forkserver.ForkServer, "_line", line)
+    spec, expected = skill_problem("putObject")
+    call = plan(spec, cfg)
+    assert call.status == "solved" and call.plan == expected
+
+
+def test_forked_child_does_not_share_the_server(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+    assert plan(skill_problem("move")[0], PlannerConfig(name="fast-downward")).status == "solved"
+    assert forkserver.SERVER._proc is not None
+    pid = os.fork()
+    if pid == 0:
+        os._exit(0 if forkserver.SERVER._proc is None else 1)
+    _, status = os.waitpid(pid, 0)
+    assert os.waitstatus_to_exitcode(status) == 0
 
 
 def test_scratch_dir_is_emptied_and_per_thread() -> None:
