@@ -7,6 +7,7 @@ which flushes a truncated file's new data when it is closed. So each call gets t
 from __future__ import annotations
 
 import atexit
+import multiprocessing.util
 import os
 import shutil
 import tempfile
@@ -15,6 +16,7 @@ from pathlib import Path
 
 _local = threading.local()
 _made: list[tuple[int, Path]] = []
+_cleanup_for: list[int] = []  # the process that registered the clean-up (a forked child registers its own)
 
 
 def scratch_dir() -> Path:
@@ -23,8 +25,7 @@ def scratch_dir() -> Path:
     if d is None or getattr(_local, "pid", None) != os.getpid() or not d.is_dir():
         d = Path(tempfile.mkdtemp(prefix="egoplan-"))
         _local.dir, _local.pid = d, os.getpid()
-        if not _made:
-            atexit.register(_remove)
+        _register_cleanup()
         _made.append((os.getpid(), d))
         return d
     with os.scandir(d) as entries:
@@ -36,7 +37,16 @@ def scratch_dir() -> Path:
     return d
 
 
+def _register_cleanup() -> None:
+    """Remove this process's directories at exit, also as a multiprocessing child (which skips atexit)."""
+    if _cleanup_for[-1:] == [os.getpid()]:
+        return
+    _cleanup_for.append(os.getpid())
+    atexit.register(_remove)
+    multiprocessing.util.Finalize(None, _remove, exitpriority=0)
+
+
 def _remove() -> None:
-    for pid, d in _made:
-        if pid == os.getpid():
-            shutil.rmtree(d, ignore_errors=True)
+    for pid, d in [m for m in _made if m[0] == os.getpid()]:
+        shutil.rmtree(d, ignore_errors=True)
+        _made.remove((pid, d))

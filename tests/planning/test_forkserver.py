@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import threading
 import time
@@ -197,6 +198,21 @@ def test_scratch_dir_is_emptied_and_per_thread() -> None:
     t.start()
     t.join()
     assert other[0] != d and other[0].is_dir()
+
+
+def _scratch_in_child(q: object) -> None:
+    q.put(str(scratch_dir()))  # type: ignore[attr-defined]
+
+
+def test_scratch_dir_of_a_multiprocessing_child_is_removed() -> None:
+    """Pool workers end with os._exit (no atexit); their scratch directories still go."""
+    ctx = multiprocessing.get_context("fork")
+    q = ctx.Queue()
+    p = ctx.Process(target=_scratch_in_child, args=(q,))
+    p.start()
+    path = Path(q.get(timeout=30))
+    p.join(30)
+    assert p.exitcode == 0 and not path.exists()
 
 
 def test_once_mode_runs_the_worker_code(tmp_path: Path) -> None:
