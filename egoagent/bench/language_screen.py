@@ -22,7 +22,7 @@ import re
 from typing import Any
 
 from egoagent.language.model import CUES, STATE_WORDS
-from egoagent.language.vocab import LAMPS, MOVABLE_RECEPTACLES, find_mentions, without_names
+from egoagent.language.vocab import LAMPS, MOVABLE_RECEPTACLES, Mention, find_mentions, without_names
 
 REASONS = ("gt_malformed", "type_unsaid", "sliced_unsaid", "argument_unnamed")
 _SAYS = {k: re.compile(v) for k, v in CUES.items()}
@@ -45,10 +45,8 @@ def _malformed(task_type: str, p: dict[str, Any]) -> bool:
     return m not in MOVABLE_RECEPTACLES or m in (p.get("parent_target"), p.get("object_target"))
 
 
-def _type_said(text: str, task_type: str, p: dict[str, Any]) -> bool:
+def _type_said(text: str, ms: list[Mention], named: set[str], task_type: str, p: dict[str, Any]) -> bool:
     low = text.lower()
-    ms = find_mentions(text)
-    named = {c for m in ms for c in m.classes}
     if task_type in _STEP:
         step = _STEP[task_type]
         return bool(STATE_WORDS[step].search(without_names(low, ms))) or bool(named & _APPLIANCE[step])
@@ -62,8 +60,7 @@ def _type_said(text: str, task_type: str, p: dict[str, Any]) -> bool:
     return True
 
 
-def _arguments_named(text: str, task_type: str, p: dict[str, Any]) -> bool:
-    named = {c for m in find_mentions(text) for c in m.classes}
+def _arguments_named(named: set[str], task_type: str, p: dict[str, Any]) -> bool:
     keys = ["object_target", "parent_target", "mrecep_target"]
     if task_type == "look_at_obj_in_light":
         keys = ["object_target"]  # the lamp may go unnamed: "turn on the light"
@@ -75,10 +72,12 @@ def screen(text: str, record: dict[str, Any]) -> str | None:
     task_type, p = record["task_type"], record["pddl_params"]
     if _malformed(task_type, p):
         return "gt_malformed"
-    if not _type_said(text, task_type, p):
+    ms = find_mentions(text)
+    named = {c for m in ms for c in m.classes}
+    if not _type_said(text, ms, named, task_type, p):
         return "type_unsaid"
     if p.get("object_sliced") and not _SAYS["slice"].search(text.lower()):
         return "sliced_unsaid"
-    if not _arguments_named(text, task_type, p):
+    if not _arguments_named(named, task_type, p):
         return "argument_unnamed"
     return None

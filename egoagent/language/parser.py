@@ -136,8 +136,8 @@ class ParseResult:
         return json.dumps(self.to_json())
 
 
-def _carried(text: str, ms: list[Mention]) -> tuple[int, int] | None:
-    """``(container, thing)`` mention indices if the text says a movable receptacle carries a pickable thing."""
+def _carrier(text: str, ms: list[Mention]) -> int | None:
+    """The mention index of a movable receptacle the text says carries the pickable thing named next, or None."""
     for i in range(len(ms) - 1):
         a, b = ms[i], ms[i + 1]
         if a.cls not in MOVABLE_RECEPTACLES or b.cls not in PICKUPABLE or b.cls == a.cls:
@@ -145,7 +145,7 @@ def _carried(text: str, ms: list[Mention]) -> tuple[int, int] | None:
         if _CARRIES.match(text[a.end : b.start].lower()) and any(
             fits(o, c) for o in b.classes for c in a.classes
         ):
-            return i, i + 1
+            return i
     return None
 
 
@@ -224,13 +224,13 @@ class Parser:
         unnamed = without_names(low, ms)
         said = {k: bool(r.search(unnamed)) for k, r in STATE_WORDS.items()}
         looks = bool(_LOOK_OR_LIGHT.search(low)) or any(m.cls in LAMPS for m in ms)
-        carried = _carried(text, ms)
-        if carried is not None:
+        carrier = _carrier(text, ms)
+        if carrier is not None:
             mov = PARSED_TYPES.index("pick_and_place_with_movable_recep")
             p_type = np.where(np.arange(len(p_type)) == mov, p_type, p_type * _CARRIES_WEIGHT)
             p_type = p_type / p_type.sum()
             p_role = p_role.copy()
-            p_role[carried[0]] = np.eye(len(ROLES))[ROLES.index("mrecep")]
+            p_role[carrier] = np.eye(len(ROLES))[ROLES.index("mrecep")]
         for ti in np.argsort(-p_type)[: self.config.top_k + 2]:
             task = PARSED_TYPES[int(ti)]
             if task == "look_at_obj_in_light" and not looks:
