@@ -76,7 +76,20 @@ def _watch_unsolvable(translator: Any) -> None:
     translator.unsolvable_sas_task = unsolvable_sas_task
 
 
-class _Search:
+class _Child:
+    """A child process of ours, reaped once: its exit code is kept for later asks."""
+
+    pid: int
+    _status: int | None = None
+
+    def reap(self) -> int:
+        if self._status is None:
+            _, status = os.waitpid(self.pid, 0)
+            self._status = os.waitstatus_to_exitcode(status)
+        return self._status
+
+
+class _Search(_Child):
     """The search binary, started before the translation so that its start-up (2 ms) overlaps it.
 
     It waits on a pipe for its task, which it reads from standard input. Spawned (vfork and exec), not exec'd in
@@ -104,7 +117,6 @@ class _Search:
         finally:
             os.close(task_r)
             os.close(out)
-        self._status: int | None = None
         _SEARCHES.append(self)
 
     def run(self, sas: str) -> int:
@@ -119,13 +131,7 @@ class _Search:
             pass  # it exited early; its exit code says why
         finally:
             os.close(self._task)
-        return self.wait()
-
-    def wait(self) -> int:
-        if self._status is None:
-            _, status = os.waitpid(self.pid, 0)
-            self._status = os.waitstatus_to_exitcode(status)
-        return self._status
+        return self.reap()
 
     def stop(self) -> None:
         """Kill it if it still runs, and reap it."""
@@ -134,7 +140,7 @@ class _Search:
                 os.kill(self.pid, signal.SIGKILL)
             except ProcessLookupError:
                 pass
-            self.wait()
+            self.reap()
 
 
 _SEARCHES: list[_Search] = []  # this worker's search processes, stopped before it exits
@@ -169,12 +175,11 @@ def _run_worker(kind: str, args: list[str]) -> int:
         return 1
 
 
-class _Worker:
+class _Worker(_Child):
     """A forked child that waits for one request, runs it and reports its exit code through a pipe."""
 
     def __init__(self) -> None:
         gc.freeze()  # the server's objects: a collection in the worker would copy every page that holds one
-        self._status: int | None = None
         request_r, self._request = os.pipe()
         self._done, done_w = os.pipe()
         self.pid = os.fork()
@@ -228,12 +233,6 @@ class _Worker:
         report = _read_all(self._done)
         os.close(self._done)
         return int(report) if report else self.reap()
-
-    def reap(self) -> int:
-        if self._status is None:
-            _, status = os.waitpid(self.pid, 0)
-            self._status = os.waitstatus_to_exitcode(status)
-        return self._status
 
     def stop(self) -> None:
         """A spare that never got a request: let it go."""
