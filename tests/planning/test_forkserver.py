@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import tempfile
 import threading
 import time
 from pathlib import Path
@@ -153,28 +154,34 @@ class _Boom(Exception):
     pass
 
 
-def test_call_cut_short_drops_the_server(monkeypatch: pytest.MonkeyPatch) -> None:
-    """An exception between the worker's pid and its exit code (a signal handler's) leaves no stale answer."""
+def test_call_cut_short_kills_its_worker_and_leaves_nothing_for_the_next(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """An exception while the worker runs (a signal handler's) kills the worker; the server and next call go on."""
     monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
     cfg = PlannerConfig(name="fast-downward")
     assert plan(skill_problem("move")[0], cfg).status == "solved"
-    line = forkserver.ForkServer._line
-    calls: list[int] = []
+    proc = forkserver.SERVER._proc
+    wait = forkserver.ForkServer._wait
+    pids: list[int] = []
 
-    def cut(self: forkserver.ForkServer, proc: object, deadline: float) -> object:
-        calls.append(1)
-        if len(calls) == 2:  # the exit code's turn
-            raise _Boom("interrupted")
-        return line(self, proc, deadline)  # type: ignore[arg-type]
+    def cut(pid: int, done: int, deadline: float) -> int | None:
+        pids.append(pid)
+        raise _Boom("interrupted")
 
-    monkeypatch.setattr(forkserver.ForkServer, "_line", cut)
-    call = plan(skill_problem("putObject")[0], cfg)
+    monkeypatch.setattr(forkserver.ForkServer, "_wait", staticmethod(cut))
+    call = plan(skill_problem("heatObject")[0], cfg)
     assert call.status == "error" and "interrupted" in call.reason
-    assert forkserver.SERVER._proc is None
-    monkeypatch.setattr(forkserver.ForkServer, "_line", line)
+    monkeypatch.setattr(forkserver.ForkServer, "_wait", staticmethod(wait))
     spec, expected = skill_problem("putObject")
     call = plan(spec, cfg)
     assert call.status == "solved" and call.plan == expected
+    assert forkserver.SERVER._proc is proc and proc is not None and proc.poll() is None
+    for _ in range(100):  # the interrupted worker was killed (and reaped by the server)
+        if not Path(f"/proc/{pids[0]}").exists():
+            break
+        time.sleep(0.05)
+    assert not Path(f"/proc/{pids[0]}").exists()
 
 
 def test_forked_child_does_not_share_the_server(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -226,3 +233,46 @@ def test_once_mode_runs_the_worker_code(tmp_path: Path) -> None:
         == 0
     )
     assert sas.read_text().startswith("begin_version")
+
+
+def test_search_started_ahead_is_swapped_when_the_options_differ(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """The spare starts the last call's search configuration; a call with another one gets its own search."""
+    monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+    spec, expected = skill_problem("putObject")
+    signature = {"fast-downward": "lazy best first search", "blind-bfs": "blind search heuristic"}
+    for name in ("fast-downward", "fast-downward", "blind-bfs", "blind-bfs", "pyperplan", "fast-downward"):
+        call = plan(spec, PlannerConfig(name=name, save_pddl_dir=str(tmp_path)))
+        assert call.status == "solved" and call.plan == expected, (name, call.reason)
+        if name in signature:
+            assert call.pddl_dir is not None
+            log = (Path(call.pddl_dir) / "search.log").read_text()
+            assert all((sig in log) == (n == name) for n, sig in signature.items()), (name, log[:2000])
+
+
+def test_the_code_is_reported_before_the_search_exits_and_its_log_is_completed(tmp_path: Path) -> None:
+    """The worker answers at the search's final line; the rest of the search's output still reaches its log."""
+    call = plan(skill_problem("move")[0], PlannerConfig(name="fast-downward", save_pddl_dir=str(tmp_path)))
+    assert call.status == "solved" and call.pddl_dir is not None
+    log = Path(call.pddl_dir) / "search.log"
+    for _ in range(100):
+        if "Peak memory" in log.read_text():
+            break
+        time.sleep(0.05)
+    text = log.read_text()
+    assert "Solution found." in text and "Peak memory" in text
+    assert text.index("Solution found.") < text.index("Peak memory")
+
+
+def test_server_ends_with_its_caller_and_removes_its_files(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+    server = forkserver.ForkServer()
+    monkeypatch.setattr(forkserver, "SERVER", server)
+    assert plan(skill_problem("move")[0], PlannerConfig(name="fast-downward")).status == "solved"
+    proc = server._proc
+    assert proc is not None
+    plans = list(Path(tempfile.gettempdir()).glob(f"egofork-{proc.pid}-*"))
+    server.close()
+    assert proc.poll() is not None
+    assert plans and not any(d.exists() for d in plans)
