@@ -2,7 +2,7 @@
 
 UP's own path writes a problem by enumerating every ground fluent, which is where its time goes; these engines
 take a ``PddlText`` problem (domain and problem as text) instead and run Fast Downward's translator and search
-binary, or pyperplan, as child processes. They are registered in UP's factory (``egoagent-fast-downward``,
+binary, or pyperplan, in the project's resident planner process (``server.py``). They are registered in UP's factory (``egoagent-fast-downward``,
 ``egoagent-pyperplan``), chosen by name through ``OneshotPlanner(name=...)``, and return UP results and plans.
 """
 
@@ -28,7 +28,7 @@ from unified_planning.engines.mixins import OneshotPlannerMixin
 from unified_planning.model import AbstractProblem, ProblemKind
 from unified_planning.plans import ActionInstance, SequentialPlan
 
-from egoagent.planning import forkserver
+from egoagent.planning import server
 from egoagent.planning.pddl import Domain
 from egoagent.planning.scratch import scratch_dir
 
@@ -191,23 +191,23 @@ def _run(cmd: list[str], deadline: float, **kw: Any) -> tuple[int | None, str]:
 
 
 def python_worker(kind: str, args: list[str], work: Path, deadline: float) -> tuple[int | None, str]:
-    """Run the translator or pyperplan through the fork server (a fresh process if it is disabled or fails).
+    """Run the translator or pyperplan in the planner server (a fresh process if it is disabled or fails).
 
     The fresh process runs the same worker code.
     """
-    if os.environ.get("EGOAGENT_NO_FORKSERVER") != "1":
+    if os.environ.get("EGOAGENT_NO_PLANNER_SERVER") != "1":
         log = work / f"{kind}.log"
         try:
-            code = forkserver.SERVER.run(kind, args, str(log), deadline)
+            code = server.SERVER.run(kind, args, str(log), deadline)
             return code, log.read_text() if log.exists() else ""
         except (OSError, RuntimeError, ValueError):
-            forkserver.SERVER.close()
+            server.SERVER.close()
     return fresh_worker(kind, args, deadline)
 
 
 def fresh_worker(kind: str, args: list[str], deadline: float) -> tuple[int | None, str]:
-    """The fork server's worker code in a fresh Python process (``forkserver --once``)."""
-    return _run([sys.executable, "-m", "egoagent.planning.forkserver", "--once", kind, *args], deadline)
+    """The planner server's code for one call in a fresh Python process (``server --once``)."""
+    return _run([sys.executable, "-m", "egoagent.planning.server", "--once", kind, *args], deadline)
 
 
 @functools.lru_cache(maxsize=1)
@@ -243,14 +243,12 @@ class FastDownwardText(_TextEngine):
             m = rx.search(log)
             if m:
                 metrics[key] = m.group(1)
-        if "translate_time" in metrics and (
-            "search_time" in metrics or code == forkserver.TRANSLATE_UNSOLVABLE
-        ):
+        if "translate_time" in metrics and ("search_time" in metrics or code == server.TRANSLATE_UNSOLVABLE):
             own = float(metrics["translate_time"]) + float(metrics.get("search_time", 0.0))
             metrics["planner_time"] = f"{own:.6f}"  # the translator's and the search's own timers
         if code is None or code in (21, 23):
             return self._result(Status.TIMEOUT, problem, None, metrics, log)
-        if code in (forkserver.TRANSLATE_UNSOLVABLE, 11):  # the translator, or an exhausted search, proved it
+        if code in (server.TRANSLATE_UNSOLVABLE, 11):  # the translator, or an exhausted search, proved it
             return self._result(Status.UNSOLVABLE_PROVEN, problem, None, metrics, log)
         if code == 12:
             return self._result(Status.UNSOLVABLE_INCOMPLETELY, problem, None, metrics, log)
@@ -267,16 +265,16 @@ class FastDownwardText(_TextEngine):
     def _run_fd(
         dom: Path, prob: Path, sas: Path, plan_file: Path, search: str, work: Path, deadline: float
     ) -> tuple[int | None, str]:
-        """Translator and search in one fork-server worker; two fresh processes if the server is off or fails."""
+        """Translator and search through the planner server; two fresh processes if it is off or fails."""
         binary = str(fd_search_binary())
-        if os.environ.get("EGOAGENT_NO_FORKSERVER") != "1":
+        if os.environ.get("EGOAGENT_NO_PLANNER_SERVER") != "1":
             log, search_log = work / "fd.log", work / "search.log"
             args = [str(dom), str(prob), str(sas), str(plan_file), search, binary, str(search_log)]
             try:
-                code = forkserver.SERVER.run("fd", args, str(log), deadline)
+                code = server.SERVER.run("fd", args, str(log), deadline)
                 return code, "".join(f.read_text() for f in (log, search_log) if f.exists())
             except (OSError, RuntimeError, ValueError):
-                forkserver.SERVER.close()
+                server.SERVER.close()
         code, tlog = fresh_worker("translate", [str(dom), str(prob), str(sas)], deadline)
         if code != 0:
             return code, tlog

@@ -1,4 +1,4 @@
-"""The planner processes: fork server and its fallback, unsolvable-by-translator, errors, timeouts, scratch files."""
+"""The planner processes: the resident server and its fallback, unsolvability, errors, timeouts, scratch files."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import pytest
 from unified_planning.engines import PlanGenerationResultStatus as UPStatus
 from unified_planning.shortcuts import OneshotPlanner
 
-from egoagent.planning import engines, forkserver
+from egoagent.planning import engines, server
 from egoagent.planning.config import PlannerConfig
 from egoagent.planning.dispatch import DEFAULT_DOMAIN, plan
 from egoagent.planning.pddl import load_domain
@@ -27,11 +27,11 @@ MODES = ("server", "fallback")
 
 @pytest.fixture(params=MODES)
 def mode(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
-    """Each test once through the fork server and once with it turned off (a fresh process per call)."""
+    """Each test once through the planner server and once with it turned off (a fresh process per call)."""
     if request.param == "fallback":
-        monkeypatch.setenv("EGOAGENT_NO_FORKSERVER", "1")
+        monkeypatch.setenv("EGOAGENT_NO_PLANNER_SERVER", "1")
     else:
-        monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+        monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     return str(request.param)
 
 
@@ -82,9 +82,15 @@ def test_tiny_timeout(mode: str) -> None:
     assert call.status == "timeout"
 
 
-def _engine_on(problem_text: str, planner: str = engines.FD_ENGINE) -> object:
+def _engine_on(
+    problem_text: str,
+    planner: str = engines.FD_ENGINE,
+    objects: dict[str, str] | None = None,
+    work_dir: Path | None = None,
+) -> object:
     dom = load_domain(DEFAULT_DOMAIN)
-    problem = engines.PddlText(domain_text(dom), problem_text, dom, {}, "broken")
+    problem = engines.PddlText(domain_text(dom), problem_text, dom, objects or {}, "broken")
+    problem.work_dir = str(work_dir) if work_dir else None
     with OneshotPlanner(name=planner) as p:
         return p.solve(problem, timeout=30)
 
@@ -110,26 +116,54 @@ def _children(pid: int) -> list[int]:
     return [int(x) for x in path.read_text().split()]
 
 
-def test_server_reaps_killed_workers_and_keeps_one_spare(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+def test_a_timeout_replaces_the_server_and_leaves_no_process_behind(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     cfg = PlannerConfig(name="fast-downward")
-    for timeout in (0.001, 0.02, 0.05):
-        plan(skill_problem("heatObject")[0], cfg.model_copy(update={"timeout_s": timeout}))
     assert plan(skill_problem("move")[0], cfg).status == "solved"
-    proc = forkserver.SERVER._proc
-    assert proc is not None
-    for _ in range(100):  # the server reaps and forks its next spare after it has answered
-        if len(_children(proc.pid)) == 1:
+    first = server.SERVER._proc
+    assert first is not None
+    searches = _settled_children(first.pid)
+    assert len(searches) == 1  # the search started ahead for the next call
+    for timeout in (0.001, 0.02):
+        assert plan(skill_problem("heatObject")[0], cfg.model_copy(update={"timeout_s": timeout})).status in (
+            "timeout",
+            "solved",
+        )
+    assert plan(skill_problem("move")[0], cfg).status == "solved"
+    assert first.poll() is not None and _gone(searches[0])
+    now = server.SERVER._proc
+    assert now is not None and now.poll() is None
+    assert len(_settled_children(now.pid)) == 1
+
+
+def _settled_children(pid: int) -> list[int]:
+    """The children of ``pid`` once the last call's search has been reaped (it is, just after the answer)."""
+    for _ in range(100):
+        kids = _children(pid)
+        if len(kids) <= 1:
             break
         time.sleep(0.05)
-    assert len(_children(proc.pid)) == 1  # the spare; no zombies of killed workers or their searches
+    return kids
+
+
+def _gone(pid: int) -> bool:
+    """Whether a process has exited (a zombie that init has not reaped yet counts as gone)."""
+    for _ in range(100):
+        try:
+            state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+        except (OSError, IndexError):
+            return True
+        if state in ("Z", "X"):
+            return True
+        time.sleep(0.05)
+    return False
 
 
 def test_server_that_died_is_replaced(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     cfg = PlannerConfig(name="fast-downward")
     assert plan(skill_problem("move")[0], cfg).status == "solved"
-    proc = forkserver.SERVER._proc
+    proc = server.SERVER._proc
     assert proc is not None
     proc.kill()
     proc.wait()
@@ -137,60 +171,111 @@ def test_server_that_died_is_replaced(monkeypatch: pytest.MonkeyPatch) -> None:
     assert call.status == "solved", call.reason
 
 
-def test_server_survives_timeouts_and_errors(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The same server process answers a run of calls that time out, fail and succeed."""
-    monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+def test_server_answers_a_run_of_failing_and_solved_calls(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Input errors, crashes and unsolvable tasks are answers: the same server process goes on."""
+    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     cfg = PlannerConfig(name="fast-downward")
     assert plan(skill_problem("move")[0], cfg).status == "solved"
-    proc = forkserver.SERVER._proc
-    for _ in range(10):
-        plan(skill_problem("heatObject")[0], cfg.model_copy(update={"timeout_s": 0.001}))
+    proc = server.SERVER._proc
+    for _ in range(5):
         _engine_on("(define (problem p) (:domain alfred)")
+        _engine_on("(define (problem p) (:domain alfred)", engines.PYPERPLAN_ENGINE)
+        assert plan(_unsolvable_open(), cfg).status == "unsolvable"  # type: ignore[arg-type]
         assert plan(skill_problem("move")[0], cfg).status == "solved"
-    assert forkserver.SERVER._proc is proc and proc is not None and proc.poll() is None
+        assert plan(skill_problem("move")[0], PlannerConfig(name="pyperplan")).status == "solved"
+    assert server.SERVER._proc is proc and proc is not None and proc.poll() is None
+
+
+def test_a_problem_translates_the_same_whatever_ran_before(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """Calls share the server's process but no translator state: the same input, the same output and warnings."""
+    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
+    spec, _ = skill_problem("putObject")
+    spec.init.add(("atLocation", "loc_0"))  # written once; the translator warns about nothing here
+    cfg = PlannerConfig(name="fast-downward", save_pddl_dir=str(tmp_path))
+    first = plan(spec, cfg)
+    for name in ("heatObject", "sliceObject", "toggleOn", "cleanObject"):
+        plan(skill_problem(name)[0], cfg)
+    again = plan(spec, cfg)
+    assert first.pddl_dir and again.pddl_dir
+    a, b = Path(first.pddl_dir), Path(again.pddl_dir)
+    assert (a / "output.sas").read_bytes() == (b / "output.sas").read_bytes()
+    assert _counters((a / "fd.log").read_text()) == _counters((b / "fd.log").read_text())
+
+
+def _counters(log: str) -> list[str]:
+    return [
+        x for x in log.splitlines() if "effect conditions simplified" in x or "implied preconditions" in x
+    ]
+
+
+def test_warnings_are_printed_in_every_call_that_earns_them(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
+    spec = skill_problem("move")[0]
+    text = _problem_text(spec).replace("(:init", "(:init (atLocation loc_0)", 1)
+    for _ in range(2):
+        res = _engine_on(text, objects=spec.objects, work_dir=tmp_path)
+        assert res.status == UPStatus.SOLVED_SATISFICING  # type: ignore[attr-defined]
+        assert "specified twice" in (tmp_path / "fd.log").read_text()
+
+
+def test_server_retires_above_its_memory_limit(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
+    monkeypatch.setenv("EGOAGENT_PLANNER_SERVER_MAX_MB", "1")
+    own = server.PlannerServer()
+    monkeypatch.setattr(server, "SERVER", own)
+    pids: list[int] = []
+    start = own._start
+
+    def spy() -> object:
+        proc = start()
+        pids.append(proc.pid)
+        return proc
+
+    monkeypatch.setattr(own, "_start", spy)
+    for _ in range(2):
+        assert plan(skill_problem("move")[0], PlannerConfig(name="fast-downward")).status == "solved"
+        assert own._proc is None  # it said it would retire, and was let go
+    assert len(pids) == 2 and pids[0] != pids[1]
 
 
 class _Boom(Exception):
     pass
 
 
-def test_call_cut_short_kills_its_worker_and_leaves_nothing_for_the_next(
+def test_call_cut_short_kills_the_server_and_leaves_nothing_for_the_next(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    """An exception while the worker runs (a signal handler's) kills the worker; the server and next call go on."""
-    monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+    """An exception while the call runs (a signal handler's) kills the server; the next call gets a new one."""
+    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     cfg = PlannerConfig(name="fast-downward")
     assert plan(skill_problem("move")[0], cfg).status == "solved"
-    proc = forkserver.SERVER._proc
-    wait = forkserver.ForkServer._wait
-    pids: list[int] = []
+    proc = server.SERVER._proc
+    answer = server.PlannerServer._answer
 
-    def cut(pid: int, done: int, deadline: float) -> int | None:
-        pids.append(pid)
+    def cut(self: server.PlannerServer, proc: object, deadline: float) -> object:
         raise _Boom("interrupted")
 
-    monkeypatch.setattr(forkserver.ForkServer, "_wait", staticmethod(cut))
+    monkeypatch.setattr(server.PlannerServer, "_answer", cut)
     call = plan(skill_problem("heatObject")[0], cfg)
     assert call.status == "error" and "interrupted" in call.reason
-    monkeypatch.setattr(forkserver.ForkServer, "_wait", staticmethod(wait))
+    assert proc is not None and proc.poll() is not None and server.SERVER._proc is None
+    monkeypatch.setattr(server.PlannerServer, "_answer", answer)
     spec, expected = skill_problem("putObject")
     call = plan(spec, cfg)
     assert call.status == "solved" and call.plan == expected
-    assert forkserver.SERVER._proc is proc and proc is not None and proc.poll() is None
-    for _ in range(100):  # the interrupted worker was killed (and reaped by the server)
-        if not Path(f"/proc/{pids[0]}").exists():
-            break
-        time.sleep(0.05)
-    assert not Path(f"/proc/{pids[0]}").exists()
 
 
 def test_forked_child_does_not_share_the_server(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     assert plan(skill_problem("move")[0], PlannerConfig(name="fast-downward")).status == "solved"
-    assert forkserver.SERVER._proc is not None
+    assert server.SERVER._proc is not None
     pid = os.fork()
     if pid == 0:
-        os._exit(0 if forkserver.SERVER._proc is None else 1)
+        os._exit(0 if server.SERVER._proc is None else 1)
     _, status = os.waitpid(pid, 0)
     assert os.waitstatus_to_exitcode(status) == 0
 
@@ -224,13 +309,12 @@ def test_scratch_dir_of_a_multiprocessing_child_is_removed() -> None:
 
 def test_once_mode_runs_the_worker_code(tmp_path: Path) -> None:
     """The fallback's entry point: an unknown kind is exit code 2; a translation writes its SAS file."""
-    assert forkserver.main(["--once", "nosuchkind"]) == 2
+    assert server.main(["--once", "nosuchkind"]) == 2
     call = plan(skill_problem("move")[0], PlannerConfig(name="fast-downward", save_pddl_dir=str(tmp_path)))
     assert call.pddl_dir is not None
     d, sas = Path(call.pddl_dir), tmp_path / "again.sas"
     assert (
-        forkserver.main(["--once", "translate", str(d / "domain.pddl"), str(d / "problem.pddl"), str(sas)])
-        == 0
+        server.main(["--once", "translate", str(d / "domain.pddl"), str(d / "problem.pddl"), str(sas)]) == 0
     )
     assert sas.read_text().startswith("begin_version")
 
@@ -239,7 +323,7 @@ def test_search_started_ahead_is_swapped_when_the_options_differ(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path
 ) -> None:
     """The spare starts the last call's search configuration; a call with another one gets its own search."""
-    monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
+    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     spec, expected = skill_problem("putObject")
     signature = {"fast-downward": "lazy best first search", "blind-bfs": "blind search heuristic"}
     for name in ("fast-downward", "fast-downward", "blind-bfs", "blind-bfs", "pyperplan", "fast-downward"):
@@ -266,13 +350,15 @@ def test_the_code_is_reported_before_the_search_exits_and_its_log_is_completed(t
 
 
 def test_server_ends_with_its_caller_and_removes_its_files(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("EGOAGENT_NO_FORKSERVER", raising=False)
-    server = forkserver.ForkServer()
-    monkeypatch.setattr(forkserver, "SERVER", server)
+    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
+    own = server.PlannerServer()
+    monkeypatch.setattr(server, "SERVER", own)
     assert plan(skill_problem("move")[0], PlannerConfig(name="fast-downward")).status == "solved"
-    proc = server._proc
+    proc = own._proc
     assert proc is not None
-    plans = list(Path(tempfile.gettempdir()).glob(f"egofork-{proc.pid}-*"))
-    server.close()
+    plans = list(Path(tempfile.gettempdir()).glob(f"egoplanner-{proc.pid}-*"))
+    searches = _settled_children(proc.pid)
+    own.close()
     assert proc.poll() is not None
     assert plans and not any(d.exists() for d in plans)
+    assert searches and all(_gone(p) for p in searches)
