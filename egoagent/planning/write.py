@@ -1,38 +1,111 @@
-"""Write a domain model and a problem as PDDL text with tarski (no grounding: only the true atoms are written)."""
+"""Write a domain model and a problem as PDDL text with tarski (no grounding: only the true atoms are written).
+
+A domain's tarski language (its sorts and predicates) is built once and reused: each call adds its constants to
+it and takes them out again when the text is written (``_language``).
+"""
 
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+import threading
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 
-import tarski
 import tarski.fstrips as fs
+import tarski.model
 from tarski.io.fstrips import FstripsWriter
-from tarski.syntax import Constant, Formula, Variable, exists, forall, land, lor, neg
+from tarski.syntax import Constant, Formula, Variable, exists, forall, land, lor, neg, symref
 from tarski.theories import Theory
 
 from egoagent.errors import UserError
 from egoagent.planning.api import Atom
 from egoagent.planning.pddl import Domain, SExpr, parse_sexpr
 
+SkeletonKey = tuple[str, tuple[tuple[str, str], ...], tuple[tuple[str, tuple[tuple[str, str], ...]], ...]]
 
-class _Builder:
-    """Turns s-expressions into tarski formulas and effects over one language."""
 
-    def __init__(self, domain: Domain, objects: dict[str, str]) -> None:
+def _skeleton_key(domain: Domain) -> SkeletonKey:
+    """What a domain's language is made of: its name, types and predicates (in their order)."""
+    preds = tuple((p, tuple((n, t) for n, t in params)) for p, params in domain.predicates.items())
+    return domain.name, tuple(domain.types.items()), preds
+
+
+class _Skeleton:
+    """A domain's tarski language with its sorts and predicates and no constants; one call at a time uses it."""
+
+    def __init__(self, domain: Domain) -> None:
         self.lang = fs.language(domain.name, theories=[Theory.EQUALITY])
         self.sorts = {"object": self.lang.Object}
         for t in _topological(domain.types):
             self.sorts[t] = self.lang.sort(t, self.sorts[domain.types[t]])
         self.preds = {
-            p.lower(): self.lang.predicate(p, *[self._sort(t) for _, t in params])
+            p.lower(): self.lang.predicate(p, *[self.sort(t) for _, t in params])
             for p, params in domain.predicates.items()
         }
+        # the types each type fits (tarski's own subtype relation, asked once)
+        self.fits = {
+            t: {u for u, su in self.sorts.items() if self.lang.is_subtype(s, su)}
+            for t, s in self.sorts.items()
+        }
+        self.lock = threading.Lock()
+
+    def sort(self, t: str):  # noqa: ANN201 - a tarski Sort
+        try:
+            return self.sorts[t]
+        except KeyError:
+            raise UserError(
+                f"unknown PDDL type {t!r}", f"declare it in the domain's :types ({', '.join(self.sorts)})"
+            ) from None
+
+    def clear(self) -> None:
+        """Take every constant out of the language again (tarski has no call for it: its own tables)."""
+        lang = self.lang
+        for name in lang._constants:  # noqa: SLF001
+            lang._global_index.pop(name, None)  # noqa: SLF001
+        lang._constants.clear()  # noqa: SLF001
+        for s in self.sorts.values():
+            s._domain.clear()  # noqa: SLF001
+
+
+_SKELETONS: dict[SkeletonKey, _Skeleton] = {}
+_MAX_SKELETONS = 16
+
+
+@contextmanager
+def _language(domain: Domain, objects: dict[str, str]) -> Iterator[_Builder]:
+    """A builder over ``domain``'s cached language with its constants and ``objects`` added for the call."""
+    key = _skeleton_key(domain)
+    sk = _SKELETONS.get(key)
+    if sk is None:
+        sk = _Skeleton(domain)
+        if len(_SKELETONS) >= _MAX_SKELETONS:
+            _SKELETONS.pop(next(iter(_SKELETONS)))
+        _SKELETONS[key] = sk
+    if not sk.lock.acquire(blocking=False):  # in use (another thread): a language of the call's own
+        sk = _Skeleton(domain)
+        sk.lock.acquire()
+    try:
+        yield _Builder(sk, domain, objects)
+    finally:
+        sk.clear()
+        sk.lock.release()
+
+
+class _Builder:
+    """Turns s-expressions into tarski formulas and effects over one language with the call's constants."""
+
+    def __init__(self, skeleton: _Skeleton, domain: Domain, objects: dict[str, str]) -> None:
+        self.lang = skeleton.lang
+        self.sorts = skeleton.sorts
+        self.preds = skeleton.preds
+        self.fits = skeleton.fits
         self.consts: dict[str, Constant] = {}
+        self.kinds: dict[str, str] = {}  # constant (lower case) -> its type
         for name, t in {**domain.constants, **objects}.items():
             if name.lower() in self.consts:
                 continue
             self.consts[name.lower()] = self.lang.constant(name, self._sort(t))
+            self.kinds[name.lower()] = t
         self.domain_constants = [self.consts[c.lower()] for c in domain.constants]
 
     def _sort(self, t: str):  # noqa: ANN202 - a tarski Sort
@@ -62,6 +135,27 @@ class _Builder:
         if pred is None:
             raise UserError(f"unknown predicate {head!r} in a PDDL formula", "use the domain's predicates")
         return pred(*args)
+
+    def init(self, model: tarski.model.Model, atoms: Iterable[Atom]) -> None:
+        """Put ``atoms`` into ``model``'s extensions, checked here (predicate, arity, objects and their types)."""
+        refs = {name: symref(c) for name, c in self.consts.items()}
+        ext = model.predicate_extensions
+        for atom in atoms:
+            pred = self.preds.get(atom[0].lower())
+            if pred is None:
+                raise UserError(
+                    f"initial atom {atom} uses an unknown predicate", "use the domain's predicates"
+                )
+            args = [x.lower() for x in atom[1:]]
+            if len(args) != pred.arity:
+                raise UserError(f"initial atom {atom}: {pred.name} takes {pred.arity} arguments")
+            for x, low, s in zip(atom[1:], args, pred.sort, strict=True):
+                kind = self.kinds.get(low)
+                if kind is None:
+                    self.term(x, {})  # the unknown-object error
+                elif s.name not in self.fits[kind]:
+                    raise UserError(f"initial atom {atom}: {x} is a {kind}, not a {s.name}")
+            ext.setdefault(pred.signature, set()).add(tuple(refs[x] for x in args))
 
     def variables(
         self, decl: SExpr, scope: dict[str, Variable]
@@ -147,29 +241,25 @@ def write_pddl(
     ``base``: a domain that ``domain`` extends (an exploration domain's original); the actions they share are
     not written again, their text is the one tarski wrote for ``base``.
     """
-    b = _Builder(domain, objects)
-    prob = fs.create_fstrips_problem(b.lang, problem_name, domain.name)
-    texts: list[str] = []
-    if with_domain:
-        shared = _action_texts(base) if base is not None and _extends(domain, base) else {}
-        for a in domain.actions.values():
-            if a.name in shared and base is not None and base.actions.get(a.name) is a:
-                texts.append(shared[a.name])
-                continue
-            params, scope = b.variables(_decl(a.parameters), {})
-            act = prob.action(a.name, params, b.formula(a.precondition, scope), b.effects(a.effect, scope))
-            texts.append(FstripsWriter.get_action(act))
-    model = tarski.model.create(b.lang)
-    for atom in init:
-        pred = b.preds.get(atom[0].lower())
-        if pred is None:
-            raise UserError(f"initial atom {atom} uses an unknown predicate", "use the domain's predicates")
-        model.add(pred, *[b.term(x, {}) for x in atom[1:]])
-    prob.init = model
-    prob.goal = b.formula(parse_sexpr(goal) if isinstance(goal, str) else goal, {})
-    w = _Writer(prob, texts)
-    dom_text = _tidy(_requirements(w.print_domain(b.domain_constants), domain)) if with_domain else ""
-    return dom_text, w.print_instance(b.domain_constants)
+    shared = _action_texts(base) if with_domain and base is not None and _extends(domain, base) else {}
+    with _language(domain, objects) as b:
+        prob = fs.create_fstrips_problem(b.lang, problem_name, domain.name)
+        texts: list[str] = []
+        if with_domain:
+            for a in domain.actions.values():
+                if a.name in shared and base is not None and base.actions.get(a.name) is a:
+                    texts.append(shared[a.name])
+                    continue
+                params, scope = b.variables(_decl(a.parameters), {})
+                act = prob.action(
+                    a.name, params, b.formula(a.precondition, scope), b.effects(a.effect, scope)
+                )
+                texts.append(FstripsWriter.get_action(act))
+        b.init(prob.init, init)
+        prob.goal = b.formula(parse_sexpr(goal) if isinstance(goal, str) else goal, {})
+        w = _Writer(prob, texts)
+        dom_text = _tidy(_requirements(w.print_domain(b.domain_constants), domain)) if with_domain else ""
+        return dom_text, w.print_instance(b.domain_constants)
 
 
 class _Writer(FstripsWriter):
@@ -199,13 +289,15 @@ def _action_texts(domain: Domain) -> dict[str, str]:
     """The tarski-written text of each action of a domain that does not change between calls (written once)."""
     hit = _ACTION_TEXT.get(id(domain))
     if hit is None or hit[0] is not domain:
-        b = _Builder(domain, {})
-        prob = fs.create_fstrips_problem(b.lang, "any", domain.name)
-        texts = {}
-        for a in domain.actions.values():
-            params, scope = b.variables(_decl(a.parameters), {})
-            act = prob.action(a.name, params, b.formula(a.precondition, scope), b.effects(a.effect, scope))
-            texts[a.name] = FstripsWriter.get_action(act)
+        with _language(domain, {}) as b:
+            prob = fs.create_fstrips_problem(b.lang, "any", domain.name)
+            texts = {}
+            for a in domain.actions.values():
+                params, scope = b.variables(_decl(a.parameters), {})
+                act = prob.action(
+                    a.name, params, b.formula(a.precondition, scope), b.effects(a.effect, scope)
+                )
+                texts[a.name] = FstripsWriter.get_action(act)
         hit = _ACTION_TEXT[id(domain)] = (domain, texts)
     return hit[1]
 

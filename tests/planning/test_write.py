@@ -1,0 +1,107 @@
+"""The tarski writer: errors on bad problems, and the languages and texts it reuses between calls."""
+
+from __future__ import annotations
+
+import pytest
+
+from egoagent.errors import UserError
+from egoagent.planning import write
+from egoagent.planning.api import ExploreSpec
+from egoagent.planning.dispatch import DEFAULT_DOMAIN
+from egoagent.planning.explore import explore_problem
+from egoagent.planning.pddl import Domain, load_domain, parse_domain
+from egoagent.planning.write import write_pddl
+
+from .conftest import skill_problem
+
+TINY = """(define (domain tiny) (:requirements :strips :typing) (:types box - object)
+  (:predicates ({pred} ?b - box))
+  (:action touch :parameters (?b - box) :precondition (and) :effect ({pred} ?b)))"""
+
+
+def _tiny(pred: str) -> Domain:
+    return parse_domain(TINY.format(pred=pred))
+
+
+def _objects(problem_text: str) -> str:
+    return problem_text.split("(:objects", 1)[1].split("(:init", 1)[0]
+
+
+@pytest.mark.parametrize(
+    ("init", "goal", "message"),
+    [
+        ({("shiny", "b1")}, "(and)", "unknown predicate"),
+        ({("open", "b9")}, "(and)", "unknown object"),
+        ({("open", "b1", "b1")}, "(and)", "takes 1 arguments"),
+        ({("open", "b1")}, "(shiny b1)", "unknown predicate"),
+        ({("open", "b1")}, "(open b9)", "unknown object"),
+    ],
+)
+def test_bad_problems_raise_user_errors(init: set[tuple[str, ...]], goal: str, message: str) -> None:
+    with pytest.raises(UserError, match=message):
+        write_pddl(_tiny("open"), "p", {"b1": "box"}, init, goal)
+
+
+def test_unknown_type_and_ill_typed_atom_raise_user_errors() -> None:
+    d = load_domain(DEFAULT_DOMAIN)
+    with pytest.raises(UserError, match="unknown PDDL type 'thing'"):
+        write_pddl(d, "p", {"x": "thing"}, set(), "(and)", with_domain=False)
+    with pytest.raises(UserError, match="loc_0 is a location, not a obj"):
+        write_pddl(d, "p", {"loc_0": "location"}, {("pickupable", "loc_0")}, "(and)", with_domain=False)
+
+
+def test_a_failed_call_leaves_no_constants_behind() -> None:
+    d = _tiny("open")
+    with pytest.raises(UserError):
+        write_pddl(d, "p", {"b1": "box", "b2": "box"}, {("open", "b9")}, "(and)")
+    sk = write._SKELETONS[write._skeleton_key(d)]
+    assert sk.lang.constants() == [] and all(not s._domain for s in sk.sorts.values())
+    assert "b2" not in write_pddl(d, "p", {"b3": "box"}, set(), "(and)")[1]
+
+
+def test_domains_with_one_name_and_other_predicates_do_not_share_a_language() -> None:
+    a, b = _tiny("open"), _tiny("closed")
+    text_a = write_pddl(a, "p", {"b1": "box"}, {("open", "b1")}, "(and)")[0]
+    text_b = write_pddl(b, "p", {"b1": "box"}, {("closed", "b1")}, "(and)")[0]
+    assert "(open ?x1 - box)" in text_a and "closed" not in text_a
+    assert "(closed ?x1 - box)" in text_b and "open" not in text_b
+    with pytest.raises(UserError, match="unknown predicate"):
+        write_pddl(b, "p", {"b1": "box"}, {("open", "b1")}, "(and)")
+
+
+def test_a_domain_changed_after_a_call_gets_a_language_of_its_new_predicates() -> None:
+    d = _tiny("open")
+    write_pddl(d, "p", {"b1": "box"}, {("open", "b1")}, "(and)")
+    d.predicates["shiny"] = [("?b", "box")]
+    assert "(shiny b1)" in write_pddl(d, "p", {"b1": "box"}, {("shiny", "b1")}, "(and)")[1]
+
+
+def test_a_problems_objects_do_not_leak_into_the_next_call() -> None:
+    d = load_domain(DEFAULT_DOMAIN)
+    first = write_pddl(d, "p1", {"apple_7": "obj", "loc_0": "location"}, {("atLocation", "loc_0")}, "(and)")
+    second = write_pddl(d, "p2", {"loc_0": "location"}, {("atLocation", "loc_0")}, "(and)")
+    assert "apple_7" in _objects(first[1]) and "apple_7" not in second[0] + second[1]
+    with pytest.raises(UserError, match="unknown object"):
+        write_pddl(d, "p3", {"loc_0": "location"}, {("pickupable", "apple_7")}, "(and)", with_domain=False)
+
+
+def test_reused_language_writes_the_text_of_a_fresh_one() -> None:
+    d = load_domain(DEFAULT_DOMAIN)
+    spec, _ = skill_problem("openObject")
+    spec.objects["loc_2"] = "location"
+    spec.explore = ExploreSpec(("loc_2", "fridge_1"), {"move": "?to", "openObject": "?r"})
+    ed, ep, _ = explore_problem(d, spec)
+    write._SKELETONS.clear()
+    cold = write_pddl(ed, ep.name, ep.objects, ep.init, ep.goal, base=d)
+    warm = write_pddl(ed, ep.name, ep.objects, ep.init, ep.goal, base=d)
+    assert cold == warm
+    assert "loc_2 - location" in warm[0] and "loc_2" not in _objects(warm[1])
+
+
+def test_a_language_in_use_is_not_shared() -> None:
+    """A call made while another holds the domain's language (another thread) builds one of its own."""
+    d = _tiny("open")
+    with write._language(d, {"held": "box"}) as outer:
+        text = write_pddl(d, "p", {"b1": "box"}, {("open", "b1")}, "(and)")[1]
+        assert "held" not in text and [c.symbol for c in outer.lang.constants()] == ["held"]
+    assert "held" not in write_pddl(d, "p", {"b1": "box"}, set(), "(and)")[1]
