@@ -19,8 +19,9 @@ from tarski.theories import Theory
 
 from egoagent.errors import UserError
 from egoagent.planning.api import Atom
-from egoagent.planning.pddl import Domain, SExpr, parse_sexpr
+from egoagent.planning.pddl import ActionSchema, Domain, SExpr, parse_sexpr
 
+ActionKey = tuple[str, tuple[tuple[str, str], ...], str, str, tuple[tuple[str, str], ...]]
 SkeletonKey = tuple[str, tuple[tuple[str, str], ...], tuple[tuple[str, tuple[tuple[str, str], ...]], ...]]
 
 
@@ -48,6 +49,8 @@ class _Skeleton:
             for t, s in self.sorts.items()
         }
         self.lock = threading.Lock()
+        self.action_texts: dict[ActionKey, str] = {}  # what tarski wrote for an action over this language
+        self.section_texts: dict[str, str] = {}  # what tarski wrote for the :types and :predicates sections
 
     def sort(self, t: str):  # noqa: ANN201 - a tarski Sort
         try:
@@ -69,6 +72,7 @@ class _Skeleton:
 
 _SKELETONS: dict[SkeletonKey, _Skeleton] = {}
 _MAX_SKELETONS = 16
+_MAX_ACTION_TEXTS = 4096  # per language
 
 
 @contextmanager
@@ -99,6 +103,7 @@ class _Builder:
         self.sorts = skeleton.sorts
         self.preds = skeleton.preds
         self.fits = skeleton.fits
+        self.skeleton = skeleton
         self.consts: dict[str, Constant] = {}
         self.kinds: dict[str, str] = {}  # constant (lower case) -> its type
         for name, t in {**domain.constants, **objects}.items():
@@ -135,6 +140,29 @@ class _Builder:
         if pred is None:
             raise UserError(f"unknown predicate {head!r} in a PDDL formula", "use the domain's predicates")
         return pred(*args)
+
+    def action_text(self, prob: fs.Problem, a: ActionSchema) -> str:
+        """tarski's text of action ``a``; the same action over the same language and constants is written once."""
+        key = self.action_key(a)
+        text = self.skeleton.action_texts.get(key)
+        if text is None:
+            params, scope = self.variables(_decl(a.parameters), {})
+            act = prob.action(
+                a.name, params, self.formula(a.precondition, scope), self.effects(a.effect, scope)
+            )
+            text = FstripsWriter.get_action(act)
+            texts = self.skeleton.action_texts
+            if len(texts) >= _MAX_ACTION_TEXTS:
+                texts.pop(next(iter(texts)))
+            texts[key] = text
+        return text
+
+    def action_key(self, a: ActionSchema) -> ActionKey:
+        """What an action's text and its check depend on: the action, and the types of the constants it names."""
+        names: list[str] = []
+        pre, eff = _flat(a.precondition, names), _flat(a.effect, names)
+        consts = tuple(sorted({(n, self.kinds[n]) for n in map(str.lower, names) if n in self.kinds}))
+        return a.name, tuple(a.parameters), pre, eff, consts
 
     def init(self, model: tarski.model.Model, atoms: Iterable[Atom]) -> None:
         """Put ``atoms`` into ``model``'s extensions, checked here (predicate, arity, objects and their types)."""
@@ -210,6 +238,15 @@ class _Builder:
         return [fs.AddEffect(self.atom(e, scope))]
 
 
+def _flat(e: SExpr, names: list[str]) -> str:
+    """``e`` as text; its names (not ``?`` variables) are appended to ``names``."""
+    if isinstance(e, str):
+        if not e.startswith("?"):
+            names.append(e)
+        return e
+    return "(" + " ".join(_flat(x, names) for x in e) + ")"
+
+
 def _topological(types: dict[str, str]) -> list[str]:
     done: list[str] = []
     seen: set[str] = set()
@@ -250,27 +287,35 @@ def write_pddl(
                 if a.name in shared and base is not None and base.actions.get(a.name) is a:
                     texts.append(shared[a.name])
                     continue
-                params, scope = b.variables(_decl(a.parameters), {})
-                act = prob.action(
-                    a.name, params, b.formula(a.precondition, scope), b.effects(a.effect, scope)
-                )
-                texts.append(FstripsWriter.get_action(act))
+                texts.append(b.action_text(prob, a))
         b.init(prob.init, init)
         prob.goal = b.formula(parse_sexpr(goal) if isinstance(goal, str) else goal, {})
-        w = _Writer(prob, texts)
+        w = _Writer(prob, texts, b.skeleton.section_texts)
         dom_text = _tidy(_requirements(w.print_domain(b.domain_constants), domain)) if with_domain else ""
         return dom_text, w.print_instance(b.domain_constants)
 
 
 class _Writer(FstripsWriter):
-    """tarski's writer with the actions' text given (some written by it for an earlier domain)."""
+    """tarski's writer with the actions' text given (some written by it for an earlier domain or call), and the
+    :types and :predicates sections written once per language (``sections``, filled on first use)."""
 
-    def __init__(self, problem: fs.Problem, action_texts: list[str]) -> None:
+    def __init__(self, problem: fs.Problem, action_texts: list[str], sections: dict[str, str]) -> None:
         super().__init__(problem)
         self.action_texts = action_texts
+        self.sections = sections
 
     def get_actions(self) -> str:
         return "\n".join(self.action_texts)
+
+    def get_types(self) -> str:
+        if "types" not in self.sections:
+            self.sections["types"] = super().get_types()
+        return self.sections["types"]
+
+    def get_predicates(self) -> str:
+        if "predicates" not in self.sections:
+            self.sections["predicates"] = super().get_predicates()
+        return self.sections["predicates"]
 
 
 def _extends(domain: Domain, base: Domain) -> bool:

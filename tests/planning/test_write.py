@@ -105,3 +105,16 @@ def test_a_language_in_use_is_not_shared() -> None:
         text = write_pddl(d, "p", {"b1": "box"}, {("open", "b1")}, "(and)")[1]
         assert "held" not in text and [c.symbol for c in outer.lang.constants()] == ["held"]
     assert "held" not in write_pddl(d, "p", {"b1": "box"}, set(), "(and)")[1]
+
+
+def test_an_action_written_before_is_checked_again_against_the_calls_constants() -> None:
+    """An action's text is reused only where the constants it names exist with the same types."""
+    text = TINY.format(pred="open").replace("(:action touch", "(:constants lid - box) (:action touch")
+    with_lid = parse_domain(text.replace(":effect (open ?b)", ":effect (and (open ?b) (open lid))"))
+    first = write_pddl(with_lid, "p", {"b1": "box"}, set(), "(and)")[0]
+    assert "(open lid)" in first
+    assert write_pddl(with_lid, "p", {"b2": "box"}, set(), "(and)")[0] == first
+    without = with_lid.copy()
+    without.constants.clear()
+    with pytest.raises(UserError, match="unknown object or variable 'lid'"):
+        write_pddl(without, "p", {"b1": "box"}, set(), "(and)")
