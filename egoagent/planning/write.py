@@ -21,7 +21,7 @@ from egoagent.errors import UserError
 from egoagent.planning.api import Atom
 from egoagent.planning.pddl import ActionSchema, Domain, SExpr, parse_sexpr
 
-ActionKey = tuple[str, tuple[tuple[str, str], ...], str, str, tuple[tuple[str, str], ...]]
+ActionKey = tuple[str, str, str, str]  # name and the reprs of parameters, precondition, effect
 SkeletonKey = tuple[str, tuple[tuple[str, str], ...], tuple[tuple[str, tuple[tuple[str, str], ...]], ...]]
 
 
@@ -49,7 +49,8 @@ class _Skeleton:
             for t, s in self.sorts.items()
         }
         self.lock = threading.Lock()
-        self.action_texts: dict[ActionKey, str] = {}  # what tarski wrote for an action over this language
+        # what tarski wrote for an action over this language, and the constants (with types) the action names
+        self.action_texts: dict[ActionKey, tuple[str, tuple[tuple[str, str], ...]]] = {}
         self.section_texts: dict[str, str] = {}  # what tarski wrote for the :types and :predicates sections
 
     def sort(self, t: str):  # noqa: ANN201 - a tarski Sort
@@ -104,6 +105,7 @@ class _Builder:
         self.preds = skeleton.preds
         self.fits = skeleton.fits
         self.skeleton = skeleton
+        self.named: set[str] = set()  # the constants the formulas built so far name (lower case)
         self.consts: dict[str, Constant] = {}
         self.kinds: dict[str, str] = {}  # constant (lower case) -> its type
         for name, t in {**domain.constants, **objects}.items():
@@ -126,6 +128,7 @@ class _Builder:
         if low in scope:
             return scope[low]
         if low in self.consts:
+            self.named.add(low)
             return self.consts[low]
         raise UserError(
             f"unknown object or variable {tok!r} in a PDDL formula", "declare it in the problem's objects"
@@ -142,27 +145,21 @@ class _Builder:
         return pred(*args)
 
     def action_text(self, prob: fs.Problem, a: ActionSchema) -> str:
-        """tarski's text of action ``a``; the same action over the same language and constants is written once."""
-        key = self.action_key(a)
-        text = self.skeleton.action_texts.get(key)
-        if text is None:
-            params, scope = self.variables(_decl(a.parameters), {})
-            act = prob.action(
-                a.name, params, self.formula(a.precondition, scope), self.effects(a.effect, scope)
-            )
-            text = FstripsWriter.get_action(act)
-            texts = self.skeleton.action_texts
-            if len(texts) >= _MAX_ACTION_TEXTS:
-                texts.pop(next(iter(texts)))
-            texts[key] = text
+        """tarski's text of action ``a``; the same action is written once per language, and its text reused in
+        the calls where the constants it names have the types they had when it was written."""
+        key = (a.name, repr(a.parameters), repr(a.precondition), repr(a.effect))
+        hit = self.skeleton.action_texts.get(key)
+        if hit is not None and all(self.kinds.get(n) == t for n, t in hit[1]):
+            return hit[0]
+        self.named = set()
+        params, scope = self.variables(_decl(a.parameters), {})
+        act = prob.action(a.name, params, self.formula(a.precondition, scope), self.effects(a.effect, scope))
+        text = FstripsWriter.get_action(act)
+        texts = self.skeleton.action_texts
+        if len(texts) >= _MAX_ACTION_TEXTS:
+            texts.pop(next(iter(texts)))
+        texts[key] = (text, tuple((n, self.kinds[n]) for n in self.named))
         return text
-
-    def action_key(self, a: ActionSchema) -> ActionKey:
-        """What an action's text and its check depend on: the action, and the types of the constants it names."""
-        names: list[str] = []
-        pre, eff = _flat(a.precondition, names), _flat(a.effect, names)
-        consts = tuple(sorted({(n, self.kinds[n]) for n in map(str.lower, names) if n in self.kinds}))
-        return a.name, tuple(a.parameters), pre, eff, consts
 
     def init(self, model: tarski.model.Model, atoms: Iterable[Atom]) -> None:
         """Put ``atoms`` into ``model``'s extensions, checked here (predicate, arity, objects and their types)."""
@@ -236,15 +233,6 @@ class _Builder:
                 out.append(eff)
             return out
         return [fs.AddEffect(self.atom(e, scope))]
-
-
-def _flat(e: SExpr, names: list[str]) -> str:
-    """``e`` as text; its names (not ``?`` variables) are appended to ``names``."""
-    if isinstance(e, str):
-        if not e.startswith("?"):
-            names.append(e)
-        return e
-    return "(" + " ".join(_flat(x, names) for x in e) + ")"
 
 
 def _topological(types: dict[str, str]) -> list[str]:
