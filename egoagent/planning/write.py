@@ -22,13 +22,15 @@ from egoagent.planning.api import Atom
 from egoagent.planning.pddl import ActionSchema, Domain, SExpr, parse_sexpr
 
 ActionKey = tuple[str, str, str, str]  # name and the reprs of parameters, precondition, effect
-SkeletonKey = tuple[str, tuple[tuple[str, str], ...], tuple[tuple[str, tuple[tuple[str, str], ...]], ...]]
+SkeletonKey = tuple[
+    str, tuple[tuple[str, str], ...], tuple[str, ...], tuple[tuple[tuple[str, str], ...], ...]
+]
 
 
 def _skeleton_key(domain: Domain) -> SkeletonKey:
-    """What a domain's language is made of: its name, types and predicates (in their order)."""
-    preds = tuple((p, tuple((n, t) for n, t in params)) for p, params in domain.predicates.items())
-    return domain.name, tuple(domain.types.items()), preds
+    """What a domain's language is made of: its name, types and predicates with their parameters (in order)."""
+    preds = domain.predicates
+    return domain.name, tuple(domain.types.items()), tuple(preds), tuple(map(tuple, preds.values()))
 
 
 class _Skeleton:
@@ -48,6 +50,8 @@ class _Skeleton:
             t: {u for u, su in self.sorts.items() if self.lang.is_subtype(s, su)}
             for t, s in self.sorts.items()
         }
+        # a predicate (lower case) -> its tarski signature and its parameters' type names
+        self.heads = {low: (p.signature, tuple(s.name for s in p.sort)) for low, p in self.preds.items()}
         self.lock = threading.Lock()
         # what tarski wrote for an action over this language, and the constants (with types) the action names
         self.action_texts: dict[ActionKey, tuple[str, tuple[tuple[str, str], ...]]] = {}
@@ -130,9 +134,7 @@ class _Builder:
         if low in self.consts:
             self.named.add(low)
             return self.consts[low]
-        raise UserError(
-            f"unknown object or variable {tok!r} in a PDDL formula", "declare it in the problem's objects"
-        )
+        raise _unknown_term(tok)
 
     def atom(self, e: list[SExpr], scope: dict[str, Variable]) -> Formula:
         head = str(e[0])
@@ -163,24 +165,27 @@ class _Builder:
 
     def init(self, model: tarski.model.Model, atoms: Iterable[Atom]) -> None:
         """Put ``atoms`` into ``model``'s extensions, checked here (predicate, arity, objects and their types)."""
-        refs = {name: symref(c) for name, c in self.consts.items()}
+        heads = self.skeleton.heads
+        refs = {low: (symref(c), self.fits[self.kinds[low]]) for low, c in self.consts.items()}
         ext = model.predicate_extensions
         for atom in atoms:
-            pred = self.preds.get(atom[0].lower())
-            if pred is None:
+            head = heads.get(atom[0].lower())
+            if head is None:
                 raise UserError(
                     f"initial atom {atom} uses an unknown predicate", "use the domain's predicates"
                 )
-            args = [x.lower() for x in atom[1:]]
-            if len(args) != pred.arity:
-                raise UserError(f"initial atom {atom}: {pred.name} takes {pred.arity} arguments")
-            for x, low, s in zip(atom[1:], args, pred.sort, strict=True):
-                kind = self.kinds.get(low)
-                if kind is None:
-                    self.term(x, {})  # the unknown-object error
-                elif s.name not in self.fits[kind]:
-                    raise UserError(f"initial atom {atom}: {x} is a {kind}, not a {s.name}")
-            ext.setdefault(pred.signature, set()).add(tuple(refs[x] for x in args))
+            signature, params = head
+            if len(atom) - 1 != len(params):
+                raise UserError(f"initial atom {atom}: {signature[0]} takes {len(params)} arguments")
+            point = []
+            for x, want in zip(atom[1:], params, strict=True):
+                ref = refs.get(x.lower())
+                if ref is None:
+                    raise _unknown_term(x)
+                if want not in ref[1]:
+                    raise UserError(f"initial atom {atom}: {x} is a {self.kinds[x.lower()]}, not a {want}")
+                point.append(ref[0])
+            ext.setdefault(signature, set()).add(tuple(point))
 
     def variables(
         self, decl: SExpr, scope: dict[str, Variable]
@@ -233,6 +238,12 @@ class _Builder:
                 out.append(eff)
             return out
         return [fs.AddEffect(self.atom(e, scope))]
+
+
+def _unknown_term(tok: str) -> UserError:
+    return UserError(
+        f"unknown object or variable {tok!r} in a PDDL formula", "declare it in the problem's objects"
+    )
 
 
 def _topological(types: dict[str, str]) -> list[str]:
