@@ -13,6 +13,7 @@ predicates); other domains pass through unchanged.
 from __future__ import annotations
 
 import re
+from collections import defaultdict
 
 from egoagent.planning.api import Atom, ProblemSpec
 from egoagent.planning.pddl import Domain
@@ -26,11 +27,10 @@ def prune(domain: Domain, spec: ProblemSpec) -> ProblemSpec:
     if domain.name.lower() != "alfred":
         return spec
     goal_tokens = set(_TOKEN.findall(spec.goal)) if spec.explore is None else set()
-    by_pred: dict[str, list[Atom]] = {}
+    by_pred: defaultdict[str, list[Atom]] = defaultdict(list)
     for a in spec.init:
-        by_pred.setdefault(a[0], []).append(a)
+        by_pred[a[0]].append(a)
     held = {a[1] for a in by_pred.get("holds", [])}
-    kinds = {o: t for o, t in spec.objects.items()}
     keep = {o for o in spec.objects if o in goal_tokens}
     for pred in ("objectType", "receptacleType"):
         keep |= {a[1] for a in by_pred.get(pred, []) if a[2] in goal_tokens}
@@ -58,6 +58,11 @@ def prune(domain: Domain, spec: ProblemSpec) -> ProblemSpec:
     for pred in ("objectType", "receptacleType"):  # the item types of what is kept
         keep |= {a[2] for a in by_pred.get(pred, []) if a[1] in keep}
     objects = {o: t for o, t in spec.objects.items() if o in keep}
-    dropped = kinds.keys() - keep
-    init = {a for a in spec.init if dropped.isdisjoint(a[1:])}
+    dropped = spec.objects.keys() - keep
+    if dropped.isdisjoint(
+        by_pred
+    ):  # no dropped object is named like a predicate: test whole atoms (no slices)
+        init = {a for a in spec.init if dropped.isdisjoint(a)}
+    else:
+        init = {a for a in spec.init if dropped.isdisjoint(a[1:])}
     return ProblemSpec(spec.name, objects, init, spec.goal, spec.explore)

@@ -1,0 +1,25 @@
+"""Relevance pruning: what it drops, including objects named like predicates."""
+
+from __future__ import annotations
+
+from egoagent.planning.api import ProblemSpec
+from egoagent.planning.dispatch import DEFAULT_DOMAIN
+from egoagent.planning.pddl import load_domain
+from egoagent.planning.prune import prune
+
+
+def test_a_dropped_object_named_like_a_predicate_drops_only_the_atoms_about_it() -> None:
+    """An atom is dropped for the objects among its arguments, never for its predicate's name."""
+    objs = {"loc_0": "location", "apple_1": "obj", "pickupable": "obj", "AppleType": "itemtype"}
+    init = {
+        ("atLocation", "loc_0"),
+        ("objectType", "apple_1", "AppleType"),
+        ("objectAtLocation", "apple_1", "loc_0"),
+        ("pickupable", "apple_1"),
+        ("pickupable", "pickupable"),
+        ("objectAtLocation", "pickupable", "loc_0"),
+    }
+    spec = ProblemSpec("p", objs, init, "(exists (?o - obj) (and (objectType ?o AppleType) (holds ?o)))")
+    small = prune(load_domain(DEFAULT_DOMAIN), spec)
+    assert "pickupable" not in small.objects and "apple_1" in small.objects
+    assert small.init == init - {("pickupable", "pickupable"), ("objectAtLocation", "pickupable", "loc_0")}
