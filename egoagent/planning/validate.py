@@ -14,14 +14,34 @@ _SEP = "\0"  # ground atoms are keys "predicate\0arg\0arg", lower-cased (one str
 
 
 class _World:
+    """A problem's objects and its current state while a plan is simulated."""
+
     def __init__(self, domain: Domain, objects: dict[str, str], init: Iterable[Atom]) -> None:
         self.domain = domain
         self.objects = {k.lower(): v for k, v in {**domain.constants, **objects}.items()}
-        self.by_type: dict[str, list[str]] = {}
-        for o, t in self.objects.items():
-            for anc in domain.ancestors(t):
-                self.by_type.setdefault(anc, []).append(o)
+        self._by_type: dict[str, list[str]] | None = None
+        self._ancestors: dict[str, set[str]] = {}
         self.state: set[str] = {_SEP.join(a).lower() for a in init}
+
+    def fits(self, obj: str, t: str) -> bool:
+        """Whether object ``obj`` (lower case) is of type ``t``."""
+        kind = self.objects.get(obj)
+        if kind is None:
+            return False
+        anc = self._ancestors.get(kind)
+        if anc is None:
+            anc = self._ancestors[kind] = set(self.domain.ancestors(kind))
+        return t in anc
+
+    @property
+    def by_type(self) -> dict[str, list[str]]:
+        """Type -> its objects (built on first use: only quantifiers over unbound variables need it)."""
+        if self._by_type is None:
+            self._by_type = {}
+            for o, t in self.objects.items():
+                for anc in self.domain.ancestors(t):
+                    self._by_type.setdefault(anc, []).append(o)
+        return self._by_type
 
     def parts(self, atom: list[SExpr], b: Binding) -> list[str]:
         return [str(atom[0]).lower(), *[b.get(str(x).lower(), str(x).lower()) for x in atom[1:]]]
@@ -99,9 +119,7 @@ class _World:
                 if a in types:
                     if a in nb:
                         ok = nb[a] == val
-                    elif self.objects.get(val) is not None and types[a] in self.domain.ancestors(
-                        self.objects[val]
-                    ):
+                    elif self.fits(val, types[a]):
                         nb[a] = val
                     else:
                         ok = False
@@ -149,8 +167,7 @@ def validate_plan(
             return False, f"step {i} {step}: {a.name} takes {len(a.parameters)} arguments"
         b: Binding = {}
         for (p, t), arg in zip(a.parameters, step[1:], strict=True):
-            real = w.objects.get(arg.lower())
-            if real is None or t not in domain.ancestors(real):
+            if not w.fits(arg.lower(), t):
                 return False, f"step {i} {step}: {arg} is not an object of type {t}"
             b[p.lower()] = arg.lower()
         if not w.holds(a.precondition, b):
