@@ -58,6 +58,7 @@ class _Skeleton:
         self.section_texts: dict[str, str] = {}  # what tarski wrote for the :types and :predicates sections
 
     def sort(self, t: str):  # noqa: ANN201 - a tarski Sort
+        """The sort of PDDL type ``t``; ``UserError`` for an undeclared type."""
         try:
             return self.sorts[t]
         except KeyError:
@@ -105,7 +106,6 @@ class _Builder:
 
     def __init__(self, skeleton: _Skeleton, domain: Domain, objects: dict[str, str]) -> None:
         self.lang = skeleton.lang
-        self.sorts = skeleton.sorts
         self.preds = skeleton.preds
         self.fits = skeleton.fits
         self.skeleton = skeleton
@@ -115,17 +115,9 @@ class _Builder:
         for name, t in {**domain.constants, **objects}.items():
             if name.lower() in self.consts:
                 continue
-            self.consts[name.lower()] = self.lang.constant(name, self._sort(t))
+            self.consts[name.lower()] = self.lang.constant(name, skeleton.sort(t))
             self.kinds[name.lower()] = t
         self.domain_constants = [self.consts[c.lower()] for c in domain.constants]
-
-    def _sort(self, t: str):  # noqa: ANN202 - a tarski Sort
-        try:
-            return self.sorts[t]
-        except KeyError:
-            raise UserError(
-                f"unknown PDDL type {t!r}", f"declare it in the domain's :types ({', '.join(self.sorts)})"
-            ) from None
 
     def term(self, tok: str, scope: dict[str, Variable]):  # noqa: ANN201 - a tarski Term
         low = tok.lower()
@@ -194,7 +186,7 @@ class _Builder:
 
         if not isinstance(decl, list):
             raise UserError(f"bad variable list {decl!r}")
-        vs = [self.lang.variable(n.lstrip("?"), self._sort(t)) for n, t in typed_list(decl)]
+        vs = [self.lang.variable(n.lstrip("?"), self.skeleton.sort(t)) for n, t in typed_list(decl)]
         inner = dict(scope)
         inner.update({"?" + v.symbol.lower(): v for v in vs})
         return vs, inner
