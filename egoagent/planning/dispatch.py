@@ -159,7 +159,7 @@ def _solve(
         "actions": len(task_dom.actions),
         "objects_given": len(spec.objects),
     }
-    if work is not None:
+    if work is not None and path != "text":  # the text engines write them into the directory they are given
         (work / "domain.pddl").write_text(dom_text)
         (work / "problem.pddl").write_text(prob_text)
     timeout = max(0.001, config.timeout_s - (t2 - t0))

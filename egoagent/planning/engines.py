@@ -140,8 +140,12 @@ class _TextEngine(Engine, OneshotPlannerMixin):
     ) -> PlanGenerationResult:
         assert isinstance(problem, PddlText)
         deadline = time.perf_counter() + (timeout if timeout is not None else 1e9)
-        work, dom, prob = self._files(problem)
+        work, dom, prob = self._files(problem, write=self._needs_files(problem))
         return self._plan(problem, work, dom, prob, deadline)
+
+    def _needs_files(self, problem: PddlText) -> bool:
+        """Whether the planner reads the problem from files (else it gets the text with the request)."""
+        return True
 
     def _plan(
         self, problem: PddlText, work: Path, dom: Path, prob: Path, deadline: float
@@ -149,15 +153,17 @@ class _TextEngine(Engine, OneshotPlannerMixin):
         """Run the planner on the problem's files in ``work`` before ``deadline``; each engine defines it."""
         raise NotImplementedError
 
-    def _files(self, problem: PddlText) -> tuple[Path, Path, Path]:
+    def _files(self, problem: PddlText, write: bool = True) -> tuple[Path, Path, Path]:
+        """The working directory and the problem's file paths there (written if ``write`` or kept on request)."""
         if problem.work_dir:
             work = Path(problem.work_dir)
             work.mkdir(parents=True, exist_ok=True)
         else:
             work = scratch_dir()
         dom, prob = work / "domain.pddl", work / "problem.pddl"
-        dom.write_text(problem.domain_text)
-        prob.write_text(problem.problem_text)
+        if write or problem.work_dir:
+            dom.write_text(problem.domain_text)
+            prob.write_text(problem.problem_text)
         return work, dom, prob
 
     def _result(
@@ -190,12 +196,16 @@ def _run(cmd: list[str], deadline: float, **kw: Any) -> tuple[int | None, str]:
         return None, out or ""
 
 
+def _server_on() -> bool:
+    return os.environ.get("EGOAGENT_NO_PLANNER_SERVER") != "1"
+
+
 def python_worker(kind: str, args: list[str], work: Path, deadline: float) -> tuple[int | None, str]:
     """Run the translator or pyperplan in the planner server (a fresh process if it is disabled or fails).
 
     The fresh process runs the same worker code.
     """
-    if os.environ.get("EGOAGENT_NO_PLANNER_SERVER") != "1":
+    if _server_on():
         log = work / f"{kind}.log"
         try:
             code = server.SERVER.run(kind, args, str(log), deadline)
@@ -237,7 +247,7 @@ class FastDownwardText(_TextEngine):
         plan_file = work / "sas_plan"
         search = str(self.options.get("search", LAMA_FIRST))
         t0 = time.perf_counter()
-        code, log = self._run_fd(dom, prob, sas, plan_file, search, work, deadline)
+        code, log = self._run_fd(problem, dom, prob, sas, plan_file, search, work, deadline)
         metrics = {"planner_wall": f"{time.perf_counter() - t0:.6f}"}
         for key, rx in (("translate_time", _DONE), ("search_time", _TOTAL), ("operators", _OPS)):
             m = rx.search(log)
@@ -261,20 +271,34 @@ class FastDownwardText(_TextEngine):
                 steps.append(tuple(mm.group(1).split()))
         return self._result(Status.SOLVED_SATISFICING, problem, steps, metrics, log)
 
+    def _needs_files(self, problem: PddlText) -> bool:
+        return not _server_on()  # the server's translator reads the text from the request
+
     @staticmethod
     def _run_fd(
-        dom: Path, prob: Path, sas: Path, plan_file: Path, search: str, work: Path, deadline: float
+        problem: PddlText,
+        dom: Path,
+        prob: Path,
+        sas: Path,
+        plan_file: Path,
+        search: str,
+        work: Path,
+        deadline: float,
     ) -> tuple[int | None, str]:
         """Translator and search through the planner server; two fresh processes if it is off or fails."""
         binary = str(fd_search_binary())
-        if os.environ.get("EGOAGENT_NO_PLANNER_SERVER") != "1":
+        if _server_on():
             log, search_log = work / "fd.log", work / "search.log"
             args = [str(dom), str(prob), str(sas), str(plan_file), search, binary, str(search_log)]
+            texts = {str(dom): problem.domain_text, str(prob): problem.problem_text}
             try:
-                code = server.SERVER.run("fd", args, str(log), deadline)
+                code = server.SERVER.run("fd", args, str(log), deadline, texts)
                 return code, "".join(f.read_text() for f in (log, search_log) if f.exists())
             except (OSError, RuntimeError, ValueError):
                 server.SERVER.close()
+            if not dom.exists():  # the fresh processes read files
+                dom.write_text(problem.domain_text)
+                prob.write_text(problem.problem_text)
         code, tlog = fresh_worker("translate", [str(dom), str(prob), str(sas)], deadline)
         if code != 0:
             return code, tlog

@@ -20,7 +20,9 @@ from __future__ import annotations
 
 import argparse
 import atexit
+import functools
 import gc
+import io
 import json
 import os
 import select
@@ -50,12 +52,15 @@ _OPTIONS: dict[str, Any] = {}  # the translator's options for "DOMAIN PROBLEM --
 _RESIDENT: list[str] = []  # set in the server: its directory for the plans of searches started ahead
 
 
-def _translate(domain: str, problem: str, sas: str) -> int:
-    """Fast Downward's translator on the files; exit code 10 if it proves the task unsolvable."""
+def _translate(domain: str, problem: str, sas: str, texts: dict[str, str] | None = None) -> int:
+    """Fast Downward's translator on the files (or on ``texts``, by file name); code 10 if it proves unsolvability."""
     from fast_downward.translate import main as translator
     from fast_downward.translate import options, pddl_parser
-    from fast_downward.translate.pddl_parser import warning
+    from fast_downward.translate.pddl_parser import pddl_file, warning
 
+    pddl_file.file_open = functools.partial(
+        _open_text, texts or {}
+    )  # the parser's hook for opening its input
     _watch_unsolvable(translator)
     _PROVEN_UNSOLVABLE.clear()
     translator.simplified_effect_condition_counter = 0  # statistics it prints, kept per process
@@ -73,6 +78,13 @@ def _translate(domain: str, problem: str, sas: str) -> int:
     except MemoryError:
         return 20
     return TRANSLATE_UNSOLVABLE if _PROVEN_UNSOLVABLE else 0
+
+
+def _open_text(texts: dict[str, str], name: str, *args: Any, **kwargs: Any) -> Any:
+    """A file of the request's texts as a stream of lines, or a real file."""
+    if name in texts:
+        return io.StringIO(texts[name])
+    return open(name, *args, **kwargs)  # noqa: SIM115 - the parser reads it to its end
 
 
 def _options() -> dict[str, Any]:
@@ -222,12 +234,12 @@ def _take_search(binary: str, search: str) -> _Search:
     return _Search(binary, search, os.path.join(plans, f"plan-{os.getpid()}-{time.monotonic_ns()}"))
 
 
-def _work(kind: str, args: list[str]) -> int:
+def _work(kind: str, args: list[str], texts: dict[str, str] | None = None) -> int:
     if kind == "fd":  # translate, then search
         domain, problem, sas, plan_file, search, binary, search_log = args
         proc = _take_search(binary, search)  # starting while the translator runs, if none was started ahead
         try:
-            code = _translate(domain, problem, sas)
+            code = _translate(domain, problem, sas, texts)
         except BaseException:
             proc.stop()
             raise
@@ -249,10 +261,10 @@ def _work(kind: str, args: list[str]) -> int:
     return 2
 
 
-def _run_worker(kind: str, args: list[str]) -> int:
+def _run_worker(kind: str, args: list[str], texts: dict[str, str] | None = None) -> int:
     """``_work`` with a crash or ``sys.exit`` turned into an exit code (the traceback goes to the output)."""
     try:
-        return _work(kind, args)
+        return _work(kind, args, texts)
     except SystemExit as e:
         return e.code if isinstance(e.code, int) else 1
     except Exception:  # noqa: BLE001 - a crash is reported as an exit code
@@ -269,7 +281,7 @@ def _call(msg: dict[str, Any], stderr: int) -> int:
     os.dup2(fd, 2)
     os.close(fd)
     try:
-        return _run_worker(msg["kind"], msg["args"])
+        return _run_worker(msg["kind"], msg["args"], msg.get("texts"))
     finally:
         sys.stdout.flush()
         null = os.open(os.devnull, os.O_WRONLY)
@@ -356,13 +368,21 @@ class PlannerServer:
             atexit.register(self.close)
         return self._proc
 
-    def run(self, kind: str, args: list[str], log: str, deadline: float) -> int | None:
-        """Run a call in the server; its exit code, or None if it was killed at ``deadline``."""
+    def run(
+        self, kind: str, args: list[str], log: str, deadline: float, texts: dict[str, str] | None = None
+    ) -> int | None:
+        """Run a call in the server; its exit code, or None if it was killed at ``deadline``.
+
+        ``texts``: file contents by name, which the translator reads instead of those files.
+        """
+        request: dict[str, Any] = {"kind": kind, "args": args, "log": log}
+        if texts:
+            request["texts"] = texts
         with self._lock:
             proc = self._start()
             assert proc.stdin is not None
             try:
-                proc.stdin.write((json.dumps({"kind": kind, "args": args, "log": log}) + "\n").encode())
+                proc.stdin.write((json.dumps(request) + "\n").encode())
                 proc.stdin.flush()
                 answer = self._answer(proc, deadline)
             except BaseException:
