@@ -274,6 +274,22 @@ def _run_worker(kind: str, args: list[str], texts: dict[str, str] | None = None)
         return 1
 
 
+_KEPT: dict[
+    str, str
+] = {}  # the last request's texts by name (a request sends null for one that is unchanged)
+
+
+def _texts(sent: dict[str, str | None] | None) -> dict[str, str]:
+    """The request's texts, with those it sent as null taken from the last request's."""
+    missing = [name for name, text in (sent or {}).items() if text is None and name not in _KEPT]
+    if missing:
+        raise ValueError(f"the request refers to texts this server was not sent: {missing}")
+    texts = {name: _KEPT[name] if text is None else text for name, text in (sent or {}).items()}
+    _KEPT.clear()
+    _KEPT.update(texts)
+    return texts
+
+
 def _call(msg: dict[str, Any], stderr: int) -> int:
     """One request, with the process's output (fds 1 and 2) in its log file for its duration."""
     fd = os.open(msg["log"], os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
@@ -281,13 +297,31 @@ def _call(msg: dict[str, Any], stderr: int) -> int:
     os.dup2(fd, 2)
     os.close(fd)
     try:
-        return _run_worker(msg["kind"], msg["args"], msg.get("texts"))
+        try:
+            texts = _texts(msg.get("texts"))
+        except ValueError as e:
+            print(e)
+            return 1
+        return _run_worker(msg["kind"], msg["args"], texts)
     finally:
         sys.stdout.flush()
         null = os.open(os.devnull, os.O_WRONLY)
         os.dup2(null, 1)
         os.close(null)
         os.dup2(stderr, 2)
+
+
+def _lines(fd: int) -> Any:
+    """The lines read from ``fd`` until its end (large reads: a request with its texts is tens of KB)."""
+    buf = b""
+    while True:
+        while b"\n" not in buf:
+            chunk = os.read(fd, 1 << 20)
+            if not chunk:
+                return
+            buf += chunk
+        line, _, buf = buf.partition(b"\n")
+        yield line
 
 
 def _rss_mb() -> float:
@@ -315,7 +349,7 @@ def serve() -> None:
     sys.stdout = sys.stderr = os.fdopen(1, "w", buffering=1, closefd=False)  # fd 1: the current call's log
     gc.freeze()  # what is loaded now is never garbage: collections skip it
     try:
-        for line in sys.stdin.buffer:
+        for line in _lines(0):
             msg = json.loads(line)
             code = _call(msg, stderr)
             retire = _rss_mb() > RECYCLE_RSS_MB
@@ -348,6 +382,7 @@ class PlannerServer:
         self._proc: subprocess.Popen[bytes] | None = None
         self._lock = threading.Lock()
         self._buf = b""
+        self._kept: dict[str, str] = {}  # the texts the server holds from our last request
 
     def _after_fork(self) -> None:
         if self._proc is not None:  # the child's copies of the pipes; the parent's server is untouched
@@ -365,6 +400,7 @@ class PlannerServer:
                 start_new_session=True,
             )
             self._buf = b""
+            self._kept = {}
             atexit.register(self.close)
         return self._proc
 
@@ -373,14 +409,15 @@ class PlannerServer:
     ) -> int | None:
         """Run a call in the server; its exit code, or None if it was killed at ``deadline``.
 
-        ``texts``: file contents by name, which the translator reads instead of those files.
+        ``texts``: file contents by name, which the translator reads instead of those files (a text the server
+        has from the last request, such as an unchanged domain, is not sent again).
         """
         request: dict[str, Any] = {"kind": kind, "args": args, "log": log}
-        if texts:
-            request["texts"] = texts
         with self._lock:
             proc = self._start()
             assert proc.stdin is not None
+            if texts:
+                request["texts"] = {n: None if self._kept.get(n) == t else t for n, t in texts.items()}
             try:
                 proc.stdin.write((json.dumps(request) + "\n").encode())
                 proc.stdin.flush()
@@ -391,6 +428,7 @@ class PlannerServer:
             if answer is None:
                 self._kill()
                 return None
+            self._kept = dict(texts or {})
             if answer.get("retire"):
                 self.close()
             return int(answer["code"])

@@ -362,3 +362,39 @@ def test_server_ends_with_its_caller_and_removes_its_files(monkeypatch: pytest.M
     assert proc.poll() is not None
     assert plans and not any(d.exists() for d in plans)
     assert searches and all(_gone(p) for p in searches)
+
+
+def test_a_text_is_sent_once_and_again_to_a_new_server(monkeypatch: pytest.MonkeyPatch) -> None:
+    """An unchanged domain goes as null to the server that has it, and whole to a server started since."""
+    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
+    own = server.PlannerServer()
+    monkeypatch.setattr(server, "SERVER", own)
+    sent: list[dict[str, object]] = []
+    dumps = server.json.dumps
+
+    def spy(obj: object, **kw: object) -> str:
+        if isinstance(obj, dict) and "texts" in obj:
+            sent.append(dict(obj["texts"]))  # type: ignore[arg-type]
+        return dumps(obj, **kw)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(server.json, "dumps", spy)
+    cfg = PlannerConfig(name="fast-downward")
+    for name in ("move", "putObject"):
+        spec, expected = skill_problem(name)
+        call = plan(spec, cfg)
+        assert call.status == "solved" and call.plan == expected, call.reason
+    own._kill()  # as after a timeout
+    call = plan(skill_problem("move")[0], cfg)
+    assert call.status == "solved", call.reason
+    domain = [[t for n, t in texts.items() if n.endswith("domain.pddl")][0] for texts in sent]
+    assert isinstance(domain[0], str) and domain[1] is None and isinstance(domain[2], str)
+    assert all(isinstance(t, str) for texts in sent for n, t in texts.items() if n.endswith("problem.pddl"))
+
+
+def test_server_refuses_a_reference_to_a_text_it_was_not_sent() -> None:
+    server._KEPT.clear()
+    assert server._texts({"a.pddl": "(define)"}) == {"a.pddl": "(define)"}
+    assert server._texts({"a.pddl": None, "b.pddl": "(x)"}) == {"a.pddl": "(define)", "b.pddl": "(x)"}
+    with pytest.raises(ValueError, match="c.pddl"):
+        server._texts({"c.pddl": None})
+    server._KEPT.clear()
