@@ -25,7 +25,7 @@ from egoagent.errors import UserError
 from egoagent.planning import engines
 from egoagent.planning.api import Atom, PlanningCall, ProblemSpec, Status
 from egoagent.planning.config import PlannerConfig
-from egoagent.planning.explore import ExploreCopy, explore_problem, map_back
+from egoagent.planning.explore import ExploreCopy, explore_problem, explore_task, map_back
 from egoagent.planning.pddl import Domain, load_domain
 from egoagent.planning.prune import prune as prune_problem
 from egoagent.planning.strips import GOAL_ACTION, NotStrips, to_strips
@@ -142,7 +142,7 @@ def _solve(
     task_dom, task, full = dom, pruned, spec
     if spec.explore is not None:
         task_dom, task, copies = explore_problem(dom, pruned)
-        full = explore_problem(dom, spec)[1]
+        full = explore_task(task_dom, spec)  # pruning keeps every anchor: the same exploration domain
     out_dom, objects, init, goal = task_dom, task.objects, task.init, task.goal
     if strips:
         out_dom, objects, init, goal = to_strips(task_dom, task.objects, task.init, task.goal)  # type: ignore[assignment]

@@ -83,10 +83,22 @@ def explore_problem(domain: Domain, spec: ProblemSpec) -> tuple[Domain, ProblemS
         )
     for o in ex.anchors:
         d.constants[o] = spec.objects[o]
-    goal = f"(and ({EXPLORED}) (not ({HAND})))" if HAND in d.predicates else f"({EXPLORED})"
+    return d, explore_task(d, spec), copies
+
+
+def explore_task(explore_domain: Domain, spec: ProblemSpec) -> ProblemSpec:
+    """The exploration problem of ``spec`` over an exploration domain already built for its anchors.
+
+    A spec that differs only in objects other than the anchors (a pruned one) shares the domain.
+    """
+    ex = spec.explore
+    if ex is None:
+        raise ValueError("explore_task needs spec.explore")
+    hand = HAND in explore_domain.predicates
+    goal = f"(and ({EXPLORED}) (not ({HAND})))" if hand else f"({EXPLORED})"
     init = set(spec.init) | {(UNVISITED, o) for o in ex.anchors}
     objects = {k: v for k, v in spec.objects.items() if k not in ex.anchors}
-    return d, ProblemSpec(spec.name, objects, init, goal, None), copies
+    return ProblemSpec(spec.name, objects, init, goal, None)
 
 
 def map_back(step: tuple[str, ...], copies: dict[str, ExploreCopy]) -> tuple[str, ...]:

@@ -23,3 +23,20 @@ def test_a_dropped_object_named_like_a_predicate_drops_only_the_atoms_about_it()
     small = prune(load_domain(DEFAULT_DOMAIN), spec)
     assert "pickupable" not in small.objects and "apple_1" in small.objects
     assert small.init == init - {("pickupable", "pickupable"), ("objectAtLocation", "pickupable", "loc_0")}
+
+
+def test_pruned_exploration_problem_shares_the_exploration_domain_of_the_whole() -> None:
+    """dispatch validates against the unpruned problem over the pruned problem's exploration domain."""
+    from egoagent.bench.planning import suite
+    from egoagent.planning.dispatch import DEFAULT_DOMAIN
+    from egoagent.planning.explore import explore_problem, explore_task
+    from egoagent.planning.pddl import load_domain
+    from egoagent.planning.prune import prune
+
+    dom = load_domain(DEFAULT_DOMAIN)
+    for spec in [s for s in suite() if s.explore is not None]:
+        pruned_dom = explore_problem(dom, prune(dom, spec))[0]
+        whole_dom, whole, _ = explore_problem(dom, spec)
+        assert pruned_dom.actions.keys() == whole_dom.actions.keys()
+        assert pruned_dom.constants == whole_dom.constants
+        assert explore_task(pruned_dom, spec) == whole
