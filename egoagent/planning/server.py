@@ -177,13 +177,28 @@ class _Search:
             os.close(self._task)
             self._task = -1
 
-    def finish(self) -> None:
-        """After the answer: the rest of its output into the log, and its exit."""
-        while chunk := os.read(self._out, 65536):
-            self._log.write(chunk)
-        self._log.close()
+    @property
+    def out(self) -> int:
+        return self._out
+
+    def drain(self) -> bool:
+        """After the answer, when its output is readable: copy it to the log; True once it has exited (reaped)."""
+        chunk = os.read(self._out, 65536)
+        if chunk:
+            if self._log is not None:  # None if the call failed before the search started
+                self._log.write(chunk)
+            return False
+        if self._log is not None:
+            self._log.close()
         os.close(self._out)
+        self._out = -1
         self.reap()
+        return True
+
+    def finish(self) -> None:
+        """The rest of its output into the log, and its exit (waited for)."""
+        while not self.drain():
+            pass
 
     def reap(self) -> int:
         if self._status is None:
@@ -213,7 +228,7 @@ def _move(src: str, dst: str) -> None:
 
 
 _AHEAD: list[_Search] = []  # the search started for the next call (at most one)
-_RUNNING: list[_Search] = []  # this call's search, finished after the answer
+_RUNNING: list[_Search] = []  # this call's search; after the answer, it is drained while the server waits
 
 
 def _start_ahead(msg: dict[str, Any]) -> None:
@@ -311,15 +326,22 @@ def _call(msg: dict[str, Any], stderr: int) -> int:
         os.dup2(stderr, 2)
 
 
-def _lines(fd: int) -> Any:
-    """The lines read from ``fd`` until its end (large reads: a request with its texts is tens of KB)."""
+def _lines(fd: int, exiting: list[_Search]) -> Any:
+    """The lines read from ``fd`` until its end; meanwhile the output of ``exiting`` searches goes to their logs.
+
+    Large reads: a request with its texts is tens of KB. A search that has answered is left to exit while the
+    next request is served (its exit takes about a millisecond).
+    """
     buf = b""
     while True:
         while b"\n" not in buf:
-            chunk = os.read(fd, 1 << 20)
-            if not chunk:
-                return
-            buf += chunk
+            ready = select.select([fd, *(p.out for p in exiting)], [], [])[0]
+            exiting[:] = [p for p in exiting if p.out not in ready or not p.drain()]
+            if fd in ready:
+                chunk = os.read(fd, 1 << 20)
+                if not chunk:
+                    return
+                buf += chunk
         line, _, buf = buf.partition(b"\n")
         yield line
 
@@ -348,20 +370,22 @@ def serve() -> None:
     os.close(null)
     sys.stdout = sys.stderr = os.fdopen(1, "w", buffering=1, closefd=False)  # fd 1: the current call's log
     gc.freeze()  # what is loaded now is never garbage: collections skip it
+    exiting: list[_Search] = []  # searches that have answered, until they exit
     try:
-        for line in _lines(0):
+        for line in _lines(0, exiting):
             msg = json.loads(line)
             code = _call(msg, stderr)
             retire = _rss_mb() > RECYCLE_RSS_MB
             os.write(answers, (json.dumps({"code": code, "retire": retire}) + "\n").encode())
-            for proc in _RUNNING:
-                proc.finish()
+            exiting += _RUNNING
             _RUNNING.clear()
             if retire:
                 break
             _start_ahead(msg)
     finally:
-        for proc in _AHEAD + _RUNNING:
+        for proc in exiting + _RUNNING:
+            proc.finish()
+        for proc in _AHEAD:
             proc.stop()
         shutil.rmtree(_RESIDENT[0], ignore_errors=True)
 
