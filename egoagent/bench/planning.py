@@ -167,9 +167,9 @@ def suite() -> list[ProblemSpec]:
 
 
 def _naive_child(q: Any, spec: ProblemSpec, engine: str) -> None:
-    from egoagent.planning.dispatch import solve_with_up
     from egoagent.planning.explore import explore_problem
     from egoagent.planning.pddl import load_domain
+    from egoagent.planning.up_path import solve_with_up
     from egoagent.planning.write import write_pddl
 
     dom = load_domain(DEFAULT_DOMAIN)

@@ -3,8 +3,9 @@
 ``plan(spec, config)`` builds the problem (Algorithm 1's exploration problem when ``spec.explore`` is set), writes it
 with tarski, solves it with the engine the name selects, validates the plan against domain and problem, and returns
 a ``PlanningCall``. ``fast-downward`` and ``pyperplan`` go through the project's text engines (``engines.py``); any
-other installed UP OneshotPlanner, or a name written ``up:NAME``, goes through UP's own path (read the PDDL with
-UP, compile it to the engine's supported kind, solve, map the plan back).
+other installed UP OneshotPlanner, or a name written ``up:NAME``, goes through UP's own path (``up_path.py``: read
+the PDDL with UP, compile it to the engine's supported kind, solve, map the plan back), in the planner server so
+that the call's timeout bounds all of it.
 """
 
 from __future__ import annotations
@@ -15,10 +16,8 @@ from pathlib import Path
 from typing import Any, Literal
 
 import unified_planning as up
-from unified_planning.engines import CompilationKind
 from unified_planning.engines import PlanGenerationResultStatus as UPStatus
-from unified_planning.io import PDDLReader
-from unified_planning.shortcuts import Compiler, OneshotPlanner
+from unified_planning.shortcuts import OneshotPlanner
 
 from egoagent.config import REPO_ROOT
 from egoagent.errors import UserError
@@ -28,7 +27,9 @@ from egoagent.planning.config import PlannerConfig
 from egoagent.planning.explore import ExploreCopy, explore_problem, explore_task, map_back
 from egoagent.planning.pddl import Domain, load_domain
 from egoagent.planning.prune import prune as prune_problem
+from egoagent.planning.scratch import scratch_dir
 from egoagent.planning.strips import GOAL_ACTION, NotStrips, to_strips
+from egoagent.planning.up_path import solve_with_up_bounded
 from egoagent.planning.validate import validate_plan
 from egoagent.planning.write import domain_text, write_pddl
 
@@ -43,12 +44,6 @@ TEXT_ENGINES: dict[str, tuple[str, bool]] = {
 # blind-bfs is the paper's "w/o symbolic planning" ablation: breadth-first search with no heuristic (Fast Downward's
 # search binary with a blind A*, which on unit costs expands states in breadth-first order).
 ENGINE_PARAMS: dict[str, dict[str, str]] = {"blind-bfs": {"search": "astar(blind())"}}
-_COMPILATIONS = (
-    CompilationKind.QUANTIFIERS_REMOVING,
-    CompilationKind.CONDITIONAL_EFFECTS_REMOVING,
-    CompilationKind.DISJUNCTIVE_CONDITIONS_REMOVING,
-    CompilationKind.NEGATIVE_CONDITIONS_REMOVING,
-)
 _calls = itertools.count(1)
 
 engines.register()
@@ -177,7 +172,9 @@ def _solve(
         if "operators" in m:
             call.problem_size["ground_actions"] = int(m["operators"])
     else:
-        res, raw, up_times = solve_with_up(dom_text, prob_text, engine, timeout)
+        res, raw, up_times = solve_with_up_bounded(
+            dom_text, prob_text, engine, timeout, work or scratch_dir()
+        )
         call.times.update(up_times)
     _finish(call, res, raw, dom, task_dom, full, spec, copies, config, strips)
 
@@ -243,34 +240,3 @@ def _steps(res: Any) -> list[Atom] | None:
     if res.plan is None:
         return None
     return [(ai.action.name, *[str(p) for p in ai.actual_parameters]) for ai in res.plan.actions]
-
-
-def solve_with_up(
-    dom_text: str, problem_text: str, engine: str, timeout: float | None
-) -> tuple[Any, list[Atom] | None, dict[str, float]]:
-    """UP's own path: read the PDDL with UP, compile to the engine's kind, solve, map the plan back."""
-    t0 = time.perf_counter()
-    problem = PDDLReader().parse_problem_string(dom_text, problem_text)
-    t1 = time.perf_counter()
-    factory = up.environment.get_environment().factory
-    cls = factory.engine(engine)
-    compiled = []
-    for kind in (*_COMPILATIONS, CompilationKind.GROUNDING):
-        if cls.supports(problem.kind):
-            break
-        with Compiler(problem_kind=problem.kind, compilation_kind=kind) as comp:
-            r = comp.compile(problem, kind)
-        compiled.append(r)
-        problem = r.problem
-    t2 = time.perf_counter()
-    with OneshotPlanner(name=engine) as planner:
-        res = planner.solve(problem, timeout=timeout)
-    t3 = time.perf_counter()
-    plan = res.plan
-    if plan is not None:
-        for r in reversed(compiled):
-            plan = plan.replace_action_instances(r.map_back_action_instance)
-    times = {"write": t1 - t0, "translate": t2 - t1, "search": t3 - t2}
-    if plan is None:
-        return res, None, times
-    return res, [(ai.action.name, *[str(p) for p in ai.actual_parameters]) for ai in plan.actions], times

@@ -200,18 +200,22 @@ def _server_on() -> bool:
     return os.environ.get("EGOAGENT_NO_PLANNER_SERVER") != "1"
 
 
-def python_worker(kind: str, args: list[str], work: Path, deadline: float) -> tuple[int | None, str]:
-    """Run the translator or pyperplan in the planner server (a fresh process if it is disabled or fails).
+def python_worker(
+    kind: str, args: list[str], work: Path, deadline: float, texts: dict[str, str] | None = None
+) -> tuple[int | None, str]:
+    """Run a call of the planner server's (a fresh process if it is disabled or fails): its code and output.
 
-    The fresh process runs the same worker code.
+    ``texts``: file contents by name that the call reads; the fresh process gets them written to those files.
     """
     if _server_on():
         log = work / f"{kind}.log"
         try:
-            code = server.SERVER.run(kind, args, str(log), deadline)
+            code = server.SERVER.run(kind, args, str(log), deadline, texts)
             return code, log.read_text() if log.exists() else ""
         except (OSError, RuntimeError, ValueError):
             server.SERVER.close()
+    for name, text in (texts or {}).items():
+        Path(name).write_text(text)
     return fresh_worker(kind, args, deadline)
 
 

@@ -273,6 +273,10 @@ def _work(kind: str, args: list[str], texts: dict[str, str] | None = None) -> in
         from egoagent.planning.pyperplan_run import main as run
 
         return run(args)
+    if kind == "up":  # UP's own path for any other engine (imports unified_planning on first use)
+        from egoagent.planning import up_path
+
+        return up_path.run(args, texts)
     return 2
 
 

@@ -86,3 +86,26 @@ def test_other_up_engines_go_through_ups_own_path() -> None:
         call = plan(spec, PlannerConfig(name=name))
         assert call.status == "solved", call.reason
         assert call.plan == expected and call.validated
+
+
+def test_ups_own_path_is_cut_off_at_the_timeout() -> None:
+    """UP's pyperplan ignores its timeout and UP's compilers take none; the call still ends at its timeout.
+
+    Unbounded, this problem takes UP's path over a minute (its compilation alone about 60 s on this machine).
+    """
+    from egoagent.bench.planning import suite
+
+    spec = suite()[6]
+    call = plan(spec, PlannerConfig(name="up:pyperplan", timeout_s=1.0), prune=False)
+    assert call.status == "timeout" and "time limit" in call.reason
+    assert call.times["total"] < 15.0
+
+
+def test_ups_own_path_reports_unsolvable_and_engine_errors() -> None:
+    """Statuses come back from the server: an unsolvable task, and an engine's own failure with its message."""
+    spec, _ = skill_problem("openObject")
+    spec.init.discard(("openable", "fridge_1"))
+    call = plan(spec, PlannerConfig(name="up:fast-downward", timeout_s=60))
+    assert call.status == "unsolvable", call.reason
+    call = plan(spec, PlannerConfig(name="up:pyperplan", timeout_s=60))  # UP's pyperplan fails on this goal
+    assert call.status == "error" and "INTERNAL_ERROR" in call.reason and "is not an AND" in call.reason
