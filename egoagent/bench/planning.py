@@ -4,7 +4,9 @@ For each floor plan and stage (a growing fraction of its receptacles known, obje
 compatible known receptacles, frontier poses as unvisited anchors), one goal problem (an ALFRED task goal valid for
 the room) and one exploration problem (Algorithm 1). Each planner solves every problem through ``plan``; the naive
 path (tarski's PDDL text -> UP PDDLReader -> OneshotPlanner) runs on a subset, each call in a child process under a
-time cap. Prints per planner p50/p90 seconds and the overhead ratio (our wall / the planner's own time).
+time cap. Prints per planner p50/p90 seconds and the overhead ratio (our wall / the planner's own time). Last, what
+abstract navigation buys: the goal problems at half the receptacles known, with every pose of the floor plan as a
+location against the key locations only, with and without relevance pruning (Fast Downward).
 """
 
 from __future__ import annotations
@@ -166,6 +168,27 @@ def suite() -> list[ProblemSpec]:
     return out
 
 
+HEADINGS = 4  # a pose is a reachable grid position with one of four headings
+
+
+def with_every_pose(spec: ProblemSpec, scene_name: str) -> ProblemSpec:
+    """``spec`` with a location for every pose of the floor plan, not only the key ones (no facts at the others).
+
+    What an agent without abstract navigation would plan over: objects and receptacles stay at their
+    interaction poses, and every other pose of the grid is a location the agent may move to.
+    """
+    scene = load_scene(scene_name)
+    keys = [o for o, t in spec.objects.items() if t == "location"]
+    extra = max(0, len(scene.reachable) * HEADINGS - len(keys))
+    objects = {**spec.objects, **{f"pose_{i}": "location" for i in range(extra)}}
+    return ProblemSpec(spec.name + "-poses", objects, set(spec.init), spec.goal, spec.explore)
+
+
+def navigation_suite() -> list[ProblemSpec]:
+    """The goal problems at half the receptacles known, one per floor plan, with every pose as a location."""
+    return [with_every_pose(build_problem(s, 0.5)[0], s) for s in SCENES]
+
+
 def _naive_child(q: Any, spec: ProblemSpec, engine: str) -> None:
     from egoagent.planning.explore import explore_problem
     from egoagent.planning.pddl import load_domain
@@ -210,6 +233,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--naive-cap", type=float, default=30.0, help="seconds before a naive call is cut off")
     ap.add_argument("--unpruned-timeout", type=float, default=20.0, help="per-call limit without pruning")
     ap.add_argument("--limit", type=int, default=0, help="use only the first N problems (0: all)")
+    ap.add_argument(
+        "--poses-timeout", type=float, default=20.0, help="per-call limit with every pose a location"
+    )
     args = ap.parse_args(argv)
     problems = suite()
     if args.limit:
@@ -273,8 +299,39 @@ def main(argv: list[str] | None = None) -> int:
             f"{n['capped']} capped, a capped call counts as the cap): ours x{n['speedup_p50']} faster "
             f"(x{n['speedup_p50_unpruned']} without pruning)"
         )
+    figures["navigation"] = navigation(args.poses_timeout)
     emit("planning", figures)
     return 0
+
+
+def navigation(limit: float) -> dict[str, Any]:
+    """What abstract navigation buys: Fast Downward on key locations against every pose, with and without pruning.
+
+    A call cut off at ``limit`` counts as ``limit`` seconds.
+    """
+    cfg = PlannerConfig(name="fast-downward", timeout_s=limit, validate_plans=True, save_pddl_dir=None)
+    key = [build_problem(s, 0.5)[0] for s in SCENES]
+    out: dict[str, Any] = {"problems": len(key), "cap_s": limit}
+    for label, specs in (("key locations", key), ("every pose", navigation_suite())):
+        locations = [float(sum(1 for t in sp.objects.values() if t == "location")) for sp in specs]
+        for pruned in (False, True):
+            calls = [plan(sp, cfg, prune=pruned) for sp in specs]
+            ws = [limit if c.status == "timeout" else c.times["total"] for c in calls]
+            name = f"{label}{'' if pruned else ' (no pruning)'}"
+            out[name] = {
+                "p50_s": round(percentile(ws, 50), 4),
+                "p90_s": round(percentile(ws, 90), 4),
+                "timeout": sum(c.status == "timeout" for c in calls),
+                "solved": sum(c.status == "solved" for c in calls),
+                "locations_p50": int(percentile(locations, 50)),
+            }
+            f = out[name]
+            print(
+                f"navigation {name:28s} p50 {f['p50_s']:.3f}s p90 {f['p90_s']:.3f}s solved {f['solved']} "
+                f"timeout {f['timeout']} of {len(specs)} (median {f['locations_p50']} locations; cap {limit}s)",
+                flush=True,
+            )
+    return out
 
 
 if __name__ == "__main__":

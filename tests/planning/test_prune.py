@@ -40,3 +40,22 @@ def test_pruned_exploration_problem_shares_the_exploration_domain_of_the_whole()
         assert pruned_dom.actions.keys() == whole_dom.actions.keys()
         assert pruned_dom.constants == whole_dom.constants
         assert explore_task(pruned_dom, spec) == whole
+
+
+def test_every_pose_variant_adds_only_empty_locations_and_pruning_drops_them() -> None:
+    """The benchmark's no-abstract-navigation problems: a location per pose of the grid, nothing else changed."""
+    from egoagent.bench.planning import HEADINGS, SCENES, build_problem, with_every_pose
+    from egoagent.planning.dispatch import DEFAULT_DOMAIN
+    from egoagent.planning.pddl import load_domain
+    from egoagent.planning.prune import prune
+    from egoagent.sim.scenes import load_scene
+
+    dom = load_domain(DEFAULT_DOMAIN)
+    name = SCENES[0]
+    spec = build_problem(name, 0.5)[0]
+    poses = with_every_pose(spec, name)
+    locations = [o for o, t in poses.objects.items() if t == "location"]
+    assert len(locations) == len(load_scene(name).reachable) * HEADINGS
+    assert poses.init == spec.init and poses.goal == spec.goal
+    assert spec.objects.items() <= poses.objects.items()
+    assert prune(dom, poses).objects == prune(dom, spec).objects
