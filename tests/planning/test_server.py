@@ -25,13 +25,17 @@ from .conftest import skill_problem
 MODES = ("server", "fallback")
 
 
+@pytest.fixture(autouse=True)
+def _server_on(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every test uses the planner server unless it turns it off (the ``mode`` fixture's fallback)."""
+    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
+
+
 @pytest.fixture(params=MODES)
 def mode(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
     """Each test once through the planner server and once with it turned off (a fresh process per call)."""
     if request.param == "fallback":
         monkeypatch.setenv("EGOAGENT_NO_PLANNER_SERVER", "1")
-    else:
-        monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     return str(request.param)
 
 
@@ -116,8 +120,7 @@ def _children(pid: int) -> list[int]:
     return [int(x) for x in path.read_text().split()]
 
 
-def test_a_timeout_replaces_the_server_and_leaves_no_process_behind(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
+def test_a_timeout_replaces_the_server_and_leaves_no_process_behind() -> None:
     cfg = PlannerConfig(name="fast-downward")
     assert plan(skill_problem("move")[0], cfg).status == "solved"
     first = server.SERVER._proc
@@ -159,8 +162,7 @@ def _gone(pid: int) -> bool:
     return False
 
 
-def test_server_that_died_is_replaced(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
+def test_server_that_died_is_replaced() -> None:
     cfg = PlannerConfig(name="fast-downward")
     assert plan(skill_problem("move")[0], cfg).status == "solved"
     proc = server.SERVER._proc
@@ -171,9 +173,8 @@ def test_server_that_died_is_replaced(monkeypatch: pytest.MonkeyPatch) -> None:
     assert call.status == "solved", call.reason
 
 
-def test_server_answers_a_run_of_failing_and_solved_calls(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_server_answers_a_run_of_failing_and_solved_calls() -> None:
     """Input errors, crashes and unsolvable tasks are answers: the same server process goes on."""
-    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     cfg = PlannerConfig(name="fast-downward")
     assert plan(skill_problem("move")[0], cfg).status == "solved"
     proc = server.SERVER._proc
@@ -186,11 +187,8 @@ def test_server_answers_a_run_of_failing_and_solved_calls(monkeypatch: pytest.Mo
     assert server.SERVER._proc is proc and proc is not None and proc.poll() is None
 
 
-def test_a_problem_translates_the_same_whatever_ran_before(
-    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
-) -> None:
+def test_a_problem_translates_the_same_whatever_ran_before(tmp_path: Path) -> None:
     """Calls share the server's process but no translator state: the same input, the same output and warnings."""
-    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     spec, _ = skill_problem("putObject")
     spec.init.add(("atLocation", "loc_0"))  # written once; the translator warns about nothing here
     cfg = PlannerConfig(name="fast-downward", save_pddl_dir=str(tmp_path))
@@ -210,10 +208,7 @@ def _counters(log: str) -> list[str]:
     ]
 
 
-def test_warnings_are_printed_in_every_call_that_earns_them(
-    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
-) -> None:
-    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
+def test_warnings_are_printed_in_every_call_that_earns_them(tmp_path: Path) -> None:
     spec = skill_problem("move")[0]
     text = _problem_text(spec).replace("(:init", "(:init (atLocation loc_0)", 1)
     for _ in range(2):
@@ -223,7 +218,6 @@ def test_warnings_are_printed_in_every_call_that_earns_them(
 
 
 def test_server_retires_above_its_memory_limit(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     monkeypatch.setenv("EGOAGENT_PLANNER_SERVER_MAX_MB", "1")
     own = server.PlannerServer()
     monkeypatch.setattr(server, "SERVER", own)
@@ -250,7 +244,6 @@ def test_call_cut_short_kills_the_server_and_leaves_nothing_for_the_next(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     """An exception while the call runs (a signal handler's) kills the server; the next call gets a new one."""
-    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     cfg = PlannerConfig(name="fast-downward")
     assert plan(skill_problem("move")[0], cfg).status == "solved"
     proc = server.SERVER._proc
@@ -269,8 +262,7 @@ def test_call_cut_short_kills_the_server_and_leaves_nothing_for_the_next(
     assert call.status == "solved" and call.plan == expected
 
 
-def test_forked_child_does_not_share_the_server(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
+def test_forked_child_does_not_share_the_server() -> None:
     assert plan(skill_problem("move")[0], PlannerConfig(name="fast-downward")).status == "solved"
     assert server.SERVER._proc is not None
     pid = os.fork()
@@ -319,11 +311,8 @@ def test_once_mode_runs_the_worker_code(tmp_path: Path) -> None:
     assert sas.read_text().startswith("begin_version")
 
 
-def test_search_started_ahead_is_swapped_when_the_options_differ(
-    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
-) -> None:
+def test_search_started_ahead_is_swapped_when_the_options_differ(tmp_path: Path) -> None:
     """The spare starts the last call's search configuration; a call with another one gets its own search."""
-    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     spec, expected = skill_problem("putObject")
     signature = {"fast-downward": "lazy best first search", "blind-bfs": "blind search heuristic"}
     for name in ("fast-downward", "fast-downward", "blind-bfs", "blind-bfs", "pyperplan", "fast-downward"):
@@ -350,7 +339,6 @@ def test_the_code_is_reported_before_the_search_exits_and_its_log_is_completed(t
 
 
 def test_server_ends_with_its_caller_and_removes_its_files(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     own = server.PlannerServer()
     monkeypatch.setattr(server, "SERVER", own)
     assert plan(skill_problem("move")[0], PlannerConfig(name="fast-downward")).status == "solved"
@@ -366,7 +354,6 @@ def test_server_ends_with_its_caller_and_removes_its_files(monkeypatch: pytest.M
 
 def test_a_text_is_sent_once_and_again_to_a_new_server(monkeypatch: pytest.MonkeyPatch) -> None:
     """An unchanged domain goes as null to the server that has it, and whole to a server started since."""
-    monkeypatch.delenv("EGOAGENT_NO_PLANNER_SERVER", raising=False)
     own = server.PlannerServer()
     monkeypatch.setattr(server, "SERVER", own)
     sent: list[dict[str, object]] = []
