@@ -2,8 +2,9 @@
 
 UP's own path writes a problem by enumerating every ground fluent, which is where its time goes; these engines
 take a ``PddlText`` problem (domain and problem as text) instead and run Fast Downward's translator and search
-binary, or pyperplan, in the project's resident planner process (``server.py``). They are registered in UP's factory (``egoagent-fast-downward``,
-``egoagent-pyperplan``), chosen by name through ``OneshotPlanner(name=...)``, and return UP results and plans.
+binary, or pyperplan, in the project's resident planner process (``server.py``). They are registered in UP's
+factory (``egoagent-fast-downward``, ``egoagent-pyperplan``), chosen by name through ``OneshotPlanner(name=...)``,
+and return UP results and plans.
 """
 
 from __future__ import annotations
@@ -140,12 +141,12 @@ class _TextEngine(Engine, OneshotPlannerMixin):
     ) -> PlanGenerationResult:
         assert isinstance(problem, PddlText)
         deadline = time.perf_counter() + (timeout if timeout is not None else 1e9)
-        work, dom, prob = self._files(problem, write=self._needs_files(problem))
+        work, dom, prob = self._files(problem, write=self.reads_files)
         return self._plan(problem, work, dom, prob, deadline)
 
-    def _needs_files(self, problem: PddlText) -> bool:
-        """Whether the planner reads the problem from files (else it gets the text with the request)."""
-        return True
+    reads_files = (
+        True  # whether the planner reads the problem's files (else it gets the texts with the request)
+    )
 
     def _plan(
         self, problem: PddlText, work: Path, dom: Path, prob: Path, deadline: float
@@ -215,7 +216,8 @@ def python_worker(
         except (OSError, RuntimeError, ValueError):
             server.SERVER.close()
     for name, text in (texts or {}).items():
-        Path(name).write_text(text)
+        if not Path(name).exists():  # written already if they are to be kept
+            Path(name).write_text(text)
     return fresh_worker(kind, args, deadline)
 
 
@@ -275,8 +277,7 @@ class FastDownwardText(_TextEngine):
                 steps.append(tuple(mm.group(1).split()))
         return self._result(Status.SOLVED_SATISFICING, problem, steps, metrics, log)
 
-    def _needs_files(self, problem: PddlText) -> bool:
-        return not _server_on()  # the server's translator reads the text from the request
+    reads_files = False  # the server's translator reads the texts from the request
 
     @staticmethod
     def _run_fd(
@@ -289,28 +290,20 @@ class FastDownwardText(_TextEngine):
         work: Path,
         deadline: float,
     ) -> tuple[int | None, str]:
-        """Translator and search through the planner server; two fresh processes if it is off or fails."""
-        binary = str(fd_search_binary())
-        if _server_on():
-            log, search_log = work / "fd.log", work / "search.log"
-            args = [str(dom), str(prob), str(sas), str(plan_file), search, binary, str(search_log)]
-            texts = {str(dom): problem.domain_text, str(prob): problem.problem_text}
-            try:
-                code = server.SERVER.run("fd", args, str(log), deadline, texts)
-                return code, "".join(f.read_text() for f in (log, search_log) if f.exists())
-            except (OSError, RuntimeError, ValueError):
-                server.SERVER.close()
-            if not dom.exists():  # the fresh processes read files
-                dom.write_text(problem.domain_text)
-                prob.write_text(problem.problem_text)
-        code, tlog = fresh_worker("translate", [str(dom), str(prob), str(sas)], deadline)
-        if code != 0:
-            return code, tlog
-        with open(sas) as stdin:
-            code, slog = _run(
-                [binary, "--search", search, "--internal-plan-file", str(plan_file)], deadline, stdin=stdin
-            )
-        return code, tlog + slog
+        """Translator and search in one call of the planner server (a fresh process if it is off or fails)."""
+        search_log = work / "search.log"
+        args = [
+            str(dom),
+            str(prob),
+            str(sas),
+            str(plan_file),
+            search,
+            str(fd_search_binary()),
+            str(search_log),
+        ]
+        texts = {str(dom): problem.domain_text, str(prob): problem.problem_text}
+        code, log = python_worker("fd", args, work, deadline, texts)
+        return code, log + (search_log.read_text() if search_log.exists() else "")
 
 
 class PyperplanText(_TextEngine):

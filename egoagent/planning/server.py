@@ -504,7 +504,13 @@ SERVER = PlannerServer()
 def main(argv: list[str]) -> int:
     """``--once KIND ARGS``: one call in this process (the fallback without a server); else serve."""
     if argv[:1] == ["--once"] and len(argv) >= 2:
-        return _run_worker(argv[1], argv[2:])
+        try:
+            return _run_worker(argv[1], argv[2:])
+        finally:
+            for proc in _RUNNING:
+                proc.finish()  # the rest of its log, and its exit
+            for proc in _AHEAD:
+                proc.stop()
     if argv:
         print("usage: python -m egoagent.planning.server [--once KIND ARGS...]", file=sys.stderr)
         return 2

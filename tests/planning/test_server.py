@@ -385,3 +385,14 @@ def test_server_refuses_a_reference_to_a_text_it_was_not_sent() -> None:
     with pytest.raises(ValueError, match="c.pddl"):
         server._texts({"c.pddl": None})
     server._KEPT.clear()
+
+
+def test_fallback_search_log_is_complete_when_the_call_returns(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """A fresh process per call (no server) waits for its search's exit, so nothing of it is left running."""
+    monkeypatch.setenv("EGOAGENT_NO_PLANNER_SERVER", "1")
+    call = plan(skill_problem("move")[0], PlannerConfig(name="fast-downward", save_pddl_dir=str(tmp_path)))
+    assert call.status == "solved" and call.pddl_dir is not None
+    text = (Path(call.pddl_dir) / "search.log").read_text()
+    assert "Solution found." in text and "Peak memory" in text
