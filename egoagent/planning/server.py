@@ -231,11 +231,16 @@ _AHEAD: list[_Search] = []  # the search started for the next call (at most one)
 _RUNNING: list[_Search] = []  # this call's search; after the answer, it is drained while the server waits
 
 
+def _new_search(binary: str, search: str) -> _Search:
+    """A search process whose plan goes to a file of its own (in the server's directory, or a temporary one)."""
+    plans = _RESIDENT[0] if _RESIDENT else tempfile.gettempdir()
+    return _Search(binary, search, os.path.join(plans, f"plan-{os.getpid()}-{time.monotonic_ns()}"))
+
+
 def _start_ahead(msg: dict[str, Any]) -> None:
-    """After an ``fd`` call, start a search with its options for the next one (its spawn blocks for 1-4 ms)."""
+    """After an ``fd`` call, start a search with its options for the next one (off the next call's path)."""
     if not _AHEAD and msg.get("kind") == "fd" and len(msg.get("args", [])) == 7:
-        search, binary = msg["args"][4], msg["args"][5]
-        _AHEAD.append(_Search(binary, search, os.path.join(_RESIDENT[0], f"plan-{time.monotonic_ns()}")))
+        _AHEAD.append(_new_search(binary=msg["args"][5], search=msg["args"][4]))
 
 
 def _take_search(binary: str, search: str) -> _Search:
@@ -245,8 +250,7 @@ def _take_search(binary: str, search: str) -> _Search:
     for proc in _AHEAD:
         proc.stop()
     _AHEAD.clear()
-    plans = _RESIDENT[0] if _RESIDENT else tempfile.gettempdir()
-    return _Search(binary, search, os.path.join(plans, f"plan-{os.getpid()}-{time.monotonic_ns()}"))
+    return _new_search(binary, search)
 
 
 def _work(kind: str, args: list[str], texts: dict[str, str] | None = None) -> int:
