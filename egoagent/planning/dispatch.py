@@ -30,6 +30,7 @@ from egoagent.planning.prune import prune as prune_problem
 from egoagent.planning.scratch import scratch_dir
 from egoagent.planning.strips import GOAL_ACTION, NotStrips, to_strips
 from egoagent.planning.up_path import solve_with_up_bounded
+from egoagent.planning.validate import prepare as prepare_validation
 from egoagent.planning.validate import validate_plan
 from egoagent.planning.write import domain_text, write_pddl
 
@@ -134,10 +135,10 @@ def _solve(
 ) -> None:
     copies: dict[str, ExploreCopy] = {}
     pruned = prune_problem(dom, spec) if prune else spec
-    task_dom, task, full = dom, pruned, spec
+    task_dom, task = dom, pruned
     if spec.explore is not None:
         task_dom, task, copies = explore_problem(dom, pruned)
-        full = explore_task(task_dom, spec)  # pruning keeps every anchor: the same exploration domain
+    ahead = _Ahead(task_dom, spec, config.validate_plans)
     out_dom, objects, init, goal = task_dom, task.objects, task.init, task.goal
     if strips:
         out_dom, objects, init, goal = to_strips(task_dom, task.objects, task.init, task.goal)  # type: ignore[assignment]
@@ -161,6 +162,7 @@ def _solve(
     if path == "text":
         problem = engines.PddlText(dom_text, prob_text, out_dom, objects, task.name)
         problem.work_dir = str(work) if work else None
+        problem.while_waiting = ahead.prepare
         with OneshotPlanner(name=engine, params=ENGINE_PARAMS.get(config.name)) as planner:
             res = planner.solve(problem, timeout=timeout)
         raw = _steps(res)
@@ -176,17 +178,44 @@ def _solve(
             dom_text, prob_text, engine, timeout, work or scratch_dir()
         )
         call.times.update(up_times)
-    _finish(call, res, raw, dom, task_dom, full, spec, copies, config, strips)
+    _finish(call, res, raw, task_dom, ahead, copies, config, strips)
+
+
+class _Ahead:
+    """What a call can prepare while the planner runs: the whole problem its plan is validated against.
+
+    That is the problem as given (unpruned); for exploration, over the pruned problem's exploration domain, which
+    has the same ExploreAct copies since pruning keeps every anchor. ``prepare`` runs while the planner server
+    works; what it has not built (another path, or a failure) is built when needed.
+    """
+
+    def __init__(self, task_dom: Domain, spec: ProblemSpec, validate: bool) -> None:
+        self.task_dom, self.spec, self.validate = task_dom, spec, validate
+        self._whole: ProblemSpec | None = None
+        self.start: Any = None  # the validator's starting point for the whole problem
+
+    @property
+    def whole(self) -> ProblemSpec:
+        if self._whole is None:
+            spec = self.spec
+            self._whole = explore_task(self.task_dom, spec) if spec.explore is not None else spec
+        return self._whole
+
+    def prepare(self) -> None:
+        try:
+            whole = self.whole
+            if self.validate:
+                self.start = prepare_validation(self.task_dom, whole.objects, whole.init)
+        except Exception:  # noqa: BLE001 - built again, and reported, when it is needed
+            self._whole = self.start = None
 
 
 def _finish(
     call: PlanningCall,
     res: Any,
     raw: list[Atom] | None,
-    dom: Domain,
     task_dom: Domain,
-    task: ProblemSpec,
-    spec: ProblemSpec,
+    ahead: _Ahead,
     copies: dict[str, ExploreCopy],
     config: PlannerConfig,
     strips: bool,
@@ -198,6 +227,7 @@ def _finish(
         return
     if strips:
         raw = [s for s in raw if s[0].lower() != GOAL_ACTION]
+    task = ahead.whole
     names = {o.lower(): o for o in {**task_dom.constants, **task.objects}}
     steps = []
     for s in raw:
@@ -205,7 +235,7 @@ def _finish(
         steps.append((a.name if a else s[0], *[names.get(x.lower(), x) for x in s[1:]]))
     if config.validate_plans:
         tv = time.perf_counter()
-        ok, why = validate_plan(task_dom, task.objects, task.init, task.goal, steps)
+        ok, why = validate_plan(task_dom, task.objects, task.init, task.goal, steps, ahead.start)
         call.times["validate"] = time.perf_counter() - tv
         if not ok:
             call.status, call.reason = "error", f"plan failed validation: {why}"

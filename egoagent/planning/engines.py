@@ -55,6 +55,8 @@ class PddlText(AbstractProblem):
         self.domain = domain
         self.objects = objects
         self.work_dir: str | None = None  # where to write the files (a reused scratch directory if None)
+        # work of the caller's to do while the planner runs (it must not raise); called once the request is out
+        self.while_waiting: Callable[[], None] | None = None
 
     def clone(self) -> PddlText:
         return PddlText(self.domain_text, self.problem_text, self.domain, dict(self.objects), self.name or "")
@@ -202,16 +204,22 @@ def _server_on() -> bool:
 
 
 def python_worker(
-    kind: str, args: list[str], work: Path, deadline: float, texts: dict[str, str] | None = None
+    kind: str,
+    args: list[str],
+    work: Path,
+    deadline: float,
+    texts: dict[str, str] | None = None,
+    while_waiting: Callable[[], None] | None = None,
 ) -> tuple[int | None, str]:
     """Run a call of the planner server's (a fresh process if it is disabled or fails): its code and output.
 
     ``texts``: file contents by name that the call reads; the fresh process gets them written to those files.
+    ``while_waiting``: the caller's work to do once the server has the request.
     """
     if _server_on():
         log = work / f"{kind}.log"
         try:
-            code = server.SERVER.run(kind, args, str(log), deadline, texts)
+            code = server.SERVER.run(kind, args, str(log), deadline, texts, while_waiting)
             return code, log.read_text() if log.exists() else ""
         except (OSError, RuntimeError, ValueError):
             server.SERVER.close()
@@ -302,7 +310,7 @@ class FastDownwardText(_TextEngine):
             str(search_log),
         ]
         texts = {str(dom): problem.domain_text, str(prob): problem.problem_text}
-        code, log = python_worker("fd", args, work, deadline, texts)
+        code, log = python_worker("fd", args, work, deadline, texts, problem.while_waiting)
         return code, log + (search_log.read_text() if search_log.exists() else "")
 
 
@@ -318,7 +326,8 @@ class PyperplanText(_TextEngine):
     ) -> PlanGenerationResult:
         search = str(self.options.get("search", "gbf"))
         heur = str(self.options.get("heuristic", "hff"))
-        code, out = python_worker("pyperplan", [str(dom), str(prob), search, heur], work, deadline)
+        args = [str(dom), str(prob), search, heur]
+        code, out = python_worker("pyperplan", args, work, deadline, while_waiting=problem.while_waiting)
         if code is None:
             return self._result(Status.TIMEOUT, problem, None, {}, out)
         try:

@@ -33,6 +33,7 @@ import sys
 import tempfile
 import threading
 import time
+from collections.abc import Callable
 from typing import Any
 
 GRACE_S = 2.0  # how long a killed server may take to go
@@ -437,12 +438,19 @@ class PlannerServer:
         return self._proc
 
     def run(
-        self, kind: str, args: list[str], log: str, deadline: float, texts: dict[str, str] | None = None
+        self,
+        kind: str,
+        args: list[str],
+        log: str,
+        deadline: float,
+        texts: dict[str, str] | None = None,
+        while_waiting: Callable[[], None] | None = None,
     ) -> int | None:
         """Run a call in the server; its exit code, or None if it was killed at ``deadline``.
 
         ``texts``: file contents by name, which the translator reads instead of those files (a text the server
-        has from the last request, such as an unchanged domain, is not sent again).
+        has from the last request, such as an unchanged domain, is not sent again). ``while_waiting``: the
+        caller's own work, done once the request is out, while the server works (it must not raise).
         """
         request: dict[str, Any] = {"kind": kind, "args": args, "log": log}
         with self._lock:
@@ -453,6 +461,8 @@ class PlannerServer:
             try:
                 proc.stdin.write((json.dumps(request) + "\n").encode())
                 proc.stdin.flush()
+                if while_waiting is not None:
+                    while_waiting()
                 answer = self._answer(proc, deadline)
             except BaseException:
                 self._kill()

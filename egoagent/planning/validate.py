@@ -154,11 +154,27 @@ class _World:
 _CONNECTIVES = {"and", "or", "not", "imply", "exists", "forall", "="}
 
 
+def prepare(domain: Domain, objects: dict[str, str], init: Iterable[Atom]) -> _World:
+    """A problem's starting point for ``validate_plan``, built ahead of the plan (e.g. while the planner runs).
+
+    One validation uses it up: the plan is simulated on it.
+    """
+    return _World(domain, objects, init)
+
+
 def validate_plan(
-    domain: Domain, objects: dict[str, str], init: Iterable[Atom], goal: str | SExpr, plan: list[Atom]
+    domain: Domain,
+    objects: dict[str, str],
+    init: Iterable[Atom],
+    goal: str | SExpr,
+    plan: list[Atom],
+    start: _World | None = None,
 ) -> tuple[bool, str]:
-    """``(True, "")`` if ``plan`` is applicable from ``init`` and reaches ``goal``, else ``(False, why)``."""
-    w = _World(domain, objects, init)
+    """``(True, "")`` if ``plan`` is applicable from ``init`` and reaches ``goal``, else ``(False, why)``.
+
+    ``start``: the problem's starting point from ``prepare`` on the same domain, objects and initial state.
+    """
+    w = start if start is not None else _World(domain, objects, init)
     for i, step in enumerate(plan, 1):
         a = domain.action(step[0])
         if a is None:

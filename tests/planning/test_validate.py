@@ -26,3 +26,21 @@ def test_a_step_whose_argument_is_not_of_the_parameters_type_is_rejected() -> No
     assert not ok and "apple_1 is not an object of type location" in why
     ok, why = validate_plan(d, OBJECTS, {("atLocation", "loc_0")}, "(and)", [("move", "loc_0", "loc_9")])
     assert not ok and "loc_9 is not an object" in why
+
+
+def test_a_prepared_start_gives_the_same_verdicts_as_building_it_then() -> None:
+    """dispatch builds the validator's starting point while the planner runs; the verdicts must not change."""
+    from egoagent.planning.validate import prepare
+
+    from .conftest import SKILLS, skill_problem
+
+    dom = load_domain(DEFAULT_DOMAIN)
+    for name in SKILLS:
+        spec, plan_steps = skill_problem(name)
+        for steps in (plan_steps, plan_steps[:-1], list(reversed(plan_steps))):
+            fresh = validate_plan(dom, spec.objects, spec.init, spec.goal, steps)
+            start = prepare(dom, spec.objects, spec.init)
+            assert validate_plan(dom, spec.objects, spec.init, spec.goal, steps, start) == fresh, (
+                name,
+                steps,
+            )
