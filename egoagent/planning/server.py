@@ -410,6 +410,7 @@ class PlannerServer:
     def __init__(self) -> None:
         self._forget()
         os.register_at_fork(after_in_child=self._after_fork)
+        atexit.register(self.close)  # once: a server started later (after a timeout) is closed the same way
 
     def _forget(self) -> None:
         self._proc: subprocess.Popen[bytes] | None = None
@@ -434,7 +435,6 @@ class PlannerServer:
             )
             self._buf = b""
             self._kept = {}
-            atexit.register(self.close)
         return self._proc
 
     def run(
