@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from egoagent.planning.api import ProblemSpec
+from egoagent.planning.api import ExploreSpec, ProblemSpec
 
 DATA = Path(__file__).resolve().parent / "data"
 
@@ -151,3 +151,11 @@ SKILLS = (
     "cleanObject",
     "sliceObject",
 )
+
+
+def fridge_exploration() -> ProblemSpec:
+    """The openObject problem with an unseen location and the closed fridge as exploration anchors."""
+    spec, _ = skill_problem("openObject")
+    spec.objects["loc_2"] = "location"
+    spec.explore = ExploreSpec(("loc_2", "fridge_1"), {"move": "?to", "openObject": "?r"})
+    return spec

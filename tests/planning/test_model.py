@@ -14,7 +14,7 @@ from egoagent.planning.strips import GOAL_ACTION, to_strips
 from egoagent.planning.validate import validate_plan
 from egoagent.planning.write import write_pddl
 
-from .conftest import DATA, SKILLS, skill_problem
+from .conftest import DATA, SKILLS, fridge_exploration, skill_problem
 
 SKILL_ACTIONS = set(SKILLS)
 
@@ -59,9 +59,7 @@ def test_validator_ignores_case_and_applies_deletes() -> None:
 def test_exploration_domain_reuses_the_original_actions_text() -> None:
     """Writing an exploration domain with its original as ``base`` gives the text written from scratch."""
     d = load_domain(DEFAULT_DOMAIN)
-    spec, _ = skill_problem("openObject")
-    spec.objects["loc_2"] = "location"
-    spec.explore = ExploreSpec(("loc_2", "fridge_1"), {"move": "?to", "openObject": "?r"})
+    spec = fridge_exploration()
     ed, ep, _ = explore_problem(d, spec)
     fresh = write_pddl(ed, ep.name, ep.objects, ep.init, ep.goal)
     assert write_pddl(ed, ep.name, ep.objects, ep.init, ep.goal, base=d) == fresh

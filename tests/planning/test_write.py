@@ -6,13 +6,12 @@ import pytest
 
 from egoagent.errors import UserError
 from egoagent.planning import write
-from egoagent.planning.api import ExploreSpec
 from egoagent.planning.dispatch import DEFAULT_DOMAIN
 from egoagent.planning.explore import explore_problem
 from egoagent.planning.pddl import Domain, load_domain, parse_domain
 from egoagent.planning.write import write_pddl
 
-from .conftest import skill_problem
+from .conftest import fridge_exploration
 
 TINY = """(define (domain tiny) (:requirements :strips :typing) (:types box - object)
   (:predicates ({pred} ?b - box))
@@ -87,9 +86,7 @@ def test_a_problems_objects_do_not_leak_into_the_next_call() -> None:
 
 def test_reused_language_writes_the_text_of_a_fresh_one() -> None:
     d = load_domain(DEFAULT_DOMAIN)
-    spec, _ = skill_problem("openObject")
-    spec.objects["loc_2"] = "location"
-    spec.explore = ExploreSpec(("loc_2", "fridge_1"), {"move": "?to", "openObject": "?r"})
+    spec = fridge_exploration()
     ed, ep, _ = explore_problem(d, spec)
     write._SKELETONS.clear()
     cold = write_pddl(ed, ep.name, ep.objects, ep.init, ep.goal, base=d)
