@@ -2,8 +2,9 @@
 
 ``python -m egoagent.bench.language`` (``make bench-language``) reads ``<repo>/../shared/data/alfred_language/
 valid_seen.jsonl`` and reports task-type accuracy, each parameter's accuracy and full-goal exact match, per task
-type, on the human descriptions, the refined commands and their paraphrases; and the time per description. It
-also screens the human descriptions (``language_screen``) for those that cannot yield their record's goal, reports
+type, on the human descriptions, the refined commands and their paraphrases; and the time per description. Beside
+them, on the same human descriptions and on the fields FILM predicts (``film_fields``), FILM's published outputs
+(``film_valid_seen.jsonl``), egoagent's and the keyword baseline's figures. It also screens the human descriptions (``language_screen``) for those that cannot yield their record's goal, reports
 the same accuracies on the rest, and lists every human description parsed wrong, with its screen reason, in
 ``results/bench/language_errors.jsonl``.
 """
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 import time
 from collections import defaultdict
@@ -27,6 +29,9 @@ from egoagent.goals import TaskParams
 from egoagent.language.baseline import keyword_parse
 
 DATA = REPO_ROOT.parent / "shared" / "data" / "alfred_language" / "valid_seen.jsonl"
+FILM = DATA.with_name("film_valid_seen.jsonl")
+# FILM names the basin by its fixture ("Sink", "Bathtub") where ALFRED's goals name the basin: the same place.
+_BASIN = {"Sink": "SinkBasin", "Bathtub": "BathtubBasin"}
 PARAMS = ("object_target", "parent_target", "mrecep_target", "toggle_target", "object_sliced")
 Parse = Callable[[str], tuple[str, TaskParams] | None]
 
@@ -38,6 +43,77 @@ def load_records(path: Path = DATA) -> list[dict[str, Any]]:
             "the bench reads <repo>/../shared/data/alfred_language/valid_seen.jsonl; put the shared data beside the repository or pass --data FILE",
         )
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def film_key(text: str) -> str:
+    """A description as FILM's outputs key it: lower case, punctuation deleted, spaces collapsed."""
+    return " ".join(re.sub(r"[^a-z0-9 ]+", "", text.lower()).split())
+
+
+def load_film(path: Path) -> dict[str, tuple[str, TaskParams]]:
+    """FILM's reading of each description, by ``film_key``; empty if the file is absent."""
+    if not path.exists():
+        return {}
+    out = {}
+    for line in path.read_text().splitlines():
+        if line.strip():
+            d = json.loads(line)
+            out[film_key(d["text"])] = (
+                d["task_type"],
+                TaskParams(
+                    d.get("object_target"),
+                    d.get("parent_target"),
+                    mrecep_target=d.get("mrecep_target"),
+                    object_sliced=bool(d.get("object_sliced")),
+                ),
+            )
+    return out
+
+
+def film_fields(got: tuple[str, TaskParams] | None, rec: dict[str, Any]) -> dict[str, bool]:
+    """Which of the fields FILM predicts a reading gets right: task type, object, parent (not for look-at tasks,
+    where FILM predicts none), movable receptacle (movable-receptacle tasks only), sliced; basins as fixtures."""
+    gt, want = rec["task_type"], rec["pddl_params"]
+    if got is None:
+        return dict.fromkeys(FILM_FIELDS, False)
+    task, p = got
+
+    def same(a: str | None, b: str | None) -> bool:
+        return _BASIN.get(a or "", a or None) == _BASIN.get(b or "", b or None)
+
+    return {
+        "task_type": task == gt,
+        "object": same(p.object_target, want.get("object_target")),
+        "parent": gt == "look_at_obj_in_light" or same(p.parent_target, want.get("parent_target")),
+        "mrecep": gt != "pick_and_place_with_movable_recep"
+        or same(p.mrecep_target, want.get("mrecep_target")),
+        "sliced": bool(p.object_sliced) == bool(want.get("object_sliced")),
+    }
+
+
+FILM_FIELDS = ("task_type", "object", "parent", "mrecep", "sliced")
+
+
+def score_film_fields(items: list[tuple[str, dict[str, Any]]], parse: Parse) -> dict[str, Any]:
+    """Task type and full-goal exact on FILM's fields (``film_fields``), each field's accuracy, per task type."""
+    n = len(items)
+    hits: dict[str, int] = defaultdict(int)
+    per_type: dict[str, list[int]] = defaultdict(lambda: [0, 0])
+    for text, rec in items:
+        oks = film_fields(parse(text), rec)
+        for k, v in oks.items():
+            hits[k] += v
+        exact = all(oks.values())
+        hits["exact"] += exact
+        per_type[rec["task_type"]][0] += 1
+        per_type[rec["task_type"]][1] += exact
+    return {
+        "n": n,
+        "task_type": round(hits["task_type"] / max(n, 1), 4),
+        "exact": round(hits["exact"] / max(n, 1), 4),
+        "fields": {k: round(hits[k] / max(n, 1), 4) for k in FILM_FIELDS},
+        "per_type_exact": {k: round(v[1] / v[0], 4) for k, v in sorted(per_type.items())},
+    }
 
 
 def matches(got: tuple[str, TaskParams], rec: dict[str, Any]) -> bool:
@@ -92,6 +168,7 @@ def score(
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--data", type=Path, default=DATA)
+    ap.add_argument("--film", type=Path, default=FILM, help="FILM's outputs on the same descriptions (JSONL)")
     ap.add_argument(
         "--errors",
         type=Path,
@@ -113,13 +190,17 @@ def main(argv: list[str] | None = None) -> int:
 
     alternatives: dict[str, list[tuple[str, TaskParams]]] = {}
 
+    parsed: dict[str, tuple[str, TaskParams] | None] = {}
+
     def model(text: str) -> tuple[str, TaskParams] | None:
         try:
             r = parser.parse(text)
         except UserError:
+            parsed[text] = None
             return None
         alternatives[text] = [(a.task_type, a.params) for a in r.alternatives]
-        return r.task_type, r.params
+        parsed[text] = (r.task_type, r.params)
+        return parsed[text]
 
     def baseline(text: str) -> tuple[str, TaskParams] | None:
         return keyword_parse(text)
@@ -139,6 +220,24 @@ def main(argv: list[str] | None = None) -> int:
         any(matches(alt, rec) for alt in alternatives.get(text, ())) for text, rec, _ in kept_wrong
     )
     consistent["screened_out"] = {k: reasons.count(k) for k in REASONS}
+    film = load_film(a.film)
+
+    def film_parse(text: str) -> tuple[str, TaskParams] | None:
+        return film.get(film_key(text))
+
+    def ours(text: str) -> tuple[str, TaskParams] | None:  # the readings scored above, not parsed again
+        return parsed[text] if text in parsed else model(text)
+
+    ff = {
+        "ours": score_film_fields(human, ours),
+        "ours_screened": score_film_fields(kept, ours),
+        "baseline": score_film_fields(human, baseline),
+        "baseline_screened": score_film_fields(kept, baseline),
+    }
+    if film:
+        ff["film"] = score_film_fields(human, film_parse)
+        ff["film_screened"] = score_film_fields(kept, film_parse)
+        ff["film"]["covered"] = sum(film_key(t) in film for t, _ in human)
     rf, _ = score(refined, model)
     pp, _ = score(para, model)
     bh, _ = score(human, baseline)
@@ -169,6 +268,28 @@ def main(argv: list[str] | None = None) -> int:
         + ", ".join(f"{k} {v}" for k, v in consistent["screened_out"].items())
         + f"; wrong on the rest but among the alternatives: {consistent['wrong_but_among_alternatives']}"
     )
+    print(
+        "on the fields FILM predicts (task type, object, parent but for look-at, movable receptacle, sliced):"
+    )
+    for name, key in (
+        ("FILM", "film"),
+        ("egoagent", "ours"),
+        ("keyword baseline", "baseline"),
+    ):
+        if key in ff:
+            s, sc = ff[key], ff[key + "_screened"]
+            print(
+                f"  {name:17s} all n={s['n']} task type {s['task_type']:.3f} exact {s['exact']:.3f}   "
+                f"screened n={sc['n']} task type {sc['task_type']:.3f} exact {sc['exact']:.3f}"
+            )
+    if "film" in ff:
+        print(
+            f"  egoagent - FILM: task type {ff['ours']['task_type'] - ff['film']['task_type']:+.3f}, "
+            f"exact {ff['ours']['exact'] - ff['film']['exact']:+.3f} "
+            f"(FILM covers {ff['film']['covered']} of {len(human)}; a description it lacks counts as wrong)"
+        )
+    else:
+        print(f"  FILM's outputs {a.film} are absent: no FILM figures")
     print(f"model load {load_s:.1f} s, {ms:.1f} ms per description (one at a time, after loading)")
     if a.errors:
         a.errors.parent.mkdir(parents=True, exist_ok=True)
@@ -203,6 +324,26 @@ def main(argv: list[str] | None = None) -> int:
                 "human_screened": bs,
                 "task_type_acc": bh["task_type_acc"],
                 "full_goal_exact": bh["full_goal_exact"],
+            },
+            "film": {
+                "task_type": ff["film"]["task_type"],
+                "exact": ff["film"]["exact"],
+                "all": ff["film"],
+                "screened": ff["film_screened"],
+            }
+            if "film" in ff
+            else None,
+            "ours_film_fields": {
+                "task_type": ff["ours"]["task_type"],
+                "exact": ff["ours"]["exact"],
+                "all": ff["ours"],
+                "screened": ff["ours_screened"],
+            },
+            "baseline_film_fields": {
+                "task_type": ff["baseline"]["task_type"],
+                "exact": ff["baseline"]["exact"],
+                "all": ff["baseline"],
+                "screened": ff["baseline_screened"],
             },
             "ms_per_description": round(ms, 2),
             "load_seconds": round(load_s, 1),
