@@ -7,6 +7,7 @@ each name (object, second object, receptacle, movable receptacle, lamp, other).
 
 from __future__ import annotations
 
+import bisect
 import os
 import re
 from collections.abc import Sequence
@@ -63,6 +64,9 @@ _LANDMARK_PREP = re.compile(
     r"behind|left of|right of|in front of|across from|opposite|close to|adjacent to|between|past|beyond|facing)"
     r"\s+(the\s+|a\s+|an\s+|your\s+)?$"
 )
+_LOOKBACK = (
+    48  # characters a name's features read before and after it (longer than any preposition and two words)
+)
 _HOLDING = {"with", "holding", "containing", "contains", "has", "holds", "carrying", "inside", "filled"}
 _PLACE_VERB = re.compile(
     r"\b(put|place|set|move|leave|drop|bring|take|carry|deposit|stick|lay|store|return|throw|toss)\b"
@@ -108,7 +112,7 @@ class Encoder:
             return_tensors="pt",
             padding=True,
             truncation=True,
-            max_length=96,
+            max_length=320,  # a description of MAX_CHARS characters fits whole
             return_offsets_mapping=True,
         )
         offsets = enc.pop("offset_mapping").numpy()
@@ -146,20 +150,26 @@ def mention_features(text: str, mentions: Sequence[Mention]) -> np.ndarray:
     n = len(mentions)
     rows = []
     low = text.lower()
+    # where each state-change and placing verb ends, found once: each name then looks back by bisection
+    state_ends = [x.end() for x in _STATE_VERB.finditer(low)]
+    place_ends = [x.end() for x in _PLACE_VERB.finditer(low)]
     for i, m in enumerate(mentions):
         c = m.cls
-        before = low[: m.start].split()
+        window = low[max(0, m.start - _LOOKBACK) : m.start]  # what the features look back on, bounded
+        before = window.split()
         prev = before[-1] if before else ""
         prev2 = before[-2] if len(before) > 1 else ""
         prev = prev2 if prev in ("the", "a", "an", "some", "your", "one") else prev
-        last_state = max((x.end() for x in _STATE_VERB.finditer(low, 0, m.start)), default=-1)
-        last_place = max((x.end() for x in _PLACE_VERB.finditer(low, 0, m.start)), default=-1)
-        after = low[m.end :].split()
+        k = bisect.bisect_right(state_ends, m.start)
+        last_state = state_ends[k - 1] if k else -1
+        k = bisect.bisect_right(place_ends, m.start)
+        last_place = place_ends[k - 1] if k else -1
+        after = low[m.end : m.end + _LOOKBACK].split()
         nxt = after[0] if after else ""
         pm = mentions[i - 1] if i else None
         near_prev = pm is not None and m.start - pm.end < 40
         landmark = near_prev and pm is not None and pm.cls in RECEPTACLES
-        landmark = landmark and bool(_LANDMARK_PREP.search(low[: m.start]))
+        landmark = landmark and bool(_LANDMARK_PREP.search(window))
         in_mrecep = near_prev and pm is not None and pm.cls in MOVABLE_RECEPTACLES and prev in _HOLDING
         extra = [
             float(landmark),

@@ -3,6 +3,10 @@
 ``load_parser()`` loads the MiniLM encoder and the trained heads once; ``Parser.parse(text)`` finds the object names
 the vocabulary knows, asks the heads for the task type, sliced and each name's role, and picks the best consistent
 reading (each required parameter filled by a name of a fitting class). Other readings come back as alternatives.
+
+Parsing is linear in the text: a description longer than ``MAX_CHARS`` characters is refused (``UserError``) before
+any work is done on it, each step after that does a bounded amount of work per word or per name, and each role is
+filled from at most ``_ROLE_CANDIDATES`` names, so the search over readings does not grow with the text.
 """
 
 from __future__ import annotations
@@ -84,6 +88,11 @@ _CARRIES = re.compile(
     r"^\s*(with|containing|holding|carrying|filled with|that (has|holds|contains|carries)|which (has|holds|contains))"
     r"((\s+(?!(and|then|to|in|on|into|onto|from|at|by|near|next)\b)[\w'-]+){0,3})?\s*$"
 )
+# The longest description accepted, in characters: ALFRED's human descriptions are at most ~120, so this leaves room
+# for a long paragraph and keeps a description whole in the encoder's window.
+MAX_CHARS = 1000
+# How many names, the likeliest by the role head, may fill each role: the readings searched stay a few dozen.
+_ROLE_CANDIDATES = 4
 _CARRIES_WEIGHT = 0.1  # how much less another task type counts when a container is said to carry the object
 
 
@@ -134,6 +143,20 @@ class ParseResult:
 
     def dumps(self) -> str:
         return json.dumps(self.to_json())
+
+
+def check_description(text: str) -> None:
+    """``UserError`` (one line) if ``text`` is empty or longer than ``MAX_CHARS``: checked before any parsing."""
+    if not text or not text.strip():
+        raise UserError(
+            "the task description is empty",
+            'describe the task, e.g. "put a heated apple in the garbage can"',
+        )
+    if len(text) > MAX_CHARS:
+        raise UserError(
+            f"the task description is {len(text)} characters long, over the limit of {MAX_CHARS}",
+            "describe one task in a sentence or two",
+        )
 
 
 def _carrier(text: str, ms: list[Mention]) -> int | None:
@@ -192,11 +215,7 @@ class Parser:
 
     def parse_many(self, texts: list[str]) -> list[ParseResult]:
         for t in texts:
-            if not t or not t.strip():
-                raise UserError(
-                    "the task description is empty",
-                    'describe the task, e.g. "put a heated apple in the garbage can"',
-                )
+            check_description(t)
         mentions = [find_mentions(t) for t in texts]
         for t, ms in zip(texts, mentions, strict=True):
             if not ms:
@@ -291,10 +310,18 @@ class Parser:
         roles = _type_roles(task)
         best: tuple[dict[str, int], float] | None = None
         idx = range(len(ms))
-        for combo in itertools.permutations(idx, len(roles)):
-            picks = dict(zip(roles, combo, strict=True))
-            if any(ms[i].cls not in _FITS[r] for r, i in picks.items()):
+        # each role from the few names of a fitting class the role head likes best for it
+        pools = [
+            sorted(
+                (i for i in idx if ms[i].cls in _FITS[r]),
+                key=lambda i, r=r: -float(p_role[i, ROLES.index(r)]),
+            )[:_ROLE_CANDIDATES]
+            for r in roles
+        ]
+        for combo in itertools.product(*pools):
+            if len(set(combo)) < len(combo):
                 continue
+            picks = dict(zip(roles, combo, strict=True))
             cls = {r: ms[i].cls for r, i in picks.items()}
             if cls["object"] in (cls.get("parent"), cls.get("mrecep")) or (
                 "mrecep" in cls and cls["mrecep"] == cls["parent"]

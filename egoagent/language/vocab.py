@@ -501,6 +501,7 @@ def _edit1(a: str, b: str, limit: int) -> int:
     return prev[-1]
 
 
+@functools.lru_cache(maxsize=8192)
 def correct(word: str) -> str:
     """A misspelt name ("tomatoe", "refridgerator", "countertp") -> the known word it is closest to, else itself."""
     if word in _KNOWN_WORDS or word in COMMON_WORDS or len(word) < 5 or not word.isalpha():
