@@ -2,10 +2,10 @@
 
 ``plan(spec, config)`` builds the problem (Algorithm 1's exploration problem when ``spec.explore`` is set), writes it
 with tarski, solves it with the engine the name selects, validates the plan against domain and problem, and returns
-a ``PlanningCall``. ``fast-downward`` and ``pyperplan`` go through the project's text engines (``engines.py``); any
-other installed UP OneshotPlanner, or a name written ``up:NAME``, goes through UP's own path (``up_path.py``: read
-the PDDL with UP, compile it to the engine's supported kind, solve, map the plan back), in the planner server so
-that the call's timeout bounds all of it.
+a ``PlanningCall``. Every name goes through one of the project's UP engines (``engines.py``), which hand the text
+to the planner process: ``fast-downward`` and ``pyperplan`` to those planners; any other installed UP
+OneshotPlanner, or a name written ``up:NAME``, to UP's own path (``up_path.py``: read the PDDL with UP, compile it
+to the engine's supported kind, solve, map the plan back), so that the call's timeout bounds all of it.
 """
 
 from __future__ import annotations
@@ -27,9 +27,7 @@ from egoagent.planning.config import PlannerConfig
 from egoagent.planning.explore import ExploreCopy, explore_problem, explore_task, map_back
 from egoagent.planning.pddl import Domain, load_domain
 from egoagent.planning.prune import prune as prune_problem
-from egoagent.planning.scratch import scratch_dir
 from egoagent.planning.strips import GOAL_ACTION, NotStrips, to_strips
-from egoagent.planning.up_path import solve_with_up_bounded
 from egoagent.planning.validate import prepare as prepare_validation
 from egoagent.planning.validate import validate_plan
 from egoagent.planning.write import domain_text, write_pddl
@@ -155,29 +153,21 @@ def _solve(
         "actions": len(task_dom.actions),
         "objects_given": len(spec.objects),
     }
-    if work is not None and path != "text":  # the text engines write them into the directory they are given
-        (work / "domain.pddl").write_text(dom_text)
-        (work / "problem.pddl").write_text(prob_text)
     timeout = max(0.001, config.timeout_s - (t2 - t0))
-    if path == "text":
-        problem = engines.PddlText(dom_text, prob_text, out_dom, objects, task.name)
-        problem.work_dir = str(work) if work else None
-        problem.while_waiting = ahead.prepare
-        with OneshotPlanner(name=engine, params=ENGINE_PARAMS.get(config.name)) as planner:
-            res = planner.solve(problem, timeout=timeout)
-        raw = _steps(res)
-        m = res.metrics or {}
-        call.times["translate"] = float(m.get("translate_time", m.get("translate_wall", 0.0)))
-        call.times["search"] = float(m.get("search_time", m.get("search_wall", 0.0)))
-        if "planner_time" in m:
-            call.planner_time = float(m["planner_time"])
-        if "operators" in m:
-            call.problem_size["ground_actions"] = int(m["operators"])
-    else:
-        res, raw, up_times = solve_with_up_bounded(
-            dom_text, prob_text, engine, timeout, work or scratch_dir()
-        )
-        call.times.update(up_times)
+    problem = engines.PddlText(dom_text, prob_text, out_dom, objects, task.name)
+    problem.work_dir = str(work) if work else None
+    problem.while_waiting = ahead.prepare
+    params = ENGINE_PARAMS.get(config.name) if path == "text" else {"engine": engine}
+    with OneshotPlanner(name=engine if path == "text" else engines.UP_ENGINE, params=params) as planner:
+        res = planner.solve(problem, timeout=timeout)
+    raw = _steps(res)
+    m = res.metrics or {}
+    call.times["translate"] = float(m.get("translate_time", 0.0))
+    call.times["search"] = float(m.get("search_time", 0.0))
+    if "planner_time" in m:
+        call.planner_time = float(m["planner_time"])
+    if "operators" in m:
+        call.problem_size["ground_actions"] = int(m["operators"])
     _finish(call, res, raw, task_dom, ahead, copies, config, strips)
 
 

@@ -1,21 +1,18 @@
-"""The project's unified-planning engines: they hand tarski-written PDDL text straight to the planner.
+"""The project's unified-planning engines: they hand tarski-written PDDL text to a planner in the planner process.
 
 UP's own path writes a problem by enumerating every ground fluent, which is where its time goes; these engines
-take a ``PddlText`` problem (domain and problem as text) instead and run Fast Downward's translator and search
-binary, or pyperplan, in the project's resident planner process (``server.py``). They are registered in UP's
-factory (``egoagent-fast-downward``, ``egoagent-pyperplan``), chosen by name through ``OneshotPlanner(name=...)``,
-and return UP results and plans.
+take a ``PddlText`` problem (domain and problem as text) instead. ``egoagent-fast-downward`` runs Fast Downward's
+translator and search binary on it, ``egoagent-pyperplan`` runs pyperplan, and ``egoagent-up`` runs UP's own path
+with any other installed engine (``up_path.py``), all through the planner process's client (``client.py``), which
+bounds every call by its deadline. They are registered in UP's factory, chosen by name through
+``OneshotPlanner(name=...)``, and return UP results and plans: the one interface of every planner path.
 """
 
 from __future__ import annotations
 
 import functools
 import json
-import os
 import re
-import signal
-import subprocess
-import sys
 import time
 from collections.abc import Callable
 from importlib import resources
@@ -29,12 +26,15 @@ from unified_planning.engines.mixins import OneshotPlannerMixin
 from unified_planning.model import AbstractProblem, ProblemKind
 from unified_planning.plans import ActionInstance, SequentialPlan
 
-from egoagent.planning import server
+from egoagent.planning import fd_codes
+from egoagent.planning.client import run_call
 from egoagent.planning.pddl import Domain
+from egoagent.planning.protocol import FdCall, PyperplanCall, UpCall
 from egoagent.planning.scratch import scratch_dir
 
 FD_ENGINE = "egoagent-fast-downward"
 PYPERPLAN_ENGINE = "egoagent-pyperplan"
+UP_ENGINE = "egoagent-up"  # UP's own path; its ``engine`` option names the installed engine
 # Fast Downward's lama-first alias (first solution of LAMA 2011), as its driver spells it.
 LAMA_FIRST = (
     "let(hlm, eval_modify_costs(landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()),pref=false),"
@@ -91,15 +91,18 @@ class PddlText(AbstractProblem):
         instances = []
         for step in steps:
             schema = self.domain.action(step[0])
-            assert schema is not None, step
-            if schema.name not in actions:
-                params = {p.lstrip("?").replace("-", "_"): utype(t) for p, t in schema.parameters}
-                actions[schema.name] = up.model.InstantaneousAction(schema.name, _env=env, **params)
+            name = schema.name if schema is not None else step[0]
+            if name not in actions:
+                if schema is not None:
+                    params = {p.lstrip("?").replace("-", "_"): utype(t) for p, t in schema.parameters}
+                else:  # not the domain's (a plan the validator will refuse): its arguments as objects
+                    params = {f"p{i}": utype("object") for i in range(len(step) - 1)}
+                actions[name] = up.model.InstantaneousAction(name, _env=env, **params)
             objs = [
                 up.model.Object(o, utype(self.objects.get(o, _const_type(self.domain, o))), env)
                 for o in step[1:]
             ]
-            instances.append(ActionInstance(actions[schema.name], objs))
+            instances.append(ActionInstance(actions[name], objs))
         return SequentialPlan(instances, env)
 
 
@@ -176,62 +179,14 @@ class _TextEngine(Engine, OneshotPlannerMixin):
         steps: list[tuple[str, ...]] | None,
         metrics: dict[str, str],
         log: str,
+        note: str = "",
     ) -> PlanGenerationResult:
+        """UP's result; ``note`` is a last message of one line that says what went wrong (it ends the reason)."""
         plan = problem.up_plan(steps) if steps is not None else None
-        messages = [up.engines.LogMessage(up.engines.LogLevel.INFO, log[-4000:])] if log else []
+        messages = [up.engines.LogMessage(up.engines.LogLevel.INFO, log[-4000:])] if log.strip() else []
+        if note:
+            messages.append(up.engines.LogMessage(up.engines.LogLevel.ERROR, note))
         return PlanGenerationResult(status, plan, self.name, metrics, messages)
-
-
-def _run(cmd: list[str], deadline: float, **kw: Any) -> tuple[int | None, str]:
-    """Run ``cmd`` until ``deadline`` (perf_counter time); ``(None, output)`` if it had to be killed."""
-    left = deadline - time.perf_counter()
-    if left <= 0:
-        return None, ""
-    proc = subprocess.Popen(
-        cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True, **kw
-    )
-    try:
-        out, _ = proc.communicate(timeout=left)
-        return proc.returncode, out
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        out, _ = proc.communicate()
-        return None, out or ""
-
-
-def _server_on() -> bool:
-    return os.environ.get("EGOAGENT_NO_PLANNER_SERVER") != "1"
-
-
-def python_worker(
-    kind: str,
-    args: list[str],
-    work: Path,
-    deadline: float,
-    texts: dict[str, str] | None = None,
-    while_waiting: Callable[[], None] | None = None,
-) -> tuple[int | None, str]:
-    """Run a call of the planner server's (a fresh process if it is disabled or fails): its code and output.
-
-    ``texts``: file contents by name that the call reads; the fresh process gets them written to those files.
-    ``while_waiting``: the caller's work to do once the server has the request.
-    """
-    if _server_on():
-        log = work / f"{kind}.log"
-        try:
-            code = server.SERVER.run(kind, args, str(log), deadline, texts, while_waiting)
-            return code, log.read_text() if log.exists() else ""
-        except (OSError, RuntimeError, ValueError):
-            server.SERVER.close()
-    for name, text in (texts or {}).items():
-        if not Path(name).exists():  # written already if they are to be kept
-            Path(name).write_text(text)
-    return fresh_worker(kind, args, deadline)
-
-
-def fresh_worker(kind: str, args: list[str], deadline: float) -> tuple[int | None, str]:
-    """The planner server's code for one call in a fresh Python process (``server --once``)."""
-    return _run([sys.executable, "-m", "egoagent.planning.server", "--once", kind, *args], deadline)
 
 
 @functools.lru_cache(maxsize=1)
@@ -247,8 +202,19 @@ _OPS = re.compile(r"Translator operators: (\d+)")
 _STEP = re.compile(r"^\((.*)\)\s*$")
 
 
+_OUTCOME_STATUS = {
+    "solved": Status.SOLVED_SATISFICING,
+    "unsolvable_proven": Status.UNSOLVABLE_PROVEN,
+    "unsolvable_incomplete": Status.UNSOLVABLE_INCOMPLETELY,
+    "timeout": Status.TIMEOUT,
+    "error": Status.INTERNAL_ERROR,
+}
+
+
 class FastDownwardText(_TextEngine):
     """Fast Downward (lama-first by default): its Python translator, then its search binary, on our PDDL text."""
+
+    reads_files = False  # the server's translator reads the texts from the request
 
     @property
     def name(self) -> str:
@@ -257,65 +223,47 @@ class FastDownwardText(_TextEngine):
     def _plan(
         self, problem: PddlText, work: Path, dom: Path, prob: Path, deadline: float
     ) -> PlanGenerationResult:
-        sas = work / "output.sas"
         plan_file = work / "sas_plan"
-        search = str(self.options.get("search", LAMA_FIRST))
+        search_log = work / "search.log"
+        call = FdCall(
+            domain=str(dom),
+            problem=str(prob),
+            sas=str(work / "output.sas"),
+            plan_file=str(plan_file),
+            search=str(self.options.get("search", LAMA_FIRST)),
+            binary=str(fd_search_binary()),
+            search_log=str(search_log),
+        )
+        texts = {str(dom): problem.domain_text, str(prob): problem.problem_text}
         t0 = time.perf_counter()
-        code, log = self._run_fd(problem, dom, prob, sas, plan_file, search, work, deadline)
+        code, log = run_call(call, work, deadline, texts, problem.while_waiting)
+        log += search_log.read_text(errors="replace") if search_log.exists() else ""
         metrics = {"planner_wall": f"{time.perf_counter() - t0:.6f}"}
         for key, rx in (("translate_time", _DONE), ("search_time", _TOTAL), ("operators", _OPS)):
             m = rx.search(log)
             if m:
                 metrics[key] = m.group(1)
-        if "translate_time" in metrics and ("search_time" in metrics or code == server.TRANSLATE_UNSOLVABLE):
+        if "translate_time" in metrics and (
+            "search_time" in metrics or code == fd_codes.TRANSLATE_UNSOLVABLE
+        ):
             own = float(metrics["translate_time"]) + float(metrics.get("search_time", 0.0))
             metrics["planner_time"] = f"{own:.6f}"  # the translator's and the search's own timers
-        if code is None or code in (21, 23):
-            return self._result(Status.TIMEOUT, problem, None, metrics, log)
-        if code in (server.TRANSLATE_UNSOLVABLE, 11):  # the translator, or an exhausted search, proved it
-            return self._result(Status.UNSOLVABLE_PROVEN, problem, None, metrics, log)
-        if code == 12:
-            return self._result(Status.UNSOLVABLE_INCOMPLETELY, problem, None, metrics, log)
-        if code != 0 or not plan_file.exists():
-            return self._result(Status.INTERNAL_ERROR, problem, None, metrics, log)
+        outcome = fd_codes.outcome(code)
+        note = fd_codes.describe(code) if outcome == "error" else ""
+        if outcome == "solved" and not plan_file.exists():
+            outcome, note = "error", "the search said it found a solution but wrote no plan"
+        if outcome != "solved":
+            return self._result(_OUTCOME_STATUS[outcome], problem, None, metrics, log, note)
         steps = []
-        for line in plan_file.read_text().splitlines():
+        for line in plan_file.read_text(errors="replace").splitlines():
             mm = _STEP.match(line.strip())
             if mm:
                 steps.append(tuple(mm.group(1).split()))
         return self._result(Status.SOLVED_SATISFICING, problem, steps, metrics, log)
 
-    reads_files = False  # the server's translator reads the texts from the request
-
-    @staticmethod
-    def _run_fd(
-        problem: PddlText,
-        dom: Path,
-        prob: Path,
-        sas: Path,
-        plan_file: Path,
-        search: str,
-        work: Path,
-        deadline: float,
-    ) -> tuple[int | None, str]:
-        """Translator and search in one call of the planner server (a fresh process if it is off or fails)."""
-        search_log = work / "search.log"
-        args = [
-            str(dom),
-            str(prob),
-            str(sas),
-            str(plan_file),
-            search,
-            str(fd_search_binary()),
-            str(search_log),
-        ]
-        texts = {str(dom): problem.domain_text, str(prob): problem.problem_text}
-        code, log = python_worker("fd", args, work, deadline, texts, problem.while_waiting)
-        return code, log + (search_log.read_text() if search_log.exists() else "")
-
 
 class PyperplanText(_TextEngine):
-    """pyperplan (greedy best-first search with h^FF by default) on STRIPS PDDL text, in a child process."""
+    """pyperplan (greedy best-first search with h^FF by default) on STRIPS PDDL text, in the planner process."""
 
     @property
     def name(self) -> str:
@@ -324,26 +272,76 @@ class PyperplanText(_TextEngine):
     def _plan(
         self, problem: PddlText, work: Path, dom: Path, prob: Path, deadline: float
     ) -> PlanGenerationResult:
-        search = str(self.options.get("search", "gbf"))
-        heur = str(self.options.get("heuristic", "hff"))
-        args = [str(dom), str(prob), search, heur]
-        code, out = python_worker("pyperplan", args, work, deadline, while_waiting=problem.while_waiting)
+        call = PyperplanCall(
+            domain=str(dom),
+            problem=str(prob),
+            search=str(self.options.get("search", "gbf")),
+            heuristic=str(self.options.get("heuristic", "hff")),
+        )
+        code, out = run_call(call, work, deadline, while_waiting=problem.while_waiting)
         if code is None:
             return self._result(Status.TIMEOUT, problem, None, {}, out)
         try:
             res = json.loads(out.strip().splitlines()[-1])
-        except (ValueError, IndexError):
-            return self._result(Status.INTERNAL_ERROR, problem, None, {}, out)
-        metrics = {
-            "translate_time": f"{res['parse'] + res['ground']:.6f}",
-            "search_time": f"{res['search']:.6f}",
-            "planner_time": f"{res['parse'] + res['ground'] + res['search']:.6f}",
-            "operators": str(res["operators"]),
-        }
-        if not res["solved"]:
+            metrics = {
+                "translate_time": f"{res['parse'] + res['ground']:.6f}",
+                "search_time": f"{res['search']:.6f}",
+                "planner_time": f"{res['parse'] + res['ground'] + res['search']:.6f}",
+                "operators": str(res["operators"]),
+            }
+            solved = bool(res["solved"])
+            steps = [tuple(str(s).strip("()").split()) for s in res["plan"]]
+        except (ValueError, IndexError, KeyError, TypeError):
+            return self._result(Status.INTERNAL_ERROR, problem, None, {}, out, fd_codes.describe(code))
+        if not solved:
             return self._result(Status.UNSOLVABLE_INCOMPLETELY, problem, None, metrics, out)
-        steps = [tuple(s.strip("()").split()) for s in res["plan"]]
         return self._result(Status.SOLVED_SATISFICING, problem, steps, metrics, out)
+
+
+class UpText(_TextEngine):
+    """UP's own path (read, compile to the engine's kind, solve) with the installed engine its ``engine`` names.
+
+    It runs in the planner process, killed at the call's deadline: UP's reader and compilers take no timeout.
+    """
+
+    reads_files = False
+
+    @property
+    def name(self) -> str:
+        return UP_ENGINE
+
+    def _plan(
+        self, problem: PddlText, work: Path, dom: Path, prob: Path, deadline: float
+    ) -> PlanGenerationResult:
+        engine = str(self.options.get("engine", ""))
+        left = max(0.0, deadline - time.perf_counter())
+        call = UpCall(domain=str(dom), problem=str(prob), engine=engine, timeout=repr(left))
+        texts = {str(dom): problem.domain_text, str(prob): problem.problem_text}
+        t0 = time.perf_counter()
+        code, out = run_call(call, work, deadline, texts, problem.while_waiting)
+        if code is None:
+            return self._result(
+                Status.TIMEOUT, problem, None, {"search_time": f"{time.perf_counter() - t0:.6f}"}, ""
+            )
+        try:
+            outcome = json.loads(out.strip().splitlines()[-1])
+            status = Status[outcome["status"]]
+            steps = (
+                [tuple(str(x) for x in step) for step in outcome["plan"]]
+                if outcome["plan"] is not None
+                else None
+            )
+            times = outcome["times"]
+            metrics = {
+                "translate_time": f"{float(times['write']) + float(times['translate']):.6f}",
+                "search_time": f"{float(times['search']):.6f}",
+            }
+            log = str(outcome["log"])
+        except (ValueError, IndexError, KeyError, TypeError):
+            return self._result(
+                Status.INTERNAL_ERROR, problem, None, {}, out[-2000:], fd_codes.describe(code)
+            )
+        return self._result(status, problem, steps, metrics, log)
 
 
 def register(env: Any = None) -> None:
@@ -355,3 +353,5 @@ def register(env: Any = None) -> None:
         env.factory.add_engine(FD_ENGINE, __name__, "FastDownwardText")
     if PYPERPLAN_ENGINE not in names:
         env.factory.add_engine(PYPERPLAN_ENGINE, __name__, "PyperplanText")
+    if UP_ENGINE not in names:
+        env.factory.add_engine(UP_ENGINE, __name__, "UpText")

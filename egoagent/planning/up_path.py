@@ -1,8 +1,9 @@
 """UP's own path for any installed OneshotPlanner engine: read the PDDL, compile it to the engine's kind, solve.
 
-``solve_with_up`` is the path itself. ``solve_with_up_bounded`` runs it in the planner server (or a fresh process)
-so that the call's timeout bounds all of it: UP's reader and compilers take no timeout, and some engines (UP's
-pyperplan) ignore the one they are given. At the deadline the process is killed and the call is a timeout.
+``solve_with_up`` is the path itself. ``run`` is its side in the planner process: the project's ``egoagent-up``
+engine (``engines.py``) sends it there so that the call's timeout bounds all of it: UP's reader and compilers take
+no timeout, and some engines (UP's pyperplan) ignore the one they are given. At the deadline the process is killed
+and the call is a timeout.
 """
 
 from __future__ import annotations
@@ -13,12 +14,12 @@ from pathlib import Path
 from typing import Any
 
 import unified_planning as up
-from unified_planning.engines import CompilationKind, LogLevel, LogMessage, PlanGenerationResult
-from unified_planning.engines import PlanGenerationResultStatus as UPStatus
+from unified_planning.engines import CompilationKind
 from unified_planning.io import PDDLReader
 from unified_planning.shortcuts import Compiler, OneshotPlanner
 
 from egoagent.planning.api import Atom
+from egoagent.planning.protocol import UpCall
 
 # What a problem may need removed before an engine of a narrower kind accepts it; grounding comes last.
 COMPILATIONS = (
@@ -60,47 +61,18 @@ def solve_with_up(
     return res, [(ai.action.name, *[str(p) for p in ai.actual_parameters]) for ai in plan.actions], times
 
 
-def run(args: list[str], texts: dict[str, str] | None = None) -> int:
-    """The server's side (kind ``up``): DOMAIN PROBLEM ENGINE TIMEOUT; prints the outcome as a JSON line."""
+def run(call: UpCall, texts: dict[str, str] | None = None) -> int:
+    """The planner process's side (kind ``up``): prints the outcome as one JSON line."""
     import warnings
 
-    domain, problem, engine, timeout = args
     texts = texts or {}
-    dom_text = texts[domain] if domain in texts else Path(domain).read_text()
-    prob_text = texts[problem] if problem in texts else Path(problem).read_text()
+    dom_text = texts[call.domain] if call.domain in texts else Path(call.domain).read_text()
+    prob_text = texts[call.problem] if call.problem in texts else Path(call.problem).read_text()
     up.environment.get_environment().credits_stream = None
     with warnings.catch_warnings():
-        warnings.simplefilter(
-            "ignore"
-        )  # e.g. "does not support timeout": the process is killed at the deadline
-        res, raw, times = solve_with_up(dom_text, prob_text, engine, float(timeout))
+        # e.g. "does not support timeout": the process is killed at the deadline
+        warnings.simplefilter("ignore")
+        res, raw, times = solve_with_up(dom_text, prob_text, call.engine, float(call.timeout))
     log = " | ".join(m.message.strip().splitlines()[-1] for m in res.log_messages or [] if m.message.strip())
     print(json.dumps({"status": res.status.name, "plan": raw, "times": times, "log": log[-2000:]}))
     return 0
-
-
-def solve_with_up_bounded(
-    dom_text: str, problem_text: str, engine: str, timeout: float, work: Path
-) -> tuple[Any, list[Atom] | None, dict[str, float]]:
-    """``solve_with_up`` in the planner server, killed at ``timeout``; the result carries status and log only."""
-    from egoagent.planning.engines import python_worker
-
-    t0 = time.perf_counter()
-    dom, prob = str(work / "domain.pddl"), str(work / "problem.pddl")
-    code, out = python_worker(
-        "up", [dom, prob, engine, repr(timeout)], work, t0 + timeout, {dom: dom_text, prob: problem_text}
-    )
-    if code is None:
-        return _result(UPStatus.TIMEOUT, engine, ""), None, {"search": time.perf_counter() - t0}
-    try:
-        outcome = json.loads(out.strip().splitlines()[-1])
-        status = UPStatus[outcome["status"]]
-    except (ValueError, IndexError, KeyError, TypeError):
-        return _result(UPStatus.INTERNAL_ERROR, engine, out[-2000:]), None, {}
-    plan = [tuple(step) for step in outcome["plan"]] if outcome["plan"] is not None else None
-    return _result(status, engine, outcome["log"]), plan, dict(outcome["times"])
-
-
-def _result(status: UPStatus, engine: str, log: str) -> PlanGenerationResult:
-    messages = [LogMessage(LogLevel.INFO, log)] if log else []
-    return PlanGenerationResult(status, None, engine, {}, messages)

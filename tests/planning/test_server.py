@@ -13,7 +13,7 @@ import pytest
 from unified_planning.engines import PlanGenerationResultStatus as UPStatus
 from unified_planning.shortcuts import OneshotPlanner
 
-from egoagent.planning import engines, server
+from egoagent.planning import client, engines, server
 from egoagent.planning.config import PlannerConfig
 from egoagent.planning.dispatch import DEFAULT_DOMAIN, plan
 from egoagent.planning.pddl import load_domain
@@ -123,7 +123,7 @@ def _children(pid: int) -> list[int]:
 def test_a_timeout_replaces_the_server_and_leaves_no_process_behind() -> None:
     cfg = PlannerConfig(name="fast-downward")
     assert plan(skill_problem("move")[0], cfg).status == "solved"
-    first = server.SERVER._proc
+    first = client.SERVER._proc
     assert first is not None
     searches = _settled_children(first.pid)
     assert len(searches) == 1  # the search started ahead for the next call
@@ -134,7 +134,7 @@ def test_a_timeout_replaces_the_server_and_leaves_no_process_behind() -> None:
         )
     assert plan(skill_problem("move")[0], cfg).status == "solved"
     assert first.poll() is not None and _gone(searches[0])
-    now = server.SERVER._proc
+    now = client.SERVER._proc
     assert now is not None and now.poll() is None
     assert len(_settled_children(now.pid)) == 1
 
@@ -165,7 +165,7 @@ def _gone(pid: int) -> bool:
 def test_server_that_died_is_replaced() -> None:
     cfg = PlannerConfig(name="fast-downward")
     assert plan(skill_problem("move")[0], cfg).status == "solved"
-    proc = server.SERVER._proc
+    proc = client.SERVER._proc
     assert proc is not None
     proc.kill()
     proc.wait()
@@ -177,14 +177,14 @@ def test_server_answers_a_run_of_failing_and_solved_calls() -> None:
     """Input errors, crashes and unsolvable tasks are answers: the same server process goes on."""
     cfg = PlannerConfig(name="fast-downward")
     assert plan(skill_problem("move")[0], cfg).status == "solved"
-    proc = server.SERVER._proc
+    proc = client.SERVER._proc
     for _ in range(5):
         _engine_on("(define (problem p) (:domain alfred)")
         _engine_on("(define (problem p) (:domain alfred)", engines.PYPERPLAN_ENGINE)
         assert plan(_unsolvable_open(), cfg).status == "unsolvable"  # type: ignore[arg-type]
         assert plan(skill_problem("move")[0], cfg).status == "solved"
         assert plan(skill_problem("move")[0], PlannerConfig(name="pyperplan")).status == "solved"
-    assert server.SERVER._proc is proc and proc is not None and proc.poll() is None
+    assert client.SERVER._proc is proc and proc is not None and proc.poll() is None
 
 
 def test_a_problem_translates_the_same_whatever_ran_before(tmp_path: Path) -> None:
@@ -219,8 +219,8 @@ def test_warnings_are_printed_in_every_call_that_earns_them(tmp_path: Path) -> N
 
 def test_server_retires_above_its_memory_limit(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("EGOAGENT_PLANNER_SERVER_MAX_MB", "1")
-    own = server.PlannerServer()
-    monkeypatch.setattr(server, "SERVER", own)
+    own = client.PlannerServer()
+    monkeypatch.setattr(client, "SERVER", own)
     pids: list[int] = []
     start = own._start
 
@@ -246,17 +246,17 @@ def test_call_cut_short_kills_the_server_and_leaves_nothing_for_the_next(
     """An exception while the call runs (a signal handler's) kills the server; the next call gets a new one."""
     cfg = PlannerConfig(name="fast-downward")
     assert plan(skill_problem("move")[0], cfg).status == "solved"
-    proc = server.SERVER._proc
-    answer = server.PlannerServer._answer
+    proc = client.SERVER._proc
+    answer = client.PlannerServer._answer
 
-    def cut(self: server.PlannerServer, proc: object, deadline: float) -> object:
+    def cut(self: client.PlannerServer, proc: object, deadline: float) -> object:
         raise _Boom("interrupted")
 
-    monkeypatch.setattr(server.PlannerServer, "_answer", cut)
+    monkeypatch.setattr(client.PlannerServer, "_answer", cut)
     call = plan(skill_problem("heatObject")[0], cfg)
     assert call.status == "error" and "interrupted" in call.reason
-    assert proc is not None and proc.poll() is not None and server.SERVER._proc is None
-    monkeypatch.setattr(server.PlannerServer, "_answer", answer)
+    assert proc is not None and proc.poll() is not None and client.SERVER._proc is None
+    monkeypatch.setattr(client.PlannerServer, "_answer", answer)
     spec, expected = skill_problem("putObject")
     call = plan(spec, cfg)
     assert call.status == "solved" and call.plan == expected
@@ -264,10 +264,10 @@ def test_call_cut_short_kills_the_server_and_leaves_nothing_for_the_next(
 
 def test_forked_child_does_not_share_the_server() -> None:
     assert plan(skill_problem("move")[0], PlannerConfig(name="fast-downward")).status == "solved"
-    assert server.SERVER._proc is not None
+    assert client.SERVER._proc is not None
     pid = os.fork()
     if pid == 0:
-        os._exit(0 if server.SERVER._proc is None else 1)
+        os._exit(0 if client.SERVER._proc is None else 1)
     _, status = os.waitpid(pid, 0)
     assert os.waitstatus_to_exitcode(status) == 0
 
@@ -339,8 +339,8 @@ def test_the_code_is_reported_before_the_search_exits_and_its_log_is_completed(t
 
 
 def test_server_ends_with_its_caller_and_removes_its_files(monkeypatch: pytest.MonkeyPatch) -> None:
-    own = server.PlannerServer()
-    monkeypatch.setattr(server, "SERVER", own)
+    own = client.PlannerServer()
+    monkeypatch.setattr(client, "SERVER", own)
     assert plan(skill_problem("move")[0], PlannerConfig(name="fast-downward")).status == "solved"
     proc = own._proc
     assert proc is not None
@@ -354,17 +354,17 @@ def test_server_ends_with_its_caller_and_removes_its_files(monkeypatch: pytest.M
 
 def test_a_text_is_sent_once_and_again_to_a_new_server(monkeypatch: pytest.MonkeyPatch) -> None:
     """An unchanged domain goes as null to the server that has it, and whole to a server started since."""
-    own = server.PlannerServer()
-    monkeypatch.setattr(server, "SERVER", own)
+    own = client.PlannerServer()
+    monkeypatch.setattr(client, "SERVER", own)
     sent: list[dict[str, object]] = []
-    dumps = server.json.dumps
+    dumps = client.json.dumps
 
     def spy(obj: object, **kw: object) -> str:
         if isinstance(obj, dict) and "texts" in obj:
             sent.append(dict(obj["texts"]))  # type: ignore[arg-type]
         return dumps(obj, **kw)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(server.json, "dumps", spy)
+    monkeypatch.setattr(client.json, "dumps", spy)
     cfg = PlannerConfig(name="fast-downward")
     for name in ("move", "putObject"):
         spec, expected = skill_problem(name)
