@@ -7,6 +7,8 @@ checked by counting the readings it scores.
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -51,26 +53,30 @@ def test_the_limit_is_in_the_cli(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def _count_scored(n_names: int, monkeypatch: pytest.MonkeyPatch) -> int:
+    """How many assignments of names to roles the search scores for a text naming ``3 * n_names`` things."""
     text = " and ".join(["the pencil in the mug on the desk by the fridge"] * n_names)
     ms = find_mentions(text)
     calls = 0
-    real = P._compatible
+    real = itertools.product
 
-    def counting(*a: object) -> bool:
+    def counting_product(*pools: object) -> object:
         nonlocal calls
-        calls += 1
-        return real(*a)  # type: ignore[arg-type]
+        for combo in real(*pools):  # type: ignore[call-overload]
+            calls += 1
+            yield combo
 
-    monkeypatch.setattr(P, "_compatible", counting)
+    monkeypatch.setattr(P.itertools, "product", counting_product)
     p_role = np.random.default_rng(0).random((len(ms), len(ROLES)))
     for task in ("pick_and_place_simple", "pick_and_place_with_movable_recep", "pick_two_diff_obj_and_place"):
         assert P.Parser._assign(task, ms, p_role) is not None
+    monkeypatch.undo()
     return calls
 
 
 def test_reading_search_does_not_grow_with_the_names(monkeypatch: pytest.MonkeyPatch) -> None:
     few, many = _count_scored(8, monkeypatch), _count_scored(60, monkeypatch)
-    assert few > 0 and many == few  # the same bounded search with 32 names and with 240
+    bound = P._ROLE_CANDIDATES**2 + 2 * P._ROLE_CANDIDATES**3  # two roles, then three roles twice
+    assert few == many == bound  # the same bounded search with 32 names and with 240
 
 
 def test_name_features_look_back_a_bounded_window() -> None:
