@@ -42,3 +42,6 @@ eval:
   out_dir: results
   gt_goal: false
   timeout_grace_s: 30.0
+  backend: pool
+  address: null
+  ray_actors: 0

@@ -5,7 +5,8 @@ episode's task, resolve its goal (ground truth, or the language module's parse o
 function under a wall-clock guard and save the trace and a small record atomically (see ``store``). An episode that
 raises is saved as a failed episode whose trace holds the traceback; a worker that dies is replaced and, after a
 second death, its episode is recorded as an error. The episode and task functions are parameters, so tests and
-other agents can be plugged in.
+other agents can be plugged in. With ``eval.backend: ray`` the episodes run in Ray actors instead (``ray_backend``:
+the same ``execute`` per episode, and the driver writes the run directory).
 """
 
 from __future__ import annotations
@@ -63,6 +64,7 @@ class _Worker:
     make_task: MakeTask
     parser: Any = None
     parser_loaded: bool = False
+    attempts: dict[str, int] = field(default_factory=dict)  # episode id -> deaths of a worker running it
 
 
 _STATE: _Worker | None = None
@@ -180,8 +182,10 @@ def make_record(
     language: dict[str, Any],
     error: dict[str, str] | None,
     wall: float,
+    attempt: int = 1,
 ) -> dict[str, Any]:
-    """The small per-episode record the metrics are computed from."""
+    """The small per-episode record the metrics are computed from. ``attempt`` is 1 unless a worker (or node)
+    died while running the episode before."""
     res = trace.get("result") or {}
     gc = res.get("goal_conditions") or {}
     success = bool(res.get("success"))
@@ -208,18 +212,29 @@ def make_record(
         "goal": language,
         "error": None if error is None else error["message"],
         "worker": os.getpid(),
+        "attempt": attempt,
+        "retried": attempt > 1,
         "finished": datetime.now(UTC).isoformat(timespec="seconds"),
     }
 
 
 def run_one(spec: EpisodeSpec, state: _Worker) -> dict[str, Any]:
     """Run one episode and save it; returns its record. Never raises for a bad episode."""
+    state.run.mark_running(spec.episode_id, True)
+    record, trace = execute(spec, state, 1 + state.attempts.get(spec.episode_id, 0))
+    state.run.save_episode(record, trace)
+    state.run.mark_running(spec.episode_id, False)
+    return record
+
+
+def execute(spec: EpisodeSpec, state: _Worker, attempt: int = 1) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Run one episode; its record and trace, nothing written (the caller saves them). Never raises for a bad
+    episode."""
     t0 = time.perf_counter()
     task: TaskSpec | None = None
     language: dict[str, Any] = {}
     error: dict[str, str] | None = None
     guard = state.config.agent.episode_timeout_s + state.config.eval.timeout_grace_s
-    state.run.mark_running(spec.episode_id, True)
     try:
         task = state.make_task(spec)
         goal_text, language = resolve_goal(spec, state)
@@ -238,23 +253,24 @@ def run_one(spec: EpisodeSpec, state: _Worker) -> dict[str, Any]:
             "traceback": traceback.format_exc(),
         }
         trace = failed_trace(spec, task, state.config, "other", error, time.perf_counter() - t0)
-    record = make_record(spec, trace, language, error, time.perf_counter() - t0)
-    state.run.save_episode(record, trace)
-    state.run.mark_running(spec.episode_id, False)
-    return record
+    return make_record(spec, trace, language, error, time.perf_counter() - t0, attempt), trace
 
 
 def _preflight() -> str | None:
-    """Load the language module in a worker (it stays loaded there); the error text if it cannot be loaded."""
     assert _STATE is not None, "worker not initialised"
-    if _STATE.config.eval.gt_goal:
+    return preflight(_STATE)
+
+
+def preflight(state: _Worker) -> str | None:
+    """Load the language module in a worker (it stays loaded there); the error text if it cannot be loaded."""
+    if state.config.eval.gt_goal:
         return None
     probe = EpisodeSpec(
         episode_id="preflight", task_id="preflight", task_type="pick_and_place_simple", floor_plan="FloorPlan1",
         seed=0, params=TaskSpecParams(object_target="Apple", parent_target="CounterTop"), description="put an apple on the counter",
     )  # fmt: skip
     try:
-        resolve_goal(probe, _STATE)
+        resolve_goal(probe, state)
     except Exception as e:  # noqa: BLE001 - reported to the parent, which stops the run
         return f"{type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}"
     return None
@@ -274,6 +290,16 @@ def _stop(pool: ProcessPoolExecutor) -> None:
             proc.kill()
 
 
+def stop_for_preflight(run: RunDir, fresh: bool, problem: str) -> None:
+    """Every episode would fail the same way: stop before recording any of them (a fresh run leaves nothing)."""
+    if fresh:
+        run.discard()
+    raise UserError(
+        f"the language module cannot be loaded ({problem})",
+        "fix it, or give the agent ground-truth goals with --gt-goal",
+    )
+
+
 @dataclass
 class RunResult:
     """What a batch run did: the run directory, the records of all finished episodes, and how many ran now."""
@@ -283,6 +309,7 @@ class RunResult:
     ran: int
     skipped: int
     errors: list[str] = field(default_factory=list)
+    nodes: dict[str, int] = field(default_factory=dict)  # Ray backend: episodes run now, by node
 
 
 def manifest_for(name: str, source: str, config: Config, episodes: list[EpisodeSpec]) -> dict[str, Any]:
@@ -324,6 +351,10 @@ def run_batch(
     ids = [e.episode_id for e in episodes]
     if len(set(ids)) != len(ids):
         raise UserError("the episode list names an episode twice", "give each episode a distinct id")
+    if config.eval.backend == "ray":
+        from egoagent.evaluation import ray_backend
+
+        ray_backend.require_ray()  # before anything is written: without Ray, say how to install it
     run = RunDir(out_dir)
     fresh = not run.exists()
     run.start(manifest_for(name, source, config, episodes), episodes, resume)
@@ -344,8 +375,11 @@ def run_batch(
         parser,
         parser is not None,
     )
+    if config.eval.backend == "ray" and todo:
+        ran, nodes = ray_backend.run_on_ray(todo, state, fresh=fresh, workers=workers, on_done=on_done)
+        return RunResult(run, run.records(), ran, skipped, nodes=nodes)
     n_workers = max(1, min(workers or config.eval.workers, len(todo) or 1))
-    deaths: dict[str, int] = {}
+    deaths = state.attempts  # forked workers see it: a re-run episode's record says it was retried
     ran = 0
     ctx = multiprocessing.get_context("fork")
     while todo:
@@ -354,13 +388,8 @@ def run_batch(
         pool = ProcessPoolExecutor(n_workers, mp_context=ctx, initializer=_init_worker, initargs=(state,))
         try:
             problem = pool.submit(_preflight).result()
-            if problem:  # every episode would fail the same way: stop before recording any of them
-                if fresh:
-                    run.discard()
-                raise UserError(
-                    f"the language module cannot be loaded ({problem})",
-                    "fix it, or give the agent ground-truth goals with --gt-goal",
-                )
+            if problem:
+                stop_for_preflight(run, fresh, problem)
             for spec in todo:
                 by_future[pool.submit(_work, spec)] = spec
             pending = set(by_future)
@@ -397,7 +426,7 @@ def run_batch(
                     "traceback": "",
                 }
                 trace = failed_trace(spec, None, config, "other", err, 0.0)
-                record = make_record(spec, trace, {}, err, 0.0)
+                record = make_record(spec, trace, {}, err, 0.0, deaths[spec.episode_id])
                 run.save_episode(record, trace)
                 ran += 1
                 if on_done:

@@ -1,0 +1,280 @@
+"""The Ray backend of ``run_batch``: episodes run in Ray actors that stay warm, and the driver alone writes the run.
+
+Each actor holds one worker state (config, episode and task functions, the language module once loaded); its
+process keeps the planner server and any model up across episodes, as a pool worker does. The driver keeps two
+episodes queued per actor, so an actor never waits for the next one, and saves each record and trace as it
+arrives, through the same ``RunDir`` as the process pool. When an actor dies (its process or its whole node), the
+episode it was running and those queued behind it go back to the front of the queue for the other actors; Ray
+restarts the actor where there is room, and it is used again once it answers. The running episode's next record
+says it was retried; an episode whose actor died twice while running it is recorded as an error, as with the pool.
+
+No address starts a local cluster with ``eval.workers`` CPUs, stopped at the end; ``auto`` or ``HOST:PORT`` joins
+a running one (``ray start``), which is left running.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import signal
+import time
+from collections import Counter, deque
+from collections.abc import Callable
+from typing import Any
+
+from egoagent.errors import UserError
+from egoagent.evaluation.episodes import EpisodeSpec
+from egoagent.evaluation.runner import (
+    _Worker,
+    execute,
+    failed_trace,
+    make_record,
+    preflight,
+    stop_for_preflight,
+)
+
+INSTALL = "pip install 'egoagent[ray]' (`make setup` installs it)"
+QUEUED_PER_ACTOR = 2  # one running, one waiting: the round trip to the driver is hidden behind an episode
+NO_ACTOR_WAIT_S = (
+    600.0  # give up when no actor has been able to run for this long (the cluster lost its nodes)
+)
+
+
+def require_ray() -> None:
+    """A one-line error that says how to install Ray, if it cannot be imported."""
+    try:
+        import ray  # noqa: F401
+    except ImportError as e:
+        raise UserError(
+            f"--backend ray needs Ray, which cannot be imported ({e})", f"install it: {INSTALL}"
+        ) from None
+
+
+def connect(address: str | None, cpus: int) -> bool:
+    """Start a local cluster with ``cpus`` CPUs (no address) or join one; True if this call started Ray here. An
+    already initialised Ray (a caller that connected itself) is used as it is."""
+    require_ray()
+    import ray
+
+    if ray.is_initialized():
+        return False
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # nothing is sent anywhere
+    quiet: dict[str, Any] = {"log_to_driver": False, "logging_level": logging.WARNING}
+    if not address:
+        ray.init(address="local", num_cpus=cpus, include_dashboard=False, **quiet)
+        return True
+    try:
+        ray.init(address=address, **quiet)
+    except (ConnectionError, RuntimeError, ValueError) as e:
+        raise UserError(
+            f"cannot join the Ray cluster at {address!r} ({str(e).splitlines()[0] if str(e) else type(e).__name__})",
+            "start one with `ray start --head` (see README, Running on a cluster), or drop --address for a local one",
+        ) from None
+    return True
+
+
+class EpisodeActor:
+    """One warm worker: runs episodes one at a time and returns their record and trace (it writes nothing)."""
+
+    def __init__(self, state: _Worker) -> None:
+        import ray
+
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # the driver handles Ctrl-C
+        self.state = state
+        self.node = f"{ray.util.get_node_ip_address()}/{ray.get_runtime_context().get_node_id()[:8]}"
+        from egoagent.evaluation.runner import default_episode_fn
+
+        if state.episode_fn is default_episode_fn:  # import the agent once, when the actor starts
+            import egoagent.agent.episode  # noqa: F401
+            import egoagent.planning.dispatch  # noqa: F401
+
+    def ready(self) -> str:
+        return self.node
+
+    def preflight(self) -> str | None:
+        return preflight(self.state)
+
+    def run(self, spec: EpisodeSpec, attempt: int) -> tuple[dict[str, Any], dict[str, Any]]:
+        record, trace = execute(spec, self.state, attempt)
+        record["node"] = self.node
+        return record, trace
+
+
+def _first_line(e: BaseException) -> str:
+    lines = [line for line in str(e).splitlines() if line.strip()]
+    return lines[-1].strip() if lines else type(e).__name__
+
+
+def _lost_record(
+    spec: EpisodeSpec, state: _Worker, kind: str, message: str, attempt: int
+) -> tuple[dict, dict]:
+    err = {"type": kind, "message": message, "traceback": ""}
+    trace = failed_trace(spec, None, state.config, "other", err, 0.0)
+    return make_record(spec, trace, {}, err, 0.0, attempt), trace
+
+
+def run_on_ray(
+    todo: list[EpisodeSpec],
+    state: _Worker,
+    *,
+    fresh: bool,
+    workers: int | None,
+    on_done: Callable[[dict[str, Any]], None] | None,
+) -> tuple[int, dict[str, int]]:
+    """Run ``todo`` on Ray and save each episode in ``state.run``; (episodes run now, episodes by node)."""
+    import ray
+
+    started = connect(state.config.eval.address, workers or state.config.eval.workers)
+    actors: list[Any] = []
+    try:
+        n = state.config.eval.ray_actors or int(ray.cluster_resources().get("CPU", 1))
+        remote = ray.remote(num_cpus=1, max_restarts=-1, max_task_retries=0)(EpisodeActor)
+        actors = [
+            remote.options(scheduling_strategy="SPREAD").remote(state)
+            for _ in range(max(1, min(n, len(todo))))
+        ]
+        try:
+            problem = ray.get(actors[0].preflight.remote())
+        except ray.exceptions.RayActorError as e:
+            raise UserError(
+                f"the Ray actors cannot start ({_first_line(e)})",
+                "install the same egoagent (`pip install -e '.[ray]'`) on every node of the cluster",
+            ) from None
+        if problem:
+            stop_for_preflight(state.run, fresh, problem)
+        return _Driver(actors, state, on_done).run(todo)
+    finally:
+        for actor in actors:
+            with contextlib.suppress(Exception):
+                ray.kill(actor)
+        if started:
+            ray.shutdown()
+
+
+class _Driver:
+    """The scheduling loop: hand episodes to idle actors, save what comes back, re-queue what a dead actor held."""
+
+    def __init__(self, actors: list[Any], state: _Worker, on_done: Callable[[dict[str, Any]], None] | None):
+        from ray.exceptions import ObjectLostError, OwnerDiedError, RayActorError, WorkerCrashedError
+
+        self.lost_errors = (RayActorError, WorkerCrashedError, ObjectLostError, OwnerDiedError)
+        self.actors, self.state, self.on_done = actors, state, on_done
+        self.deaths = state.attempts  # episode id -> deaths of an actor while running it
+        self.queue: deque[EpisodeSpec] = deque()
+        self.held: list[deque[Any]] = [deque() for _ in actors]  # per actor, its episodes' refs in order
+        self.refs: dict[Any, tuple[int, EpisodeSpec]] = {}
+        self.pings: dict[Any, int] = {}  # ready() calls to restarting actors
+        self.down: set[int] = set()  # actors that died and have not answered since
+        self.saved: set[str] = set()
+        self.nodes: Counter[str] = Counter()
+
+    def run(self, todo: list[EpisodeSpec]) -> tuple[int, dict[str, int]]:
+        import ray
+
+        self.queue.extend(todo)
+        for i in range(len(self.actors)):
+            self._feed(i)
+        idle_since = time.monotonic()
+        while self.queue or self.refs:
+            if not self.refs and not self.pings:
+                raise UserError(
+                    "every Ray actor is gone and none could be restarted",
+                    "finished episodes are saved: check the cluster, then run the same command with --resume",
+                )
+            ready, _ = ray.wait([*self.refs, *self.pings], num_returns=1, timeout=30.0)
+            if not ready:
+                if self.refs:
+                    idle_since = time.monotonic()
+                elif time.monotonic() - idle_since > NO_ACTOR_WAIT_S:
+                    raise UserError(
+                        f"no Ray actor could run for {NO_ACTOR_WAIT_S:.0f} s (the cluster lost its nodes?)",
+                        "finished episodes are saved: check the cluster, then run the same command with --resume",
+                    )
+                continue
+            ref = ready[0]
+            if ref in self.pings:
+                self._back(self.pings.pop(ref), ref)
+            elif ref in self.refs:
+                self._finished(ref)
+            idle_since = time.monotonic()
+        return len(self.saved), dict(self.nodes)
+
+    def _feed(self, i: int) -> None:
+        while i not in self.down and self.queue and len(self.held[i]) < QUEUED_PER_ACTOR:
+            spec = self.queue.popleft()
+            ref = self.actors[i].run.remote(spec, 1 + self.deaths.get(spec.episode_id, 0))
+            self.held[i].append(ref)
+            self.refs[ref] = (i, spec)
+
+    def _back(self, i: int, ping: Any) -> None:
+        import ray
+
+        try:
+            ray.get(ping)
+        except self.lost_errors:
+            return  # gone for good: no more episodes for it
+        self.down.discard(i)
+        self._feed(i)
+
+    def _save(self, spec: EpisodeSpec, record: dict[str, Any], trace: dict[str, Any]) -> None:
+        if spec.episode_id in self.saved:  # a result that came back twice is counted once
+            return
+        self.state.run.save_episode(record, trace)
+        self.saved.add(spec.episode_id)
+        self.nodes[str(record.get("node", "driver"))] += 1
+        if self.on_done:
+            self.on_done(record)
+
+    def _finished(self, ref: Any) -> None:
+        import ray
+        from ray.exceptions import RayTaskError
+
+        i, spec = self.refs[ref]
+        try:
+            record, trace = ray.get(ref)
+        except self.lost_errors:
+            self._actor_died(i)
+            return
+        except (
+            RayTaskError
+        ) as e:  # the episode code cannot raise (execute records it); this is Ray's own failure
+            msg = f"RayTaskError: {str(e).splitlines()[0] if str(e) else ''}"
+            record, trace = _lost_record(
+                spec, self.state, "RayTaskError", msg, 1 + self.deaths.get(spec.episode_id, 0)
+            )
+        self.refs.pop(ref)
+        self.held[i].remove(ref)
+        self._save(spec, record, trace)
+        self._feed(i)
+
+    def _actor_died(self, i: int) -> None:
+        """Keep what the actor finished, blame its first unfinished episode (it was running), re-queue the rest."""
+        import ray
+
+        lost: list[EpisodeSpec] = []
+        for ref in list(self.held[i]):
+            _, spec = self.refs.pop(ref)
+            result = None
+            if ray.wait([ref], timeout=0)[0]:
+                with contextlib.suppress(Exception):
+                    result = ray.get(ref)
+            if result is not None:
+                self._save(spec, *result)
+            else:
+                lost.append(spec)
+        self.held[i].clear()
+        if lost:
+            spec = lost[0]
+            self.deaths[spec.episode_id] = self.deaths.get(spec.episode_id, 0) + 1
+            if self.deaths[spec.episode_id] >= 2:
+                msg = "the Ray worker running this episode died (its process or its node), twice"
+                self._save(
+                    spec, *_lost_record(spec, self.state, "WorkerDied", msg, self.deaths[spec.episode_id])
+                )
+                lost = lost[1:]
+        self.queue.extendleft(reversed(lost))  # retried first, in their order
+        self.down.add(i)
+        self.pings[self.actors[i].ready.remote()] = i
+        for j in range(len(self.actors)):  # the others take the re-queued episodes now
+            self._feed(j)
