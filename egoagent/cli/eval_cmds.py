@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import time
 from pathlib import Path
 from typing import Annotated, Any
@@ -89,8 +90,19 @@ def register(app: typer.Typer) -> None:
             str | None,
             typer.Option("--floor-plans", help="restrict to these floor plans, e.g. 10,219,308,424"),
         ] = None,
+        backend: Annotated[
+            str | None,
+            typer.Option("--backend", help="pool (worker processes, the default) or ray (eval.backend)"),
+        ] = None,
+        address: Annotated[
+            str | None,
+            typer.Option(
+                "--address", help="ray: join this cluster ('auto' or HOST:PORT); none starts a local one"
+            ),
+        ] = None,
     ) -> None:
-        """Run a suite or task list in worker processes; write metrics, tables, a plot and every trace."""
+        """Run a suite or task list in worker processes or on a Ray cluster; write metrics, tables, a plot and
+        every trace."""
         from egoagent.evaluation.report import markdown_report, write_reports
         from egoagent.evaluation.runner import run_batch
 
@@ -99,7 +111,15 @@ def register(app: typer.Typer) -> None:
             overrides.append("eval.gt_goal=true")
         if workers:
             overrides.append(f"eval.workers={workers}")
+        if backend:
+            overrides.append(f"eval.backend={backend}")
+        if address:
+            overrides.append(f"eval.address={json.dumps(address)}")
         cfg = make_config(config, overrides)
+        if cfg.eval.backend == "ray":
+            from egoagent.evaluation.ray_backend import require_ray
+
+            require_ray()
         name, source, eps = _episodes(suite, tasks, floor_plans)
         if limit:
             eps = eps[:limit]
@@ -132,6 +152,10 @@ def register(app: typer.Typer) -> None:
             f"{res.ran} episode(s) run in {time.perf_counter() - t0:.0f} s, {res.skipped} already done; "
             f"results in {run_dir}/"
         )
+        if res.nodes:
+            typer.echo(f"{len(res.nodes)} node(s) ran them:")
+            for node, n in sorted(res.nodes.items(), key=lambda kv: (-kv[1], kv[0])):
+                typer.echo(f"    {node}: {n} episode(s)")
 
     @app.command("report")
     def report_cmd(
