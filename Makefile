@@ -9,7 +9,7 @@ export HF_HUB_OFFLINE := 1
 export TRANSFORMERS_OFFLINE := 1
 
 .PHONY: setup demo test test-fast lint data config-defaults \
-        bench-sim bench-planning bench-episodes bench-eval bench-language \
+        bench-sim bench-planning bench-episodes bench-eval bench-language bench-render \
         eval-smoke eval-seen eval-unseen eval-new-tasks ablations train-language clean
 
 setup: $(STAMP)
@@ -51,6 +51,10 @@ bench-eval: setup
 
 bench-language: setup
 	$(BIN)/python -m egoagent.bench.language
+
+# one core, as the issue's target is stated
+bench-render: setup
+	OMP_NUM_THREADS=1 $(BIN)/python -m egoagent.bench.render
 
 # ---- evaluation runs (resumable: an interrupted target carries on where it stopped) ---------------------------------------------------------
 eval-smoke: setup

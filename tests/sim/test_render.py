@@ -1,0 +1,137 @@
+"""The renderer: projection by the intrinsics, depth of planes, occlusion, and what a kitchen episode shows."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from egoagent.sim.api import Pose
+from egoagent.sim.camera import CAMERA, CAMERA_HEIGHT, backproject, project
+from egoagent.sim.camera_visibility import MIN_PIXELS, visible_in_frames
+from egoagent.sim.env import HouseholdEnv
+from egoagent.sim.render import FLOOR, FaceSet, Renderer, box_faces, static_scene
+from tests.sim.conftest import APPLE, CABINET, MUG, kitchen_task
+
+EYE = Pose(0.0, 0.0, 0, 0)  # at the origin, looking along +z, level
+
+
+def cube(cx: float, cy: float, cz: float, half: float, inst: int) -> FaceSet:
+    c = np.array([cx, cy, cz])
+    return box_faces(c - half, c + half, np.array([0.5, 0.5, 0.5]), inst)
+
+
+def test_intrinsics_are_alfreds_camera() -> None:
+    assert CAMERA.width == CAMERA.height == 300
+    assert CAMERA.focal == pytest.approx(150 / math.tan(math.radians(30)))
+
+
+def test_a_box_lands_where_the_intrinsics_say() -> None:
+    # a 0.2 m cube 0.5 m right of and 0.3 m above the optical axis, its front face 3 m ahead
+    x, y, z, half = 0.5, CAMERA_HEIGHT + 0.3, 3.1, 0.1
+    _, depth, inst = Renderer().rasterise(cube(x, y, z, half, 99), EYE)
+    f = CAMERA.focal
+    # the front face spans [x - half, x + half] at depth z - half: u = cx + f X / Z, v = cy - f (Y - h) / Z
+    zf = z - half
+    rows, cols = np.nonzero((inst == 99) & (np.abs(depth - zf) < 1e-3))  # the front face (the side shows too)
+    u0, u1 = 150 + f * (x - half) / zf, 150 + f * (x + half) / zf
+    v0, v1 = 150 - f * (0.3 + half) / zf, 150 - f * (0.3 - half) / zf
+    assert cols.min() == pytest.approx(u0, abs=1.0) and cols.max() + 1 == pytest.approx(u1, abs=1.0)
+    assert rows.min() == pytest.approx(v0, abs=1.0) and rows.max() + 1 == pytest.approx(v1, abs=1.0)
+    u, v, d = project(EYE, (x, y, zf))
+    assert inst[int(v), int(u)] == 99 and depth[int(v), int(u)] == pytest.approx(d, abs=1e-3)
+
+
+def test_depth_of_a_wall_at_a_known_distance() -> None:
+    wall = box_faces(np.array([-20.0, -1.0, 2.5]), np.array([20.0, 5.0, 2.6]), np.array([0.8, 0.8, 0.8]), 7)
+    _, depth, inst = Renderer().rasterise(wall, EYE)
+    assert (inst[100:300] == 7).all()  # above, the ceiling (2.6 m high) is nearer than the wall
+    assert np.allclose(depth[inst == 7], 2.5, atol=1e-4)
+    # turned to face it from the side (heading 90 looks along +x): a wall at x = 1.75
+    side = box_faces(np.array([1.75, -1.0, -20.0]), np.array([1.9, 5.0, 20.0]), np.array([0.8, 0.8, 0.8]), 7)
+    _, depth, inst = Renderer().rasterise(side, Pose(0.0, 0.0, 90, 0))
+    assert (inst[100:300] == 7).all() and np.allclose(depth[inst == 7], 1.75, atol=1e-4)
+
+
+def test_the_floor_along_the_optical_axis() -> None:
+    # looking 30 degrees down, the centre ray meets the floor 1.576 / sin(30) = 3.152 m ahead
+    _, depth, inst = Renderer().rasterise(FaceSet.empty(), Pose(0.0, 0.0, 0, 30))
+    assert inst[150, 150] == FLOOR
+    assert depth[149:151, 149:151].mean() == pytest.approx(
+        CAMERA_HEIGHT / math.sin(math.radians(30)), rel=5e-3
+    )
+    # and the floor's pixels back-project to height 0
+    pts = backproject(Pose(0.0, 0.0, 0, 30), depth, inst == FLOOR)
+    assert np.abs(pts[:, 1]).max() < 1e-3
+
+
+def test_a_near_box_occludes_a_far_one() -> None:
+    near = cube(0.0, CAMERA_HEIGHT, 2.0, 0.2, 10)
+    far = cube(0.1, CAMERA_HEIGHT, 4.0, 0.5, 11)
+    for faces in (FaceSet.concat([near, far]), FaceSet.concat([far, near])):  # drawing order does not matter
+        _, depth, inst = Renderer().rasterise(faces, EYE)
+        assert inst[150, 150] == 10 and depth[150, 150] == pytest.approx(1.8, abs=1e-3)
+        assert (inst == 11).sum() > 0  # the far one shows around the near one
+        assert depth[inst == 11].min() == pytest.approx(3.5, abs=1e-3)
+
+
+def test_a_box_behind_the_camera_or_straddling_it() -> None:
+    _, _, inst = Renderer().rasterise(cube(0.0, CAMERA_HEIGHT, -2.0, 0.3, 12), EYE)
+    assert not (inst == 12).any()
+    # a long box from behind the camera to 2 m ahead, to the right: clipped at the near plane, drawn ahead only
+    long = box_faces(np.array([0.3, 1.0, -2.0]), np.array([0.6, 2.0, 2.0]), np.array([0.5, 0.5, 0.5]), 13)
+    _, depth, inst = Renderer().rasterise(long, EYE)
+    assert (inst == 13).sum() > 1000 and depth[inst == 13].min() > 0
+
+
+@pytest.fixture(scope="module")
+def kitchen() -> HouseholdEnv:
+    env = HouseholdEnv()
+    env.reset(kitchen_task())
+    return env
+
+
+def test_kitchen_frames_types_and_determinism(kitchen: HouseholdEnv) -> None:
+    assert kitchen.world is not None
+    a = Renderer().render(kitchen.world)
+    b = Renderer().render(kitchen.world)
+    assert a.rgb.shape == (300, 300, 3) and a.rgb.dtype == np.uint8
+    assert a.depth.shape == (300, 300) and a.depth.dtype == np.float32
+    assert a.instance.shape == (300, 300) and a.instance.dtype == np.int32
+    assert (a.rgb == b.rgb).all() and (a.instance == b.instance).all()
+    assert np.isfinite(a.depth).all() and (a.depth > 0).all()
+    noisy = Renderer(noise=0.03, seed=1).render(kitchen.world)
+    again = Renderer(noise=0.03, seed=1).render(kitchen.world)
+    assert (noisy.rgb == again.rgb).all() and (noisy.rgb != a.rgb).any()
+    assert (noisy.instance == a.instance).all()
+
+
+def test_the_apple_on_the_counter_is_seen_and_a_closed_cabinet_hides_the_mug(kitchen: HouseholdEnv) -> None:
+    w = kitchen.world
+    assert w is not None
+    fr = Renderer().render(w)
+    seen = visible_in_frames(fr)
+    assert seen.get(APPLE, 0) >= MIN_PIXELS
+    cab = w.geo.by_id[CABINET].pose
+    r = Renderer()
+    closed = visible_in_frames(r.render(w, cab))
+    assert CABINET in closed and MUG not in closed
+    w.things[CABINET].is_open = True
+    w.version += 1
+    try:
+        opened = visible_in_frames(r.render(w, cab))
+    finally:
+        w.things[CABINET].is_open = False
+        w.version += 1
+    assert opened.get(MUG, 0) >= MIN_PIXELS
+
+
+def test_every_receptacle_has_a_box_and_the_plan_has_walls() -> None:
+    st = static_scene("FloorPlan1")
+    assert set(st.boxes) == {r.id for r in st.scene.receptacles}
+    for b in st.boxes.values():
+        assert (b.hi > b.lo).all()
+    assert len(st.wall_cells) > 20
+    reach = {(round(x * 4), round(z * 4)) for x, z in st.scene.reachable}
+    assert not (st.wall_cells | st.mass_cells) & reach
