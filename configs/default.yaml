@@ -2,6 +2,16 @@ sim:
   max_steps: 1000
   max_failures: 10
   visibility_distance: 1.5
+  faults:
+    enabled: false
+    rate: 0.05
+    modes:
+    - interaction_failed
+    - move_blocked
+    - object_moved
+    - contents_changed
+    - detection_missed
+    seed: 0
 planner:
   name: fast-downward
   timeout_s: 30.0

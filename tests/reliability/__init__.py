@@ -1,0 +1,1 @@
+"""Reliability tests: faults injected into the world, and runs that survive kills and long soaks."""
