@@ -77,6 +77,36 @@ def failure_breakdown(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
     }
 
 
+FAULT_LABELS: dict[str, str] = {
+    "interaction_failed": "Interaction failed (injected)",
+    "move_blocked": "MoveAhead blocked (injected)",
+    "object_moved": "Seen object moved",
+    "contents_changed": "Closed receptacle's contents changed",
+    "detection_missed": "Detection missed (objects)",
+}
+
+
+def fault_breakdown(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
+    """Injected faults by fault mode (``sim.faults``): how many, in how many episodes, and how many of those failed.
+
+    A record's ``faults`` maps each mode to the faults injected in its episode (missed detections count objects)."""
+    rows = list(records)
+    modes: dict[str, dict[str, int]] = {}
+    for m in FAULT_LABELS:
+        hit = [r for r in rows if (r.get("faults") or {}).get(m)]
+        modes[m] = {
+            "injected": sum(int(r["faults"][m]) for r in hit),
+            "episodes": len(hit),
+            "failed": sum(1 for r in hit if not r["success"]),
+        }
+    faulted = [r for r in rows if any((r.get("faults") or {}).values())]
+    return {
+        "episodes_with_faults": len(faulted),
+        "failed_with_faults": sum(1 for r in faulted if not r["success"]),
+        "modes": modes,
+    }
+
+
 def aggregate(records: Sequence[Mapping[str, Any]], type_order: Iterable[str] = ()) -> dict[str, Any]:
     """The content of ``metrics.json``: overall metrics, ``per_type`` metrics and ``failures``."""
     overall = summarize(records)
@@ -87,10 +117,13 @@ def aggregate(records: Sequence[Mapping[str, Any]], type_order: Iterable[str] = 
         for t in types
         if any(r["task_type"] == t for r in records)
     }
-    return {
+    doc = {
         **overall,
         "errors": sum(1 for r in records if r.get("failure_mode") == "error"),
         "units": "percent",
         "per_type": per_type,
         "failures": failure_breakdown(records),
     }
+    if any("faults" in r for r in records):  # a run with sim.faults on
+        doc["faults"] = fault_breakdown(records)
+    return doc

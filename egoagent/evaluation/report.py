@@ -1,7 +1,8 @@
 """Reports of a run: ``metrics.json``, CSV and Markdown tables laid out like the paper's, and a per-type PNG.
 
-Tables: overall (SR, GC, PLWSR, PLWGC), per task type, the failure-mode breakdown (percent of failed episodes), and
-for a directory of runs (the ablations) one row per run.
+Tables: overall (SR, GC, PLWSR, PLWGC), per task type, the failure-mode breakdown (percent of failed episodes), the
+injected faults by fault mode (runs with ``sim.faults`` on), and for a directory of runs (the ablations) one row per
+run.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from egoagent.errors import UserError
-from egoagent.evaluation.metrics import FAILURE_MODES, aggregate
+from egoagent.evaluation.metrics import FAILURE_MODES, FAULT_LABELS, aggregate
 from egoagent.evaluation.store import RunDir, write_json_atomic
 from egoagent.goals import TASK_TYPES
 
@@ -76,7 +77,14 @@ def tables(metrics: dict[str, Any], name: str) -> dict[str, tuple[list[str], lis
             if k != "error" or fails["counts"][k]
         ],
     )
-    return {"overall": overall, "per_type": per_type, "failures": failures}
+    out = {"overall": overall, "per_type": per_type, "failures": failures}
+    if "faults" in metrics:
+        modes = metrics["faults"]["modes"]
+        out["faults"] = (
+            ["Fault mode", "Injected", "Episodes hit", "Of which failed"],
+            [[FAULT_LABELS[m], v["injected"], v["episodes"], v["failed"]] for m, v in modes.items()],
+        )
+    return out
 
 
 def markdown_report(metrics: dict[str, Any], name: str) -> str:
@@ -93,6 +101,12 @@ def markdown_report(metrics: dict[str, Any], name: str) -> str:
         f"### Failure modes ({metrics['failures']['failed']} failed episodes)",
         _markdown(*t["failures"]),
     ]
+    if "faults" in t:
+        f = metrics["faults"]
+        parts += [
+            f"### Injected faults ({f['episodes_with_faults']} episodes hit, {f['failed_with_faults']} of them failed)",
+            _markdown(*t["faults"]),
+        ]
     return "\n\n".join(parts) + "\n"
 
 
