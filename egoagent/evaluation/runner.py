@@ -207,6 +207,7 @@ def make_record(
         "expert_path_length": res.get("expert_path_length"),
         "failures": int(res.get("failures") or 0),
         "failure_mode": mode,
+        **({"faults": dict(res["faults"])} if res.get("faults") is not None else {}),  # sim.faults: by mode
         "times": res.get("times") or {},
         "wall_s": round(wall, 3),
         "goal": language,

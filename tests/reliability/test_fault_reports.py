@@ -93,3 +93,15 @@ def test_the_trace_section_of_a_real_episode_follows_the_schema() -> None:
     assert [e.message for e in validator.iter_errors(trace)] == []
     trace["faults"]["events"][0]["mode"] = "gremlins"
     assert any("gremlins" in e.message for e in validator.iter_errors(trace))
+
+
+def test_the_episode_record_carries_the_traces_fault_counts() -> None:
+    from egoagent.evaluation.runner import make_record
+    from tests.evaluation.eval_fakes import episodes
+
+    spec = episodes(1)[0]
+    trace = {
+        "result": {"success": True, "goal_conditions": {"met": 1, "total": 1}, "faults": {"move_blocked": 2}}
+    }
+    assert make_record(spec, trace, {}, None, 0.1)["faults"] == {"move_blocked": 2}
+    assert "faults" not in make_record(spec, {"result": {"success": True}}, {}, None, 0.1)
