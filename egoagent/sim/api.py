@@ -1,7 +1,7 @@
 """The simulator's seam: poses, actions, observations, tasks, and the Environment protocol every simulator implements.
 
-The interface is ALFRED's (AI2-THOR's) action API with egocentric, ground-truth perception. A renderer and learned
-perception can later fill ``ObjectView.bbox``/masks from pixels without changing these types.
+The interface is ALFRED's (AI2-THOR's) action API with egocentric, ground-truth perception; when the simulator
+renders, each observation also carries its frames (RGB, depth, instances), which ``egoagent.perception`` reads.
 """
 
 from __future__ import annotations
@@ -104,6 +104,8 @@ class Observation:
     step: int = 0  # primitive steps taken so far
     failures: int = 0  # failed actions so far
     done: bool = False  # the simulator's limits are reached (1000 steps or 10 failures)
+    # The rendered view (egoagent.sim.render.Frames: RGB, depth, instances) when the simulator renders, else None.
+    frames: Any = field(default=None, compare=False, repr=False)
 
     def visible(self, object_id: str) -> ObjectView | None:
         return next((o for o in self.objects if o.object_id == object_id), None)

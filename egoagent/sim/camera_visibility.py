@@ -3,7 +3,7 @@ rendering-free rule of ``World.visible`` agrees with them.
 
 ALFRED's rule: a thing is visible when it covers at least ``MIN_PIXELS`` of the instance frame, and interactable when
 it is also within the visibility distance (horizontal, agent to the thing's recorded position, as the rule uses).
-The held object is not drawn; it counts as visible and interactable, as in the rule.
+The held object is drawn in front of the camera; it counts as interactable at 0.3 m, as in the rule.
 """
 
 from __future__ import annotations
@@ -30,6 +30,8 @@ def interactable_in_frames(frames: Frames, world: World, min_pixels: int = MIN_P
     """Visible things within the world's visibility distance, with that distance; the held object at 0.3 m."""
     out = {}
     for tid in visible_in_frames(frames, min_pixels):
+        if tid == world.held:
+            continue
         d = world.distance(tid)
         if d <= world.geo.visibility:
             out[tid] = d

@@ -1,7 +1,9 @@
 """HouseholdEnv: the built-in simulator behind the Environment protocol (ALFRED's actions, rules and limits).
 
 Perception is ground truth and egocentric: each visible thing with its id, type, distance, state and box in the
-300x300 view, plus the free floor in view (``navigable``). Goal progress is ALFRED's: the best number of goal
+300x300 view, plus the free floor in view (``navigable``); with ``render=True`` every observation also carries the
+rendered frames (``egoagent.sim.render``). An interaction named by a mask is resolved on the instance frame as ALFRED's
+``va_interact`` does (see ``object_at_mask``). Goal progress is ALFRED's: the best number of goal
 conditions met over all bindings of the goal's variables (``near`` = visible and within reach now).
 """
 
@@ -24,6 +26,7 @@ from egoagent.sim.api import (
 )
 from egoagent.sim.config import SimConfig
 from egoagent.sim.geometry import box, geometry, half_extent
+from egoagent.sim.render import FIRST_THING, Frames, Renderer
 from egoagent.sim.scenes import load_scene
 from egoagent.sim.world import HAND, World
 
@@ -33,8 +36,12 @@ HELD_BOX = (VIEW_SIZE * 2 // 5, VIEW_SIZE * 2 // 3, VIEW_SIZE * 3 // 5, VIEW_SIZ
 class HouseholdEnv:
     """One episode at a time on an ALFRED floor plan: ``reset(task)``, then ``step(action)`` until ``done``."""
 
-    def __init__(self, config: SimConfig | None = None) -> None:
+    def __init__(self, config: SimConfig | None = None, *, render: bool = False, noise: float = 0.0) -> None:
         self.config = config or SimConfig.model_validate({})
+        self.render = render  # attach frames to every observation
+        self.noise = noise  # RGB sensor noise (standard deviation, fraction of 255), seeded per episode
+        self._renderer: Renderer | None = None
+        self._frames: tuple[tuple[object, ...], Frames] | None = None
         self.world: World | None = None
         self.task: TaskSpec | None = None
         self.goal: Goal | None = None
@@ -53,6 +60,7 @@ class HouseholdEnv:
         self.goal = Goal.from_pddl(task.goal) if task.goal else None
         self.steps = self.failures = 0
         self._goal_cache = None
+        self._renderer, self._frames = None, None
         return self._observe(None, True, "")
 
     def step(self, action: Action) -> tuple[Observation, float, StepInfo]:
@@ -64,12 +72,13 @@ class HouseholdEnv:
             return obs, 0.0, self._info(False, "the episode is over")
         target = action.object_id
         err = ""
-        if action.name in INTERACT_ACTIONS and target is None and action.mask is not None:
+        by_mask = action.name in INTERACT_ACTIONS and target is None and action.mask is not None
+        if by_mask:
             target = self.object_at_mask(action.mask)
             if target is None:
-                err = f"{action.name} failed: no visible object under the interaction mask"
+                err = f"{action.name} failed: Bad interact mask"
         if not err:
-            err = w.apply(action.name, target)
+            err = w.apply(action.name, target, seen=by_mask)
         self.steps += 1
         if err:
             self.failures += 1
@@ -128,24 +137,47 @@ class HouseholdEnv:
         }[predicate]
         return bool(getattr(t, attr))
 
-    def object_at_mask(self, mask: object) -> str | None:
-        """The visible thing whose box the mask overlaps most (intersection over union)."""
+    def frames(self) -> Frames:
+        """The rendered view of the current state (cached until the world or the pose changes)."""
+        w = self._require()
+        key = (w.version, w.pose, w.held)
+        if self._frames is None or self._frames[0] != key:
+            if self._renderer is None:
+                self._renderer = Renderer(noise=self.noise, seed=self.task.seed if self.task else 0)
+            self._frames = (key, self._renderer.render(w))
+        return self._frames[1]
+
+    def mask_candidates(self, mask: object) -> list[tuple[str, float]]:
+        """ALFRED's ``va_interact`` ranking: the things under the mask in the instance frame with their IoU, best
+        first; the held object and what is not interactable (structure, farther than the visibility distance)
+        dropped. There is no minimum overlap."""
         import numpy as np
 
+        w = self._require()
         m = np.asarray(mask, dtype=bool)
         if m.shape != (VIEW_SIZE, VIEW_SIZE):
             raise UserError(f"an interaction mask must be {VIEW_SIZE}x{VIEW_SIZE}, got {m.shape}")
-        total = int(m.sum())
-        best, best_iou = None, 0.0
-        for v in self._views():
-            x0, y0, x1, y1 = v.bbox
-            inter = int(m[y0:y1, x0:x1].sum())
-            if inter == 0:
+        fr = self.frames()
+        inst = fr.instance
+        under = np.bincount(inst[m], minlength=1)
+        total = np.bincount(inst.ravel(), minlength=len(under))
+        area = int(m.sum())
+        out = []
+        for i in np.nonzero(under)[0]:
+            name = fr.names.get(int(i))
+            if int(i) < FIRST_THING or name is None or name == w.held:
                 continue
-            iou = inter / (total + (x1 - x0) * (y1 - y0) - inter)
-            if iou > best_iou:
-                best, best_iou = v.object_id, iou
-        return best
+            if w.distance(name) > w.geo.visibility:
+                continue
+            inter = int(under[i])
+            out.append((name, inter / (area + int(total[i]) - inter)))
+        out.sort(key=lambda p: (-p[1], p[0]))
+        return out
+
+    def object_at_mask(self, mask: object) -> str | None:
+        """The thing an interaction mask names (the top of ``mask_candidates``), None when nothing is left."""
+        ranked = self.mask_candidates(mask)
+        return ranked[0][0] if ranked else None
 
     # -- internals -----------------------------------------------------------------------------------------------
     def _require(self) -> World:
@@ -202,4 +234,5 @@ class HouseholdEnv:
             step=self.steps,
             failures=self.failures,
             done=self.done_reason() is not None,
+            frames=self.frames() if self.render else None,
         )

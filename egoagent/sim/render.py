@@ -8,7 +8,7 @@ cells next to the reachable floor stay floor, as the agent's clearance. Receptac
 positions, their front facing the nearest reachable floor. Objects are boxes sized by ``OBJECT_BOXES``, on top of
 their receptacle, or inside it for openable ones, at a stable per-object spot; a closed openable box hides what it
 holds, an open one loses its front face (a drawer slides out and loses its top) and shows a door. Fixtures (faucets,
-lamps) stand at their host. The held object is not drawn.
+lamps) stand at their host. The held object is drawn in front of the camera, low in the view.
 
 Rasterisation. Every face is a convex quad. Per frame, faces are moved to camera coordinates at once, culled
 (back faces, outside the frustum), clipped at the near plane, and filled with ``cv2.fillConvexPoly`` in their screen
@@ -556,6 +556,18 @@ def build_model(world: World, ids: dict[str, int]) -> SceneModel:
     return SceneModel(FaceSet.concat(parts), boxes, ids)
 
 
+HELD_AT = np.array([0.0, 0.25, 0.5])  # camera frame: a little below the optical axis, half a metre ahead
+HELD_MAX = 0.22  # metres: a long object in the hand is drawn shortened
+
+
+def held_faces(world: World, pose: Pose, inst: int) -> FaceSet:
+    """The held object, in front of the camera at ``HELD_AT`` (it moves with the agent's view)."""
+    t = world.things[world.held or ""]
+    c = CAMERA_HEIGHT * np.array([0.0, 1.0, 0.0]) + np.array([pose.x, 0.0, pose.z]) + HELD_AT @ rotation(pose)
+    half = np.minimum(np.array(object_box(t.cls)), HELD_MAX) / 2
+    return box_faces(c - half, c + half, instance_colour(t.cls, world.scene.name, t.id), inst)
+
+
 def _door(lo: np.ndarray, hi: np.ndarray, axis: int, sign: int, col: np.ndarray, inst: int) -> FaceSet:
     other = 2 if axis == 0 else 0
     f = (hi if sign > 0 else lo)[axis]
@@ -671,7 +683,10 @@ class Renderer:
         pose = pose or world.pose
         names = {**STRUCTURE, **{i: t for t, i in model.ids.items()}}
         classes = {**STRUCTURE, **{i: world.things[t].cls for t, i in model.ids.items()}}
-        rgb, depth, inst = self.rasterise(model.faces, pose, world.scene.name)
+        faces = model.faces
+        if world.held is not None:
+            faces = FaceSet.concat([faces, held_faces(world, pose, model.ids[world.held])])
+        rgb, depth, inst = self.rasterise(faces, pose, world.scene.name)
         if self.noise > 0:
             rng = np.random.default_rng((self.seed, self._frame))
             noisy = rgb.astype(np.int16) + rng.normal(0.0, self.noise * 255.0, rgb.shape).astype(np.int16)

@@ -183,8 +183,9 @@ class World:
         return self._vis
 
     # -- actions --------------------------------------------------------------------------------------------------
-    def apply(self, name: str, target: str | None) -> str:
-        """Perform one action; returns "" on success or the AI2-THOR-style error message (and changes nothing)."""
+    def apply(self, name: str, target: str | None, seen: bool = False) -> str:
+        """Perform one action; returns "" on success or the AI2-THOR-style error message (and changes nothing).
+        ``seen``: the target was resolved from the rendered frame (in view, within reach), not by the rule."""
         if name == "MoveAhead":
             fx, fz = HEADINGS[self.pose.rotation]
             cx, cz = cell(self.pose.x, self.pose.z)
@@ -209,7 +210,7 @@ class World:
             return f"{name} needs a target object"
         if target not in self.things:
             return f"Object ID appears to be invalid: {target}"
-        if target not in self.visible_cache() or target == self.held:
+        if (not seen and target not in self.visible_cache()) or target == self.held:
             if target == self.held and name != "PickupObject":
                 return f"{target} is held by the agent"
             if target == self.held:

@@ -179,8 +179,8 @@ def test_bad_targets_fail_without_crashing(env: HouseholdEnv) -> None:
 
 def test_mask_targets_the_most_overlapped_object(env: HouseholdEnv) -> None:
     obs = env.reset(kitchen_task())
-    apple = obs.visible(APPLE)
-    obs, _, info = env.step(Action("PickupObject", mask=apple.mask()))
+    fr = env.frames()  # the rendered instance frame: the mask rule reads it
+    obs, _, info = env.step(Action("PickupObject", mask=fr.instance == fr.ids_of(APPLE)))
     assert info.success and obs.held_object == APPLE
     obs, _, info = env.step(Action("PutObject", mask=np.zeros((VIEW_SIZE, VIEW_SIZE), dtype=bool)))
     assert not info.success and "mask" in info.error
