@@ -1,4 +1,4 @@
-"""`egoagent scenes list|show` and `egoagent tasks sample`: browse the floor plans and generate tasks."""
+"""`egoagent scenes list|show|render` and `egoagent tasks sample`: browse, see and generate on the floor plans."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from egoagent.errors import UserError
+from egoagent.sim.api import Pose
 from egoagent.sim.scenes import Scene, list_scenes, load_scene
 
 MAP_CELL = 0.25
@@ -64,6 +65,80 @@ def save_png(scene: Scene, path: Path) -> None:
     plt.close(fig)
 
 
+def parse_pose(text: str, scene: Scene) -> Pose:
+    """``X,Z,ROT,HOR`` as a pose on the floor plan's reachable grid, or a UserError naming what is wrong."""
+    from egoagent.sim.geometry import HEADINGS, HORIZON_MAX, HORIZON_MIN, HORIZON_STEP, cell, geometry
+
+    parts = [p.strip() for p in text.split(",")]
+    try:
+        x, z, rot, hor = float(parts[0]), float(parts[1]), int(parts[2]), int(parts[3])
+        if len(parts) != 4:
+            raise ValueError
+    except (ValueError, IndexError):
+        raise UserError(
+            f"--pose {text!r} is not X,Z,ROT,HOR", "write e.g. --pose 0.75,-1.75,180,30"
+        ) from None
+    if rot % 360 not in HEADINGS:
+        raise UserError(f"--pose heading {rot} is not one of 0, 90, 180, 270", "turns are 90 degrees")
+    if not (HORIZON_MIN <= hor <= HORIZON_MAX and hor % HORIZON_STEP == 0):
+        raise UserError(
+            f"--pose horizon {hor} is not a camera horizon",
+            f"use a multiple of {HORIZON_STEP} in [{HORIZON_MIN}, {HORIZON_MAX}]",
+        )
+    c = cell(x, z)
+    if c not in geometry(scene.name).cells or abs(c[0] * 0.25 - x) > 1e-6 or abs(c[1] * 0.25 - z) > 1e-6:
+        raise UserError(
+            f"--pose {x},{z} is not a reachable position of {scene.name}",
+            f"see `egoagent scenes show {scene.name}` for its 0.25 m grid",
+        )
+    return Pose(c[0] * 0.25, c[1] * 0.25, rot % 360, hor)
+
+
+def write_render(name: str, pose_text: str, out: Path, task_file: Path | None, seed: int) -> None:
+    import cv2
+
+    from egoagent.sim.api import TaskSpec
+    from egoagent.sim.geometry import geometry
+    from egoagent.sim.render import Renderer, side_by_side
+    from egoagent.sim.world import World
+
+    scene = load_scene(name)
+    pose = parse_pose(pose_text, scene)
+    if out.parent and not out.parent.exists():
+        raise UserError(
+            f"directory {out.parent} does not exist", "give --out a path in an existing directory"
+        )
+    if out.suffix.lower() != ".png":
+        raise UserError(f"--out {out} is not a .png file", "give --out a path ending in .png")
+    if task_file is not None:
+        if not task_file.exists():
+            raise UserError(f"task file {task_file} does not exist")
+        try:
+            task = TaskSpec.model_validate_json(task_file.read_text())
+        except ValueError:
+            raise UserError(
+                f"task file {task_file} is not a valid task", "write one with `egoagent tasks sample`"
+            ) from None
+        if task.floor_plan != scene.name:
+            raise UserError(f"task file {task_file} is on {task.floor_plan}, not {scene.name}")
+        world_doc = task.world
+    else:
+        from egoagent.sim import vocab
+        from egoagent.sim.tasks import TASK_TYPES, sample_task
+
+        kinds = [t for t in TASK_TYPES if scene.room in vocab.ALL_GOALS_VALID.get(t, ())]
+        world_doc = sample_task(scene.name, kinds[0], seed).world if kinds else {}
+    world = World(geometry(scene.name), world_doc, pose)
+    frames = Renderer().render(world)
+    img = side_by_side(frames)
+    if not cv2.imwrite(str(out), cv2.cvtColor(img, cv2.COLOR_RGB2BGR)):
+        raise UserError(f"could not write {out}")
+    things = sum(1 for i, c in frames.pixel_counts().items() if i >= 16 and c >= 10)
+    typer.echo(
+        f"wrote {out} ({img.shape[1]}x{img.shape[0]}: RGB | depth | instances; {things} things in view)"
+    )
+
+
 def register(app: typer.Typer) -> None:
     scenes = typer.Typer(help="The 120 ALFRED floor plans.", no_args_is_help=True)
     tasks = typer.Typer(help="Generate tasks on the floor plans.", no_args_is_help=True)
@@ -94,6 +169,22 @@ def register(app: typer.Typer) -> None:
                 )
             save_png(scene, png)
             typer.echo(f"wrote {png}")
+
+    @scenes.command("render")
+    def scenes_render(
+        name: str,
+        pose: Annotated[
+            str, typer.Option("--pose", help="X,Z,ROT,HOR: a reachable position, heading, horizon")
+        ],
+        out: Annotated[Path, typer.Option("--out", help="PNG file: RGB | depth | instances side by side")],
+        task: Annotated[
+            Path | None,
+            typer.Option("--task", help="a task JSON whose world to draw (default: a sampled one)"),
+        ] = None,
+        seed: Annotated[int, typer.Option("--seed", help="seed of the sampled placement")] = 0,
+    ) -> None:
+        """Render the egocentric view from a pose: RGB, depth and instance frames side by side."""
+        write_render(name, pose, out, task, seed)
 
     @tasks.command("sample")
     def tasks_sample(
