@@ -91,17 +91,18 @@ class PddlText(AbstractProblem):
         instances = []
         for step in steps:
             schema = self.domain.action(step[0])
-            name = schema.name if schema is not None else step[0]
+            if schema is not None and len(schema.parameters) != len(step) - 1:
+                schema = None  # the wrong number of arguments: the validator says so
+            obj_types = [self.objects.get(o, _const_type(self.domain, o)) for o in step[1:]]
+            # an action the domain lacks (a plan the validator will refuse) is typed by its arguments
+            name = schema.name if schema is not None else f"{step[0]}/{'/'.join(obj_types)}"
             if name not in actions:
                 if schema is not None:
                     params = {p.lstrip("?").replace("-", "_"): utype(t) for p, t in schema.parameters}
-                else:  # not the domain's (a plan the validator will refuse): its arguments as objects
-                    params = {f"p{i}": utype("object") for i in range(len(step) - 1)}
-                actions[name] = up.model.InstantaneousAction(name, _env=env, **params)
-            objs = [
-                up.model.Object(o, utype(self.objects.get(o, _const_type(self.domain, o))), env)
-                for o in step[1:]
-            ]
+                else:
+                    params = {f"p{i}": utype(t) for i, t in enumerate(obj_types)}
+                actions[name] = up.model.InstantaneousAction(step[0], _env=env, **params)
+            objs = [up.model.Object(o, utype(t), env) for o, t in zip(step[1:], obj_types, strict=True)]
             instances.append(ActionInstance(actions[name], objs))
         return SequentialPlan(instances, env)
 

@@ -111,6 +111,15 @@ class Search:
         while not self.drain():
             pass
 
+    def exited(self) -> bool:
+        """Whether it has exited (killed while it waited for its task, say); reaped if so."""
+        if self._status is None:
+            pid, status = os.waitpid(self.pid, os.WNOHANG)
+            if pid == 0:
+                return False
+            self._status = os.waitstatus_to_exitcode(status)
+        return True
+
     def reap(self) -> int:
         if self._status is None:
             _, status = os.waitpid(self.pid, 0)
@@ -151,8 +160,8 @@ def start_ahead(call: object) -> None:
 
 
 def take(binary: str, search: str) -> Search:
-    """The search started ahead if its options match (else it is stopped), or a new one started now."""
-    if AHEAD and (AHEAD[0].binary, AHEAD[0].search) == (binary, search):
+    """The search started ahead if its options match and it is alive (else it is stopped), or a new one."""
+    if AHEAD and (AHEAD[0].binary, AHEAD[0].search) == (binary, search) and not AHEAD[0].exited():
         return AHEAD.pop()
     stop_ahead()
     return new_search(binary, search)
