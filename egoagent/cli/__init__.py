@@ -63,8 +63,11 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         typer.echo("interrupted", err=True)
         return 130
-    except _ClickException as e:  # usage errors (unknown option, missing argument)
-        e.show()
+    except _ClickException as e:  # usage errors (unknown option, missing argument): one line, as any bad input
+        ctx = getattr(e, "ctx", None)
+        hint = f" (see `{ctx.command_path} --help`)" if ctx is not None else ""
+        message = " ".join(e.format_message().split())
+        typer.echo(f"error: {message}{hint}", err=True)
         return 2
     return rv if isinstance(rv, int) else 0
 

@@ -1,11 +1,12 @@
-"""Options shared by every command (--config, --set) and how they become a Config."""
+"""What every command shares: the --config and --set options, how they become a Config, and the console."""
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
+from rich.console import Console, ConsoleDimensions
 
 from egoagent.config import Config, load_config
 
@@ -19,3 +20,38 @@ SetOpt = Annotated[
 
 def make_config(config: Path | None, overrides: list[str] | None) -> Config:
     return load_config(config, overrides or [])
+
+
+# How wide a console that is not a terminal lays out what has a width (tables); printed lines are never wrapped.
+PIPE_WIDTH = 240
+
+
+class WholeLineConsole(Console):
+    """A rich console whose lines stay whole when its output is not a terminal (a file, a pipe, a CI log).
+
+    rich wraps at 80 columns when it finds no terminal; here a line printed to a file is never wrapped (rich's
+    soft wrap), and tables are laid out ``PIPE_WIDTH`` wide, unless ``COLUMNS`` says otherwise. Whether the output
+    is a terminal is asked at each print, so a console made at import time follows a redirected ``sys.stdout``.
+    """
+
+    def _piped(self) -> bool:
+        return not self.is_terminal and self._width is None and "COLUMNS" not in self._environ
+
+    def print(self, *objects: Any, **kwargs: Any) -> None:
+        if self._piped():
+            kwargs.setdefault("soft_wrap", True)
+        super().print(*objects, **kwargs)
+
+    @property
+    def size(self) -> ConsoleDimensions:
+        size = super().size
+        return ConsoleDimensions(PIPE_WIDTH, size.height) if self._piped() else size
+
+    @size.setter
+    def size(self, new_size: tuple[int, int]) -> None:
+        self._width, self._height = new_size
+
+
+def make_console(stderr: bool = False) -> Console:
+    """The console every command prints its rich output with."""
+    return WholeLineConsole(highlight=False, stderr=stderr)

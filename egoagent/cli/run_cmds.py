@@ -8,13 +8,13 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-from rich.console import Console
 from rich.table import Table
+from rich.text import Text
 
-from egoagent.cli.common import ConfigOpt, SetOpt, make_config
+from egoagent.cli.common import ConfigOpt, SetOpt, make_config, make_console
 from egoagent.errors import UserError
 
-console = Console(highlight=False)
+console = make_console()
 
 
 def resolve_task(text: str, scene: str | None, seed: int, config: Any) -> tuple[Any, str | None]:
@@ -161,7 +161,11 @@ def register(app: typer.Typer) -> None:
         doc = run_episode(spec, cfg, goal_text=goal_text, listener=_progress(verbose))
         r = doc["result"]
         out = trace or Path("results") / "runs" / f"{spec.task_id}.json"
-        write_trace(doc, out)
+        try:
+            write_trace(doc, out)
+            unwritten = None
+        except UserError as e:  # the result is still printed; the error (exit 2) comes after it
+            unwritten = e
         gc = r["goal_conditions"]
         verdict = (
             "[green]SUCCESS[/]" if r["success"] else f"[red]FAILED[/] ({r['failure_mode']}: {r['reason']})"
@@ -171,48 +175,61 @@ def register(app: typer.Typer) -> None:
             f"{verdict}  goal conditions {gc['met']}/{gc['total']}  path {r['path_length']} steps "
             f"(expert {r['expert_path_length']})  failures {r['failures']}  iterations {len(doc['iterations'])}\n"
             f"time {t['total']:.2f} s (simulator {t['simulator']:.2f}, planning {t['planning']:.2f}, "
-            f"agent {t['agent']:.2f})\ntrace: {out}"
+            f"agent {t['agent']:.2f})\ntrace: {out if unwritten is None else 'not written'}"
         )
+        if unwritten is not None:
+            raise unwritten
         raise typer.Exit(0 if r["success"] else 1)
 
     @trace_app.command("show")
     def show(path: Annotated[Path, typer.Argument(help="trace JSON file")], steps: bool = False) -> None:
-        """Print a trace readably: task, each iteration with its plan, and the result."""
-        from egoagent.agent.trace import read_trace
+        """Print a trace readably: task, each iteration with its plan, and the result (exit 2 if it is no trace)."""
+        from egoagent.agent.trace import read_valid_trace
 
-        doc = read_trace(path)
-        task, r = doc.get("task", {}), doc.get("result", {})
-        console.print(f"[bold]{task.get('task_id')}[/] {task.get('task_type')} on {task.get('floor_plan')}")
-        console.print(f"goal: {doc.get('goal', task.get('goal'))}")
+        doc = read_valid_trace(path)  # what follows may rely on the schema's types
+        task, r = doc["task"], doc["result"]
+        console.print(
+            Text.assemble(
+                (str(task.get("task_id")), "bold"), f" {task.get('task_type')} on {task.get('floor_plan')}"
+            )
+        )
+        console.print(Text(f"goal: {doc.get('goal', task.get('goal'))}"))
         tab = Table("iter", "mode", "status", "plan", "planner s", "at step")
-        for it in doc.get("iterations", []):
-            call = it.get("call", {})
-            plan = "; ".join(it.get("plan", [])) or call.get("reason", "")
-            tab.add_row(
-                str(it.get("index")),
-                it.get("mode", ""),
-                call.get("status", ""),
+        for it in doc["iterations"]:
+            call = it["call"]
+            plan = "; ".join(it["plan"]) or call.get("reason", "")
+            cells = (
+                str(it["index"]),
+                it["mode"],
+                call["status"],
                 plan[:100],
-                f"{call.get('times', {}).get('total', 0):.2f}",
+                f"{call['times'].get('total', 0):.2f}",
                 str(it.get("steps_before", "")),
             )
+            tab.add_row(*(Text(c) for c in cells))
         console.print(tab)
         if steps:
-            for s in doc.get("steps", []):
-                mark = "ok " if s.get("success") else "ERR"
-                console.print(
-                    f"{mark} {s.get('index', '')!s:>4} {s.get('action')} {s.get('target') or ''} {s.get('error') or ''}"
-                )
-        console.print(json.dumps(r, indent=1))
+            for s in doc["steps"]:
+                mark = "ok " if s["success"] else "ERR"
+                line = f"{mark} {s.get('index', '')!s:>4} {s['action']} {s.get('target') or ''} {s.get('error') or ''}"
+                console.print(Text(line))
+        console.print(Text(json.dumps(r, indent=1)))
 
     @trace_app.command("validate")
     def validate(path: Annotated[Path, typer.Argument(help="trace JSON file")]) -> None:
-        """Check a trace against the published JSON Schema (egoagent/schemas/trace.schema.json)."""
+        """Check a trace against the published JSON Schema (egoagent/schemas/trace.schema.json); exit 2 if invalid.
+
+        An invalid trace gets one error line on stderr (its first problem); every problem is listed on stdout.
+        """
         from egoagent.agent.trace import read_trace, validation_errors
 
-        errors = validation_errors(read_trace(path))
+        doc = read_trace(path)
+        errors = validation_errors(doc)
         if errors:
             for e in errors[:20]:
-                typer.echo(f"invalid: {e}", err=True)
-            raise typer.Exit(1)
-        typer.echo(f"{path}: valid (schema version {read_trace(path).get('schema_version')})")
+                typer.echo(f"invalid: {e}")
+            if len(errors) > 20:
+                typer.echo(f"invalid: ... and {len(errors) - 20} more")
+            more = f" (and {len(errors) - 1} more, listed above)" if len(errors) > 1 else ""
+            raise UserError(f"trace {path} is not a valid trace: {errors[0]}{more}")
+        typer.echo(f"{path}: valid (schema version {doc.get('schema_version')})")
