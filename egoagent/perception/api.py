@@ -1,0 +1,79 @@
+"""The Perception seam: detections (class, mask, score, 3D position) and the free floor seen, from one observation.
+
+Every mode implements ``Perception.perceive``. ``oracle`` reads the simulator's ground-truth object lists (and so
+carries its ids); ``gt-frames`` reads the rendered instance and depth frames through the detection code a learned
+model will feed (``learned`` comes next, on this same seam) and carries no simulator ids, parents or hidden states.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from egoagent.errors import UserError
+from egoagent.sim.api import Observation, Pose
+
+MODES: tuple[str, ...] = ("oracle", "gt-frames")
+
+
+@dataclass
+class Detection:
+    """One thing seen in one frame.
+
+    ``position`` is the median of its pixels back-projected from depth (world metres), ``lo``/``hi`` the box of those
+    points (5th to 95th percentile), ``distance`` horizontal from the agent. ``object_id`` is set only by the oracle.
+    """
+
+    cls: str
+    mask: np.ndarray  # (H, W) bool
+    score: float
+    position: tuple[float, float, float] | None
+    lo: tuple[float, float, float] | None = None
+    hi: tuple[float, float, float] | None = None
+    distance: float = 0.0
+    pixels: int = 0
+    object_id: str | None = None
+
+
+@dataclass
+class Percept:
+    """What perception makes of one observation: detections, the free floor cells seen (0.25 m grid indices), and
+    the depth it used (the tracker checks with it whether a remembered thing should be in view)."""
+
+    pose: Pose
+    detections: list[Detection]
+    free_cells: frozenset[tuple[int, int]] = frozenset()
+    depth: np.ndarray | None = field(default=None, repr=False)
+
+
+@runtime_checkable
+class Perception(Protocol):
+    """Frames (or ground truth) and pose in, detections out."""
+
+    mode: str
+
+    def perceive(self, obs: Observation) -> Percept: ...
+
+
+def check_mode(mode: str) -> str:
+    """The mode, or a one-line UserError naming the ones there are."""
+    if mode not in MODES:
+        raise UserError(
+            f"unknown perception mode {mode!r}",
+            f"use one of {', '.join(MODES)} (agent.perception or --perception)",
+        )
+    return mode
+
+
+def make_perception(mode: str) -> Perception:
+    """The implementation of a mode."""
+    check_mode(mode)
+    if mode == "oracle":
+        from egoagent.perception.oracle import OraclePerception
+
+        return OraclePerception()
+    from egoagent.perception.gt_frames import GtFramesPerception
+
+    return GtFramesPerception()

@@ -1,0 +1,99 @@
+"""Ground-truth-frames perception: detections from the rendered instance and depth frames (the paper's "all ground
+truth" condition), by the same code a learned model's class map and depth will go through.
+
+An instance segment becomes a detection when it covers at least ``MIN_PIXELS``; its class is the segment's class,
+its 3D place comes from depth and the camera model. Segment numbers are not passed on: the same object in the next
+frame is found again only by association (``egoagent.perception.tracking``). Free floor comes from depth alone:
+cells where back-projected points lie on the floor and no point of an obstacle stands in or next to them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from egoagent.errors import UserError
+from egoagent.perception.api import Detection, Percept
+from egoagent.sim.api import Observation, Pose
+from egoagent.sim.camera import backproject
+
+MIN_PIXELS = 10  # ALFRED's visibility threshold
+STRUCTURE_CLASSES = frozenset({"Floor", "Wall", "Ceiling", "Furniture"})
+GRID = 0.25
+FLOOR_EPS = 0.03  # metres: a point this close to y = 0 is floor
+OBSTACLE_TOP = 1.8  # metres: points between the floor and this height block a cell
+FREE_RANGE = 2.5  # metres of floor perceived (as the simulator's free-space rule)
+FREE_STRIDE = 3  # every third pixel in each direction is enough for 0.25 m cells
+MIN_FLOOR_POINTS = 3
+
+
+def detections_from_segments(
+    pose: Pose, instance: np.ndarray, depth: np.ndarray, classes: dict[int, str], score: float = 1.0
+) -> list[Detection]:
+    """One detection per segment of an instance map (any labelling: ground truth or a model's components)."""
+    counts = np.bincount(instance.ravel())
+    out = []
+    for i in np.nonzero(counts >= MIN_PIXELS)[0]:
+        cls = classes.get(int(i))
+        if cls is None or cls in STRUCTURE_CLASSES:
+            continue
+        mask = instance == i
+        pts = backproject(pose, depth, mask)
+        lo = np.percentile(pts, 5, axis=0)
+        hi = np.percentile(pts, 95, axis=0)
+        pos = np.median(pts, axis=0)
+        out.append(
+            Detection(
+                cls=cls,
+                mask=mask,
+                score=score,
+                position=(float(pos[0]), float(pos[1]), float(pos[2])),
+                lo=(float(lo[0]), float(lo[1]), float(lo[2])),
+                hi=(float(hi[0]), float(hi[1]), float(hi[2])),
+                distance=math.hypot(pos[0] - pose.x, pos[2] - pose.z),
+                pixels=int(counts[i]),
+            )
+        )
+    return out
+
+
+def free_cells(pose: Pose, depth: np.ndarray) -> frozenset[tuple[int, int]]:
+    """Grid cells (0.25 m indices) seen to be free floor, from depth alone."""
+    sub = np.zeros(depth.shape, dtype=bool)
+    sub[::FREE_STRIDE, ::FREE_STRIDE] = True
+    pts = backproject(pose, depth, sub)
+    near = np.hypot(pts[:, 0] - pose.x, pts[:, 2] - pose.z) <= FREE_RANGE
+    pts = pts[near]
+    cx = np.round(pts[:, 0] / GRID).astype(np.int64)
+    cz = np.round(pts[:, 2] / GRID).astype(np.int64)
+    floor = np.abs(pts[:, 1]) < FLOOR_EPS
+    blocked = (pts[:, 1] >= FLOOR_EPS) & (pts[:, 1] < OBSTACLE_TOP)
+    cells: dict[tuple[int, int], int] = {}
+    for a, b in zip(cx[floor].tolist(), cz[floor].tolist(), strict=True):
+        cells[(a, b)] = cells.get((a, b), 0) + 1
+    walls = set(zip(cx[blocked].tolist(), cz[blocked].tolist(), strict=True))
+    out = set()
+    for (a, b), n in cells.items():
+        if n < MIN_FLOOR_POINTS:
+            continue
+        if any((a + dx, b + dz) in walls for dx in (-1, 0, 1) for dz in (-1, 0, 1)):
+            continue
+        out.add((a, b))
+    return frozenset(out)
+
+
+class GtFramesPerception:
+    """Detections from the ground-truth instance and depth frames; no simulator ids."""
+
+    mode = "gt-frames"
+
+    def perceive(self, obs: Observation) -> Percept:
+        fr = obs.frames
+        if fr is None:
+            raise UserError(
+                "gt-frames perception needs rendered frames",
+                "run the simulator with rendering on (render=True)",
+            )
+        dets = detections_from_segments(obs.pose, fr.instance, fr.depth, fr.classes)
+        return Percept(obs.pose, dets, free_cells(obs.pose, fr.depth), fr.depth)

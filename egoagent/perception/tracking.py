@@ -1,0 +1,245 @@
+"""Association: detections of successive frames become tracked instances of the agent's own, by class and 3D place.
+
+A detection joins the track of its class that it overlaps in space (its centre near the track's, or inside the
+track's box, or the track's centre inside its box); otherwise it starts a new track (``Mug_1``, ``Mug_2``). Each
+track is matched at most once per frame, nearest first, so two mugs side by side stay two. A track whose place should
+be in view now (it projects into the frame, in range, and the depth there does not hide it) but that no detection
+matched has moved or been hidden: it loses its place until a detection of its class with no track to join is seen. Containment is inferred from geometry
+(an object's place on or in a receptacle track's box); an openable is believed open once something is seen inside it,
+or from what the agent did (``set_open``). The held object is the agent's own belief (``held``), not a detection's.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from egoagent.perception.api import Detection, Percept
+from egoagent.sim import vocab
+from egoagent.sim.api import Pose
+from egoagent.sim.camera import CAMERA, project
+
+NEAR_GATE = 0.12  # metres: centres this close are the same thing
+BOX_MARGIN = 0.03  # metres: a centre this far outside a box still counts as in it
+CHECK_RANGE = 1.5  # metres: a track farther than this is not expected to be detected
+OCCLUSION_MARGIN = 0.1  # metres: depth nearer than the track by more than this hides it
+HELD_RANGE = 0.8  # metres: a detection of the held class this close to the camera is the held object
+
+
+@dataclass
+class Track:
+    """One tracked instance: the agent's own name for a thing and what it believes about it."""
+
+    track_id: str
+    cls: str
+    position: tuple[float, float, float] | None  # None: its whereabouts are unknown
+    lo: tuple[float, float, float] | None
+    hi: tuple[float, float, float] | None
+    first_seen: int
+    last_seen: int
+    seen: int = 1
+    parent: str | None = None  # the receptacle track it is on or in, inferred from geometry
+    is_open: bool | None = None  # openables: None until seen open or acted on
+    best_pose: Pose | None = None  # where it was seen from closest
+    best_distance: float = math.inf
+    mask: np.ndarray | None = field(
+        default=None, repr=False
+    )  # its mask in the latest frame, None if not in it
+
+
+def _inside(
+    p: tuple[float, float, float], lo: tuple[float, ...] | None, hi: tuple[float, ...] | None
+) -> bool:
+    if lo is None or hi is None:
+        return False
+    return all(lo[k] - BOX_MARGIN <= p[k] <= hi[k] + BOX_MARGIN for k in range(3))
+
+
+def _dist(a: tuple[float, float, float], b: tuple[float, float, float]) -> float:
+    return math.dist(a, b)
+
+
+class Tracker:
+    """The tracked instances of one episode."""
+
+    def __init__(self) -> None:
+        self.tracks: dict[str, Track] = {}
+        self._counts: dict[str, int] = {}
+        self.step = 0
+        self.held: str | None = None
+
+    # -- association --------------------------------------------------------------------------------------------
+    def _matches(self, d: Detection, t: Track) -> float | None:
+        """The cost of giving ``d`` to ``t`` (smaller is better), None when they cannot be one thing."""
+        if d.cls != t.cls or d.position is None or t.position is None:
+            return None
+        gap = _dist(d.position, t.position)
+        if gap <= NEAR_GATE or _inside(d.position, t.lo, t.hi) or _inside(t.position, d.lo, d.hi):
+            return gap
+        return None
+
+    def update(self, percept: Percept) -> list[tuple[Detection, Track]]:
+        """Fold one frame's detections in; returns each detection with the track it was given to."""
+        self.step += 1
+        for t in self.tracks.values():
+            t.mask = None
+        dets = [d for d in percept.detections if d.position is not None]
+        out: list[tuple[Detection, Track]] = []
+        taken: set[str] = set()
+        free: list[Detection] = []
+        held = self.tracks.get(self.held) if self.held else None
+        for d in dets:
+            if (
+                held is not None
+                and d.cls == held.cls
+                and d.distance <= HELD_RANGE
+                and held.track_id not in taken
+            ):
+                held.mask, held.last_seen = d.mask, self.step
+                taken.add(held.track_id)
+                out.append((d, held))
+            else:
+                free.append(d)
+        pairs = []
+        for i, d in enumerate(free):
+            for t in self.tracks.values():
+                if t.track_id in taken:
+                    continue
+                cost = self._matches(d, t)
+                if cost is not None:
+                    pairs.append((cost, i, t.track_id))
+        pairs.sort()
+        given: dict[int, Track] = {}
+        for _, i, tid in pairs:
+            if i in given or tid in taken:
+                continue
+            given[i] = self.tracks[tid]
+            taken.add(tid)
+        # a detection with no placed track to join takes a track of its class that lost its place (the thing moved
+        # and is found again), else starts a track of its own
+        for i, d in enumerate(free):
+            t = given.get(i)
+            if t is None:
+                lost = [
+                    u
+                    for u in self.tracks.values()
+                    if u.cls == d.cls
+                    and u.position is None
+                    and u.track_id not in taken
+                    and u.track_id != self.held
+                ]
+                if lost:
+                    t = min(lost, key=lambda u: (u.first_seen, u.track_id))
+                    t.position, t.lo, t.hi = d.position, d.lo, d.hi
+                    t.best_distance = math.inf
+                    taken.add(t.track_id)
+                    self._refresh(t, d, percept.pose, first=True)
+                    t.seen += 1
+                else:
+                    t = self._new(d, percept.pose)
+            else:
+                self._refresh(t, d, percept.pose)
+            taken.add(t.track_id)
+            out.append((d, t))
+        self._forget_missing(percept, taken)
+        self._infer_containment()
+        return out
+
+    def _new(self, d: Detection, pose: Pose) -> Track:
+        n = self._counts.get(d.cls, 0) + 1
+        self._counts[d.cls] = n
+        t = Track(f"{d.cls}_{n}", d.cls, d.position, d.lo, d.hi, self.step, self.step)
+        self._refresh(t, d, pose, first=True)
+        self.tracks[t.track_id] = t
+        return t
+
+    def _refresh(self, t: Track, d: Detection, pose: Pose, first: bool = False) -> None:
+        if not first:
+            t.seen += 1
+            big = t.cls in vocab.STATIC_RECEPTACLES
+            if big and t.lo is not None and t.hi is not None and d.lo is not None and d.hi is not None:
+                # a receptacle is seen a part at a time: its box is what all views showed
+                t.lo = tuple(min(a, b) for a, b in zip(t.lo, d.lo, strict=True))  # type: ignore[assignment]
+                t.hi = tuple(max(a, b) for a, b in zip(t.hi, d.hi, strict=True))  # type: ignore[assignment]
+                t.position = tuple((a + b) / 2 for a, b in zip(t.lo, t.hi, strict=True))  # type: ignore[assignment]
+            else:
+                t.position, t.lo, t.hi = d.position, d.lo, d.hi
+        t.last_seen = self.step
+        t.mask = d.mask
+        if d.distance < t.best_distance:
+            t.best_distance, t.best_pose = d.distance, pose
+
+    def _forget_missing(self, percept: Percept, taken: set[str]) -> None:
+        """Tracks that should show in this frame but were not detected lose their place."""
+        depth = percept.depth
+        if depth is None:
+            return
+        h, w = depth.shape
+        for t in self.tracks.values():
+            if t.track_id in taken or t.position is None or t.track_id == self.held:
+                continue
+            if math.hypot(t.position[0] - percept.pose.x, t.position[2] - percept.pose.z) > CHECK_RANGE:
+                continue
+            q = project(percept.pose, t.position, CAMERA)
+            if q is None:
+                continue
+            u, v, z = q
+            if not (2 <= u < w - 2 and 2 <= v < h - 2):
+                continue
+            if depth[int(v), int(u)] < z - OCCLUSION_MARGIN:
+                continue  # something nearer stands in front of where it was
+            t.position = None
+            t.parent = None
+
+    def _infer_containment(self) -> None:
+        receps = [
+            t
+            for t in self.tracks.values()
+            if t.cls in vocab.RECEPTACLE_CLASSES and t.lo is not None and t.position is not None
+        ]
+        for t in self.tracks.values():
+            if t.cls in vocab.STATIC_RECEPTACLES or t.position is None or t.track_id == self.held:
+                continue
+            best, best_vol = None, math.inf
+            for r in receps:
+                if r.track_id == t.track_id or r.lo is None or r.hi is None:
+                    continue
+                x, y, z = t.position
+                if not (r.lo[0] - BOX_MARGIN <= x <= r.hi[0] + BOX_MARGIN):
+                    continue
+                if not (r.lo[2] - BOX_MARGIN <= z <= r.hi[2] + BOX_MARGIN):
+                    continue
+                if not (r.lo[1] - BOX_MARGIN <= y <= r.hi[1] + 0.3):
+                    continue
+                vol = (r.hi[0] - r.lo[0]) * (r.hi[2] - r.lo[2])
+                if vol < best_vol:
+                    best, best_vol = r, vol
+            t.parent = best.track_id if best else None
+            if (
+                best is not None
+                and best.cls in vocab.OPENABLE
+                and best.hi is not None
+                and t.position[1] < best.hi[1]
+            ):
+                best.is_open = True  # something seen inside it: it is open
+
+    # -- what the agent did -------------------------------------------------------------------------------------
+    def set_held(self, track_id: str | None) -> None:
+        """The agent picked ``track_id`` up (or put down what it held, with None)."""
+        if track_id is not None and track_id in self.tracks:
+            t = self.tracks[track_id]
+            t.position, t.parent = None, None
+        self.held = track_id
+
+    def set_open(self, track_id: str, is_open: bool) -> None:
+        if track_id in self.tracks:
+            self.tracks[track_id].is_open = is_open
+
+    # -- queries ------------------------------------------------------------------------------------------------
+    def of_class(self, cls: str) -> list[Track]:
+        return [t for t in self.tracks.values() if t.cls == cls]
+
+    def in_view(self) -> list[Track]:
+        return [t for t in self.tracks.values() if t.mask is not None]

@@ -1,0 +1,105 @@
+"""Perception from ground-truth frames and association: one object from two poses is one track, two of a class
+are two, an object moved out of sight loses its place; detections carry no simulator ids; bad modes are refused."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from egoagent.errors import UserError
+from egoagent.perception.api import check_mode, make_perception
+from egoagent.perception.gt_frames import GtFramesPerception
+from egoagent.perception.tracking import Tracker
+from egoagent.sim.api import Action, Pose
+from egoagent.sim.env import HouseholdEnv
+from egoagent.sim.render import Renderer
+from tests.sim.conftest import APPLE, CABINET, COUNTER, kitchen_task
+
+START = Pose(0.75, -1.75, 180, 30)
+LEFT = Pose(0.5, -1.75, 180, 30)  # one cell to the side: the apple is still in view
+
+
+def render_at(env: HouseholdEnv, pose: Pose):  # noqa: ANN201
+    assert env.world is not None
+    env.world.pose = pose
+    return env._observe(None, True, "")  # an observation of the world as it is, from the pose
+
+
+def test_detections_have_classes_places_and_no_ids() -> None:
+    env = HouseholdEnv(render=True)
+    obs = env.reset(kitchen_task())
+    per = GtFramesPerception().perceive(obs)
+    apples = [d for d in per.detections if d.cls == "Apple"]
+    assert len(apples) == 1 and apples[0].object_id is None and apples[0].pixels >= 10
+    assert env.world is not None
+    lo, hi = Renderer().model(env.world).boxes[APPLE]  # where the renderer drew it
+    centre = (lo + hi) / 2
+    assert apples[0].position is not None
+    assert math.dist(apples[0].position, centre) < 0.06
+    assert not any(d.cls in ("Wall", "Floor", "Ceiling") for d in per.detections)
+    # free floor from depth, looking into the room: cells of the reachable grid, nearly all of them
+    per = GtFramesPerception().perceive(render_at(env, Pose(0.5, -1.0, 0, 30)))
+    reach = env.world.geo.cells
+    assert len(per.free_cells) >= 10 and len(per.free_cells & reach) >= 0.9 * len(per.free_cells)
+
+
+def test_one_object_from_two_poses_is_one_track() -> None:
+    env = HouseholdEnv(render=True)
+    env.reset(kitchen_task())
+    perc, tr = GtFramesPerception(), Tracker()
+    tr.update(perc.perceive(render_at(env, START)))
+    tr.update(perc.perceive(render_at(env, LEFT)))
+    assert [t.track_id for t in tr.of_class("Apple")] == ["Apple_1"]
+    assert tr.of_class("Apple")[0].seen == 2
+    assert len(tr.of_class("CounterTop")) == 1
+
+
+def test_two_of_a_class_are_two_tracks() -> None:
+    task = kitchen_task()
+    task.world["objects"].append({"id": "Apple|+00.40|+01.00|-02.40", "class": "Apple", "parent": COUNTER})
+    env = HouseholdEnv(render=True)
+    env.reset(task)
+    perc, tr = GtFramesPerception(), Tracker()
+    for p in (START, LEFT, START):
+        tr.update(perc.perceive(render_at(env, p)))
+    apples = tr.of_class("Apple")
+    assert len(apples) == 2
+    assert {t.parent for t in apples} == {tr.of_class("CounterTop")[0].track_id}
+
+
+def test_an_object_moved_out_of_sight_loses_its_place() -> None:
+    env = HouseholdEnv(render=True)
+    obs = env.reset(kitchen_task())
+    perc, tr = GtFramesPerception(), Tracker()
+    tr.update(perc.perceive(obs))
+    apple = tr.of_class("Apple")[0]
+    assert apple.position is not None and apple.parent == tr.of_class("CounterTop")[0].track_id
+    assert env.world is not None
+    env.world._move(APPLE, CABINET)  # behind the agent's back, into a closed cabinet
+    env.world.version += 1
+    tr.update(perc.perceive(render_at(env, START)))
+    assert apple.position is None and apple.parent is None
+    # the counter, still where it was, keeps its place
+    assert tr.of_class("CounterTop")[0].position is not None
+
+
+def test_the_held_object_stays_the_agents_belief() -> None:
+    env = HouseholdEnv(render=True)
+    obs = env.reset(kitchen_task())
+    perc, tr = GtFramesPerception(), Tracker()
+    tr.update(perc.perceive(obs))
+    apple = tr.of_class("Apple")[0]
+    assert apple.mask is not None
+    obs, _, info = env.step(Action("PickupObject", mask=apple.mask))
+    assert info.success and obs.held_object == APPLE
+    tr.set_held(apple.track_id)
+    tr.update(perc.perceive(obs))
+    assert len(tr.of_class("Apple")) == 1 and apple.position is None and apple.mask is not None
+
+
+def test_modes() -> None:
+    assert make_perception("oracle").mode == "oracle"
+    assert make_perception("gt-frames").mode == "gt-frames"
+    with pytest.raises(UserError, match="unknown perception mode 'learnt'"):
+        check_mode("learnt")
