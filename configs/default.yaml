@@ -12,6 +12,8 @@ sim:
     - contents_changed
     - detection_missed
     seed: 0
+  render: false
+  render_noise: 0.0
 planner:
   name: fast-downward
   timeout_s: 30.0

@@ -51,3 +51,14 @@ class SimConfig(BaseModel):
         1.5, gt=0, description="metres within which objects are visible/interactable"
     )
     faults: FaultConfig = FaultConfig()  # pydantic copies model defaults per instance
+    render: bool = Field(
+        False,
+        description="render RGB, depth and instance frames on every observation (on by itself for gt-frames "
+        "perception; interactions by mask always read the instance frame)",
+    )
+    render_noise: float = Field(
+        0.0,
+        ge=0,
+        le=1,
+        description="Gaussian RGB sensor noise, standard deviation as a fraction of 255, seeded",
+    )

@@ -36,10 +36,10 @@ HELD_BOX = (VIEW_SIZE * 2 // 5, VIEW_SIZE * 2 // 3, VIEW_SIZE * 3 // 5, VIEW_SIZ
 class HouseholdEnv:
     """One episode at a time on an ALFRED floor plan: ``reset(task)``, then ``step(action)`` until ``done``."""
 
-    def __init__(self, config: SimConfig | None = None, *, render: bool = False, noise: float = 0.0) -> None:
+    def __init__(self, config: SimConfig | None = None, *, render: bool | None = None) -> None:
         self.config = config or SimConfig.model_validate({})
-        self.render = render  # attach frames to every observation
-        self.noise = noise  # RGB sensor noise (standard deviation, fraction of 255), seeded per episode
+        self.render = self.config.render if render is None else render  # attach frames to every observation
+        self.noise = self.config.render_noise  # RGB sensor noise (fraction of 255), seeded per episode
         self._renderer: Renderer | None = None
         self._frames: tuple[tuple[object, ...], Frames] | None = None
         self.world: World | None = None
