@@ -29,6 +29,9 @@ from egoagent.language.context import best_reading
 from egoagent.language.generate import PARSED_TYPES, ROLES
 from egoagent.language.model import CUES, STATE_WORDS, Encoder, Heads, featurize, role_summary
 from egoagent.language.vocab import (
+    CLEANABLE,
+    COOLABLE,
+    HEATABLE,
     LAMPS,
     MOVABLE_RECEPTACLES,
     PICKUPABLE,
@@ -70,6 +73,7 @@ _SINGLE = {
     "pick_cool_then_place_in_recep": "cool",
     "pick_clean_then_place_in_recep": "clean",
 }
+_CHANGEABLE = {"heat": HEATABLE, "cool": COOLABLE, "clean": CLEANABLE}
 _APPLIANCES = {
     "heat": {"Microwave", "StoveBurner"},
     "cool": {"Fridge"},
@@ -94,6 +98,29 @@ MAX_CHARS = 1000
 # How many names, the likeliest by the role head, may fill each role: the readings searched stay a few dozen.
 _ROLE_CANDIDATES = 4
 _CARRIES_WEIGHT = 0.1  # how much less another task type counts when a container is said to carry the object
+# How much a reading counts for each role no name fills (the lamp is often left unsaid: "in the light").
+_UNNAMED = {"toggle": 0.5}
+_UNNAMED_ROLE = 0.1
+_UNNAMED_ORDER = ("object", "object2", "mrecep", "parent", "toggle")
+_ART = r"(\s+(a|an|the|your|one|some))?(\s+(?!(and|then|to|in|on|into|onto|from|at|by|near|next|with)\b)[a-z'-]+)?"
+# "<thing> (slice) in a <container> in/on the <place>": the container is a stop on the way, so it carries the thing.
+_IN_CONTAINER = re.compile(
+    r"^(\s+(slices?|pieces?|wedges?|chunks?|halves|half))?\s+(in|on|into|onto|inside|inside of|on top of)"
+    + _ART
+    + r"\s*$"
+)
+_THEN_PLACE = re.compile(r"^\s*,?\s*(in|on|into|onto|inside|to|on top of|in to|over to)" + _ART + r"\s*$")
+# "<thing> and <container>" (or the other way round) taken to one place: the container carries the thing.
+_AND = re.compile(r"^\s*,?\s*(and|&|plus|as well as|along with|together with)(\s+(a|an|the|some|one))?\s*$")
+# "under the sink" as a destination is the cabinet below it (the same for a counter).
+_UNDER = re.compile(r"\b(under|underneath|beneath|below)\s+(the\s+|a\s+)?$")
+_UNDER_FIXTURES = {"SinkBasin", "CounterTop", "BathtubBasin"}
+# "the drawer of the desk", "the shelf in the cabinet": the second name says which drawer or shelf is meant.
+_PART_OF = re.compile(r"^\s+(of|in|on|under|beneath|below|inside)(\s+(the|a|an|your))?\s*$")
+_PARTS = {"Drawer", "Shelf", "Cabinet"}
+_KNIVES = {"Knife", "ButterKnife"}
+_CUT = re.compile(CUES["slice"])
+_KNIFE_AS_TOOL = 0.1  # how much less a knife counts as the object when the text cuts a named sliceable thing
 
 
 @dataclass(frozen=True)
@@ -145,6 +172,32 @@ class ParseResult:
         return json.dumps(self.to_json())
 
 
+def _unnamed_candidates(task: str, role: str, vals: dict[str, str], named: list[str]) -> list[str]:
+    """The classes an unnamed role may take, given the classes already chosen for the task's other roles: they
+    fit ALFRED's receptacle table, can undergo the task's change, and are none of the things named."""
+    obj, parent = vals.get("object_target"), vals.get("parent_target")
+    holder = vals.get("mrecep_target") or parent
+    taken = set(named) | set(vals.values())
+    if role == "toggle":
+        return sorted(LAMPS)
+    if role in ("object", "object2"):
+        pool = _CHANGEABLE.get(_SINGLE.get(task, ""), PICKUPABLE)
+        out = [c for c in sorted(pool) if c not in taken and (holder is None or fits(c, holder))]
+    elif role == "mrecep":
+        out = [
+            c
+            for c in sorted(MOVABLE_RECEPTACLES - taken)
+            if (obj is None or fits(obj, c)) and (parent is None or fits(c, parent))
+        ]
+    else:  # the final place: not a movable receptacle nor the appliance the change is made with
+        inner = vals.get("mrecep_target") or obj
+        skip = (
+            _APPLIANCES.get(_SINGLE.get(task, ""), set()) | MOVABLE_RECEPTACLES | {"Toaster", "CoffeeMachine"}
+        )
+        out = [c for c in sorted(RECEPTACLES - taken - skip) if inner is None or fits(inner, c)]
+    return out or sorted(_FITS[role])
+
+
 def check_description(text: str) -> None:
     """``UserError`` (one line) if ``text`` is empty or longer than ``MAX_CHARS``: checked before any parsing."""
     if not text or not text.strip():
@@ -159,17 +212,58 @@ def check_description(text: str) -> None:
         )
 
 
+def _holds(container: Mention, thing: Mention) -> bool:
+    return (
+        container.cls in MOVABLE_RECEPTACLES
+        and thing.cls in PICKUPABLE
+        and thing.cls != container.cls
+        and any(fits(o, c) for o in thing.classes for c in container.classes)
+    )
+
+
 def _carrier(text: str, ms: list[Mention]) -> int | None:
-    """The mention index of a movable receptacle the text says carries the pickable thing named next, or None."""
+    """The mention index of a movable receptacle the text says carries a pickable thing, or None: "a mug with a
+    pencil (in it)", "a pencil in a mug on the desk", "a mug and a pencil (to the desk)"."""
+    low = text.lower()
+
+    def place_after(j: int) -> bool:  # a fixed receptacle is named next: where the two go
+        return j + 1 < len(ms) and ms[j + 1].cls in RECEPTACLES and ms[j + 1].cls not in MOVABLE_RECEPTACLES
+
     for i in range(len(ms) - 1):
         a, b = ms[i], ms[i + 1]
-        if a.cls not in MOVABLE_RECEPTACLES or b.cls not in PICKUPABLE or b.cls == a.cls:
-            continue
-        if _CARRIES.match(text[a.end : b.start].lower()) and any(
-            fits(o, c) for o in b.classes for c in a.classes
-        ):
+        if _holds(a, b) and _CARRIES.match(low[a.end : b.start]):
             return i
+        if (
+            _holds(b, a)
+            and _IN_CONTAINER.match(low[a.end : b.start])
+            and place_after(i + 1)
+            and _THEN_PLACE.match(low[b.end : ms[i + 2].start])
+        ):
+            return i + 1
+        if _AND.match(low[a.end : b.start]) and place_after(i + 1):
+            if _holds(a, b):
+                return i
+            if _holds(b, a):
+                return i + 1
     return None
+
+
+def _landmarks(text: str, ms: list[Mention]) -> list[int]:
+    """Names that only say which drawer, shelf or cabinet is meant ("the bottom drawer of the desk")."""
+    low = text.lower()
+    return [
+        i + 1
+        for i in range(len(ms) - 1)
+        if ms[i].cls in _PARTS
+        and ms[i + 1].cls in RECEPTACLES
+        and ms[i + 1].cls not in _PARTS | MOVABLE_RECEPTACLES
+        and _PART_OF.match(low[ms[i].end : ms[i + 1].start])
+    ]
+
+
+def _under_fixture(text: str, m: Mention) -> bool:
+    """Whether the place named is "under the sink" (or counter): the cabinet below it is meant."""
+    return m.cls in _UNDER_FIXTURES and bool(_UNDER.search(text[max(0, m.start - 24) : m.start].lower()))
 
 
 def _type_roles(task_type: str) -> tuple[str, ...]:
@@ -244,19 +338,24 @@ class Parser:
         said = {k: bool(r.search(unnamed)) for k, r in STATE_WORDS.items()}
         looks = bool(_LOOK_OR_LIGHT.search(low)) or any(m.cls in LAMPS for m in ms)
         carrier = _carrier(text, ms)
+        cut = bool(_CUT.search(unnamed))
         if carrier is not None:
             mov = PARSED_TYPES.index("pick_and_place_with_movable_recep")
-            p_type = np.where(np.arange(len(p_type)) == mov, p_type, p_type * _CARRIES_WEIGHT)
+            p_type = np.where(np.arange(len(p_type)) == mov, max(p_type[mov], 0.5), p_type * _CARRIES_WEIGHT)
             p_type = p_type / p_type.sum()
             p_role = p_role.copy()
             p_role[carrier] = np.eye(len(ROLES))[ROLES.index("mrecep")]
+        marks = _landmarks(text, ms)
+        if marks:
+            p_role = p_role.copy()
+            p_role[marks] = np.eye(len(ROLES))[ROLES.index("other")]
         for ti in np.argsort(-p_type)[: self.config.top_k + 2]:
             task = PARSED_TYPES[int(ti)]
             if task == "look_at_obj_in_light" and not looks:
                 continue
             if task in _COMBINED and not all(said[k] for k in _COMBINED[task]):
                 continue
-            assigned = self._assign(task, ms, p_role)
+            assigned = self._assign(task, ms, p_role, cut)
             if assigned is None:
                 continue
             picks, score = assigned
@@ -265,13 +364,22 @@ class Parser:
             vals: dict[str, str] = {}
             alts: dict[str, list[tuple[str, float]]] = {}
             named = [m.cls for m in ms]
-            for r, i in picks.items():
-                cands = [c for c in (ms[i].classes if i >= 0 else ("DeskLamp", "FloorLamp")) if c in _FITS[r]]
+            # the named roles first, then the unnamed ones, whose classes must fit what was named
+            for r, i in sorted(picks.items(), key=lambda x: (x[1] < 0, _UNNAMED_ORDER.index(x[0]))):
+                if i < 0:
+                    ranked = best_reading(_unnamed_candidates(task, r, vals, named), named)
+                    vals[_ROLE_PARAM[r]] = ranked[0][0]
+                    alts[r] = ranked[1:3]
+                    continue
+                cands = [c for c in ms[i].classes if c in _FITS[r]]
                 fitting = [c for c in cands if _compatible(r, c, picks, ms)]
                 cands = fitting or cands
                 ranked = best_reading(cands, [c for j, c in enumerate(named) if j != i])
                 default = next(p for c, p in ranked if c == cands[0])
                 choice = ranked[0][0] if ranked[0][1] >= _CONTEXT_MARGIN * default else cands[0]
+                if r == "parent" and _under_fixture(text, ms[i]) and "Cabinet" not in named:
+                    ranked = [("Cabinet", 1.0), *ranked]
+                    choice = "Cabinet"
                 vals[_ROLE_PARAM[r]] = choice
                 alts[r] = [(c, p) for c, p in ranked if c != choice]
             obj = vals.get("object_target")
@@ -305,11 +413,15 @@ class Parser:
         )
 
     @staticmethod
-    def _assign(task: str, ms: list[Mention], p_role: np.ndarray) -> tuple[dict[str, int], float] | None:
+    def _assign(
+        task: str, ms: list[Mention], p_role: np.ndarray, cut: bool = False
+    ) -> tuple[dict[str, int], float] | None:
         """The names that best fill the task type's roles (one name per role, classes fitting): picks and score."""
         roles = _type_roles(task)
         best: tuple[dict[str, int], float] | None = None
         idx = range(len(ms))
+        # a knife named beside a sliceable thing the text cuts is the tool, not the thing moved
+        cuts = cut and any(m.cls in SLICEABLE for m in ms)
         # each role from the few names of a fitting class the role head likes best for it
         pools = [
             sorted(
@@ -332,15 +444,35 @@ class Parser:
             score = math.prod(float(p_role[i, ROLES.index(r)]) for r, i in picks.items())
             if not all(any(_compatible(r, c, picks, ms) for c in ms[i].classes) for r, i in picks.items()):
                 score *= _MISFIT
+            if cls["object"] in _KNIVES and cuts and task != "look_at_obj_in_light":
+                score *= _KNIFE_AS_TOOL
             # pick_two: both object names ("a pencil ... another pencil") count as the object
             if best is None or score > best[1]:
                 best = (picks, score)
-        if best is None and task == "look_at_obj_in_light":
-            # "examine the book in the light" with no lamp named: the usual lamp
-            objs = [i for i in idx if ms[i].cls in PICKUPABLE]
-            if objs:
-                i = max(objs, key=lambda j: p_role[j, ROLES.index("object")])
-                return {"object": i, "toggle": -1}, 0.5 * float(p_role[i, ROLES.index("object")])
+        if best is None:
+            # A role no name fills: people leave out what the task type implies ("wash the fork", "turn on the
+            # lamp", "examine the book in the light"). The role stays unnamed (-1) and is filled later with the
+            # likeliest class that fits; such a reading counts for less than one whose every role is named.
+            for combo in itertools.product(*[[*pool, -1] for pool in pools]):
+                named_idx = [i for i in combo if i >= 0]
+                if not named_idx or len(set(named_idx)) < len(named_idx):
+                    continue
+                picks = dict(zip(roles, combo, strict=True))
+                cls = {r: ms[i].cls for r, i in picks.items() if i >= 0}
+                if len(set(cls.values())) < len(cls) and task != "pick_two_obj_and_place":
+                    continue
+                score = math.prod(
+                    float(p_role[i, ROLES.index(r)]) if i >= 0 else _UNNAMED.get(r, _UNNAMED_ROLE)
+                    for r, i in picks.items()
+                )
+                if not all(
+                    any(_compatible(r, c, picks, ms) for c in ms[i].classes)
+                    for r, i in picks.items()
+                    if i >= 0
+                ):
+                    score *= _MISFIT
+                if best is None or score > best[1]:
+                    best = (picks, score)
         return best
 
 

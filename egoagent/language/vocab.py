@@ -105,7 +105,16 @@ NAMES: dict[str, tuple[str, ...]] = {
         "dish rag",
     ),
     "CoffeeMachine": ("coffee machine", "coffee maker", "coffeemaker", "coffee pot", "espresso machine"),
-    "CoffeeTable": ("coffee table", "low table", "living room table", "coffeetable"),
+    "CoffeeTable": (
+        "coffee table",
+        "low table",
+        "living room table",
+        "coffeetable",
+        "center table",
+        "centre table",
+        "tea table",
+        "cocktail table",
+    ),
     "CounterTop": (
         "counter",
         "countertop",
@@ -265,6 +274,10 @@ NAMES: dict[str, tuple[str, ...]] = {
         "night table",
         "sidetable",
         "stand",
+        "small table",
+        "little table",
+        "accent table",
+        "lamp table",
     ),
     "SinkBasin": ("sink", "sink basin", "kitchen sink", "sinkbasin", "bathroom sink", "basin", "wash basin"),
     "SoapBar": ("soap", "bar of soap", "soap bar", "soapbar", "bar soap"),
@@ -449,6 +462,7 @@ def _build_lexicon() -> dict[tuple[str, ...], tuple[tuple[str, ...], bool]]:
 
 
 LEXICON = _build_lexicon()
+_PICKABLE_FOR_MERGE = PICKUPABLE - MOVABLE_RECEPTACLES
 _MAX_WORDS = max(len(k) for k in LEXICON)
 _WORD = re.compile(r"([a-z0-9]+)(?:'[a-z]*)?")
 
@@ -540,6 +554,36 @@ def find_mentions(text: str) -> list[Mention]:
                 break
         else:
             i += 1
+    return _merge_containers(text, out)
+
+
+# Words for a generic container that people name by what it holds ("a bottle of lotion", "a can of spray"): the
+# content names the class. A bowl, box, cup or plate "of" something is a movable receptacle carrying it instead.
+_CONTAINER_HEADS = frozenset(
+    {"bottle", "bottles", "can", "cans", "jar", "jars", "container", "containers", "tube"}
+)
+_OF = re.compile(r"^\s+of\s+(the\s+|some\s+)?$")
+
+
+def _merge_containers(text: str, ms: list[Mention]) -> list[Mention]:
+    """ "<bottle|can|jar|container> of <name>" -> one mention of the named content's classes (when it is a thing
+    one picks up), spanning both names: "a bottle of cleaning spray" is a SprayBottle, not a glass bottle."""
+    out: list[Mention] = []
+    i = 0
+    while i < len(ms):
+        a = ms[i]
+        b = ms[i + 1] if i + 1 < len(ms) else None
+        if (
+            b is not None
+            and a.text.lower().split()[-1] in _CONTAINER_HEADS
+            and _OF.match(text[a.end : b.start].lower())
+            and b.cls in _PICKABLE_FOR_MERGE
+        ):
+            out.append(Mention(a.start, b.end, text[a.start : b.end], b.classes, a.plural))
+            i += 2
+            continue
+        out.append(a)
+        i += 1
     return out
 
 

@@ -215,7 +215,8 @@ def test_new_patterns(parser: Parser, text: str, task_type: str, params: dict) -
 
 
 def test_look_at_needs_a_word_of_looking_or_light(parser: Parser) -> None:
-    # the place is unknown to the vocabulary: no reading moves the towel, and nothing speaks of light
-    with pytest.raises(UserError, match="cannot read a task"):
-        parser.parse("Put a towel near the television.")
+    # the place is unknown to the vocabulary and nothing speaks of light: the towel goes to a likely place (the
+    # role left unnamed is filled), but it is not a look-at task
+    r = parser.parse("Put a towel near the television.")
+    assert r.task_type != _L and r.params.object_target in ("Towel", "HandTowel") and r.params.parent_target
     assert parser.parse("Hold the towel up to the light.").task_type == _L

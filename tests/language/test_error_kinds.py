@@ -1,0 +1,118 @@
+"""One test per kind of error the parser was changed to address, on sentences written for these tests.
+
+Each kind is general (how people write, or a fact of ALFRED's world), never a sentence of the evaluation data.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from egoagent.language.parser import Parser, load_parser
+
+pytestmark = pytest.mark.slow  # loads MiniLM (a few seconds)
+
+_S = "pick_and_place_simple"
+_M = "pick_and_place_with_movable_recep"
+_L = "look_at_obj_in_light"
+
+
+@pytest.fixture(scope="module")
+def parser() -> Parser:
+    return load_parser()
+
+
+def _read(parser: Parser, text: str) -> tuple[str, dict]:
+    r = parser.parse(text)
+    return r.task_type, r.to_json()["pddl_params"]
+
+
+@pytest.mark.parametrize(
+    ("text", "task_type", "named"),
+    [
+        # a step the task type implies is left out: the place ("rinse the spatula") or the thing ("turn on the lamp")
+        ("Rinse the spatula.", "pick_clean_then_place_in_recep", {"object_target": "Spatula"}),
+        ("Give the potato a quick warm-up.", "pick_heat_then_place_in_recep", {"object_target": "Potato"}),
+        ("Switch on the floor lamp.", _L, {"toggle_target": "FloorLamp"}),
+        ("Hold a pillow up to the light.", _L, {"object_target": "Pillow"}),
+    ],
+)
+def test_an_unnamed_role_is_filled_not_refused(
+    parser: Parser, text: str, task_type: str, named: dict
+) -> None:
+    got_type, p = _read(parser, text)
+    assert got_type == task_type and {k: p[k] for k in named} == named
+    filled = ("toggle_target", "object_target") if task_type == _L else ("object_target", "parent_target")
+    assert all(p[k] for k in filled)
+
+
+def test_an_unnamed_place_fits_the_object(parser: Parser) -> None:
+    _, p = _read(parser, "Chill the wine bottle.")
+    assert p["parent_target"] not in (
+        None,
+        "Fridge",
+        "Bowl",
+        "Cup",
+    )  # not the appliance, not a small container
+
+
+@pytest.mark.parametrize(
+    ("text", "obj"),
+    [
+        # a generic container named by its content: the content says the class
+        ("Put a bottle of lotion on the dresser.", "SoapBottle"),
+        ("Set two bottles of glass cleaner on the shelf.", "SprayBottle"),
+        ("Put the bottle of wine in the cabinet.", "WineBottle"),
+    ],
+)
+def test_a_container_named_by_its_content(parser: Parser, text: str, obj: str) -> None:
+    assert _read(parser, text)[1]["object_target"] == obj
+
+
+@pytest.mark.parametrize(
+    ("text", "obj"),
+    [
+        # a knife named beside a sliceable thing the text cuts is the tool, not the thing moved
+        ("Carry a knife and a slice of bread to the counter.", "Bread"),
+        ("Cut the potato with the knife and put a piece in the garbage can.", "Potato"),
+    ],
+)
+def test_the_knife_is_the_tool_when_something_is_cut(parser: Parser, text: str, obj: str) -> None:
+    _, p = _read(parser, text)
+    assert p["object_target"] == obj and p["object_sliced"]
+
+
+@pytest.mark.parametrize(
+    ("text", "parent"),
+    [
+        # "under the sink" as a destination is the cabinet below it
+        ("Store the sponge under the kitchen sink.", "Cabinet"),
+        ("Put the spray bottle underneath the sink.", "Cabinet"),
+        # "the drawer of the desk": the second name only says which drawer
+        ("Put the pen in the top drawer of the dresser.", "Drawer"),
+        ("Place a book on the bottom shelf of the side table.", "Shelf"),
+        # names of small and low tables
+        ("Put the key on the little table.", "SideTable"),
+        ("Set the vase on the centre table.", "CoffeeTable"),
+    ],
+)
+def test_which_place_is_meant(parser: Parser, text: str, parent: str) -> None:
+    assert _read(parser, text)[1]["parent_target"] == parent
+
+
+@pytest.mark.parametrize(
+    ("text", "obj", "mrecep", "parent"),
+    [
+        # "<thing> in a <container> on the <place>": the container is a stop on the way and carries the thing
+        ("Set a fork on a plate on the counter.", "Fork", "Plate", "CounterTop"),
+        ("Put a slice of apple in a bowl in the microwave.", "Apple", "Bowl", "Microwave"),
+        # "<thing> and <container>" taken to one place
+        ("Bring a pencil and a mug to the desk.", "Pencil", "Mug", "Desk"),
+        ("Put a bowl and a key on the coffee table.", "KeyChain", "Bowl", "CoffeeTable"),
+    ],
+)
+def test_a_container_on_the_way_carries_the_thing(
+    parser: Parser, text: str, obj: str | None, mrecep: str, parent: str
+) -> None:
+    got_type, p = _read(parser, text)
+    assert got_type == _M and (p["mrecep_target"], p["parent_target"]) == (mrecep, parent)
+    assert obj is None or p["object_target"] == obj
