@@ -1,0 +1,88 @@
+"""BabyAI's exploration anchors, ranked: frontier spots (poses that would reveal unseen cells), closed doors with an
+unseen side (opening one reveals a room) and boxes (opening one reveals what it holds).
+
+A spot's cost is the steps to reach it less a bonus per unseen cell it would reveal; a door's is the steps to face
+it plus a room's worth of bonus; boxes come only when neither is left (no box of BabyAI's levels holds the object
+of a mission, and an opened box is gone). A locked door is offered only while a key of its colour is known: the
+planner then finds the steps (fetch the key, unlock). Boxes and doors a mission clause may name are never opened
+for exploration.
+"""
+
+from __future__ import annotations
+
+from egoagent.agent.domain import Anchor
+from egoagent.domains.babyai.mission import Clause
+from egoagent.domains.babyai.navigate import search, unseen_in_cone, view_gain
+from egoagent.domains.babyai.progress import matches
+from egoagent.domains.babyai.state import DIRS, MentalState, add
+
+GAIN_WEIGHT = 0.5  # steps one unseen cell is worth
+GAIN_CAP = 24  # cells counted per pose at most
+ROOM_GAIN = 16  # what opening a door onto unseen cells is taken to reveal
+TIE_MARGIN = 3.0  # anchors this close to the best are offered together
+
+
+def spot_name(cell: tuple[int, int], d: int) -> str:
+    def n(v: int) -> str:
+        return f"m{-v}" if v < 0 else str(v)
+
+    return f"s_{n(cell[0])}_{n(cell[1])}_{d}"
+
+
+def rank(
+    ms: MentalState, clauses: list[Clause], given_up: frozenset[str], kinds: tuple[str, ...], limit: int
+) -> list[Anchor]:
+    scored: list[tuple[float, Anchor]] = []
+    named = [c.obj for c in clauses] + [c.fixed for c in clauses if c.fixed is not None]
+    doors = {
+        t.pos: t
+        for t in ms.things.values()
+        if t.type == "door"
+        and t.pos is not None
+        and t.state != "open"
+        and t.id not in given_up
+        and any(s not in ms.cells for s in ms.door_sides(t))
+    }
+    keys = {t.color for t in ms.things.values() if t.type == "key" and (t.pos is not None or t.id == ms.held)}
+    boxes = {
+        t.pos: t
+        for t in ms.things.values()
+        if t.type == "box"
+        and t.pos is not None
+        and t.id not in given_up
+        and not any(matches(ms, t, desc) for desc in named)
+    }
+    best = float("inf")
+    box_scored: list[tuple[float, Anchor]] = []
+    for (cell, d), steps, _prev, _act in search(ms):
+        if steps > best + GAIN_WEIGHT * GAIN_CAP + TIE_MARGIN:
+            break
+        front = add(cell, DIRS[d])
+        if "location" in kinds:
+            name = spot_name(cell, d)
+            bound = unseen_in_cone(ms, (cell, d))
+            if (
+                bound
+                and name not in given_up
+                and steps - GAIN_WEIGHT * min(bound, GAIN_CAP) < best + TIE_MARGIN
+            ):
+                gain = len(view_gain(ms, (cell, d)))
+                if gain:
+                    score = steps - GAIN_WEIGHT * min(gain, GAIN_CAP)
+                    scored.append((score, Anchor(name, "location", name, (cell, d))))
+                    best = min(best, score)
+        if "door" in kinds and front in doors:
+            t = doors.pop(front)
+            if t.state != "locked" or t.color in keys:
+                score = steps + 1 - GAIN_WEIGHT * ROOM_GAIN + (4 if t.state == "locked" else 0)
+                scored.append((score, Anchor(t.id, "door", t.id, t)))
+                best = min(best, score)
+        if "box" in kinds and front in boxes:
+            t = boxes.pop(front)
+            box_scored.append((steps + 1.0, Anchor(t.id, "box", t.id, t)))
+    pool = scored or box_scored
+    if not pool:
+        return []
+    pool.sort(key=lambda x: (x[0], x[1].name))
+    top = pool[0][0]
+    return [a for s, a in pool if s <= top + TIE_MARGIN][:limit]

@@ -1,0 +1,122 @@
+"""Breadth-first search over the agent's poses (cell, direction) on known free cells, and what a pose would see.
+
+A path is the shortest sequence of minigrid's turn and forward actions, so turns count as the steps they are.
+``view_gain`` replays minigrid's visibility rule (walls and closed doors hide what is behind them) on the known map,
+taking unseen cells as see-through, to count the unseen cells a pose would reveal.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Callable, Iterator
+
+from egoagent.domains.babyai.state import DIRS, FORWARD, LEFT, RIGHT, VIEW, Cell, MentalState, add
+
+Pose = tuple[Cell, int]
+
+
+def search(ms: MentalState, limit: int = 10_000) -> Iterator[tuple[Pose, int, Pose | None, int | None]]:
+    """Every reachable pose in order of steps: (pose, steps, previous pose, action from it)."""
+    start: Pose = (ms.pos, ms.dir)
+    seen = {start}
+    todo: deque[tuple[Pose, int]] = deque([(start, 0)])
+    yield start, 0, None, None
+    while todo:
+        (c, d), n = todo.popleft()
+        if n >= limit:
+            return
+        moves: list[tuple[Pose, int]] = [((c, (d - 1) % 4), LEFT), ((c, (d + 1) % 4), RIGHT)]
+        ahead = add(c, DIRS[d])
+        if ms.passable(ahead):
+            moves.append(((ahead, d), FORWARD))
+        for p, a in moves:
+            if p not in seen:
+                seen.add(p)
+                todo.append((p, n + 1))
+                yield p, n + 1, (c, d), a
+
+
+def path_to(ms: MentalState, goal: Callable[[Pose], bool]) -> tuple[list[int], Pose] | None:
+    """The shortest action sequence to a pose satisfying ``goal`` (and that pose), or None."""
+    back: dict[Pose, tuple[Pose, int]] = {}
+    for pose, _n, prev, act in search(ms):
+        if prev is not None and act is not None:
+            back[pose] = (prev, act)
+        if goal(pose):
+            acts: list[int] = []
+            p = pose
+            while p in back:
+                p, a = back[p]
+                acts.append(a)
+            return acts[::-1], pose
+    return None
+
+
+def facing(cell: Cell) -> Callable[[Pose], bool]:
+    return lambda pose: add(pose[0], DIRS[pose[1]]) == cell
+
+
+# Per direction: the world offset of each view cell (column i, row j; the agent at (3, 6) looking up).
+_OFFSETS: list[list[list[Cell]]] = [
+    [
+        [
+            (
+                DIRS[d][0] * (VIEW - 1 - j) + DIRS[(d + 1) % 4][0] * (i - VIEW // 2),
+                DIRS[d][1] * (VIEW - 1 - j) + DIRS[(d + 1) % 4][1] * (i - VIEW // 2),
+            )
+            for j in range(VIEW)
+        ]
+        for i in range(VIEW)
+    ]
+    for d in range(4)
+]
+
+
+def view_cells(pose: Pose) -> list[list[Cell]]:
+    """The world cell of each view cell, indexed [column i][row j]."""
+    (x, y), d = pose
+    return [[(x + ox, y + oy) for ox, oy in col] for col in _OFFSETS[d]]
+
+
+def unseen_in_cone(ms: MentalState, pose: Pose) -> int:
+    """Unseen cells in the 7x7 view square, ignoring occlusion: a bound on ``len(view_gain(...))``."""
+    (x, y), d = pose
+    cells = ms.cells
+    return sum(1 for col in _OFFSETS[d] for ox, oy in col if (x + ox, y + oy) not in cells)
+
+
+def _opaque(ms: MentalState, c: Cell) -> bool:
+    kind = ms.cells.get(c)
+    if kind is None or kind == "empty":
+        return False
+    if kind == "wall":
+        return True
+    if kind == "door":
+        t = ms.thing_at(c)
+        return t is None or t.state != "open"
+    return False
+
+
+def visible(ms: MentalState, pose: Pose) -> list[Cell]:
+    """The cells a pose would see, by minigrid's rule, with unseen cells taken as see-through."""
+    cells = view_cells(pose)
+    opaque = [[_opaque(ms, c) for c in col] for col in cells]
+    mask = [[False] * VIEW for _ in range(VIEW)]
+    mask[VIEW // 2][VIEW - 1] = True
+    for j in reversed(range(VIEW)):
+        for i in range(VIEW - 1):
+            if mask[i][j] and not opaque[i][j]:
+                mask[i + 1][j] = True
+                if j > 0:
+                    mask[i + 1][j - 1] = mask[i][j - 1] = True
+        for i in reversed(range(1, VIEW)):
+            if mask[i][j] and not opaque[i][j]:
+                mask[i - 1][j] = True
+                if j > 0:
+                    mask[i - 1][j - 1] = mask[i][j - 1] = True
+    return [cells[i][j] for i in range(VIEW) for j in range(VIEW) if mask[i][j]]
+
+
+def view_gain(ms: MentalState, pose: Pose) -> list[Cell]:
+    """The unseen cells this pose would reveal."""
+    return [c for c in visible(ms, pose) if c not in ms.cells]
