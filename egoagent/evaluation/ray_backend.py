@@ -1,12 +1,13 @@
 """The Ray backend of ``run_batch``: episodes run in Ray actors that stay warm, and the driver alone writes the run.
 
 Each actor holds one worker state (config, episode and task functions, the language module once loaded); its
-process keeps the planner server and any model up across episodes, as a pool worker does. The driver keeps two
-episodes queued per actor, so an actor never waits for the next one, and saves each record and trace as it
-arrives, through the same ``RunDir`` as the process pool. When an actor dies (its process or its whole node), the
-episode it was running and those queued behind it go back to the front of the queue for the other actors; Ray
-restarts the actor where there is room, and it is used again once it answers. The running episode's next record
-says it was retried; an episode whose actor died twice while running it is recorded as an error, as with the pool.
+process keeps the planner server and any model up across episodes, as a pool worker does. The driver hands each
+actor one episode at a time (with a second one queued, a dead actor's lost episodes could not be told apart: the
+reply of one that finished can die with it), gives it the next one before it saves the last one's record and
+trace, and writes them through the same ``RunDir`` as the process pool. When an actor dies (its process or its
+whole node), its episode goes back to the front of the queue for the other actors, and its next record says it was
+retried; a new actor replaces the dead one where there is room, and is used once it answers. An episode whose
+actor died twice while running it is recorded as an error, as with the pool.
 
 No address starts a local cluster with ``eval.workers`` CPUs, stopped at the end; ``auto`` or ``HOST:PORT`` joins
 a running one (``ray start``), which is left running.
@@ -35,7 +36,7 @@ from egoagent.evaluation.runner import (
 )
 
 INSTALL = "pip install 'egoagent[ray]' (`make setup` installs it)"
-QUEUED_PER_ACTOR = 2  # one running, one waiting: the round trip to the driver is hidden behind an episode
+QUEUED_PER_ACTOR = 1  # so that the episode of an actor that died is the one it was running
 NO_ACTOR_WAIT_S = (
     600.0  # give up when no actor has been able to run for this long (the cluster lost its nodes)
 )
@@ -129,11 +130,15 @@ def run_on_ray(
     actors: list[Any] = []
     try:
         n = state.config.eval.ray_actors or int(ray.cluster_resources().get("CPU", 1))
-        remote = ray.remote(num_cpus=1, max_restarts=-1, max_task_retries=0)(EpisodeActor)
-        actors = [
-            remote.options(scheduling_strategy="SPREAD").remote(state)
-            for _ in range(max(1, min(n, len(todo))))
-        ]
+        remote = ray.remote(num_cpus=1, max_restarts=0, max_task_retries=0)(EpisodeActor)
+
+        def new_actor() -> Any:
+            actor = remote.options(scheduling_strategy="SPREAD").remote(state)
+            actors.append(actor)  # killed at the end, with the others
+            return actor
+
+        for _ in range(max(1, min(n, len(todo)))):
+            new_actor()
         try:
             problem = ray.get(actors[0].preflight.remote())
         except ray.exceptions.RayActorError as e:
@@ -143,7 +148,7 @@ def run_on_ray(
             ) from None
         if problem:
             stop_for_preflight(state.run, fresh, problem)
-        return _Driver(actors, state, on_done).run(todo)
+        return _Driver(list(actors), new_actor, state, on_done).run(todo)
     finally:
         for actor in actors:
             with contextlib.suppress(Exception):
@@ -155,17 +160,23 @@ def run_on_ray(
 class _Driver:
     """The scheduling loop: hand episodes to idle actors, save what comes back, re-queue what a dead actor held."""
 
-    def __init__(self, actors: list[Any], state: _Worker, on_done: Callable[[dict[str, Any]], None] | None):
+    def __init__(
+        self,
+        actors: list[Any],
+        new_actor: Callable[[], Any],
+        state: _Worker,
+        on_done: Callable[[dict[str, Any]], None] | None,
+    ):
         from ray.exceptions import ObjectLostError, OwnerDiedError, RayActorError, WorkerCrashedError
 
         self.lost_errors = (RayActorError, WorkerCrashedError, ObjectLostError, OwnerDiedError)
-        self.actors, self.state, self.on_done = actors, state, on_done
+        self.actors, self.new_actor, self.state, self.on_done = actors, new_actor, state, on_done
         self.deaths = state.attempts  # episode id -> deaths of an actor while running it
         self.queue: deque[EpisodeSpec] = deque()
         self.held: list[deque[Any]] = [deque() for _ in actors]  # per actor, its episodes' refs in order
         self.refs: dict[Any, tuple[int, EpisodeSpec]] = {}
-        self.pings: dict[Any, int] = {}  # ready() calls to restarting actors
-        self.down: set[int] = set()  # actors that died and have not answered since
+        self.pings: dict[Any, int] = {}  # ready() calls to replacement actors
+        self.down: set[int] = set()  # slots whose actor died and whose replacement has not answered yet
         self.saved: set[str] = set()
         self.nodes: Counter[str] = Counter()
 
@@ -213,7 +224,7 @@ class _Driver:
         try:
             ray.get(ping)
         except self.lost_errors:
-            return  # gone for good: no more episodes for it
+            return  # the replacement cannot start: this slot takes no more episodes
         self.down.discard(i)
         self._feed(i)
 
@@ -245,8 +256,8 @@ class _Driver:
             )
         self.refs.pop(ref)
         self.held[i].remove(ref)
+        self._feed(i)  # the actor goes on while the driver writes
         self._save(spec, record, trace)
-        self._feed(i)
 
     def _actor_died(self, i: int) -> None:
         """Keep what the actor finished, blame its first unfinished episode (it was running), re-queue the rest."""
@@ -275,6 +286,9 @@ class _Driver:
                 lost = lost[1:]
         self.queue.extendleft(reversed(lost))  # retried first, in their order
         self.down.add(i)
+        with contextlib.suppress(Exception):
+            ray.kill(self.actors[i])
+        self.actors[i] = self.new_actor()  # placed where there is room; used once it answers
         self.pings[self.actors[i].ready.remote()] = i
         for j in range(len(self.actors)):  # the others take the re-queued episodes now
             self._feed(j)
