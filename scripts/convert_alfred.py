@@ -31,6 +31,10 @@ def _unsliced(names: set[str] | list[str]) -> list[str]:
     return sorted(n for n in names if not n.endswith("Sliced"))
 
 
+def _sliced(names: set[str] | list[str]) -> list[str]:
+    return sorted(n for n in names if n.endswith("Sliced"))
+
+
 def constants(alfworld: Path) -> dict:
     """The vocabulary facts of ``alfworld/gen/constants.py``, as plain JSON."""
     c = runpy.run_path(str(alfworld / "gen" / "constants.py"))
@@ -44,7 +48,8 @@ def constants(alfworld: Path) -> dict:
             "pickupable": "every object class some receptacle accepts (union of VAL_RECEPTACLE_OBJECTS)",
             "toggleable": "VAL_ACTION_OBJECTS['Toggleable'] plus Faucet and Microwave",
             "slicers": "the knives ALFRED's SliceObject accepts",
-            "sliced classes": "dropped: egoagent marks isSliced on the object instead of spawning <Class>Sliced",
+            "sliced classes": "kept apart: the *_sliced keys hold ALFRED's rules for <Class>Sliced pieces, which "
+            "slicing spawns; the other keys list whole objects only",
         },
         "object_classes": sorted(c["OBJECTS"]),
         "receptacle_classes": sorted(c["RECEPTACLES"]),
@@ -57,6 +62,12 @@ def constants(alfworld: Path) -> dict:
         "heatable": _unsliced(action["Heatable"]),
         "coolable": _unsliced(action["Coolable"]),
         "cleanable": _unsliced(action["Cleanable"]),
+        "receptacle_objects_sliced": {
+            r: _sliced(objs) for r, objs in sorted(c["VAL_RECEPTACLE_OBJECTS"].items()) if _sliced(objs)
+        },
+        "heatable_sliced": _sliced(action["Heatable"]),
+        "coolable_sliced": _sliced(action["Coolable"]),
+        "cleanable_sliced": _sliced(action["Cleanable"]),
         "slicers": SLICERS,
         "goals_valid": {g: sorted(rooms) for g, rooms in c["GOALS_VALID"].items()},
         "scene_types": scene_types,

@@ -671,6 +671,9 @@ class Renderer:
         if world is not self._world:
             self._world, self._key = world, None
             self._ids = instance_ids(world)
+        for tid in world.things:  # things born in the episode (sliced pieces) get the next ids
+            if tid not in self._ids:
+                self._ids[tid] = max(self._ids.values(), default=FIRST_THING - 1) + 1
         key = (id(world), world.version, world.held)
         if self._key != key or self._model is None:
             self._model = build_model(world, self._ids)

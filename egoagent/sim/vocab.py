@@ -2,7 +2,8 @@
 
 The facts come from ALFRED's own constants (``alfworld/gen/constants.py`` of the alfworld 0.4.2 wheel, MIT),
 extracted by ``scripts/convert_alfred.py`` into ``egoagent/data/alfred_constants.json`` and loaded once here.
-Sliced classes (``AppleSliced``) are left out: egoagent marks ``isSliced`` on the object itself.
+Sliced pieces (``AppleSliced``) have their own rules (``SLICED_RECEPTACLE_OBJECTS``, ``PIECES``): slicing marks
+``isSliced`` on the whole object and spawns pieces of ``<Class>Sliced`` as objects of their own.
 """
 
 from __future__ import annotations
@@ -37,6 +38,17 @@ COOLABLE: frozenset[str] = frozenset(_C["coolable"])
 CLEANABLE: frozenset[str] = frozenset(_C["cleanable"])
 SLICERS: frozenset[str] = frozenset(_C["slicers"])
 LAMPS: frozenset[str] = frozenset({"DeskLamp", "FloorLamp"})
+# Sliced pieces: receptacle class -> the piece classes it accepts; the pieces' affordances.
+SLICED_RECEPTACLE_OBJECTS: dict[str, frozenset[str]] = {
+    r: frozenset(o) for r, o in _C.get("receptacle_objects_sliced", {}).items()
+}
+PIECES: frozenset[str] = frozenset(f"{c}Sliced" for c in SLICEABLE)
+HEATABLE_PIECES: frozenset[str] = frozenset(_C.get("heatable_sliced", ()))
+COOLABLE_PIECES: frozenset[str] = frozenset(_C.get("coolable_sliced", ()))
+CLEANABLE_PIECES: frozenset[str] = frozenset(_C.get("cleanable_sliced", ()))
+PIECES_PER_SLICE = (
+    3  # egoagent's choice (AI2-THOR cuts 7 to 10); enough for a piece to be placed and one to remain
+)
 # GOALS_VALID: ALFRED task type -> the room types it is generated in.
 GOALS_VALID: dict[str, frozenset[str]] = {g: frozenset(r) for g, r in _C["goals_valid"].items()}
 ROOM_TYPES: tuple[str, ...] = tuple(_C["scene_types"])
@@ -73,20 +85,31 @@ def room_of(floor_plan: str | int) -> str:
 
 def accepts(receptacle_class: str, object_class: str) -> bool:
     """Whether ALFRED lets an object of ``object_class`` be put in/on a ``receptacle_class``."""
-    return object_class in RECEPTACLE_OBJECTS.get(receptacle_class, frozenset())
+    return object_class in RECEPTACLE_OBJECTS.get(receptacle_class, frozenset()) or (
+        object_class in SLICED_RECEPTACLE_OBJECTS.get(receptacle_class, frozenset())
+    )
+
+
+def piece_of(cls: str) -> str:
+    """The class of the pieces slicing ``cls`` gives: ``Apple`` -> ``AppleSliced``."""
+    return f"{cls}Sliced"
+
+
+def pickupable(cls: str) -> bool:
+    return cls in PICKUPABLE or cls in PIECES
 
 
 def properties(cls: str) -> frozenset[str]:
     """The affordances of a class: pickupable, openable, toggleable, sliceable, heatable, coolable, cleanable, receptacle."""
     props = set()
     for name, members in (
-        ("pickupable", PICKUPABLE),
+        ("pickupable", PICKUPABLE | PIECES),
         ("openable", OPENABLE),
         ("toggleable", TOGGLEABLE),
         ("sliceable", SLICEABLE),
-        ("heatable", HEATABLE),
-        ("coolable", COOLABLE),
-        ("cleanable", CLEANABLE),
+        ("heatable", HEATABLE | HEATABLE_PIECES),
+        ("coolable", COOLABLE | COOLABLE_PIECES),
+        ("cleanable", CLEANABLE | CLEANABLE_PIECES),
     ):
         if cls in members:
             props.add(name)

@@ -2,8 +2,10 @@
 
 Things are static receptacles (from the floor plan), objects (placed by the task generator; each is in exactly one
 receptacle, movable receptacle, or the agent's hand) and fixtures (faucets at sink/bathtub basins, lamps), which sit
-at a host receptacle and never move. Slicing sets ``is_sliced`` on the object; ALFRED instead replaces it with
-``<Class>Sliced`` pieces, which egoagent's goals do not need. Boxes (movable, openable in AI2-THOR) are always open.
+at a host receptacle and never move. Slicing sets ``is_sliced`` on the object (egoagent's goals are about it) and
+spawns ``vocab.PIECES_PER_SLICE`` pieces of ``<Class>Sliced`` where it lies, objects of their own with ALFRED's
+rules for pieces (``Tomato|...|TomatoSliced_1`` may go on a plate). Boxes (movable, openable in AI2-THOR) are
+always open.
 """
 
 from __future__ import annotations
@@ -225,7 +227,7 @@ class World:
     def _PickupObject(self, t: Thing) -> str:
         if self.held is not None:
             return f"Agent is already holding an object ({self.held})"
-        if t.kind != "object" or t.cls not in vocab.PICKUPABLE:
+        if t.kind != "object" or not vocab.pickupable(t.cls):
             return f"{t.id} is not pickupable"
         self._move(t.id, None)
         self.held = t.id
@@ -287,6 +289,13 @@ class World:
         if t.is_sliced:
             return f"{t.id} is already sliced"
         t.is_sliced = True
+        piece = vocab.piece_of(t.cls)
+        for k in range(1, vocab.PIECES_PER_SLICE + 1):
+            pid = f"{t.id}|{piece}_{k}"
+            self.things[pid] = Thing(
+                pid, piece, "object", is_hot=t.is_hot, is_cool=t.is_cool, is_clean=t.is_clean
+            )
+            self._move(pid, t.parent)
         return ""
 
     def _move(self, tid: str, parent: str | None) -> None:
@@ -313,13 +322,13 @@ class World:
                 continue
             if r.cls == "Microwave" and r.is_toggled:
                 for t in self._inside(r.id):
-                    t.is_hot = t.is_hot or t.cls in vocab.HEATABLE
+                    t.is_hot = t.is_hot or t.cls in vocab.HEATABLE or t.cls in vocab.HEATABLE_PIECES
             elif r.cls == "Fridge":
                 for t in self._inside(r.id):
-                    t.is_cool = t.is_cool or t.cls in vocab.COOLABLE
+                    t.is_cool = t.is_cool or t.cls in vocab.COOLABLE or t.cls in vocab.COOLABLE_PIECES
             elif r.cls == "SinkBasin" and r.id in self.faucets and self.things[self.faucets[r.id]].is_toggled:
                 for t in self._inside(r.id):
-                    if t.cls in vocab.CLEANABLE:
+                    if t.cls in vocab.CLEANABLE or t.cls in vocab.CLEANABLE_PIECES:
                         t.is_clean, t.is_dirty = True, False
 
     # -- checks ---------------------------------------------------------------------------------------------------
