@@ -1,3 +1,5 @@
+env:
+  name: alfred
 sim:
   max_steps: 1000
   max_failures: 10
@@ -26,17 +28,9 @@ agent:
   fault_recovery: true
   irreversible_after_goal_plan: true
   symbolic_planning: true
-  anchor_types:
-  - location
-  - receptacle
-  exploration_actions:
-    move: ?to
-    openObject: ?r
-  irreversible_actions:
-  - sliceObject
-  - heatObject
-  - coolObject
-  - cleanObject
+  anchor_types: null
+  exploration_actions: null
+  irreversible_actions: null
   look_around_at_start: true
   scan_horizons:
   - 30

@@ -13,6 +13,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from egoagent.agent.config import AgentConfig
+from egoagent.envs import EnvConfig
 from egoagent.errors import UserError
 from egoagent.evaluation.config import EvalConfig
 from egoagent.language.config import LanguageConfig
@@ -26,6 +27,7 @@ DEFAULT_CONFIG = REPO_ROOT / "configs" / "default.yaml"
 class Config(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
+    env: EnvConfig = EnvConfig()  # pydantic copies model defaults per instance
     sim: SimConfig = SimConfig()  # pydantic copies model defaults per instance
     planner: PlannerConfig = PlannerConfig()  # pydantic copies model defaults per instance
     agent: AgentConfig = AgentConfig()  # pydantic copies model defaults per instance

@@ -11,6 +11,8 @@ import importlib
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+
 from egoagent.errors import UserError
 
 if TYPE_CHECKING:
@@ -71,3 +73,18 @@ register(
         "BabyAI grid worlds (Farama minigrid's BabyAI-*-v0 levels)",
     )
 )
+
+
+class EnvConfig(BaseModel):
+    """Which environment an episode runs in (and so which domain solves it)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str = Field("alfred", description="a registered environment id (egoagent.envs): alfred, babyai")
+
+    @field_validator("name")
+    @classmethod
+    def _registered(cls, v: str) -> str:
+        if v not in _REGISTRY:
+            raise ValueError(f"unknown environment {v!r}; known environments: {', '.join(known())}")
+        return v

@@ -4,8 +4,9 @@ One model serves every stage that talks about a goal: the simulator checks it (s
 fraction), the planning layer writes it as a PDDL goal, and the language module produces it from a description.
 
 A goal is a list of typed variables (``?o`` is some ``Potato``) and conditions over them, in the vocabulary of
-``pddl/alfred.pddl``. ``alfred_goal`` builds the goal of each ALFRED task type (and of the paper's new types) from
-ALFRED-style parameters; ``Goal.from_pddl`` reads a goal written by hand.
+``pddl/alfred.pddl`` (``PREDICATES`` are its goal predicates, with their signatures there; a test keeps the two
+in step). ``Goal.from_pddl`` reads a goal written by hand. Which goals a task asks for is a domain's catalogue,
+not this model's: ALFRED's task types and ``alfred_goal`` are in ``egoagent.domains.alfred.goals``.
 """
 
 from __future__ import annotations
@@ -17,6 +18,31 @@ from typing import Any, Literal
 
 from egoagent.errors import UserError
 from egoagent.planning.pddl import parse_sexpr
+
+# Names of ALFRED's catalogue still read from here by packages not yet moved to egoagent.domains.alfred.goals.
+# They resolve on first use (never at import, so neither module imports the other while loading).
+_CATALOGUE = frozenset(
+    {
+        "ALFRED_TASK_TYPES",
+        "NEW_TASK_TYPES",
+        "TASK_TYPES",
+        "REQUIRED_PARAMS",
+        "STATE_CONDITIONS",
+        "APPLIANCE",
+        "TaskParams",
+        "alfred_goal",
+        "parse_structured_goal",
+    }
+)
+
+
+def __getattr__(name: str) -> Any:
+    if name in _CATALOGUE:
+        from egoagent.domains.alfred import goals as catalogue
+
+        return getattr(catalogue, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 Kind = Literal["obj", "receptacle"]
 
@@ -34,52 +60,6 @@ PREDICATES: dict[str, tuple[Kind, ...]] = {
     "isOpen": ("receptacle",),
     "near": ("obj",),
 }
-
-ALFRED_TASK_TYPES: tuple[str, ...] = (
-    "pick_and_place_simple",
-    "pick_two_obj_and_place",
-    "look_at_obj_in_light",
-    "pick_clean_then_place_in_recep",
-    "pick_heat_then_place_in_recep",
-    "pick_cool_then_place_in_recep",
-    "pick_and_place_with_movable_recep",
-)
-# The paper's five new task types (its Table "New tasks"), named in ALFRED's style.
-NEW_TASK_TYPES: tuple[str, ...] = (
-    "pick_two_diff_obj_and_place",
-    "pick_clean_and_heat_then_place_in_recep",
-    "pick_clean_and_cool_then_place_in_recep",
-    "pick_heat_and_cool_then_place_in_recep",
-    "pick_and_place_in_drawer",
-)
-TASK_TYPES: tuple[str, ...] = ALFRED_TASK_TYPES + NEW_TASK_TYPES
-
-# Which parameters each task type needs (besides object_sliced, which every type but the lamp one accepts).
-REQUIRED_PARAMS: dict[str, tuple[str, ...]] = {
-    "pick_and_place_simple": ("object_target", "parent_target"),
-    "pick_two_obj_and_place": ("object_target", "parent_target"),
-    "look_at_obj_in_light": ("object_target", "toggle_target"),
-    "pick_clean_then_place_in_recep": ("object_target", "parent_target"),
-    "pick_heat_then_place_in_recep": ("object_target", "parent_target"),
-    "pick_cool_then_place_in_recep": ("object_target", "parent_target"),
-    "pick_and_place_with_movable_recep": ("object_target", "mrecep_target", "parent_target"),
-    "pick_two_diff_obj_and_place": ("object_target", "object2_target", "parent_target"),
-    "pick_clean_and_heat_then_place_in_recep": ("object_target", "parent_target"),
-    "pick_clean_and_cool_then_place_in_recep": ("object_target", "parent_target"),
-    "pick_heat_and_cool_then_place_in_recep": ("object_target", "parent_target"),
-    "pick_and_place_in_drawer": ("object_target",),
-}
-
-# The state changes each task type asks of its object, and the appliance ALFRED makes each one with.
-STATE_CONDITIONS: dict[str, tuple[str, ...]] = {
-    "pick_clean_then_place_in_recep": ("isCleaned",),
-    "pick_heat_then_place_in_recep": ("isHeated",),
-    "pick_cool_then_place_in_recep": ("isCooled",),
-    "pick_clean_and_heat_then_place_in_recep": ("isCleaned", "isHeated"),
-    "pick_clean_and_cool_then_place_in_recep": ("isCleaned", "isCooled"),
-    "pick_heat_and_cool_then_place_in_recep": ("isHeated", "isCooled"),
-}
-APPLIANCE: dict[str, str] = {"isCleaned": "SinkBasin", "isHeated": "Microwave", "isCooled": "Fridge"}
 
 
 @dataclass(frozen=True)
@@ -269,78 +249,3 @@ def type_constant(alfred_class: str) -> str:
 
 def from_type_constant(name: str) -> str:
     return name[: -len("Type")] if name.endswith("Type") else name
-
-
-@dataclass(frozen=True)
-class TaskParams:
-    """ALFRED's task parameters (``pddl_params`` of its task files), plus ``object2_target`` for the new types."""
-
-    object_target: str | None = None
-    parent_target: str | None = None
-    mrecep_target: str | None = None
-    toggle_target: str | None = None
-    object_sliced: bool = False
-    object2_target: str | None = None
-
-
-def alfred_goal(task_type: str, p: TaskParams) -> Goal:
-    """The goal of an ALFRED (or new) task type with its parameters, as ALFRED's goal conditions define it."""
-    if task_type not in REQUIRED_PARAMS:
-        raise UserError(f"unknown task type {task_type!r}", f"choose one of {', '.join(TASK_TYPES)}")
-    missing = [k for k in REQUIRED_PARAMS[task_type] if not getattr(p, k)]
-    if missing:
-        raise UserError(f"task type {task_type} needs {', '.join(missing)}")
-    o = Var("o", "obj", p.object_target or "")
-    sliced = (Condition("isSliced", ("o",)),) if p.object_sliced else ()
-    place = Var("r", "receptacle", p.parent_target or "")
-    put = Condition("inReceptacle", ("o", "r"))
-    state = STATE_CONDITIONS
-    if task_type == "pick_and_place_simple":
-        return Goal((o, place), sliced + (put,))
-    if task_type in state:
-        return Goal((o, place), sliced + tuple(Condition(s, ("o",)) for s in state[task_type]) + (put,))
-    if task_type == "pick_two_obj_and_place":
-        o2 = Var("o2", "obj", o.type)
-        sliced2 = sliced + ((Condition("isSliced", ("o2",)),) if p.object_sliced else ())
-        return Goal((o, o2, place), sliced2 + (put, Condition("inReceptacle", ("o2", "r"))), (("o", "o2"),))
-    if task_type == "pick_two_diff_obj_and_place":
-        o2 = Var("o2", "obj", p.object2_target or "")
-        return Goal((o, o2, place), sliced + (put, Condition("inReceptacle", ("o2", "r"))), (("o", "o2"),))
-    if task_type == "look_at_obj_in_light":
-        lamp = Var("lamp", "obj", p.toggle_target or "")
-        return Goal(
-            (o, lamp),
-            (Condition("holds", ("o",)), Condition("isToggled", ("lamp",)), Condition("near", ("lamp",))),
-        )
-    if task_type == "pick_and_place_with_movable_recep":
-        m = Var("m", "obj", p.mrecep_target or "")
-        return Goal(
-            (o, m, place),
-            sliced + (Condition("inReceptacleObject", ("o", "m")), Condition("inReceptacle", ("m", "r"))),
-        )
-    if task_type == "pick_and_place_in_drawer":
-        drawer = Var("r", "receptacle", p.parent_target or "Drawer")
-        return Goal((o, drawer), sliced + (put,))
-    raise AssertionError(task_type)  # pragma: no cover - REQUIRED_PARAMS covers every type
-
-
-def parse_structured_goal(text: str) -> tuple[str, TaskParams]:
-    """Read ``task_type:Object[:Receptacle[:...]]`` as used on the command line.
-
-    The fields after the task type are, in order, the ones ``REQUIRED_PARAMS`` lists for it; a trailing ``:sliced``
-    sets ``object_sliced``. Example: ``pick_heat_then_place_in_recep:Potato:DiningTable``.
-    """
-    parts = [s.strip() for s in text.split(":")]
-    task_type, fields = parts[0], parts[1:]
-    if task_type not in REQUIRED_PARAMS:
-        raise UserError(f"unknown task type {task_type!r}", f"choose one of {', '.join(TASK_TYPES)}")
-    sliced = bool(fields) and fields[-1].lower() == "sliced"
-    if sliced:
-        fields = fields[:-1]
-    names = REQUIRED_PARAMS[task_type]
-    if len(fields) != len(names):
-        raise UserError(
-            f"{task_type} takes {len(names)} argument(s) ({', '.join(names)}), got {len(fields)}",
-            f"write {task_type}:{':'.join('<' + n + '>' for n in names)}[:sliced]",
-        )
-    return task_type, TaskParams(object_sliced=sliced, **dict(zip(names, fields, strict=True)))

@@ -1,4 +1,5 @@
-"""Agent settings: the paper's ALFRED options (each an ablation switch) and the exploration model."""
+"""Agent settings: the paper's options (each an ablation switch) and the exploration model (anchor types and
+exploration actions; unset, each domain's own)."""
 
 from __future__ import annotations
 
@@ -21,13 +22,20 @@ class AgentConfig(BaseModel):
     symbolic_planning: bool = Field(
         True, description="false: blind breadth-first search instead of the planner"
     )
-    anchor_types: list[str] = Field(default_factory=lambda: ["location", "receptacle"])
-    exploration_actions: dict[str, str] = Field(
-        default_factory=lambda: {"move": "?to", "openObject": "?r"},
-        description="exploration action -> its parameter that takes the anchor",
+    anchor_types: list[str] | None = Field(
+        None,
+        description="kinds of anchor offered to exploration (null: the domain's own; ALFRED: location, "
+        "receptacle)",
     )
-    irreversible_actions: list[str] = Field(
-        default_factory=lambda: ["sliceObject", "heatObject", "coolObject", "cleanObject"]
+    exploration_actions: dict[str, str] | None = Field(
+        None,
+        description="exploration action -> its parameter that takes the anchor (null: the domain's own; ALFRED: "
+        "move: ?to, openObject: ?r)",
+    )
+    irreversible_actions: list[str] | None = Field(
+        None,
+        description="actions kept out of exploration plans (null: the domain's own; ALFRED: sliceObject, "
+        "heatObject, coolObject, cleanObject)",
     )
     look_around_at_start: bool = Field(True, description="turn full circle before the first plan")
     scan_horizons: list[int] = Field(

@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
+from egoagent.agent.config import AgentConfig
 from egoagent.planning.api import Atom, ExploreSpec, ProblemSpec
 
 # The failure modes a trace may carry (``result.failure_mode`` in egoagent/schemas/trace.schema.json). A domain
@@ -117,6 +118,12 @@ class Environment(Protocol):
         (the agent's decisions never see it): ALFRED turns ``object_not_found`` into
         ``object_in_closed_receptacle`` when an object of ``goal`` is enclosed. Return ``failure_mode`` unchanged
         when there is nothing to add."""
+        ...
+
+    def record(self) -> dict[str, Any]:
+        """What the environment adds to the episode's trace, as top-level sections (ALFRED with ``sim.faults`` on:
+        ``{"faults": ...}``); a ``"result"`` entry, if any, is merged into the trace's result. ``{}`` for nothing.
+        Called once, after the episode."""
         ...
 
 
@@ -211,6 +218,18 @@ class ExplorationModel:
     exploration_actions: dict[str, str]
     irreversible_actions: tuple[str, ...] = ()
 
+    def with_config(self, agent: AgentConfig) -> ExplorationModel:
+        """These defaults with the configuration's settings, where it has them, put over them."""
+        return ExplorationModel(
+            anchor_types=tuple(agent.anchor_types) if agent.anchor_types is not None else self.anchor_types,
+            exploration_actions=dict(agent.exploration_actions)
+            if agent.exploration_actions is not None
+            else dict(self.exploration_actions),
+            irreversible_actions=tuple(agent.irreversible_actions)
+            if agent.irreversible_actions is not None
+            else self.irreversible_actions,
+        )
+
 
 class Domain(Protocol):
     """What the generic loop needs of one world. One object per episode configuration (made by the domain
@@ -218,7 +237,7 @@ class Domain(Protocol):
 
     name: str  # "alfred", "babyai": the domain package's name
     pddl_path: Path  # the PDDL domain file every problem of this domain is written against
-    exploration: ExplorationModel
+    exploration: ExplorationModel  # its defaults with the configuration put over them (``with_config``)
 
     def new_mental_state(self) -> MentalState:
         """An empty mental state for a new episode (the loop calls ``update`` with the first observation)."""
@@ -271,9 +290,10 @@ class Domain(Protocol):
         none worth checking), else what went wrong."""
         ...
 
-    def action_failure_mode(self, action: Any) -> str:
-        """The failure mode (one of ``FAILURE_MODES``) of a failed primitive action: "collision" for a motion,
-        "interaction_failed" for the rest, as the domain sees it."""
+    def action_failure_mode(self, action: Any | None) -> str:
+        """The failure mode (one of ``FAILURE_MODES``) of the last failure when an action failed and fault
+        recovery is off: ``action`` is the failed primitive action, or None when a plan step could not be carried
+        out (``SkillError``, ``MissedEffect``). "collision" for a blocked motion, else "interaction_failed"."""
         ...
 
     def no_plan_mode(self, ms: MentalState, stage: Any) -> str:

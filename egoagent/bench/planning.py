@@ -18,8 +18,8 @@ import statistics
 import time
 from typing import Any
 
-from egoagent.agent.problem import object_predicates
 from egoagent.bench.common import emit, percentile
+from egoagent.domains.alfred.problem import object_predicates
 from egoagent.goals import TaskParams, alfred_goal, type_constant
 from egoagent.planning.api import ExploreSpec, ProblemSpec
 from egoagent.planning.config import PlannerConfig

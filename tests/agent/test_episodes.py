@@ -11,6 +11,7 @@ from egoagent.agent.episode import run_episode
 from egoagent.agent.trace import read_trace, validation_errors, write_trace
 from egoagent.cli import main
 from egoagent.config import load_config
+from egoagent.domains.alfred.env import AlfredEnv
 from egoagent.sim.api import Action, Observation, StepInfo, TaskSpec
 from egoagent.sim.env import HouseholdEnv
 from egoagent.sim.tasks import task_from_params
@@ -76,7 +77,7 @@ def test_real_episode_with_each_planner(planner: str, heat_task: TaskSpec, tmp_p
 def test_agent_recovers_from_a_failed_action_by_replanning(heat_task: TaskSpec) -> None:
     cfg = load_config(None, [])
     env = FlakyEnv("PickupObject")
-    doc = run_episode(heat_task, cfg, env=env)
+    doc = run_episode(heat_task, cfg, env=AlfredEnv(env))
     assert env.tripped
     failed = [s for s in doc["steps"] if not s["success"]]
     assert failed and failed[0]["action"] == "PickupObject" and "injected" in failed[0]["error"]
@@ -86,7 +87,7 @@ def test_agent_recovers_from_a_failed_action_by_replanning(heat_task: TaskSpec) 
     assert i > 0
 
     off = load_config(None, ["agent.fault_recovery=false"])
-    doc_off = run_episode(heat_task, off, env=FlakyEnv("PickupObject"))
+    doc_off = run_episode(heat_task, off, env=AlfredEnv(FlakyEnv("PickupObject")))
     assert not doc_off["result"]["success"]
     assert doc_off["result"]["failure_mode"] == "interaction_failed"
     assert validation_errors(doc_off) == []

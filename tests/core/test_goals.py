@@ -1,20 +1,19 @@
-"""The goal model: ALFRED goals per task type, PDDL round trips, evaluation (success and GC), bad input."""
+"""The goal model and ALFRED's catalogue: goals per task type, PDDL round trips, evaluation (success and GC), the
+predicates' signatures against the PDDL domain, bad input."""
 
 from __future__ import annotations
 
 import pytest
 
-from egoagent.errors import UserError
-from egoagent.goals import (
+from egoagent.domains.alfred.goals import (
     REQUIRED_PARAMS,
     TASK_TYPES,
-    Condition,
-    Goal,
     TaskParams,
-    Var,
     alfred_goal,
     parse_structured_goal,
 )
+from egoagent.errors import UserError
+from egoagent.goals import PREDICATES, Condition, Goal, Var
 
 PARAMS = {
     "object_target": "Apple",
@@ -99,3 +98,23 @@ def test_bad_goals_are_user_errors(text: str) -> None:
 def test_condition_kinds_are_checked() -> None:
     with pytest.raises(UserError, match="kind"):
         Goal((Var("r", "receptacle", "Fridge"),), (Condition("holds", ("r",)),))
+
+
+def test_goal_predicates_have_the_pddl_domains_signatures() -> None:
+    from egoagent.domains.alfred.domain import PDDL_PATH
+    from egoagent.planning.pddl import load_domain
+
+    dom = load_domain(PDDL_PATH)
+    for pred, kinds in PREDICATES.items():
+        if pred == "near":  # written out as (atLocation ?l) (objectAtLocation ?o ?l)
+            assert {"atLocation", "objectAtLocation"} <= set(dom.predicates)
+            continue
+        assert tuple(t for _, t in dom.predicates[pred]) == kinds, pred
+
+
+def test_the_catalogue_is_still_found_under_its_old_name() -> None:
+    import egoagent.goals as goals
+
+    assert goals.alfred_goal is alfred_goal and goals.TaskParams is TaskParams
+    with pytest.raises(AttributeError):
+        goals.no_such_name  # noqa: B018

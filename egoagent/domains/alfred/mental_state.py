@@ -3,14 +3,15 @@
 It is initialised from the first perception and updated from every perception after that: each visible object's
 class, state and container, and the pose from which it was seen best (closest). An object that should be in view
 from the pose it was recorded at, but is not, loses that pose: it moved or was hidden (a closed door), and is not
-offered to the planner until seen again. Nothing here reads the simulator's world: only ``Observation``.
+offered to the planner until seen again. A MoveAhead that failed marks that move blocked in the spatial graph.
+Nothing here reads the simulator's world: only ``Observation``.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from egoagent.agent.spatial_graph import PoseKey, SpatialGraph
+from egoagent.domains.alfred.spatial_graph import PoseKey, SpatialGraph
 from egoagent.goals import Goal
 from egoagent.sim import vocab
 from egoagent.sim.api import ObjectState, ObjectView, Observation, Pose
@@ -51,6 +52,8 @@ class MentalState:
 
     def update(self, obs: Observation) -> None:
         """Fold one perception into the mental state."""
+        if obs.last_action == "MoveAhead" and not obs.success:
+            self.graph.mark_blocked(self.pose)  # the move from where the agent stood is blocked
         self.pose = obs.pose
         self.step = obs.step
         self.held = obs.held_object

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from egoagent.agent.mental_state import Belief, MentalState
-from egoagent.agent.spatial_graph import Cell, PoseKey
-from egoagent.goals import APPLIANCE, Goal, type_constant
+from egoagent.domains.alfred.goals import APPLIANCE
+from egoagent.domains.alfred.mental_state import Belief, MentalState
+from egoagent.domains.alfred.spatial_graph import Cell, PoseKey
+from egoagent.goals import Goal, type_constant
 from egoagent.planning.api import Atom, ExploreSpec, ProblemSpec
 from egoagent.sim import vocab
 

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from egoagent.agent.mental_state import MentalState
-from egoagent.agent.problem import build_problem
-from egoagent.goals import TaskParams, alfred_goal
+from egoagent.domains.alfred.goals import TaskParams, alfred_goal
+from egoagent.domains.alfred.mental_state import MentalState
+from egoagent.domains.alfred.problem import build_problem
 from egoagent.planning.api import ExploreSpec
 from egoagent.sim import vocab
 from egoagent.sim.api import ObjectState, ObjectView, Observation, Pose

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from egoagent.agent.spatial_graph import PoseKey, SpatialGraph, cell_of
+from egoagent.domains.alfred.spatial_graph import PoseKey, SpatialGraph, cell_of
 from egoagent.sim.api import Pose
 
 

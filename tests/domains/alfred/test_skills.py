@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import pytest
 
-from egoagent.agent.mental_state import MentalState
-from egoagent.agent.problem import BuiltProblem, build_problem
-from egoagent.agent.skills import ScanPolicy, SkillError, expand
-from egoagent.agent.spatial_graph import PoseKey
-from egoagent.goals import TaskParams, alfred_goal
+from egoagent.domains.alfred.goals import TaskParams, alfred_goal
+from egoagent.domains.alfred.mental_state import MentalState
+from egoagent.domains.alfred.problem import BuiltProblem, build_problem
+from egoagent.domains.alfred.skills import ScanPolicy, SkillError, expand
+from egoagent.domains.alfred.spatial_graph import PoseKey
 from egoagent.sim import vocab
 from egoagent.sim.api import ObjectState, ObjectView, Observation, Pose
 

@@ -11,15 +11,14 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass
 
-from egoagent.agent.mental_state import MentalState
-from egoagent.agent.problem import BuiltProblem
-from egoagent.agent.spatial_graph import PoseKey
+from egoagent.agent.domain import SkillError
+from egoagent.domains.alfred.mental_state import MentalState
+from egoagent.domains.alfred.problem import BuiltProblem
+from egoagent.domains.alfred.spatial_graph import PoseKey
 from egoagent.planning.api import Atom
 from egoagent.sim.api import Action
 
-
-class SkillError(Exception):
-    """A plan step cannot be expanded from what the agent knows (no path, no faucet in view, ...)."""
+__all__ = ["ScanPolicy", "SkillError", "expand", "look_around"]
 
 
 @dataclass(frozen=True)

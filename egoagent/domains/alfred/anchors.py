@@ -1,0 +1,92 @@
+"""ALFRED's exploration anchors, ranked: unvisited frontier cells and closed receptacles not yet seen open.
+
+Candidates are ranked by cost (steps to get there, plus a look-around or an open) less, with object preference, a
+bonus for being near objects of interest (cells) or able to hold a missing class (receptacles). Far frontier cells
+and promising receptacles come first; nearer cells and the other receptacles only when those run out. Anchors of
+one kind are offered together (at most ``agent.max_anchors``), so the planner's shortest plan cannot override the
+ranking by preferring the cheaper kind.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from egoagent.agent.config import AgentConfig
+from egoagent.agent.domain import Anchor
+from egoagent.domains.alfred.mental_state import Belief, MentalState
+from egoagent.domains.alfred.problem import cell_name, interest_classes, relevant_classes
+from egoagent.domains.alfred.spatial_graph import Cell
+from egoagent.goals import Goal
+from egoagent.sim import vocab
+
+NEAR_CELLS = 6  # 1.5 m in grid cells: "near" a frontier cell for object preference
+SCAN_COST = 8  # primitive steps of a look-around on arriving at a frontier cell
+CELL, RECEPTACLE = "location", "receptacle"  # ALFRED's anchor types (agent.anchor_types)
+
+
+def missing_classes(ms: MentalState, goal: Goal) -> set[str]:
+    """Relevant classes of which no instance is known and reachable."""
+    have = {b.cls for b in ms.objects.values() if b.pose is not None or b.object_id == ms.held}
+    return relevant_classes(goal) - have
+
+
+def rank_anchors(
+    ms: MentalState, goal: Goal, given_up: frozenset[str], a: AgentConfig, anchor_types: tuple[str, ...]
+) -> list[Anchor]:
+    """The next unvisited anchors to offer the planner, best first, all of one kind."""
+    dist = ms.graph.distances_from(ms.pose)
+    missing = missing_classes(ms, goal)
+    holders = {r for r, objs in vocab.RECEPTACLE_OBJECTS.items() if objs & missing}
+    interest = interest_classes(goal)
+    known = [(b.pose.cell, b.cls) for b in ms.objects.values() if b.pose is not None]
+    use_cells = CELL in anchor_types
+    closed = [
+        b
+        for b in ms.objects.values()
+        if RECEPTACLE in anchor_types
+        and b.is_receptacle
+        and "openable" in b.properties
+        and not b.inspected
+        and b.pose is not None
+        and b.object_id not in given_up
+        and b.pose.cell in dist
+    ]
+
+    def cells_at(spacing: float) -> list[Cell]:
+        if not use_cells:
+            return []
+        return [c for c in ms.graph.frontier(spacing) if c in dist and cell_name(c) not in given_up]
+
+    def cell_cost(c: Cell) -> float:
+        cost = float(dist[c] + SCAN_COST)
+        if a.object_preference:
+            near = [cls for (kc, cls) in known if abs(kc[0] - c[0]) + abs(kc[1] - c[1]) <= NEAR_CELLS]
+            cost -= 3.0 * min(4, sum(1 for cls in near if cls in interest)) + 0.5 * min(6, len(near))
+        return cost
+
+    def rec_cost(b: Belief) -> float:
+        assert b.pose is not None
+        return dist[b.pose.cell] + 1.0 - (3.0 if a.object_preference and b.cls in holders else 0.0)
+
+    promising = [b for b in closed if b.cls in holders or not missing]
+    tiers: list[list[tuple[float, Any]]] = [
+        [(cell_cost(c), c) for c in cells_at(a.frontier_spacing_m)] + [(rec_cost(b), b) for b in promising],
+        [(cell_cost(c), c) for c in cells_at(a.frontier_spacing_m / 2)],
+        [(cell_cost(c), c) for c in cells_at(0.25)],
+        [(rec_cost(b), b) for b in closed if b not in promising],
+    ]
+    for tier in tiers:
+        if not tier:
+            continue
+        tier.sort(key=lambda t: (t[0], str(t[1])))
+        kind = type(tier[0][1])
+        best = [x for _, x in tier if type(x) is kind][: a.max_anchors]
+        return [_anchor(x) for x in best]
+    return []
+
+
+def _anchor(x: Cell | Belief) -> Anchor:
+    if isinstance(x, Belief):
+        return Anchor(name=x.name, kind=RECEPTACLE, key=x.object_id, ref=x)
+    n = cell_name(x)
+    return Anchor(name=n, kind=CELL, key=n, ref=x)

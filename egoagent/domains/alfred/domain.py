@@ -1,0 +1,109 @@
+"""The ALFRED domain object: egoagent's household world as the generic IER loop sees it (``agent.domain.Domain``).
+
+It composes this package's parts: the mental state and spatial graph, problem building over
+``pddl/alfred.pddl``, the ranked anchors (frontier cells and closed receptacles), the skills and the effect checks.
+ALFRED's goals have one stage: the task's PDDL goal (or one parsed from language).
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Iterator, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from egoagent.agent.domain import Anchor, ExplorationModel, MissedEffect, OrderedGoal, Probe
+from egoagent.domains.alfred.anchors import CELL, RECEPTACLE, missing_classes, rank_anchors
+from egoagent.domains.alfred.effects import check_effect
+from egoagent.domains.alfred.mental_state import MentalState
+from egoagent.domains.alfred.problem import BuiltProblem, build_problem
+from egoagent.domains.alfred.skills import ScanPolicy, expand, look_around
+from egoagent.domains.alfred.spatial_graph import AHEAD, pose_cell
+from egoagent.goals import Goal
+from egoagent.planning.api import Atom, ExploreSpec
+from egoagent.sim.api import Action
+
+if TYPE_CHECKING:
+    from egoagent.config import Config
+
+PDDL_PATH = Path(__file__).resolve().parents[3] / "pddl" / "alfred.pddl"
+EXPLORATION = ExplorationModel(
+    anchor_types=(CELL, RECEPTACLE),
+    exploration_actions={"move": "?to", "openObject": "?r"},
+    irreversible_actions=("sliceObject", "heatObject", "coolObject", "cleanObject"),
+)
+
+
+class AlfredDomain:
+    """ALFRED for the loop: one per configuration, no episode state (that is the ``MentalState``)."""
+
+    name = "alfred"
+    pddl_path = PDDL_PATH
+
+    def __init__(self, config: Config) -> None:
+        self.cfg = config
+        self.exploration = EXPLORATION.with_config(config.agent)
+        self.scan = ScanPolicy(horizons=tuple(config.agent.scan_horizons))
+
+    def new_mental_state(self) -> MentalState:
+        return MentalState()
+
+    def goal(self, task: Any, obs: Any, goal_text: str | None) -> OrderedGoal:
+        text = goal_text or task.goal
+        return OrderedGoal((Goal.from_pddl(text),), text)
+
+    def initial_actions(self, ms: MentalState, rng: random.Random) -> Iterator[Probe]:
+        a = self.cfg.agent
+        if a.init_observation_steps:
+            yield from self._random_walk(ms, rng, a.init_observation_steps)
+        elif not a.look_around_at_start:
+            return
+        yield from (Probe(action) for action in look_around(ms, self.scan))
+
+    def _random_walk(self, ms: MentalState, rng: random.Random, n: int) -> Iterator[Probe]:
+        """The paper's initial observation phase: ``n`` random exploration steps (a failed one does not stop it)."""
+        for _ in range(n):
+            c = pose_cell(ms.pose)
+            d = AHEAD[int(ms.pose.rotation) % 360]
+            options = ["RotateLeft", "RotateRight"]
+            if (c[0] + d[0], c[1] + d[1]) in ms.graph.free:
+                options += ["MoveAhead"] * 4
+            yield Probe(Action(rng.choice(options)), stop_on_failure=False)
+
+    def stage_holds(self, ms: MentalState, stage: Goal) -> bool:
+        return ms.believes(stage)
+
+    def build_problem(
+        self,
+        ms: MentalState,
+        stage: Goal,
+        name: str,
+        *,
+        anchors: Sequence[Anchor] = (),
+        explore: ExploreSpec | None = None,
+        distrust: frozenset[Atom] = frozenset(),
+    ) -> BuiltProblem:
+        return build_problem(
+            ms,
+            stage,
+            name,
+            anchors_cells=[x.ref for x in anchors if x.kind == CELL],
+            anchor_receptacles=[x.ref for x in anchors if x.kind == RECEPTACLE],
+            explore=explore,
+            distrust=set(distrust),
+        )
+
+    def anchors(self, ms: MentalState, stage: Goal, given_up: frozenset[str]) -> list[Anchor]:
+        return rank_anchors(ms, stage, given_up, self.cfg.agent, self.exploration.anchor_types)
+
+    def expand(self, step: Atom, bp: BuiltProblem, ms: MentalState) -> Iterator[Action]:
+        return expand(step, bp, ms, self.scan)
+
+    def check_effect(self, step: Atom, bp: BuiltProblem, ms: MentalState) -> MissedEffect | None:
+        return check_effect(step, bp, ms)
+
+    def action_failure_mode(self, action: Action | None) -> str:
+        return "collision" if action is not None and action.name == "MoveAhead" else "interaction_failed"
+
+    def no_plan_mode(self, ms: MentalState, stage: Goal) -> str:
+        return "object_not_found" if missing_classes(ms, stage) else "other"

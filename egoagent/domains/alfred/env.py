@@ -1,0 +1,87 @@
+"""ALFRED's environment adapter: egoagent's household simulator behind the environment-neutral protocol.
+
+``AlfredEnv`` wraps any simulator of ``egoagent.sim.api`` that can also report its goal progress and the classes
+hidden in closed receptacles (``HouseholdEnv``, and wrappers of it), and turns its observations' and steps'
+bookkeeping into ``Feedback``. The observation itself passes through unchanged: the ALFRED mental state reads it.
+With ``sim.faults`` on, the simulator is wrapped in the fault injector (``egoagent.sim.faults``) and the trace
+records its faults.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any, Protocol
+
+from egoagent.agent.domain import Feedback, OrderedGoal
+from egoagent.goals import Goal
+from egoagent.sim.api import Action, Observation, StepInfo, TaskSpec
+from egoagent.sim.faults import FaultyEnv, wrap
+
+if TYPE_CHECKING:
+    from egoagent.config import Config
+
+
+class AlfredSimulator(Protocol):
+    """What the adapter needs of a simulator: ``egoagent.sim.api.Environment`` plus its ground-truth queries."""
+
+    def reset(self, task: TaskSpec) -> Observation: ...
+
+    def step(self, action: Action) -> tuple[Observation, float, StepInfo]: ...
+
+    def goal_progress(self) -> tuple[int, int]: ...
+
+    def hidden_classes(self) -> set[str]: ...
+
+
+class AlfredEnv:
+    """The neutral ``Environment`` over one ALFRED simulator."""
+
+    def __init__(self, sim: AlfredSimulator) -> None:
+        self.sim = sim
+
+    def reset(self, task: TaskSpec) -> tuple[Observation, Feedback]:
+        obs = self.sim.reset(task)
+        met, tot = self.sim.goal_progress()
+        return obs, _feedback(obs, None, int(met), int(tot), 0.0, 0.0)
+
+    def step(self, action: Action) -> tuple[Observation, Feedback]:
+        obs, _cost, info = self.sim.step(action)  # ALFRED has no reward (its step cost is 1): reward 0
+        return obs, _feedback(obs, info.done_reason, info.goal_met, info.goal_total, 0.0, 0.0)
+
+    def diagnose(self, failure_mode: str, goal: OrderedGoal) -> str:
+        if failure_mode != "object_not_found":
+            return failure_mode
+        stages: tuple[Goal, ...] = goal.stages  # ALFRED's stages are goal-model goals
+        types = set().union(*(s.types for s in stages))
+        return "object_in_closed_receptacle" if set(self.sim.hidden_classes()) & types else failure_mode
+
+    def record(self) -> dict[str, Any]:
+        if not isinstance(self.sim, FaultyEnv):
+            return {}
+        section = self.sim.trace_section()
+        return {"faults": section, "result": {"faults": section["counts"]}}
+
+
+def _feedback(
+    obs: Observation, done_reason: str | None, met: int, tot: int, reward: float, total: float
+) -> Feedback:
+    return Feedback(
+        success=obs.success,
+        error=obs.error,
+        step=obs.step,
+        failures=obs.failures,
+        done=obs.done,
+        done_reason=done_reason,
+        goal_met=met,
+        goal_total=tot,
+        reward=reward,
+        total_reward=total,
+    )
+
+
+def make_env(config: Config) -> AlfredEnv:
+    """The registry's factory (``egoagent.envs``, id "alfred"): the household simulator with ``config.sim``, inside
+    the fault injector when ``sim.faults.enabled``."""
+    from egoagent.sim.env import HouseholdEnv
+
+    sim = config.sim
+    return AlfredEnv(wrap(HouseholdEnv(sim), sim.faults, sim.visibility_distance))
