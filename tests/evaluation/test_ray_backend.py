@@ -26,7 +26,7 @@ from egoagent.errors import UserError
 from egoagent.evaluation.runner import run_batch
 from egoagent.evaluation.store import RunDir
 
-TIMING = {"times", "wall_s", "worker", "finished", "node"}  # the fields allowed to differ between backends
+TIMING = {"times", "planner_time", "wall_s", "worker", "finished", "node"}  # may differ between backends
 
 
 def without_timing(doc: Any) -> Any:
