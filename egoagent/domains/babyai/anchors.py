@@ -34,15 +34,24 @@ def rank(
 ) -> list[Anchor]:
     scored: list[tuple[float, Anchor]] = []
     named = [c.obj for c in clauses] + [c.fixed for c in clauses if c.fixed is not None]
-    doors = {
-        t.pos: t
+    doors = [
+        t
         for t in ms.things.values()
         if t.type == "door"
         and t.pos is not None
         and t.state != "open"
         and t.id not in given_up
         and any(s not in ms.cells for s in ms.door_sides(t))
-    }
+    ]
+    # Where a door is worked from: facing it, or facing the item that stands in front of it (to move it aside).
+    access: dict[tuple[int, int], list] = {}
+    for t in doors:
+        assert t.pos is not None
+        access.setdefault(t.pos, []).append(t)
+        for s in ms.door_sides(t):
+            if (b := ms.thing_at(s)) is not None and b.type != "door":
+                access.setdefault(s, []).append(t)
+    offered: set[str] = set()
     keys = {t.color for t in ms.things.values() if t.type == "key" and (t.pos is not None or t.id == ms.held)}
     boxes = {
         t.pos: t
@@ -71,10 +80,13 @@ def rank(
                     score = steps - GAIN_WEIGHT * min(gain, GAIN_CAP)
                     scored.append((score, Anchor(name, "location", name, (cell, d))))
                     best = min(best, score)
-        if "door" in kinds and front in doors:
-            t = doors.pop(front)
-            if t.state != "locked" or t.color in keys:
-                score = steps + 1 - GAIN_WEIGHT * ROOM_GAIN + (4 if t.state == "locked" else 0)
+        if "door" in kinds and front in access:
+            for t in access.pop(front):
+                if t.id in offered or (t.state == "locked" and t.color not in keys):
+                    continue
+                offered.add(t.id)
+                extra = (4 if t.state == "locked" else 0) + (4 if front != t.pos else 0)
+                score = steps + 1 - GAIN_WEIGHT * ROOM_GAIN + extra
                 scored.append((score, Anchor(t.id, "door", t.id, t)))
                 best = min(best, score)
         if "box" in kinds and front in boxes:

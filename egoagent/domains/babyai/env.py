@@ -112,6 +112,17 @@ class BabyAIEnv:
     def diagnose(self, failure_mode: str, goal: OrderedGoal) -> str:
         return failure_mode
 
+    def record(self) -> dict[str, Any]:
+        """The level's step budget and the mission as the environment stated it, for the trace's result."""
+        if self.env is None:
+            return {}
+        u = self.env.unwrapped
+        return {
+            "result": {
+                "babyai": {"level": self.level, "mission": str(u.mission), "max_steps": self.max_steps}
+            }
+        }
+
     def close(self) -> None:
         if self.env is not None:
             self.env.close()
@@ -120,3 +131,8 @@ class BabyAIEnv:
 
 def make_env(config: Any = None) -> BabyAIEnv:
     return BabyAIEnv()
+
+
+def make_task(level: str, seed: int = 0) -> BabyAITask:
+    """The task of ``egoagent run --env babyai --task LEVEL --seed N``: ``UserError`` for an unknown level."""
+    return BabyAITask(level=level_id(level), seed=seed)
