@@ -3,8 +3,8 @@ truth" condition), by the same code a learned model's class map and depth will g
 
 An instance segment becomes a detection when it covers at least ``MIN_PIXELS``; its class is the segment's class,
 its 3D place comes from depth and the camera model. Segment numbers are not passed on: the same object in the next
-frame is found again only by association (``egoagent.perception.tracking``). Free floor comes from depth alone:
-cells where back-projected points lie on the floor and no point of an obstacle stands in or next to them.
+frame is found again only by association (``egoagent.perception.tracking``). Free floor comes from depth alone (see
+``free_cells``).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import numpy as np
 from egoagent.errors import UserError
 from egoagent.perception.api import Detection, Percept
 from egoagent.sim.api import Observation, Pose
-from egoagent.sim.camera import backproject
+from egoagent.sim.camera import CAMERA, CAMERA_HEIGHT, backproject
 
 MIN_PIXELS = 10  # ALFRED's visibility threshold
 STRUCTURE_CLASSES = frozenset({"Floor", "Wall", "Ceiling", "Furniture"})
@@ -26,6 +26,7 @@ OBSTACLE_TOP = 1.8  # metres: points between the floor and this height block a c
 FREE_RANGE = 2.5  # metres of floor perceived (as the simulator's free-space rule)
 FREE_STRIDE = 3  # every third pixel in each direction is enough for 0.25 m cells
 MIN_FLOOR_POINTS = 3
+MAX_OBSTACLE_SHARE = 0.2  # a cell with more of its points above the floor than this is not free
 
 
 def detections_from_segments(
@@ -59,7 +60,11 @@ def detections_from_segments(
 
 
 def free_cells(pose: Pose, depth: np.ndarray) -> frozenset[tuple[int, int]]:
-    """Grid cells (0.25 m indices) seen to be free floor, from depth alone."""
+    """Grid cells (0.25 m indices) seen to be free floor, from depth alone.
+
+    A cell is free when floor points fall in it and hardly any obstacle points (between the floor and
+    ``OBSTACLE_TOP``). The cells between the agent and a free cell, under the lower edge of the view, count as free
+    when no obstacle was seen in them: the rays above them passed over nothing."""
     sub = np.zeros(depth.shape, dtype=bool)
     sub[::FREE_STRIDE, ::FREE_STRIDE] = True
     pts = backproject(pose, depth, sub)
@@ -69,18 +74,41 @@ def free_cells(pose: Pose, depth: np.ndarray) -> frozenset[tuple[int, int]]:
     cz = np.round(pts[:, 2] / GRID).astype(np.int64)
     floor = np.abs(pts[:, 1]) < FLOOR_EPS
     blocked = (pts[:, 1] >= FLOOR_EPS) & (pts[:, 1] < OBSTACLE_TOP)
-    cells: dict[tuple[int, int], int] = {}
-    for a, b in zip(cx[floor].tolist(), cz[floor].tolist(), strict=True):
-        cells[(a, b)] = cells.get((a, b), 0) + 1
-    walls = set(zip(cx[blocked].tolist(), cz[blocked].tolist(), strict=True))
-    out = set()
-    for (a, b), n in cells.items():
-        if n < MIN_FLOOR_POINTS:
-            continue
-        if any((a + dx, b + dz) in walls for dx in (-1, 0, 1) for dz in (-1, 0, 1)):
-            continue
-        out.add((a, b))
-    return frozenset(out)
+    floor_n: dict[tuple[int, int], int] = {}
+    for key in zip(cx[floor].tolist(), cz[floor].tolist(), strict=True):
+        floor_n[key] = floor_n.get(key, 0) + 1
+    block_n: dict[tuple[int, int], int] = {}
+    for key in zip(cx[blocked].tolist(), cz[blocked].tolist(), strict=True):
+        block_n[key] = block_n.get(key, 0) + 1
+    out = {
+        c
+        for c, n in floor_n.items()
+        if n >= MIN_FLOOR_POINTS and block_n.get(c, 0) <= MAX_OBSTACLE_SHARE * (n + block_n.get(c, 0))
+    }
+    here = (round(pose.x / GRID), round(pose.z / GRID))
+    # the floor the view's lower edge cuts off: up to this far ahead nothing on the floor can be seen
+    below = math.radians(pose.horizon) + math.atan(depth.shape[0] / 2 / CAMERA.focal)
+    if below >= math.pi / 2 - 1e-6:
+        blind = 0.0
+    elif below <= 1e-6:
+        blind = FREE_RANGE
+    else:
+        blind = min(FREE_RANGE, CAMERA_HEIGHT / math.tan(below))
+    th = math.radians(pose.rotation)
+    fx, fz = math.sin(th), math.cos(th)
+    gap = set()
+    for c in out:
+        n = max(abs(c[0] - here[0]), abs(c[1] - here[1]))
+        line = [
+            (round(here[0] + (c[0] - here[0]) * i / n), round(here[1] + (c[1] - here[1]) * i / n))
+            for i in range(1, n)
+        ]
+        if all(q in out or (q not in block_n and q not in floor_n) for q in line):
+            for q in line:
+                ahead = ((q[0] - here[0]) * fx + (q[1] - here[1]) * fz) * GRID
+                if q not in out and ahead <= blind + GRID / 2:
+                    gap.add(q)
+    return frozenset(out | gap)
 
 
 class GtFramesPerception:

@@ -2,8 +2,9 @@
 
 Geometry. The floor is the plane y = 0 and the ceiling y = ``CEILING`` (both solved per pixel, analytically). Cells
 of the 0.25 m grid that are not reachable become walls (the region connected to the outside of the plan, three or
-more cells from the reachable floor) or low furniture mass (holes inside the room, two or more cells from it); the
-cells next to the reachable floor stay floor, as the agent's clearance. Receptacles are boxes sized per class from
+more cells from the reachable floor, not under a receptacle), furniture mass (holes inside the room, two or more
+cells from it) or, all the others, a plinth a few centimetres high: the agent's clearance from obstacles shows in
+depth as not free floor without hiding what stands behind it. Receptacles are boxes sized per class from
 ``RECEPTACLE_BOXES`` (the one table of sizes, with how a recorded position anchors the box), at their recorded
 positions, their front facing the nearest reachable floor. Objects are boxes sized by ``OBJECT_BOXES``, on top of
 their receptacle, or inside it for openable ones, at a stable per-object spot; a closed openable box hides what it
@@ -42,6 +43,7 @@ if TYPE_CHECKING:
 CEILING = 2.6
 WALL_HEIGHT = CEILING
 MASS_HEIGHT = 0.5
+PLINTH_HEIGHT = 0.06  # every other cell off the reachable floor: low, so it hides nothing, but depth shows it
 NEAR = 0.02
 GRID = 0.25
 
@@ -356,8 +358,8 @@ def receptacle_box(
 
 def _classify_cells(
     scene: Scene, covered: set[tuple[int, int]]
-) -> tuple[set[tuple[int, int]], set[tuple[int, int]]]:
-    """(wall cells, furniture-mass cells) of the padded grid around the reachable floor."""
+) -> tuple[set[tuple[int, int]], set[tuple[int, int]], set[tuple[int, int]]]:
+    """(wall cells, furniture-mass cells, plinth cells) of the padded grid around the reachable floor."""
     reach = {(round(x / GRID), round(z / GRID)) for x, z in scene.reachable}
     xs = [c[0] for c in reach]
     zs = [c[1] for c in reach]
@@ -387,15 +389,17 @@ def _classify_cells(
             continue
         outside.add(c)
         stack.extend(((c[0] + 1, c[1]), (c[0] - 1, c[1]), (c[0], c[1] + 1), (c[0], c[1] - 1)))
-    walls, mass = set(), set()
+    walls, mass, plinth = set(), set(), set()
     for c, d in dist.items():
-        if c in reach or c in covered:
+        if c in reach:
             continue
-        if c in outside and d >= 3:
+        if c not in covered and c in outside and d >= 3:
             walls.add(c)
-        elif c not in outside and d >= 2:
+        elif c not in covered and c not in outside and d >= 2:
             mass.add(c)
-    return walls, mass
+        elif d <= 3:
+            plinth.add(c)
+    return walls, mass, plinth
 
 
 def _cell_faces(cells: set[tuple[int, int]], height: float, colour: np.ndarray, inst: int) -> FaceSet:
@@ -430,11 +434,23 @@ def _cell_faces(cells: set[tuple[int, int]], height: float, colour: np.ndarray, 
                     normals.append(normal)
                     if b is not None:
                         start = prev = b
-    if height < CEILING - 1e-6:
+    if height < CEILING - 1e-6:  # tops, merged into runs along x
+        rows: dict[int, list[int]] = {}
         for cx, cz in cells:
-            x0, x1, z0, z1 = (cx - 0.5) * GRID, (cx + 0.5) * GRID, (cz - 0.5) * GRID, (cz + 0.5) * GRID
-            corners.append([(x0, height, z0), (x1, height, z0), (x1, height, z1), (x0, height, z1)])
-            normals.append((0.0, 1.0, 0.0))
+            rows.setdefault(cz, []).append(cx)
+        for cz, xs in rows.items():
+            xs.sort()
+            runs, start, prev = [], xs[0], xs[0]
+            for x in xs[1:]:
+                if x != prev + 1:
+                    runs.append((start, prev))
+                    start = x
+                prev = x
+            runs.append((start, prev))
+            for a, b in runs:
+                x0, x1, z0, z1 = (a - 0.5) * GRID, (b + 0.5) * GRID, (cz - 0.5) * GRID, (cz + 0.5) * GRID
+                corners.append([(x0, height, z0), (x1, height, z0), (x1, height, z1), (x0, height, z1)])
+                normals.append((0.0, 1.0, 0.0))
     if not corners:
         return FaceSet.empty()
     n = np.array(normals, dtype=np.float64)
@@ -462,11 +478,13 @@ def static_scene(name: str) -> StaticScene:
         for cx in range(math.ceil(lo[0] / GRID - 0.5), math.floor(hi[0] / GRID + 0.5) + 1):
             for cz in range(math.ceil(lo[2] / GRID - 0.5), math.floor(hi[2] / GRID + 0.5) + 1):
                 covered.add((cx, cz))
-    walls, mass = _classify_cells(scene, covered)
+    walls, mass, plinth = _classify_cells(scene, covered)
+    furniture = instance_colour("Furniture", name, "Furniture")
     structure = FaceSet.concat(
         [
             _cell_faces(walls, WALL_HEIGHT, instance_colour("Wall", name, "Wall"), WALL),
-            _cell_faces(mass, MASS_HEIGHT, instance_colour("Furniture", name, "Furniture"), MASS),
+            _cell_faces(mass, MASS_HEIGHT, furniture, MASS),
+            _cell_faces(plinth, PLINTH_HEIGHT, furniture * 0.9, MASS),
         ]
     )
     return StaticScene(scene, structure, boxes, frozenset(walls), frozenset(mass))

@@ -4,9 +4,11 @@ are two, an object moved out of sight loses its place; detections carry no simul
 from __future__ import annotations
 
 import math
+import random
 
 import pytest
 
+from egoagent.bench.render import poses_for
 from egoagent.errors import UserError
 from egoagent.perception.api import check_mode, make_perception
 from egoagent.perception.gt_frames import GtFramesPerception
@@ -38,10 +40,20 @@ def test_detections_have_classes_places_and_no_ids() -> None:
     assert apples[0].position is not None
     assert math.dist(apples[0].position, centre) < 0.06
     assert not any(d.cls in ("Wall", "Floor", "Ceiling") for d in per.detections)
-    # free floor from depth, looking into the room: cells of the reachable grid, nearly all of them
-    per = GtFramesPerception().perceive(render_at(env, Pose(0.5, -1.0, 0, 30)))
+
+
+def test_free_floor_from_depth_is_the_reachable_grid() -> None:
+    """Over poses of the grid, nearly every cell depth shows free is one the simulator lets the agent stand on."""
+    env = HouseholdEnv(render=True)
+    env.reset(kitchen_task())
+    assert env.world is not None
     reach = env.world.geo.cells
-    assert len(per.free_cells) >= 10 and len(per.free_cells & reach) >= 0.9 * len(per.free_cells)
+    seen = inside = 0
+    for p in poses_for(env, 40, random.Random(5)):
+        cells = GtFramesPerception().perceive(render_at(env, p)).free_cells
+        seen += len(cells)
+        inside += len(cells & reach)
+    assert seen > 200 and inside >= 0.95 * seen
 
 
 def test_one_object_from_two_poses_is_one_track() -> None:

@@ -1,0 +1,227 @@
+"""The simulator as seen through perception: observations made of tracked instances, actions sent as masks.
+
+``PerceivedEnv`` wraps a rendering simulator (``egoagent.sim.api.Environment`` whose observations carry frames)
+and keeps that protocol, so the ALFRED mental state and skills run on it unchanged, but nothing of the simulator's
+ground truth reaches them:
+
+- Each observation's objects are the tracker's instances (``Mug_2``) within reach and in the current frame, with the
+  container inferred from geometry, open or closed from what was seen and done, and the other states (heated,
+  cooled, cleaned, sliced, on) from what the agent did, by ALFRED's rules (a heatable thing in a microwave that was
+  turned on is hot). The free floor is what depth showed. The held object is the one the agent picked up.
+- An interaction naming a track is sent as that track's mask in the current frame; a track not in the frame is sent
+  with an empty mask, which the simulator refuses ("Bad interact mask"), a failure that counts. The simulator picks
+  the target from the mask (``HouseholdEnv.object_at_mask``): a wrong association acts on the wrong thing.
+- With a fault injector (``egoagent.sim.faults.FaultyEnv``) inside it, its missed-detection rule (rate x distance /
+  visibility, seeded) drops detections before they are tracked, and each miss is recorded as its fault.
+
+Ground-truth queries for evaluation (goal progress, the classes hidden in closed receptacles, the world for fault
+injection) pass through to the simulator; the agent's decisions never read them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import numpy as np
+
+from egoagent.perception.api import Detection, Percept, Perception
+from egoagent.perception.gt_frames import GtFramesPerception
+from egoagent.perception.tracking import Track, Tracker
+from egoagent.sim import vocab
+from egoagent.sim.api import (
+    INTERACT_ACTIONS,
+    VIEW_SIZE,
+    Action,
+    Environment,
+    ObjectState,
+    ObjectView,
+    Observation,
+    StepInfo,
+    TaskSpec,
+)
+
+GRID = 0.25
+EMPTY_MASK = np.zeros((VIEW_SIZE, VIEW_SIZE), dtype=bool)
+EMPTY_MASK.flags.writeable = False
+
+
+@dataclasses.dataclass
+class Believed:
+    """States the agent infers for one track from what it did (the frames do not show them)."""
+
+    is_toggled: bool = False
+    is_hot: bool = False
+    is_cool: bool = False
+    is_clean: bool = False
+    is_sliced: bool = False
+
+
+def _bbox(mask: np.ndarray) -> tuple[int, int, int, int]:
+    rows = np.flatnonzero(mask.any(1))
+    cols = np.flatnonzero(mask.any(0))
+    if not len(rows):
+        return (0, 0, 0, 0)
+    return int(cols[0]), int(rows[0]), int(cols[-1]) + 1, int(rows[-1]) + 1
+
+
+class PerceivedEnv:
+    """A simulator seen through a Perception and a Tracker (see the module docstring)."""
+
+    def __init__(self, env: Environment, perception: Perception | None = None) -> None:
+        self.env = env
+        self.perception = perception or GtFramesPerception()
+        self.tracker = Tracker()
+        self.believed: dict[str, Believed] = {}
+        self.visibility = float(getattr(getattr(env, "config", None), "visibility_distance", 1.5))
+        self.last_percept: Percept | None = None
+        self.missed = 0  # detections dropped by the fault injector's rule this episode
+
+    def __getattr__(self, name: str) -> Any:  # goal_progress, hidden_classes, world, ... of the simulator
+        if name == "env":
+            raise AttributeError(name)
+        return getattr(self.env, name)
+
+    # -- protocol ------------------------------------------------------------------------------------------------
+    def reset(self, task: TaskSpec) -> Observation:
+        self.tracker = Tracker()
+        self.believed = {}
+        self.missed = 0
+        return self._convert(self.env.reset(task))
+
+    def step(self, action: Action) -> tuple[Observation, float, StepInfo]:
+        sent = self._as_mask(action)
+        obs, cost, info = self.env.step(sent)
+        if info.success:
+            self._did(action)
+        return self._convert(obs), cost, info
+
+    # -- actions -------------------------------------------------------------------------------------------------
+    def _as_mask(self, action: Action) -> Action:
+        if action.name not in INTERACT_ACTIONS or action.object_id is None:
+            return action
+        t = self.tracker.tracks.get(action.object_id)
+        mask = t.mask if t is not None and t.mask is not None else EMPTY_MASK
+        return Action(action.name, None, mask)
+
+    def _did(self, action: Action) -> None:
+        """Fold a successful action's known effects into the tracks' beliefs."""
+        tid = action.object_id
+        tr = self.tracker
+        if tid is None or action.name not in INTERACT_ACTIONS:
+            return
+        b = self.believed.setdefault(tid, Believed())
+        if action.name == "PickupObject":
+            tr.set_held(tid)
+        elif action.name == "PutObject":
+            held = tr.held
+            tr.set_held(None)
+            if held is not None and held in tr.tracks:
+                t = tr.tracks[held]
+                t.parent, t.position = tid, None  # found again in the next frame, where it was put
+        elif action.name in ("OpenObject", "CloseObject"):
+            tr.set_open(tid, action.name == "OpenObject")
+        elif action.name in ("ToggleObjectOn", "ToggleObjectOff"):
+            b.is_toggled = action.name == "ToggleObjectOn"
+        elif action.name == "SliceObject":
+            b.is_sliced = True
+        self._effects()
+
+    def _effects(self) -> None:
+        """ALFRED's appliance rules over the tracks: a running microwave heats, the fridge cools, a running faucet
+        cleans what is in its basin."""
+        tr = self.tracker
+        for r in tr.tracks.values():
+            rb = self.believed.get(r.track_id, Believed())
+            inside = [t for t in tr.tracks.values() if t.parent == r.track_id]
+            if r.cls == "Microwave" and rb.is_toggled:
+                for t in inside:
+                    if t.cls in vocab.HEATABLE or t.cls in vocab.HEATABLE_PIECES:
+                        self.believed.setdefault(t.track_id, Believed()).is_hot = True
+            elif r.cls == "Fridge":
+                for t in inside:
+                    if t.cls in vocab.COOLABLE or t.cls in vocab.COOLABLE_PIECES:
+                        self.believed.setdefault(t.track_id, Believed()).is_cool = True
+            elif r.cls == "Faucet" and rb.is_toggled and r.parent is not None:
+                for t in tr.tracks.values():
+                    if t.parent == r.parent and (t.cls in vocab.CLEANABLE or t.cls in vocab.CLEANABLE_PIECES):
+                        self.believed.setdefault(t.track_id, Believed()).is_clean = True
+
+    # -- observations --------------------------------------------------------------------------------------------
+    def _missed(self, percept: Percept, obs: Observation) -> Percept:
+        """The fault injector's missed-detection rule on these detections, when one is inside and the mode is on."""
+        from egoagent.sim.faults import FaultEvent, FaultyEnv, drop_missed
+
+        inner: Any = self.env
+        while inner is not None and not isinstance(inner, FaultyEnv):
+            inner = inner.__dict__.get("env")
+        if inner is None or "detection_missed" not in inner.modes or inner.config.rate <= 0:
+            return percept
+        held = self.tracker.tracks.get(self.tracker.held or "")
+        kept, missed = drop_missed(
+            percept.detections,
+            inner.config.rate,
+            inner.visibility,
+            inner._see_rng,
+            keep=lambda d: held is not None and d.cls == held.cls and d.distance <= 0.8,
+        )
+        if missed:
+            self.missed += len(missed)
+            names = ",".join(f"{d.cls}@{d.distance:.2f}m" for d in missed)
+            inner._record(
+                FaultEvent(obs.step, "detection_missed", None, names, f"{len(missed)} missed (frames)")
+            )
+        return dataclasses.replace(percept, detections=kept)
+
+    def _convert(self, obs: Observation) -> Observation:
+        percept = self._missed(self.perception.perceive(obs), obs)
+        self.last_percept = percept
+        self.tracker.update(percept)
+        self._effects()
+        held = self.tracker.held
+        views = [
+            self._view(t, obs, 0.3 if t.track_id == held else None)
+            for t in self.tracker.in_view()
+            if self._within_reach(t, obs)
+        ]
+        if held is not None and all(v.object_id != held for v in views):
+            views.append(self._view(self.tracker.tracks[held], obs, distance=0.3))
+        nav = tuple(sorted((a * GRID, b * GRID) for a, b in percept.free_cells))
+        return dataclasses.replace(obs, held_object=held, objects=tuple(views), navigable=nav)
+
+    def _within_reach(self, t: Track, obs: Observation) -> bool:
+        if t.track_id == self.tracker.held:
+            return True
+        if t.position is None:
+            return False
+        return math.hypot(t.position[0] - obs.pose.x, t.position[2] - obs.pose.z) <= self.visibility
+
+    def _view(self, t: Track, obs: Observation, distance: float | None = None) -> ObjectView:
+        b = self.believed.get(t.track_id, Believed())
+        if distance is None:
+            assert t.position is not None
+            distance = math.hypot(t.position[0] - obs.pose.x, t.position[2] - obs.pose.z)
+        state = ObjectState(
+            is_open=bool(t.is_open),
+            is_toggled=b.is_toggled,
+            is_hot=b.is_hot,
+            is_cool=b.is_cool,
+            is_clean=b.is_clean,
+            is_dirty=False,  # not seen, and never needed: cleaning is what the goals ask for
+            is_sliced=b.is_sliced,
+        )
+        return ObjectView(
+            object_id=t.track_id,
+            object_type=t.cls,
+            distance=round(distance, 3),
+            bbox=_bbox(t.mask) if t.mask is not None else (0, 0, 0, 0),
+            state=state,
+            parent_id=t.parent,
+            is_receptacle=t.cls in vocab.STATIC_RECEPTACLES,
+            properties=vocab.properties(t.cls),
+        )
+
+    # -- for tests and the trace ------------------------------------------------------------------------------------
+    def detections(self) -> list[Detection]:
+        return list(self.last_percept.detections) if self.last_percept else []

@@ -1,0 +1,51 @@
+"""The simulator seen through gt-frames perception: observations name tracks (never simulator ids), actions on a
+track go as its mask, and a track out of the frame gets "Bad interact mask", a failure that counts."""
+
+from __future__ import annotations
+
+from egoagent.perception.perceived_env import PerceivedEnv
+from egoagent.sim.api import Action
+from egoagent.sim.env import HouseholdEnv
+from tests.sim.conftest import APPLE, kitchen_task
+
+
+def started() -> tuple[PerceivedEnv, HouseholdEnv]:
+    sim = HouseholdEnv(render=True)
+    env = PerceivedEnv(sim)
+    return env, sim
+
+
+def test_observations_carry_tracks_not_simulator_ids() -> None:
+    env, sim = started()
+    obs = env.reset(kitchen_task())
+    assert sim.world is not None
+    ids = {v.object_id for v in obs.objects}
+    assert "Apple_1" in ids and "CounterTop_1" in ids
+    assert not ids & set(sim.world.things)  # no simulator id reaches the agent
+    apple = obs.visible("Apple_1")
+    assert apple is not None and apple.parent_id == "CounterTop_1" and apple.distance <= 1.5
+    assert all(v.distance <= 1.5 for v in obs.objects)
+    assert obs.navigable == () or all(isinstance(c, tuple) for c in obs.navigable)
+
+
+def test_an_action_on_a_track_acts_through_its_mask() -> None:
+    env, sim = started()
+    env.reset(kitchen_task())
+    obs, _, info = env.step(Action("PickupObject", "Apple_1"))
+    assert info.success and obs.held_object == "Apple_1"
+    assert sim.world is not None and sim.world.held == APPLE
+    obs, _, info = env.step(Action("PutObject", "CounterTop_1"))
+    assert info.success and obs.held_object is None and sim.world.held is None
+
+
+def test_a_track_out_of_the_frame_is_a_bad_mask_that_counts() -> None:
+    env, sim = started()
+    env.reset(kitchen_task())
+    for _ in range(2):  # turn away: the apple leaves the frame
+        obs, _, _ = env.step(Action("RotateLeft"))
+    assert obs.visible("Apple_1") is None
+    failures = sim.failures
+    obs, _, info = env.step(Action("PickupObject", "Apple_1"))
+    assert not info.success and "Bad interact mask" in info.error and sim.failures == failures + 1
+    obs, _, info = env.step(Action("PickupObject", "NoSuchTrack_9"))
+    assert not info.success and sim.failures == failures + 2
