@@ -39,6 +39,7 @@ agent:
   max_anchors: 3
   max_iterations: 200
   episode_timeout_s: 300.0
+  perception: oracle
 language:
   min_confidence: 0.5
   top_k: 3

@@ -3,7 +3,7 @@ exploration actions; unset, each domain's own)."""
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 
 class AgentConfig(BaseModel):
@@ -48,3 +48,16 @@ class AgentConfig(BaseModel):
     max_anchors: int = Field(3, ge=1, description="unvisited anchors offered to one exploration problem")
     max_iterations: int = Field(200, ge=1, description="planning iterations before the agent gives up")
     episode_timeout_s: float = Field(300.0, gt=0, description="wall-clock cut-off for one episode")
+    perception: str = Field(
+        "oracle",
+        description="how the agent perceives: oracle (the simulator's ground-truth lists, fastest) or gt-frames "
+        "(detections from the rendered instance and depth frames, tracked by the agent; no simulator ids)",
+    )
+
+    @field_validator("perception")
+    @classmethod
+    def _known_perception(cls, v: str) -> str:
+        modes = ("oracle", "gt-frames")  # egoagent.perception.api.MODES (the agent does not import perception)
+        if v not in modes:
+            raise ValueError(f"unknown perception mode; use one of {', '.join(modes)}")
+        return v

@@ -49,3 +49,11 @@ def test_a_track_out_of_the_frame_is_a_bad_mask_that_counts() -> None:
     assert not info.success and "Bad interact mask" in info.error and sim.failures == failures + 1
     obs, _, info = env.step(Action("PickupObject", "NoSuchTrack_9"))
     assert not info.success and sim.failures == failures + 2
+
+
+def test_an_unknown_perception_mode_is_one_line_and_exit_2(capsys) -> None:  # noqa: ANN001
+    from egoagent.cli import main
+
+    assert main(["config", "--set", "agent.perception=learnt"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "agent.perception" in err and "oracle, gt-frames" in err and len(err.splitlines()) == 1
