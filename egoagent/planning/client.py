@@ -12,9 +12,11 @@ import atexit
 import json
 import os
 import select
+import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 from collections.abc import Callable
@@ -45,6 +47,7 @@ class PlannerServer:
 
     def _forget(self) -> None:
         self._proc: subprocess.Popen[bytes] | None = None
+        self._plan_dir: str | None = None
         self._lock = threading.Lock()
         self._buf = b""
         self._kept: dict[str, str] = {}  # the texts the server holds from our last request
@@ -63,8 +66,10 @@ class PlannerServer:
 
     def _start(self) -> subprocess.Popen[bytes]:
         if self._proc is None or self._proc.poll() is not None:
+            self._remove_plan_dir()
+            self._plan_dir = tempfile.mkdtemp(prefix="egoplanner-")  # its searches' plans; removed with it
             self._proc = subprocess.Popen(
-                [sys.executable, "-m", "egoagent.planning.server"],
+                [sys.executable, "-m", "egoagent.planning.server", "--plan-dir", self._plan_dir],
                 stdin=subprocess.PIPE,
                 stdout=subprocess.PIPE,
                 start_new_session=True,
@@ -72,6 +77,12 @@ class PlannerServer:
             self._buf = b""
             self._kept = {}
         return self._proc
+
+    def _remove_plan_dir(self) -> None:
+        """The directory of a server that has ended (a killed one cannot remove it itself)."""
+        if self._plan_dir is not None:
+            shutil.rmtree(self._plan_dir, ignore_errors=True)
+            self._plan_dir = None
 
     def run(
         self,
@@ -137,6 +148,7 @@ class PlannerServer:
                 self._proc.kill()
             self._proc.wait()
         self._proc = None
+        self._remove_plan_dir()
 
     def close(self) -> None:
         """Let the server go (it ends at the end of its input), killed if it does not within ``GRACE_S``."""
@@ -151,6 +163,7 @@ class PlannerServer:
             except subprocess.TimeoutExpired:
                 self._kill()
         self._proc = None
+        self._remove_plan_dir()
 
 
 SERVER = PlannerServer()

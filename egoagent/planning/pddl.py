@@ -22,11 +22,16 @@ _COMMENT = re.compile(r";[^\n]*")
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
 
 
+MAX_DEPTH = 100  # how deeply an s-expression may nest (real domains and problems stay under 20)
+
+
 def parse_sexpr(text: str) -> SExpr:
-    """One s-expression from ``text`` (comments dropped); ``ValueError`` if unbalanced."""
+    """One s-expression from ``text`` (comments dropped); ``ValueError`` if unbalanced or nested too deeply."""
     stack: list[list[SExpr]] = [[]]
     for tok in _TOKEN.findall(_COMMENT.sub(" ", text)):
         if tok == "(":
+            if len(stack) > MAX_DEPTH:
+                raise ValueError(f"nested more than {MAX_DEPTH} levels deep")
             stack.append([])
         elif tok == ")":
             if len(stack) == 1:

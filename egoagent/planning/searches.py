@@ -147,9 +147,9 @@ def _move(src: str, dst: str) -> None:
         shutil.move(src, dst)
 
 
-def new_search(binary: str, search: str) -> Search:
-    """A search process whose plan goes to a file of its own (in the server's directory, or a temporary one)."""
-    plans = PLAN_DIR[0] if PLAN_DIR else tempfile.gettempdir()
+def new_search(binary: str, search: str, near: str | None = None) -> Search:
+    """A search process whose plan goes to a file of its own: in the server's directory, else beside ``near``."""
+    plans = PLAN_DIR[0] if PLAN_DIR else os.path.dirname(near) if near else tempfile.gettempdir()
     return Search(binary, search, os.path.join(plans, f"plan-{os.getpid()}-{time.monotonic_ns()}"))
 
 
@@ -159,12 +159,12 @@ def start_ahead(call: object) -> None:
         AHEAD.append(new_search(binary=call.binary, search=call.search))
 
 
-def take(binary: str, search: str) -> Search:
+def take(binary: str, search: str, plan_file: str) -> Search:
     """The search started ahead if its options match and it is alive (else it is stopped), or a new one."""
     if AHEAD and (AHEAD[0].binary, AHEAD[0].search) == (binary, search) and not AHEAD[0].exited():
         return AHEAD.pop()
     stop_ahead()
-    return new_search(binary, search)
+    return new_search(binary, search, near=plan_file)
 
 
 def keep_for_next(proc: Search) -> None:

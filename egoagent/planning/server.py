@@ -10,7 +10,8 @@ log file, and answers with the exit code; the search for the next call is starte
 Calls share no state through the translator (``tests/planning/test_server.py`` checks that a problem's output does
 not depend on what ran before). The process retires itself after a call that leaves it holding more than
 ``RECYCLE_RSS_MB``. ``python -m egoagent.planning.server --once KIND FIELD...`` runs one call in a fresh process
-(the fallback when the server is off or fails): the same code.
+(the fallback when the server is off or fails): the same code. ``--plan-dir DIR`` names the server's directory for
+the plans of its searches, which its caller removes if it has to kill it.
 """
 
 from __future__ import annotations
@@ -36,7 +37,9 @@ UNKNOWN_KIND = 2  # the exit code of a request this server cannot run
 
 def _work(call: Call, texts: dict[str, str] | None = None) -> int:
     if isinstance(call, FdCall):  # translate, then search
-        proc = searches.take(call.binary, call.search)  # starting while the translator runs, if none is ahead
+        proc = searches.take(
+            call.binary, call.search, call.plan_file
+        )  # starting while the translator runs, if none is ahead
         try:
             code = translate(call.domain, call.problem, call.sas, texts)
         except BaseException:
@@ -139,8 +142,12 @@ def _rss_mb() -> float:
         return 0.0
 
 
-def serve() -> None:
-    """The server loop (``python -m egoagent.planning.server``): requests on stdin, answers on stdout."""
+def serve(plan_dir: str | None = None) -> None:
+    """The server loop (``python -m egoagent.planning.server``): requests on stdin, answers on stdout.
+
+    ``plan_dir``: where the searches started ahead write their plans (made by the caller, which removes it if the
+    server is killed); a temporary directory of its own if None. It is removed when the server ends.
+    """
     import fast_downward.translate.main as translator
     import pyperplan.planner  # noqa: F401 - imported once, used by every call
 
@@ -148,7 +155,9 @@ def serve() -> None:
 
     watch_unsolvable(translator)
     parsed_options()
-    searches.PLAN_DIR.append(tempfile.mkdtemp(prefix=f"egoplanner-{os.getpid()}-"))
+    if plan_dir is None:
+        plan_dir = tempfile.mkdtemp(prefix=f"egoplanner-{os.getpid()}-")
+    searches.PLAN_DIR.append(plan_dir)
     answers, stderr = os.dup(1), os.dup(2)
     null = os.open(os.devnull, os.O_WRONLY)
     os.dup2(null, 1)
@@ -187,8 +196,14 @@ def main(argv: list[str]) -> int:
             for proc in searches.finish_running():
                 proc.finish()  # the rest of its log, and its exit
             searches.stop_ahead()
+    if argv[:1] == ["--plan-dir"] and len(argv) == 2:
+        serve(argv[1])
+        return 0
     if argv:
-        print("usage: python -m egoagent.planning.server [--once KIND FIELD...]", file=sys.stderr)
+        print(
+            "usage: python -m egoagent.planning.server [--plan-dir DIR | --once KIND FIELD...]",
+            file=sys.stderr,
+        )
         return 2
     serve()
     return 0

@@ -125,6 +125,8 @@ def test_planner_hanging_past_its_timeout(monkeypatch: pytest.MonkeyPatch) -> No
     """A server that stops answering (SIGSTOP) is a timeout at the deadline; it and its search are killed."""
     first = _warm()
     searches = _children(first)
+    plans = client.SERVER._plan_dir
+    assert plans is not None and Path(plans).is_dir()
     _during_calls(monkeypatch, lambda pid: os.kill(pid, signal.SIGSTOP))
     t0 = time.perf_counter()
     call = plan(skill_problem("putObject")[0], PlannerConfig(name="fast-downward", timeout_s=1.0))
@@ -132,6 +134,7 @@ def test_planner_hanging_past_its_timeout(monkeypatch: pytest.MonkeyPatch) -> No
     assert call.status == "timeout" and "time limit" in call.reason
     assert 0.9 < took < 5.0, took
     assert _gone(first) and all(_gone(p) for p in searches)
+    assert not Path(plans).exists()  # the killed server's directory goes with it
     spec, expected = skill_problem("putObject")
     call = plan(spec, PlannerConfig(name="fast-downward"))
     assert call.status == "solved" and call.plan == expected

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import multiprocessing
 import os
-import tempfile
 import threading
 import time
 from pathlib import Path
@@ -344,7 +343,7 @@ def test_server_ends_with_its_caller_and_removes_its_files(monkeypatch: pytest.M
     assert plan(skill_problem("move")[0], PlannerConfig(name="fast-downward")).status == "solved"
     proc = own._proc
     assert proc is not None
-    plans = list(Path(tempfile.gettempdir()).glob(f"egoplanner-{proc.pid}-*"))
+    plans = [Path(own._plan_dir)] if own._plan_dir else []
     searches = _settled_children(proc.pid)
     own.close()
     assert proc.poll() is not None
