@@ -16,7 +16,7 @@ import numpy as np
 from egoagent.errors import UserError
 from egoagent.perception.api import Detection, Percept
 from egoagent.sim.api import Observation, Pose
-from egoagent.sim.camera import CAMERA, CAMERA_HEIGHT, backproject
+from egoagent.sim.camera import CAMERA, CAMERA_HEIGHT, world_coordinates
 
 MIN_PIXELS = 10  # ALFRED's visibility threshold
 STRUCTURE_CLASSES = frozenset({"Floor", "Wall", "Ceiling", "Furniture"})
@@ -30,28 +30,42 @@ MAX_OBSTACLE_SHARE = 0.2  # a cell with more of its points above the floor than 
 
 
 def detections_from_segments(
-    pose: Pose, instance: np.ndarray, depth: np.ndarray, classes: dict[int, str], score: float = 1.0
+    pose: Pose,
+    instance: np.ndarray,
+    depth: np.ndarray,
+    classes: dict[int, str],
+    score: float = 1.0,
+    coords: tuple[np.ndarray, ...] | None = None,
 ) -> list[Detection]:
-    """One detection per segment of an instance map (any labelling: ground truth or a model's components)."""
-    counts = np.bincount(instance.ravel())
+    """One detection per segment of an instance map (any labelling: ground truth or a model's components).
+
+    Its place is the mean of its back-projected pixels, its box their extent. ``coords``: the frame's world
+    coordinates, if already computed (``world_coordinates(pose, depth)``)."""
+    flat = instance.ravel()
+    counts = np.bincount(flat)
+    keep = [
+        int(i)
+        for i in np.nonzero(counts >= MIN_PIXELS)[0]
+        if classes.get(int(i)) is not None and classes[int(i)] not in STRUCTURE_CLASSES
+    ]
+    if not keep:
+        return []
+    xyz = world_coordinates(pose, depth) if coords is None else coords
     out = []
-    for i in np.nonzero(counts >= MIN_PIXELS)[0]:
-        cls = classes.get(int(i))
-        if cls is None or cls in STRUCTURE_CLASSES:
-            continue
+    for i in keep:
         mask = instance == i
-        pts = backproject(pose, depth, mask)
-        lo = np.percentile(pts, 5, axis=0)
-        hi = np.percentile(pts, 95, axis=0)
-        pos = np.median(pts, axis=0)
+        own = [a[mask] for a in xyz]
+        lo = [float(a.min()) for a in own]
+        hi = [float(a.max()) for a in own]
+        pos = [float(a.mean()) for a in own]
         out.append(
             Detection(
-                cls=cls,
+                cls=classes[i],
                 mask=mask,
                 score=score,
-                position=(float(pos[0]), float(pos[1]), float(pos[2])),
-                lo=(float(lo[0]), float(lo[1]), float(lo[2])),
-                hi=(float(hi[0]), float(hi[1]), float(hi[2])),
+                position=(pos[0], pos[1], pos[2]),
+                lo=(lo[0], lo[1], lo[2]),
+                hi=(hi[0], hi[1], hi[2]),
                 distance=math.hypot(pos[0] - pose.x, pos[2] - pose.z),
                 pixels=int(counts[i]),
             )
@@ -59,27 +73,31 @@ def detections_from_segments(
     return out
 
 
-def free_cells(pose: Pose, depth: np.ndarray) -> frozenset[tuple[int, int]]:
+def _cell_counts(cx: np.ndarray, cz: np.ndarray) -> dict[tuple[int, int], int]:
+    if not len(cx):
+        return {}
+    keys, counts = np.unique((cx + 4096) * 8192 + (cz + 4096), return_counts=True)
+    return {(int(k // 8192) - 4096, int(k % 8192) - 4096): int(c) for k, c in zip(keys, counts, strict=True)}
+
+
+def free_cells(
+    pose: Pose, depth: np.ndarray, coords: tuple[np.ndarray, ...] | None = None
+) -> frozenset[tuple[int, int]]:
     """Grid cells (0.25 m indices) seen to be free floor, from depth alone.
 
     A cell is free when floor points fall in it and hardly any obstacle points (between the floor and
     ``OBSTACLE_TOP``). The cells between the agent and a free cell, under the lower edge of the view, count as free
     when no obstacle was seen in them: the rays above them passed over nothing."""
-    sub = np.zeros(depth.shape, dtype=bool)
-    sub[::FREE_STRIDE, ::FREE_STRIDE] = True
-    pts = backproject(pose, depth, sub)
+    xyz = world_coordinates(pose, depth) if coords is None else coords
+    pts = np.stack([a[::FREE_STRIDE, ::FREE_STRIDE].ravel() for a in xyz], 1)
     near = np.hypot(pts[:, 0] - pose.x, pts[:, 2] - pose.z) <= FREE_RANGE
     pts = pts[near]
     cx = np.round(pts[:, 0] / GRID).astype(np.int64)
     cz = np.round(pts[:, 2] / GRID).astype(np.int64)
     floor = np.abs(pts[:, 1]) < FLOOR_EPS
     blocked = (pts[:, 1] >= FLOOR_EPS) & (pts[:, 1] < OBSTACLE_TOP)
-    floor_n: dict[tuple[int, int], int] = {}
-    for key in zip(cx[floor].tolist(), cz[floor].tolist(), strict=True):
-        floor_n[key] = floor_n.get(key, 0) + 1
-    block_n: dict[tuple[int, int], int] = {}
-    for key in zip(cx[blocked].tolist(), cz[blocked].tolist(), strict=True):
-        block_n[key] = block_n.get(key, 0) + 1
+    floor_n = _cell_counts(cx[floor], cz[floor])
+    block_n = _cell_counts(cx[blocked], cz[blocked])
     out = {
         c
         for c, n in floor_n.items()
@@ -123,5 +141,6 @@ class GtFramesPerception:
                 "gt-frames perception needs rendered frames",
                 "run the simulator with rendering on (render=True)",
             )
-        dets = detections_from_segments(obs.pose, fr.instance, fr.depth, fr.classes)
-        return Percept(obs.pose, dets, free_cells(obs.pose, fr.depth), fr.depth)
+        xyz = world_coordinates(obs.pose, fr.depth)
+        dets = detections_from_segments(obs.pose, fr.instance, fr.depth, fr.classes, coords=xyz)
+        return Percept(obs.pose, dets, free_cells(obs.pose, fr.depth, xyz), fr.depth)

@@ -133,6 +133,8 @@ class PerceivedEnv:
         cleans what is in its basin."""
         tr = self.tracker
         for r in tr.tracks.values():
+            if r.cls not in ("Microwave", "Fridge", "Faucet"):
+                continue
             rb = self.believed.get(r.track_id, Believed())
             inside = [t for t in tr.tracks.values() if t.parent == r.track_id]
             if r.cls == "Microwave" and rb.is_toggled:

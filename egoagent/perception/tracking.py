@@ -202,6 +202,8 @@ class Tracker:
         for t in self.tracks.values():
             if t.cls in vocab.STATIC_RECEPTACLES or t.position is None or t.track_id == self.held:
                 continue
+            if t.last_seen != self.step:  # what is not seen now keeps the container it had
+                continue
             best, best_vol = None, math.inf
             for r in receps:
                 if r.track_id == t.track_id or r.lo is None or r.hi is None:

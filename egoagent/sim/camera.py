@@ -102,3 +102,15 @@ def backproject(
     else:
         pts = rays[mask] * depth[mask][:, None]
     return pts.astype(np.float64) @ rotation(pose) + centre(pose)
+
+
+def world_coordinates(pose: Pose, depth: np.ndarray, cam: Intrinsics = CAMERA) -> tuple[np.ndarray, ...]:
+    """(X, Y, Z): the world coordinates of every pixel of a depth frame, as three (H, W) float32 arrays."""
+    rays = pixel_rays(cam)
+    ru, rv = rays[0, :, 0], rays[:, 0, 1]
+    d = depth.astype(np.float32, copy=False)
+    xc = d * ru[None, :]
+    yc = d * rv[:, None]
+    r = rotation(pose).astype(np.float32)
+    c = centre(pose)
+    return tuple(r[0, k] * xc + r[1, k] * yc + r[2, k] * d + np.float32(c[k]) for k in range(3))

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from egoagent.sim.api import Pose
-from egoagent.sim.camera import CAMERA, CAMERA_HEIGHT, backproject, project
+from egoagent.sim.camera import CAMERA, CAMERA_HEIGHT, backproject, project, world_coordinates
 from egoagent.sim.camera_visibility import MIN_PIXELS, visible_in_frames
 from egoagent.sim.env import HouseholdEnv
 from egoagent.sim.render import FLOOR, FaceSet, Renderer, box_faces, static_scene
@@ -64,6 +64,11 @@ def test_the_floor_along_the_optical_axis() -> None:
     # and the floor's pixels back-project to height 0
     pts = backproject(Pose(0.0, 0.0, 0, 30), depth, inst == FLOOR)
     assert np.abs(pts[:, 1]).max() < 1e-3
+    # the per-axis form perception uses agrees with it, for any pose
+    pose = Pose(1.25, -0.5, 270, 15)
+    _, depth, _ = Renderer().rasterise(FaceSet.empty(), pose)
+    xyz = np.stack([a.ravel() for a in world_coordinates(pose, depth)], 1)
+    assert np.allclose(xyz, backproject(pose, depth), atol=1e-3)
 
 
 def test_a_near_box_occludes_a_far_one() -> None:
