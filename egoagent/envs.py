@@ -1,15 +1,17 @@
 """Environments made by name (like ``gym.make``): each registered id names a factory and the domain that solves it.
 
 ``make_env("alfred", config)`` returns an object implementing ``egoagent.agent.domain.Environment``; its domain is
-``spec("alfred").domain``, made with ``egoagent.domains.make_domain``. Factories are "module:function" strings
-imported only when asked for, so ALFRED's simulator never loads for a BabyAI run and the reverse.
+``spec("alfred").domain``, made with ``egoagent.domains.make_domain``; ``make_task(episode)`` turns an evaluation
+episode (``EpisodeSpec``, whose ``env`` names the id) into that environment's task. Factories are "module:function"
+strings imported only when asked for, so ALFRED's simulator never loads for a BabyAI run and the reverse.
 """
 
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
@@ -18,17 +20,27 @@ from egoagent.errors import UserError
 if TYPE_CHECKING:
     from egoagent.agent.domain import Environment
     from egoagent.config import Config
+    from egoagent.evaluation.episodes import EpisodeSpec
 
 
 @dataclass(frozen=True)
 class EnvSpec:
-    """A registered environment: its id, ``entry_point`` ("module:function", called with the config), the
-    domain package that solves it, and a line for listings."""
+    """A registered environment: its id, ``entry_point`` ("module:function" called with the config, returning an
+    ``Environment``), the domain package that solves it and a line for listings.
+
+    Its tasks are made by ``task_entry`` ("module:function" called with a task name and a seed, e.g. a BabyAI
+    level; ``UserError`` for a name it does not have) or, where an episode needs more than that (ALFRED's floor
+    plan, parameters and start pose), by ``episode_entry`` (called with the ``EpisodeSpec``).
+    ``language_goals``: episodes carry a description the language module reads the goal from (ALFRED); otherwise
+    the environment gives the goal itself (BabyAI's mission)."""
 
     id: str
     entry_point: str
     domain: str
     description: str = ""
+    task_entry: str = ""
+    episode_entry: str = ""
+    language_goals: bool = False
 
 
 _REGISTRY: dict[str, EnvSpec] = {}
@@ -50,11 +62,33 @@ def spec(name: str) -> EnvSpec:
     return _REGISTRY[name]
 
 
+def _load(entry: str) -> Callable[..., Any]:
+    module, _, func = entry.partition(":")
+    return getattr(importlib.import_module(module), func)
+
+
 def make_env(name: str, config: Config) -> Environment:
-    """A new environment of id ``name`` built from ``config``."""
+    """A new environment of id ``name`` built from ``config``; ``TypeError`` if its factory returns something
+    that does not implement the ``Environment`` protocol (naming the missing methods)."""
+    from egoagent.agent.domain import Environment
+
     s = spec(name)
-    module, _, func = s.entry_point.partition(":")
-    return getattr(importlib.import_module(module), func)(config)
+    env = _load(s.entry_point)(config)
+    if not isinstance(env, Environment):
+        need = ("reset", "step", "diagnose", "record")
+        missing = [m for m in need if not callable(getattr(env, m, None))]
+        raise TypeError(f"{s.entry_point} made a {type(env).__name__} without {', '.join(missing)}")
+    return env
+
+
+def make_task(episode: EpisodeSpec) -> Any:
+    """The task of an evaluation episode, made by its environment (``episode_entry`` or ``task_entry``)."""
+    s = spec(episode.env)
+    if s.episode_entry:
+        return _load(s.episode_entry)(episode)
+    if s.task_entry:
+        return _load(s.task_entry)(episode.task_type, episode.seed)
+    raise UserError(f"environment {s.id!r} registers no way to make its tasks")
 
 
 register(
@@ -63,6 +97,8 @@ register(
         "egoagent.domains.alfred.env:make_env",
         "alfred",
         "egoagent's ALFRED household simulator (floor-plan tasks)",
+        episode_entry="egoagent.domains.alfred.env:make_task",
+        language_goals=True,
     )
 )
 register(
@@ -71,6 +107,7 @@ register(
         "egoagent.domains.babyai.env:make_env",
         "babyai",
         "BabyAI grid worlds (Farama minigrid's BabyAI-*-v0 levels)",
+        task_entry="egoagent.domains.babyai.env:make_task",
     )
 )
 

@@ -69,7 +69,7 @@ class Feedback:
     goal_met: int = 0
     goal_total: int = 0
     reward: float = 0.0  # reward of this step (0.0 where the environment has none)
-    total_reward: float = 0.0  # reward summed over the episode so far
+    total_reward: float | None = None  # reward summed over the episode so far; None: the environment has none
 
 
 class PrimitiveAction(Protocol):

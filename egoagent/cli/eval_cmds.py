@@ -23,6 +23,25 @@ from egoagent.cli.common import ConfigOpt, SetOpt, make_config
 from egoagent.errors import UserError
 
 
+def _level_episodes(env: str, levels: str | None, seeds: str | None) -> tuple[str, str, list[Any]]:
+    """Every level of a non-suite environment (BabyAI) with every seed; a level the environment does not have is
+    bad input (its task factory lists the ones it has)."""
+    from egoagent import envs
+    from egoagent.evaluation.episodes import level_episodes, parse_seeds
+
+    if not levels or not seeds:
+        raise UserError(
+            f"--env {env} runs --levels with --seeds", "e.g. --levels GoToObj,BossLevel --seeds 0-99"
+        )
+    names = [x.strip() for x in levels.split(",") if x.strip()]
+    if not names:
+        raise UserError("--levels names no level", "e.g. --levels GoToObj,BossLevel")
+    eps = level_episodes(env, list(dict.fromkeys(names)), parse_seeds(seeds))
+    for name in dict.fromkeys(names):  # each level once, before any work
+        envs.make_task(next(e for e in eps if e.task_type == name))
+    return env, f"{env} levels {','.join(dict.fromkeys(names))} seeds {seeds}", eps
+
+
 def _episodes(suite: str | None, tasks: Path | None, floor_plans: str | None) -> tuple[str, str, list[Any]]:
     from egoagent.evaluation import suites as S
 
@@ -100,13 +119,24 @@ def register(app: typer.Typer) -> None:
                 "--address", help="ray: join this cluster ('auto' or HOST:PORT); none starts a local one"
             ),
         ] = None,
+        env: Annotated[
+            str | None, typer.Option("--env", help="environment (env.name): alfred (the default) or babyai")
+        ] = None,
+        levels: Annotated[
+            str | None, typer.Option("--levels", help="--env babyai: levels, e.g. GoToObj,BossLevel")
+        ] = None,
+        seeds: Annotated[str | None, typer.Option("--seeds", help="with --levels: seeds, e.g. 0-99")] = None,
     ) -> None:
-        """Run a suite or task list in worker processes or on a Ray cluster; write metrics, tables, a plot and
-        every trace."""
+        """Run a suite or task list (ALFRED), or levels with seeds (--env babyai), in worker processes or on a Ray
+        cluster; write metrics, tables, a plot and every trace."""
+        from egoagent import envs
         from egoagent.evaluation.report import markdown_report, write_reports
         from egoagent.evaluation.runner import run_batch
 
         overrides = list(set_ or [])
+        if env is not None:
+            envs.spec(env)  # an unknown environment lists the known ones (exit 2)
+            overrides.append(f"env.name={env}")
         if gt_goal:
             overrides.append("eval.gt_goal=true")
         if workers:
@@ -120,7 +150,18 @@ def register(app: typer.Typer) -> None:
             from egoagent.evaluation.ray_backend import require_ray
 
             require_ray()
-        name, source, eps = _episodes(suite, tasks, floor_plans)
+        if levels is not None or seeds is not None:
+            if suite is not None or tasks is not None:
+                raise UserError("give --suite/--tasks or --levels/--seeds, not both")
+            name, source, eps = _level_episodes(cfg.env.name, levels, seeds)
+        else:
+            name, source, eps = _episodes(suite, tasks, floor_plans)
+            other = sorted({e.env for e in eps} - {cfg.env.name})
+            if other:
+                raise UserError(
+                    f"{source} holds {', '.join(other)} episodes, not {cfg.env.name} ones",
+                    f"run it with --env {other[0]}, or give --levels and --seeds",
+                )
         if limit:
             eps = eps[:limit]
         run_dir = out or Path(cfg.eval.out_dir) / name

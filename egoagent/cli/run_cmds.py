@@ -112,10 +112,17 @@ def _progress(verbose: bool):  # noqa: ANN202
                     f"          [red]failed[/] {data['action']}({data['target'] or ''}): {data['error']}",
                     style="dim",
                 )
+        elif event == "stage":
+            console.print(f"          [green]stage {data['index'] + 1} of {data['of']} achieved[/]")
         elif event == "skill_error":
             console.print(f"          [red]cannot execute[/] {data['step']}: {data['error']}", style="dim")
 
     return listen
+
+
+def _file_name(task_id: str) -> str:
+    """A trace file name for a task id (``BossLevel/3`` -> ``BossLevel__3``; ALFRED's ids are kept as they are)."""
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in task_id.replace("/", "__"))
 
 
 def register(app: typer.Typer) -> None:
@@ -125,7 +132,12 @@ def register(app: typer.Typer) -> None:
     @app.command("run")
     def run(
         task: Annotated[
-            str, typer.Option("--task", help="description, type:Obj:Recep, PDDL goal, suite/N or task.json")
+            str,
+            typer.Option(
+                "--task",
+                help="ALFRED: description, type:Obj:Recep, PDDL goal, suite/N or task.json; "
+                "--env babyai: a level, e.g. BabyAI-BossLevel-v0",
+            ),
         ],
         scene: Annotated[str | None, typer.Option("--scene", help="floor plan, e.g. FloorPlan1")] = None,
         seed: Annotated[int, typer.Option("--seed", help="placement seed")] = 0,
@@ -138,9 +150,17 @@ def register(app: typer.Typer) -> None:
         ] = None,
         max_steps: Annotated[int | None, typer.Option("--max-steps", help="primitive step limit")] = None,
         verbose: Annotated[bool, typer.Option("--verbose", "-v", help="print every plan")] = False,
+        env: Annotated[
+            str | None, typer.Option("--env", help="environment (env.name): alfred (the default) or babyai")
+        ] = None,
     ) -> None:
-        """Solve one household task by egocentric planning; exit 0 if achieved, 1 if not, 2 on bad input."""
+        """Solve one task by egocentric planning; exit 0 if achieved, 1 if not, 2 on bad input."""
+        from egoagent import envs
+
         overrides = list(set_ or [])
+        if env is not None:
+            envs.spec(env)  # an unknown environment lists the known ones (exit 2)
+            overrides.append(f"env.name={env}")
         if planner:
             overrides.append(f"planner.name={planner}")
         if save_pddl:
@@ -153,14 +173,32 @@ def register(app: typer.Typer) -> None:
         from egoagent.planning.dispatch import resolve
 
         resolve(cfg.planner.name)  # an unknown planner is bad input: exit 2 before any work
-        spec, goal_text = resolve_task(task, scene, seed, cfg)
-        console.print(
-            f"[bold]{spec.task_type}[/] on {spec.floor_plan} (seed {spec.seed}), planner {cfg.planner.name}\n"
-            f"goal: {goal_text or spec.goal}"
-        )
+        if cfg.env.name == "alfred":
+            spec, goal_text = resolve_task(task, scene, seed, cfg)
+            console.print(
+                f"[bold]{spec.task_type}[/] on {spec.floor_plan} (seed {spec.seed}), planner {cfg.planner.name}\n"
+                f"goal: {goal_text or spec.goal}"
+            )
+        else:  # another environment names its task (a level) and seed; its goal comes from the environment
+            from egoagent.evaluation.episodes import EpisodeSpec
+
+            name = task.strip()
+            episode = EpisodeSpec(
+                episode_id=f"{cfg.env.name}/{name}/{seed}",
+                task_id=name,
+                env=cfg.env.name,
+                task_type=name,
+                seed=seed,
+            )
+            spec, goal_text = envs.make_task(episode), None
+            console.print(
+                f"[bold]{spec.task_id}[/] ({cfg.env.name}, seed {seed}), planner {cfg.planner.name}"
+            )
         doc = run_episode(spec, cfg, goal_text=goal_text, listener=_progress(verbose))
         r = doc["result"]
-        out = trace or Path("results") / "runs" / f"{spec.task_id}.json"
+        if cfg.env.name != "alfred":
+            console.print(f"goal: {doc['goal']}")
+        out = trace or Path("results") / "runs" / f"{_file_name(spec.task_id)}.json"
         try:
             write_trace(doc, out)
             unwritten = None
@@ -188,11 +226,12 @@ def register(app: typer.Typer) -> None:
 
         doc = read_valid_trace(path)  # what follows may rely on the schema's types
         task, r = doc["task"], doc["result"]
-        console.print(
-            Text.assemble(
-                (str(task.get("task_id")), "bold"), f" {task.get('task_type')} on {task.get('floor_plan')}"
-            )
+        where = (
+            f" {task.get('task_type')} on {task['floor_plan']}"
+            if "floor_plan" in task
+            else f" ({(doc['config'].get('env') or {}).get('name', '?')})"
         )
+        console.print(Text.assemble((str(task.get("task_id")), "bold"), where))
         console.print(Text(f"goal: {doc.get('goal', task.get('goal'))}"))
         tab = Table("iter", "mode", "status", "plan", "planner s", "at step")
         for it in doc["iterations"]:

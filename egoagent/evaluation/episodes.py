@@ -1,4 +1,5 @@
-"""One evaluation episode as a suite or task list names it, and the JSON-lines files that hold them."""
+"""One evaluation episode as a suite, a task list or a set of levels and seeds names it, and the JSON-lines files
+that hold them."""
 
 from __future__ import annotations
 
@@ -14,17 +15,21 @@ from egoagent.sim.api import TaskSpecParams
 
 
 class EpisodeSpec(BaseModel):
-    """Where and what: floor plan, placement seed, start pose (None: the simulator picks it from the seed), task
-    parameters and the description the agent is given."""
+    """One episode of an environment (``env``, an id of ``egoagent.envs``) and its seed.
+
+    ALFRED: floor plan, placement seed, start pose (None: the simulator picks it from the seed), task type and
+    parameters, and the description the agent is given. Another environment names its task by ``task_type``
+    alone (BabyAI: the level), which also groups the per-type metrics."""
 
     model_config = ConfigDict(extra="forbid")
 
     episode_id: str
     task_id: str
+    env: str = "alfred"
     task_type: str
-    floor_plan: str
+    floor_plan: str = ""
     seed: int
-    params: TaskSpecParams
+    params: TaskSpecParams = TaskSpecParams()
     description: str = ""
     start_pose: tuple[float, float, int, int] | None = None
 
@@ -34,6 +39,34 @@ class EpisodeSpec(BaseModel):
     def goal_pddl(self) -> str:
         """The ground-truth goal of the episode as PDDL."""
         return alfred_goal(self.task_type, self.task_params()).to_pddl()
+
+
+def level_episodes(env: str, levels: list[str], seeds: list[int]) -> list[EpisodeSpec]:
+    """Every level of ``env`` with every seed (``babyai/BossLevel/3``), levels in the order given."""
+    return [
+        EpisodeSpec(episode_id=f"{env}/{lv}/{s}", task_id=f"{lv}/{s}", env=env, task_type=lv, seed=s)
+        for lv in levels
+        for s in seeds
+    ]
+
+
+def parse_seeds(text: str) -> list[int]:
+    """``0-99``, ``3``, ``0-4,10,20-21`` -> the seeds, in order, each once; ``UserError`` for anything else."""
+    out: list[int] = []
+    for part in (p.strip() for p in text.split(",")):
+        lo, sep, hi = part.partition("-")
+        try:
+            a, b = int(lo), int(hi) if sep else int(lo)
+        except ValueError:
+            raise UserError(
+                f"bad seed range {part!r} in --seeds {text!r}", "write e.g. 0-99 or 0,5,7-9"
+            ) from None
+        if a < 0 or b < a:
+            raise UserError(
+                f"bad seed range {part!r} in --seeds {text!r}", "write LOW-HIGH with 0 <= LOW <= HIGH"
+            )
+        out += [s for s in range(a, b + 1) if s not in out]
+    return out
 
 
 def safe_name(episode_id: str) -> str:

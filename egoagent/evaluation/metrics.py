@@ -51,9 +51,12 @@ def _mean(values: list[float]) -> float:
 
 
 def summarize(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
-    """Averages (percent) over the records: SR, GC, PLWSR, PLWGC and the episode count."""
-    rows = [episode_metrics(r) for r in records]
+    """Averages (percent) over the records: SR, GC, PLWSR, PLWGC and the episode count; mean steps (primitive
+    actions) and, where the environment has a reward (BabyAI), mean reward, both as plain numbers."""
+    recs = list(records)
+    rows = [episode_metrics(r) for r in recs]
     plw = [r for r in rows if r["PLWSR"] is not None]
+    rewards = [float(r["reward"]) for r in recs if r.get("reward") is not None]
     return {
         "SR": _mean([r["SR"] or 0.0 for r in rows]),
         "GC": _mean([r["GC"] or 0.0 for r in rows]),
@@ -61,6 +64,10 @@ def summarize(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
         "PLWGC": _mean([r["PLWGC"] or 0.0 for r in plw]),
         "episodes": len(rows),
         "plw_episodes": len(plw),
+        "mean_steps": round(sum(int(r.get("path_length") or 0) for r in recs) / len(recs), 2)
+        if recs
+        else 0.0,
+        "mean_reward": round(sum(rewards) / len(rewards), 4) if rewards else None,
     }
 
 
@@ -113,9 +120,9 @@ def aggregate(records: Sequence[Mapping[str, Any]], type_order: Iterable[str] = 
     order = list(type_order)
     types = order + sorted({str(r["task_type"]) for r in records} - set(order))
     per_type = {
-        t: summarize([r for r in records if r["task_type"] == t])
+        t: summarize(rs) | {"failures": failure_breakdown(rs)["counts"]}
         for t in types
-        if any(r["task_type"] == t for r in records)
+        if (rs := [r for r in records if r["task_type"] == t])
     }
     doc = {
         **overall,

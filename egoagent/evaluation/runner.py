@@ -26,6 +26,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from egoagent import envs
 from egoagent.config import Config
 from egoagent.errors import UserError
 from egoagent.evaluation.episodes import EpisodeSpec
@@ -50,10 +51,8 @@ def default_episode_fn(task: TaskSpec, config: Config, *, goal_text: str | None 
 
 
 def default_make_task(spec: EpisodeSpec) -> TaskSpec:
-    """Instantiate the episode with the simulator's task generator."""
-    from egoagent.evaluation.suites import instantiate
-
-    return instantiate(spec)
+    """Instantiate the episode with its environment's task factory (ALFRED: the simulator's task generator)."""
+    return envs.make_task(spec)
 
 
 @dataclass
@@ -98,6 +97,8 @@ def resolve_goal(spec: EpisodeSpec, state: _Worker) -> tuple[str | None, dict[st
     """The goal handed to the agent (None: the task's own ground-truth goal) and what the language module said."""
     if state.config.eval.gt_goal:
         return None, {"source": "ground_truth"}
+    if not envs.spec(spec.env).language_goals:  # the environment gives the goal itself (BabyAI's mission)
+        return None, {"source": "environment"}
     if not state.parser_loaded:
         from egoagent.language.parser import load_parser
 
@@ -153,7 +154,9 @@ def failed_trace(
     except UserError:
         total = 0
     task_doc = (
-        task.model_dump(mode="json") if task is not None else spec.model_dump(mode="json") | {"goal": ""}
+        {"task_id": spec.task_id} | task.model_dump(mode="json")
+        if task is not None
+        else spec.model_dump(mode="json") | {"goal": ""}
     )
     return {
         "schema_version": _trace_version(),
@@ -197,6 +200,7 @@ def make_record(
     return {
         "episode_id": spec.episode_id,
         "task_id": spec.task_id,
+        "env": spec.env,
         "task_type": spec.task_type,
         "floor_plan": spec.floor_plan,
         "seed": spec.seed,
@@ -206,6 +210,7 @@ def make_record(
         "path_length": int(res.get("path_length") or 0),
         "expert_path_length": res.get("expert_path_length"),
         "failures": int(res.get("failures") or 0),
+        "reward": res.get("reward"),
         "failure_mode": mode,
         **({"faults": dict(res["faults"])} if res.get("faults") is not None else {}),  # sim.faults: by mode
         "times": res.get("times") or {},
@@ -235,25 +240,28 @@ def execute(spec: EpisodeSpec, state: _Worker, attempt: int = 1) -> tuple[dict[s
     task: TaskSpec | None = None
     language: dict[str, Any] = {}
     error: dict[str, str] | None = None
-    guard = state.config.agent.episode_timeout_s + state.config.eval.timeout_grace_s
+    config = state.config
+    if spec.env != config.env.name:  # the episode's environment (and so its domain) decides
+        config = config.model_copy(update={"env": config.env.model_copy(update={"name": spec.env})})
+    guard = config.agent.episode_timeout_s + config.eval.timeout_grace_s
     try:
         task = state.make_task(spec)
         goal_text, language = resolve_goal(spec, state)
         if goal_text == "":
-            trace = failed_trace(spec, task, state.config, "language_error", None, time.perf_counter() - t0)
+            trace = failed_trace(spec, task, config, "language_error", None, time.perf_counter() - t0)
         else:
             with _deadline(guard):
-                trace = state.episode_fn(task, state.config, goal_text=goal_text)
+                trace = state.episode_fn(task, config, goal_text=goal_text)
     except EpisodeTimeout as e:
         error = {"type": "EpisodeTimeout", "message": str(e), "traceback": traceback.format_exc()}
-        trace = failed_trace(spec, task, state.config, "planner_timeout", error, time.perf_counter() - t0)
+        trace = failed_trace(spec, task, config, "planner_timeout", error, time.perf_counter() - t0)
     except Exception as e:  # noqa: BLE001 - an episode that raises is recorded, the run goes on
         error = {
             "type": type(e).__name__,
             "message": f"{type(e).__name__}: {e}",
             "traceback": traceback.format_exc(),
         }
-        trace = failed_trace(spec, task, state.config, "other", error, time.perf_counter() - t0)
+        trace = failed_trace(spec, task, config, "other", error, time.perf_counter() - t0)
     return make_record(spec, trace, language, error, time.perf_counter() - t0, attempt), trace
 
 
@@ -264,7 +272,7 @@ def _preflight() -> str | None:
 
 def preflight(state: _Worker) -> str | None:
     """Load the language module in a worker (it stays loaded there); the error text if it cannot be loaded."""
-    if state.config.eval.gt_goal:
+    if state.config.eval.gt_goal or not envs.spec(state.config.env.name).language_goals:
         return None
     probe = EpisodeSpec(
         episode_id="preflight", task_id="preflight", task_type="pick_and_place_simple", floor_plan="FloorPlan1",

@@ -206,3 +206,21 @@ class CorridorDomain:
 
     def no_plan_mode(self, ms: CorridorMS, stage: str) -> str:
         return "object_not_found" if stage not in ms.lamps else "other"
+
+
+# -- the package interface of a domain (what egoagent.domains and egoagent.envs load by name) -------------------
+def make_domain(config: Any = None) -> CorridorDomain:
+    return CorridorDomain()
+
+
+def make_env(config: Any = None) -> CorridorEnv:
+    return CorridorEnv()
+
+
+def make_task(name: str, seed: int = 0) -> CorridorTask:
+    """Task ``ba``: light b, then a; the seed moves the start along the corridor."""
+    from egoagent.errors import UserError
+
+    if not name or set(name) - {"a", "b"}:
+        raise UserError(f"unknown corridor task {name!r}", "name lamps to light in order, e.g. ba")
+    return CorridorTask(task_id=f"{name}/{seed}", seed=seed, start=4 + seed % 4, order=tuple(name))

@@ -18,6 +18,7 @@ from egoagent.sim.faults import FaultyEnv, wrap
 
 if TYPE_CHECKING:
     from egoagent.config import Config
+    from egoagent.evaluation.episodes import EpisodeSpec
 
 
 class AlfredSimulator(Protocol):
@@ -41,11 +42,11 @@ class AlfredEnv:
     def reset(self, task: TaskSpec) -> tuple[Observation, Feedback]:
         obs = self.sim.reset(task)
         met, tot = self.sim.goal_progress()
-        return obs, _feedback(obs, None, int(met), int(tot), 0.0, 0.0)
+        return obs, _feedback(obs, None, int(met), int(tot))
 
     def step(self, action: Action) -> tuple[Observation, Feedback]:
-        obs, _cost, info = self.sim.step(action)  # ALFRED has no reward (its step cost is 1): reward 0
-        return obs, _feedback(obs, info.done_reason, info.goal_met, info.goal_total, 0.0, 0.0)
+        obs, _cost, info = self.sim.step(action)  # ALFRED has no reward (its step cost is 1)
+        return obs, _feedback(obs, info.done_reason, info.goal_met, info.goal_total)
 
     def diagnose(self, failure_mode: str, goal: OrderedGoal) -> str:
         if failure_mode != "object_not_found":
@@ -61,9 +62,7 @@ class AlfredEnv:
         return {"faults": section, "result": {"faults": section["counts"]}}
 
 
-def _feedback(
-    obs: Observation, done_reason: str | None, met: int, tot: int, reward: float, total: float
-) -> Feedback:
+def _feedback(obs: Observation, done_reason: str | None, met: int, tot: int) -> Feedback:
     return Feedback(
         success=obs.success,
         error=obs.error,
@@ -73,8 +72,6 @@ def _feedback(
         done_reason=done_reason,
         goal_met=met,
         goal_total=tot,
-        reward=reward,
-        total_reward=total,
     )
 
 
@@ -85,3 +82,10 @@ def make_env(config: Config) -> AlfredEnv:
 
     sim = config.sim
     return AlfredEnv(wrap(HouseholdEnv(sim), sim.faults, sim.visibility_distance))
+
+
+def make_task(episode: EpisodeSpec) -> TaskSpec:
+    """The registry's task factory: an evaluation episode instantiated by the simulator's task generator."""
+    from egoagent.evaluation.suites import instantiate
+
+    return instantiate(episode)
