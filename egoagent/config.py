@@ -53,8 +53,19 @@ def _explain(err: ValidationError) -> str:
         parent = _model_at(loc[:-1])
         allowed = ", ".join(parent.model_fields) if parent else "?"
         return f"unknown config key '{key}' (allowed here: {allowed})"
-    got = e.get("input")
-    return f"bad value for config key '{key}': {got!r}: {e['msg']}"
+    return f"bad value for config key '{key}': {_short_repr(e.get('input'))}: {e['msg']}"
+
+
+def _short_repr(value: Any) -> str:
+    """A value as the user wrote it, cut short (a YAML alias bomb or a 5,000-digit number stays one short line)."""
+    import reprlib
+
+    r = reprlib.Repr()
+    r.maxstring, r.maxother, r.maxlevel = 80, 80, 3
+    try:
+        return r.repr(value)
+    except ValueError:  # an integer too long to print
+        return f"<{type(value).__name__}>"
 
 
 def _deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
@@ -78,8 +89,10 @@ def parse_override(text: str) -> dict[str, Any]:
     if not parts:
         raise UserError(f"--set {text!r} names no key")
     try:
+        if _bracket_depth(raw) > MAX_DEPTH:
+            raise RecursionError
         value = yaml.safe_load(raw) if raw.strip() else ""
-    except yaml.YAMLError:
+    except (yaml.YAMLError, ValueError, RecursionError):  # e.g. an integer too long for Python: taken as text
         value = raw
     tree: dict[str, Any] = {parts[-1]: value}
     for p in reversed(parts[:-1]):
@@ -87,15 +100,44 @@ def parse_override(text: str) -> dict[str, Any]:
     return tree
 
 
+MAX_DEPTH = 64  # how deeply a config file's [ ] and { } may nest
+
+
+def _bracket_depth(text: str) -> int:
+    depth = deepest = 0
+    for c in text:
+        if c in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif c in "]}":
+            depth = max(0, depth - 1)
+    return deepest
+
+
 def load_yaml(path: Path) -> dict[str, Any]:
+    if "\x00" in str(path):
+        raise UserError(f"config file name {str(path)!r} holds a NUL character")
     if not path.exists():
         raise UserError(f"config file {path} does not exist", "give an existing YAML file to --config")
+    if not path.is_file():
+        raise UserError(f"config file {path} is not a file", "give a YAML file to --config")
     try:
-        data = yaml.safe_load(path.read_text()) or {}
+        text = path.read_text()
+        if _bracket_depth(text) > MAX_DEPTH:  # PyYAML takes quadratic time on deep flow nesting
+            raise RecursionError
+        data = yaml.safe_load(text) or {}
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark else ""
         raise UserError(f"config file {path} is not valid YAML{where}") from None
+    except UnicodeDecodeError:
+        raise UserError(f"config file {path} is not UTF-8 text") from None
+    except RecursionError:
+        raise UserError(f"config file {path} is nested too deeply (over {MAX_DEPTH} levels)") from None
+    except ValueError as e:  # e.g. an integer too long for Python
+        raise UserError(f"config file {path} holds a value Python cannot read: {str(e)[:120]}") from None
+    except OSError as e:
+        raise UserError(f"cannot read config file {path}: {e.strerror or type(e).__name__}") from None
     if not isinstance(data, dict):
         raise UserError(f"config file {path} must hold a mapping of sections (sim, planner, agent, ...)")
     return data
@@ -110,7 +152,7 @@ def load_config(path: str | Path | None = None, overrides: list[str] | None = No
         # A preset may start from another file: `extends: default.yaml` (relative to the preset).
         parent = data.pop("extends", None)
         if parent:
-            data = _deep_merge(load_yaml((p.parent / str(parent)).resolve()), data)
+            data = _deep_merge(load_yaml(p.parent / str(parent)), data)
     elif DEFAULT_CONFIG.exists():
         data = load_yaml(DEFAULT_CONFIG)
     for o in overrides or []:

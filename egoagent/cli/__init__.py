@@ -48,12 +48,28 @@ for _name in COMMAND_MODULES:
     _mod.register(app)
 
 
+def one_line(text: str) -> str:
+    """``text`` on one line: runs of whitespace become one space, other control characters their escapes."""
+    text = " ".join(text.split())
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
+_COMMAND: list[typer.core.TyperGroup] = []  # click's command tree, built from `app` once (60 ms a build)
+
+
+def _command() -> typer.core.TyperGroup:
+    if not _COMMAND:
+        _COMMAND.append(typer.main.get_group(app))
+    return _COMMAND[0]
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point: bad input is one line on stderr and exit code 2, never a traceback."""
     try:
-        rv = app(args=argv, standalone_mode=False)  # without standalone mode, typer.Exit comes back as a code
+        # without standalone mode, typer.Exit comes back as a code
+        rv = _command().main(args=argv, prog_name="egoagent", standalone_mode=False)
     except UserError as e:
-        typer.echo(f"error: {e}", err=True)
+        typer.echo(f"error: {one_line(str(e))}", err=True)
         return 2
     except typer.Exit as e:
         return int(e.exit_code or 0)
@@ -63,11 +79,13 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         typer.echo("interrupted", err=True)
         return 130
-    except _ClickException as e:  # usage errors (unknown option, missing argument): one line, as any bad input
+    except _ClickException as e:  # usage errors (unknown option, missing argument): one line, like any
+        if type(e).__name__ == "NoArgsIsHelpError":  # a bare command group: its help is the answer
+            e.show()
+            return 2
         ctx = getattr(e, "ctx", None)
         hint = f" (see `{ctx.command_path} --help`)" if ctx is not None else ""
-        message = " ".join(e.format_message().split())
-        typer.echo(f"error: {message}{hint}", err=True)
+        typer.echo(f"error: {one_line(e.format_message())}{hint}", err=True)
         return 2
     return rv if isinstance(rv, int) else 0
 

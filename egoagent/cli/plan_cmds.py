@@ -31,8 +31,8 @@ def register(app: typer.Typer) -> None:
         from egoagent.planning.dispatch import plan, resolve
         from egoagent.planning.pddl import load_domain, load_problem
 
-        if timeout <= 0:
-            raise UserError(f"--timeout {timeout} must be positive")
+        if not 0 < timeout < float("inf"):  # also refuses nan
+            raise UserError(f"--timeout {timeout} must be a positive number of seconds")
         resolve(planner)
         load_domain(domain)
         spec = load_problem(problem)

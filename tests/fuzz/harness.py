@@ -1,0 +1,181 @@
+"""What every fuzzed surface checks: the CLI's ``main(argv)`` called in-process on a generated input.
+
+The requirement of issue 17: no traceback, no hang, no file left behind; a rejection is exit code 2 with one line
+on stderr that names the problem. ``EGOAGENT_FUZZ_EXAMPLES`` sets how many inputs each surface tries (a short
+slice by default, for ``make test``; ``make fuzz`` sets 10,000), ``EGOAGENT_FUZZ_SEED`` the seed (the same seed,
+the same inputs), and ``EGOAGENT_FUZZ_OUT`` a directory where each surface writes its counts as JSON.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import shutil
+import signal
+import time
+from collections import Counter
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import pytest
+from hypothesis import HealthCheck, Phase, seed, settings
+
+from egoagent.cli import main
+
+EXAMPLES = int(os.environ.get("EGOAGENT_FUZZ_EXAMPLES", "25"))
+SEED = int(os.environ.get("EGOAGENT_FUZZ_SEED", "17"))
+HANG_S = float(os.environ.get("EGOAGENT_FUZZ_HANG_S", "30"))  # one input taking longer than this is a hang
+OUT = os.environ.get("EGOAGENT_FUZZ_OUT")
+
+
+def fuzz(examples: int | None = None) -> Callable[[Any], Any]:
+    """Hypothesis settings for a surface: seeded, no example database, no deadline (``bounded`` sees hangs)."""
+    n = examples if examples is not None else EXAMPLES
+
+    def wrap(test: Any) -> Any:
+        test = settings(
+            max_examples=n,
+            deadline=None,
+            database=None,
+            phases=(Phase.explicit, Phase.generate, Phase.shrink),
+            suppress_health_check=list(HealthCheck),
+            print_blob=True,
+        )(test)
+        return seed(SEED)(test)
+
+    return wrap
+
+
+class Hang(Exception):
+    pass
+
+
+@contextlib.contextmanager
+def bounded(seconds: float = HANG_S) -> Iterator[None]:
+    """Raise ``Hang`` in the main thread if the block takes longer than ``seconds``."""
+
+    def fire(signum: int, frame: Any) -> None:
+        raise Hang(f"no answer within {seconds:g} s")
+
+    old = signal.signal(signal.SIGALRM, fire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
+@dataclass
+class Surface:
+    """One input surface's run: its calls, their exit codes, and where it may write."""
+
+    name: str
+    capsys: pytest.CaptureFixture[str]
+    work: Path  # the current directory during the calls; it must stay empty
+    inputs: Path  # the generated files of one input; emptied before each
+    tmp: Path  # TMPDIR during the calls
+    # temporary directories that live as long as their process: this process's scratch directory for the planner's
+    # files (reused, removed at exit) and the planner server's directory (removed when it ends)
+    allowed_tmp: tuple[str, ...] = ("egoplan-", "egoplanner-")
+    inputs_tried: int = 0  # generated inputs (one may be given to several commands)
+    codes: Counter[int] = field(default_factory=Counter)
+    started: float = field(default_factory=time.perf_counter)
+    rejections: Counter[str] = field(default_factory=Counter)
+
+    def write(self, name: str, data: str | bytes) -> Path:
+        p = self.inputs / name
+        if isinstance(data, bytes):
+            p.write_bytes(data)
+        else:
+            p.write_text(data, errors="surrogateescape")
+        return p
+
+    def fresh_inputs(self) -> None:
+        """A new input: its files' directory emptied, and it counted."""
+        self.inputs_tried += 1
+        for p in self.inputs.iterdir():
+            if p.is_dir() and not p.is_symlink():
+                shutil.rmtree(p)
+            else:
+                p.unlink()
+
+    def call(
+        self, argv: list[str], codes: tuple[int, ...] = (0, 1, 2), leaves: tuple[str, ...] = ()
+    ) -> Result:
+        """``main(argv)`` with the checks; ``leaves``: the files in ``inputs`` the call is meant to write."""
+        before = {p.name for p in self.inputs.iterdir()}
+        with bounded():
+            code = main(argv)
+        out, err = self.capsys.readouterr()
+        self.codes[code] += 1
+        assert "Traceback (most recent call last)" not in out + err, (argv, out[-3000:], err[-3000:])
+        assert code in codes, (argv, code, out[-2000:], err[-2000:])
+        if code == 2:
+            lines = [x for x in err.split("\n") if x.strip()]
+            assert len(lines) == 1 and lines[0].startswith("error: "), (argv, err[-3000:])
+            assert lines[0].isprintable(), (argv, lines[0])
+            self.rejections[_kind(lines[0])] += 1
+        assert list(self.work.iterdir()) == [], (argv, list(self.work.iterdir()))
+        made = {p.name for p in self.inputs.iterdir()} - before - set(leaves)
+        assert not made, (argv, made)
+        extra = [p.name for p in self.tmp.iterdir() if not p.name.startswith(self.allowed_tmp)]
+        assert not extra, (argv, extra)
+        return Result(code, out, err)
+
+    def report(self) -> dict[str, Any]:
+        doc = {
+            "surface": self.name,
+            "inputs": self.inputs_tried,
+            "calls": sum(self.codes.values()),
+            "exit_codes": {str(k): v for k, v in sorted(self.codes.items())},
+            "tracebacks": 0,  # a traceback fails the run before this is written
+            "seconds": round(time.perf_counter() - self.started, 1),
+            "seed": SEED,
+            "rejections": dict(self.rejections.most_common(8)),
+        }
+        if OUT:
+            Path(OUT).mkdir(parents=True, exist_ok=True)
+            (Path(OUT) / f"{self.name}.json").write_text(json.dumps(doc, indent=1) + "\n")
+        return doc
+
+
+@dataclass
+class Result:
+    code: int
+    out: str
+    err: str
+
+
+def _kind(line: str) -> str:
+    """A rejection's kind, for the counts: its first words (file names and values dropped)."""
+    words = line[len("error: ") :].split()
+    return " ".join(w for w in words[:4] if "/" not in w and "'" not in w and '"' not in w)[:60]
+
+
+@contextlib.contextmanager
+def surface(name: str, capsys: pytest.CaptureFixture[str], tmp_path: Path) -> Iterator[Surface]:
+    """A surface's run in its own empty directories (current directory and TMPDIR); its counts at the end."""
+    import tempfile
+
+    work, inputs, tmp = tmp_path / "work", tmp_path / "inputs", tmp_path / "tmp"
+    for d in (work, inputs, tmp):
+        d.mkdir()
+    old_cwd, old_env, old_tempdir = Path.cwd(), os.environ.get("TMPDIR"), tempfile.tempdir
+    os.chdir(work)
+    os.environ["TMPDIR"] = str(tmp)
+    tempfile.tempdir = str(tmp)
+    s = Surface(name, capsys, work, inputs, tmp)
+    try:
+        yield s
+    finally:
+        os.chdir(old_cwd)
+        tempfile.tempdir = old_tempdir
+        if old_env is None:
+            os.environ.pop("TMPDIR", None)
+        else:
+            os.environ["TMPDIR"] = old_env
+    s.report()
