@@ -10,7 +10,7 @@ export TRANSFORMERS_OFFLINE := 1
 
 .PHONY: setup demo test test-fast lint data config-defaults \
         bench-sim bench-planning bench-episodes bench-eval bench-language bench-render \
-        eval-smoke eval-seen eval-unseen eval-new-tasks ablations train-language clean
+        eval-smoke eval-seen eval-unseen eval-new-tasks ablations faults soak kill-test train-language clean
 
 setup: $(STAMP)
 
@@ -76,6 +76,19 @@ ablations: setup
 	  $(EGO) eval --suite ablation --config $$p --workers 2 --out results/ablations/$$n --resume $(ARGS) || exit 1; \
 	done
 	$(EGO) report results/ablations
+
+# ---- reliability ---------------------------------------------------------------------------------------------
+# SR against injected world faults (0-20% per action) on the ablation subset, recovery on and off, under ALFRED's
+# failure limit and with it lifted: 20 resumable runs under results/faults/, the plot copied for the README.
+faults: setup
+	$(BIN)/python -m egoagent.bench.faults --figure docs/figures/faults_sr.png $(ARGS)
+
+# 2,000 episodes with faults on (no leaks, nothing lost), then 20 random SIGKILLs of the eval driver, each resumed.
+soak: setup
+	$(BIN)/python -m egoagent.bench.soak $(ARGS)
+
+kill-test: setup
+	$(BIN)/python -m egoagent.bench.soak --episodes 0 --kills 20 $(ARGS)
 
 # ---- language model ------------------------------------------------------------------------------------------
 train-language: setup

@@ -1,0 +1,190 @@
+"""The randomized kill test: the eval driver killed with SIGKILL at random moments of one run, each time resumed.
+
+``kill_test`` runs ``egoagent eval`` (the real command, in its own process) once without interruption, then again
+in another directory, killing the driver ``kills`` times at moments drawn from a seeded generator, each kill
+followed by ``egoagent eval ... --resume``; the last resume runs to the end. It then checks that every episode has
+exactly one record and one trace, that no temporary file and no process of the run is left (the workers die with
+the driver, the planner servers when their worker's pipe closes; the planner scratch directories of killed
+workers, which nothing can remove at a SIGKILL, are counted apart), and that the metrics, and every episode's
+result, equal the uninterrupted run's. The moments are uniform between 0.2 s and the time the uninterrupted run
+took to record its first episode plus one share (1 / kills) of its episodes' time, so some kills land while the
+driver starts and most while episodes run; the last resume runs what the kills left.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import uuid
+from pathlib import Path
+from typing import Any
+
+from egoagent.bench import procs
+from egoagent.bench.soak import check_run
+from egoagent.evaluation.store import RunDir
+
+RECORD_KEYS = ("success", "gc_met", "gc_total", "path_length", "failures", "failure_mode", "faults")
+METRIC_KEYS = ("SR", "GC", "PLWSR", "PLWGC", "episodes", "errors", "per_type", "failures", "faults")
+CLI = "from egoagent.cli import main; raise SystemExit(main())"
+
+
+def eval_command(suite: str, limit: int | None, workers: int, out: Path, overrides: list[str]) -> list[str]:
+    cmd = [sys.executable, "-c", CLI, "eval", "--suite", suite, "--gt-goal", "--workers", str(workers)]
+    cmd += ["--limit", str(limit)] if limit else []
+    for o in overrides:
+        cmd += ["--set", o]
+    return cmd + ["--out", str(out), "--resume"]
+
+
+def _records(path: Path) -> int:
+    folder = path / "records"
+    return len(list(folder.glob("*.json"))) if folder.exists() else 0
+
+
+def _results(path: Path) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The run's metrics (without the run's own facts: commit, times) and each episode's result."""
+    metrics = json.loads((path / "metrics.json").read_text())
+    per_episode = {r["episode_id"]: {k: r.get(k) for k in RECORD_KEYS} for r in RunDir(path).records()}
+    return {k: metrics.get(k) for k in METRIC_KEYS}, per_episode
+
+
+def kill_test(
+    out: Path,
+    kills: int = 20,
+    seed: int = 0,
+    suite: str = "valid_unseen",
+    limit: int | None = 200,
+    workers: int = 2,
+    overrides: list[str] | None = None,
+    timeout: float = 1800.0,
+) -> dict[str, Any]:
+    """Run the test in ``out`` (emptied first); its figures, with ``ok`` true when every check held."""
+    overrides = ["sim.faults.enabled=true", "sim.faults.rate=0.05"] if overrides is None else overrides
+    shutil.rmtree(out, ignore_errors=True)
+    out.mkdir(parents=True)
+    tag = uuid.uuid4().hex
+    ref, killed = out / "reference", out / "killed"
+    ref_tmp, killed_tmp = out / "tmp-reference", out / "tmp-killed"  # each run's private TMPDIR
+    ref_tmp.mkdir()
+    killed_tmp.mkdir()
+    env = {**os.environ, procs.TAG_VAR: tag, "TMPDIR": str(killed_tmp)}
+
+    t0 = time.perf_counter()
+    p = _spawn(
+        eval_command(suite, limit, workers, ref, overrides), env | {"TMPDIR": str(ref_tmp)}, out / "ref.log"
+    )
+    first = None
+    while p.poll() is None:
+        if first is None and _records(ref):
+            first = time.perf_counter() - t0
+        time.sleep(0.05)
+    ref_s = time.perf_counter() - t0
+    if p.returncode != 0:
+        raise RuntimeError(f"the uninterrupted run failed (exit {p.returncode}); see {out / 'ref.log'}")
+    start_s = first if first is not None else ref_s
+    hi = start_s + max(0.5, ref_s - start_s) / max(1, kills)
+
+    rng = random.Random(seed)
+    log: list[dict[str, Any]] = []
+    leftovers = 0
+    t1 = time.perf_counter()
+    for i in range(kills):
+        at = rng.uniform(0.2, hi)
+        p = _spawn(eval_command(suite, limit, workers, killed, overrides), env, out / "killed.log")
+        before = _records(killed)
+        try:
+            p.wait(timeout=at)
+            log.append({"kill": i, "at_s": round(at, 2), "killed": False, "exit": p.returncode})
+            if p.returncode != 0:
+                raise RuntimeError(f"a resumed run failed (exit {p.returncode}); see {out / 'killed.log'}")
+            break  # the run finished before this kill: nothing left to interrupt
+        except subprocess.TimeoutExpired:
+            os.kill(p.pid, signal.SIGKILL)  # the driver only: the rest must end by itself
+            p.wait()
+        left = procs.wait_gone(tag, timeout=15.0)
+        leftovers += len(left)
+        for pid in left:  # do not let a leak spoil the next round; it is counted above
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        log.append(
+            {
+                "kill": i,
+                "at_s": round(at, 2),
+                "killed": True,
+                "records_before": before,
+                "after": _records(killed),
+            }
+        )
+        if time.perf_counter() - t1 > timeout:
+            break
+    p = _spawn(eval_command(suite, limit, workers, killed, overrides), env, out / "final.log")
+    p.wait(timeout=timeout)
+    if p.returncode != 0:
+        raise RuntimeError(f"the final resume failed (exit {p.returncode}); see {out / 'final.log'}")
+    leftovers += len(procs.wait_gone(tag, timeout=15.0))
+
+    from egoagent.evaluation.episodes import read_jsonl
+
+    episodes = read_jsonl(killed / "episodes.jsonl")[1]
+    check = check_run(killed, episodes)
+    ref_metrics, ref_eps = _results(ref)
+    got_metrics, got_eps = _results(killed)
+    temp = len(procs.temp_files(ref, killed)) + len(procs.private_tmp_left(ref_tmp))
+    # A worker killed with its driver cannot remove its planner scratch directory (egoagent.planning.scratch):
+    # counted apart, as what SIGKILL leaves, not what a run leaves.
+    scratch = [p for p in procs.private_tmp_left(killed_tmp) if p.parent == killed_tmp]
+    landed = [k for k in log if k["killed"]]
+    mid_run = sum(1 for k in landed if k["after"] > k["records_before"])
+    figures = {
+        "suite": suite,
+        "episodes": len(episodes),
+        "kills": len(landed),
+        "kills_mid_run": mid_run,
+        "kill_window_s": [0.2, round(hi, 2)],
+        "uninterrupted_s": round(ref_s, 1),
+        "killed_run_s": round(time.perf_counter() - t1, 1),
+        "records": check["records"],
+        "lost": check["lost"],
+        "duplicated": check["duplicated"],
+        "strays": check["strays"],
+        "temp_files_left": temp,
+        "scratch_dirs_left_by_killed_workers": len(scratch),
+        "processes_left": leftovers,
+        "metrics_equal": got_metrics == ref_metrics,
+        "episodes_equal": got_eps == ref_eps,
+        "episodes_differing": sorted(k for k in ref_eps if got_eps.get(k) != ref_eps[k])[:10],
+        "log": log,
+    }
+    figures["ok"] = bool(
+        figures["metrics_equal"]
+        and figures["episodes_equal"]
+        and check["records"] == len(episodes)
+        and not (check["lost"] or check["duplicated"] or check["strays"] or temp or leftovers)
+    )
+    return figures
+
+
+def _spawn(cmd: list[str], env: dict[str, str], log: Path) -> subprocess.Popen[bytes]:
+    """Start ``cmd`` with its output appended to ``log`` (the file is the child's alone once it runs)."""
+    with open(log, "ab") as f:
+        return subprocess.Popen(cmd, env=env, stdout=f, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+
+
+def report_line(k: dict[str, Any]) -> str:
+    return (
+        f"kill test: {k['kills']} SIGKILLs of the driver ({k['kills_mid_run']} after episodes had finished "
+        f"in that round) over {k['episodes']} episodes, each resumed: {k['records']} records, lost {k['lost']}, "
+        f"duplicated {k['duplicated']}, temp files left {k['temp_files_left']} (and "
+        f"{k['scratch_dirs_left_by_killed_workers']} planner scratch dirs of killed workers), processes left "
+        f"{k['processes_left']}, metrics equal to the uninterrupted run's: {k['metrics_equal']} "
+        f"(every episode's result: {k['episodes_equal']}); uninterrupted {k['uninterrupted_s']:.0f} s, "
+        f"killed and resumed {k['killed_run_s']:.0f} s"
+    )
