@@ -1,1 +1,1 @@
-"""The egocentric agent: mental state, semantic spatial graph, skills, and Iterative Exploration Replanning."""
+"""The egocentric agent: Iterative Exploration Replanning over any world given as a domain, episodes and traces."""

@@ -77,7 +77,10 @@ class EgocentricAgent:
         self.given_up: set[str] = set()  # anchor keys explored or set aside: never offered again
         self.distrust: set[Atom] = set()  # facts dropped after a skill ran without its effect
         self.plans_seen: dict[tuple[int, tuple[Atom, ...]], int] = {}
-        self.last_failed: tuple[Any | None] | None = None  # (the failed action, None for a plan step)
+        self.failed = False  # an action or a plan step has failed in this episode
+        self.last_failed_action: Any | None = (
+            None  # the last failed action; None when a plan step failed last
+        )
         self.ms: MentalState = self.domain.new_mental_state()
         t = time.perf_counter()
         obs, fb = self.env.reset(task)
@@ -209,7 +212,7 @@ class EgocentricAgent:
         return True
 
     def _skill_failed(self, step: Atom, error: str) -> None:
-        self.last_failed = (None,)
+        self.failed, self.last_failed_action = True, None
         self.out.steps.append({"plan_step": " ".join(step), "action": None, "success": False, "error": error})
         self.listen("skill_error", {"step": " ".join(step), "error": error})
 
@@ -229,7 +232,7 @@ class EgocentricAgent:
         self.out.steps.append(rec)
         self.listen("step", rec)
         if not fb.success:
-            self.last_failed = (action,)
+            self.failed, self.last_failed_action = True, action
         self.ms.update(obs)
         return fb.success and not fb.done
 
@@ -253,6 +256,6 @@ class EgocentricAgent:
             self.out.reason, self.out.failure_mode = reason, mode or "other"
 
     def _last_failure_mode(self) -> str:
-        if self.last_failed is None:
+        if not self.failed:
             return "other"
-        return self.domain.action_failure_mode(self.last_failed[0])
+        return self.domain.action_failure_mode(self.last_failed_action)

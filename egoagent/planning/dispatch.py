@@ -19,7 +19,6 @@ import unified_planning as up
 from unified_planning.engines import PlanGenerationResultStatus as UPStatus
 from unified_planning.shortcuts import OneshotPlanner
 
-from egoagent.config import REPO_ROOT
 from egoagent.errors import UserError
 from egoagent.planning import engines
 from egoagent.planning.api import Atom, PlanningCall, ProblemSpec, Status
@@ -32,7 +31,9 @@ from egoagent.planning.validate import prepare as prepare_validation
 from egoagent.planning.validate import validate_plan
 from egoagent.planning.write import domain_text, write_pddl
 
-DEFAULT_DOMAIN = REPO_ROOT / "pddl" / "alfred.pddl"
+# The domain file of callers that name none (``egoagent plan`` tools, benches); the agent passes its domain's own
+# (``Domain.pddl_path``). Found beside the package, so the planning layer does not load the configuration.
+DEFAULT_DOMAIN = Path(__file__).resolve().parents[2] / "pddl" / "alfred.pddl"
 # Planner names and the project's text engines behind them; "strips" marks the ones that need STRIPS input.
 TEXT_ENGINES: dict[str, tuple[str, bool]] = {
     "fast-downward": (engines.FD_ENGINE, False),
