@@ -8,7 +8,8 @@ with probability ``rate`` it carries the fault of its kind.
 - A ``MoveAhead`` is blocked, as by a collision.
 - A rotation or a look lets the world change behind the agent's back, once it has turned: an object the agent
   has seen, out of view now, is moved to another receptacle out of view (``object_moved``), or the contents of a
-  closed receptacle the agent has seen open change (``contents_changed``). Either way a belief goes stale.
+  closed receptacle the agent has seen open change (``contents_changed``; one it left open out of view is shut
+  first). Either way a belief goes stale.
 
 Apart from the action's draw, each observation misses detections (``detection_missed``): each object in view, but
 the one held, is dropped with probability ``miss_probability(distance)`` = ``rate x distance / visibility``, so
@@ -211,20 +212,30 @@ class FaultyEnv:
         return True
 
     def _contents_changed(self, w: World) -> bool:
-        """A closed receptacle the agent has seen open loses one of its objects, or gains one from out of view."""
+        """A closed receptacle the agent has seen open loses one of its objects, or gains one from out of view.
+
+        When none it has seen open is closed now, one left open out of view is closed first (a door someone shut)."""
         visible = w.visible_cache()
         closed = sorted(r for r in self._seen_open if not w.things[r].is_open)
+        shut = ""
         if not closed:
-            return False
+            left_open = sorted(r for r in self._seen_open if w.things[r].is_open and r not in visible)
+            if not left_open:
+                return False
+            closed = [self._world_rng.choice(left_open)]
+            shut = "closed, and "
         rid = self._world_rng.choice(closed)
+        if shut:
+            w.things[rid].is_open = False
+            w.version += 1
         inside = sorted(t for t in w.children.get(rid, ()) if w.things[t].cls in vocab.PICKUPABLE)
         if inside and self._world_rng.random() < 0.5:
             tid = self._world_rng.choice(inside)
             dest = self._destination(w, tid, exclude={rid} | set(visible))
             if dest is None:
-                return False
+                return bool(shut) and self._record_change(rid, shut.removesuffix(", and "))
             _relocate(w, tid, dest)
-            detail = f"{tid} taken out of {rid} to {dest}"
+            detail = f"{shut}{tid} taken out of {rid} to {dest}"
         else:
             cands = sorted(
                 t.id
@@ -238,11 +249,14 @@ class FaultyEnv:
                 and vocab.accepts(w.things[rid].cls, t.cls)
             )
             if not cands:
-                return False
+                return bool(shut) and self._record_change(rid, shut.removesuffix(", and "))
             tid = self._world_rng.choice(cands)
             src = w.things[tid].parent
             _relocate(w, tid, rid)
-            detail = f"{tid} put into {rid} from {src}"
+            detail = f"{shut}{tid} put into {rid} from {src}"
+        return self._record_change(rid, detail)
+
+    def _record_change(self, rid: str, detail: str) -> bool:
         self._record(FaultEvent(self._step, "contents_changed", None, rid, detail))
         return True
 

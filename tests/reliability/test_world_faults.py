@@ -160,3 +160,15 @@ def test_a_bad_fault_config_is_a_one_line_error() -> None:
         load_config(None, ["sim.faults.modes=[gremlins]"])
     with pytest.raises(UserError, match="sim.faults.rate"):
         load_config(None, ["sim.faults.rate=1.5"])
+
+
+def test_a_receptacle_left_open_out_of_view_is_shut_and_its_contents_change() -> None:
+    env = faulty(1.0, ("contents_changed",), seed=2)
+    walk_to(env.env, CABINET)
+    env.step(Action("OpenObject", CABINET))  # seen open through the wrapper; no fault of this mode on an open
+    for _ in range(4):
+        env.step(Action("RotateRight"))
+    shut = [e for e in env.events if e.detail.startswith("closed")]
+    assert shut and shut[0].target == CABINET
+    env.env.world.check()
+    assert not env.env.world.things[CABINET].is_open  # the belief "it is open" went stale
