@@ -296,6 +296,45 @@ _VERTICAL = {
 }
 
 
+# The verbs a description may open with, and the ways an order is told of someone else or passed on.
+_VERBS = frozenset(
+    w
+    for phrase in PUT + PICK + MOVE + LOOK + TURNON + HOLD + [v for k in STATE.values() for v in k[0]]
+    for w in phrase.split()[:1]
+)
+_SUBJECTS = ["a person", "someone", "the robot", "the agent", "he", "she", "the person", "it"]
+_RELAYS = [
+    "have the robot",
+    "have someone",
+    "let the agent",
+    "tell the robot to",
+    "ask someone to",
+    "the robot should",
+    "someone needs to",
+    "the person must",
+    "robot,",
+    "agent, please",
+]
+_TYPO_RATE = 0.1
+_DOUBLED = {"put", "set", "get", "grab", "drop", "cut", "chop", "zap", "scrub", "stop", "sit", "dip"}
+
+
+def _gerund(verb: str) -> str:
+    if verb in _DOUBLED:
+        return verb + verb[-1] + "ing"
+    if verb.endswith("e") and not verb.endswith("ee"):
+        return verb[:-1] + "ing"
+    return verb + "ing"
+
+
+def _third(verb: str) -> str:
+    if re.search(r"(s|sh|ch|x|z|o)$", verb):
+        return verb + "es"
+    if re.search(r"[^aeiou]y$", verb):
+        return verb[:-1] + "ies"
+    return verb + "s"
+
+
 def _an(word: str) -> str:
     return "an" if word[:1] in "aeiou" else "a"
 
@@ -461,11 +500,39 @@ class Generator:
         task = self.rng.choices(PARSED_TYPES, weights=_WEIGHTS)[0]
         return getattr(self, "_" + task)()
 
+    def _voice(self, body: str, spans: list[tuple[int, int, str]]) -> tuple[str, str, int]:
+        """Who the description speaks to or of: an order to the agent ("put ..."), the action named ("putting
+        ..."), someone's action told ("a person puts ...") or an order passed on ("have the robot put ...").
+        Returns the text before the body, the body, and how far the body's spans move."""
+        rng = self.rng
+        first = body.split(" ", 1)[0]
+        r = rng.random()
+        if first not in _VERBS or any(s < len(first) for s, _, _ in spans) or r < 0.7:
+            return rng.choice(PREFIX), body, 0
+        if r < 0.8:
+            new, pre = _gerund(first), ""
+        elif r < 0.9:
+            new, pre = _third(first), rng.choice(_SUBJECTS) + " "
+        else:
+            new, pre = first, rng.choice(_RELAYS) + " "
+        return pre, new + body[len(first) :], len(new) - len(first)
+
+    def _typo(self, text: str) -> str:
+        """One slip of the keyboard in a longer word (two letters swapped, so every span keeps its place)."""
+        words = [m for m in re.finditer(r"[a-z]{5,}", text)]
+        if not words:
+            return text
+        m = self.rng.choice(words)
+        j = self.rng.randrange(m.start() + 1, m.end() - 2)
+        return text[:j] + text[j + 1] + text[j] + text[j + 2 :]
+
     def _finish(self, b: _Builder, task: str, params: TaskParams) -> Example | None:
         rng = self.rng
-        body = b.text()
-        pre = rng.choice(PREFIX)
+        pre, body, moved = self._voice(b.text(), b.spans)
+        b.spans = [(s + moved, e + moved, r) for s, e, r in b.spans]
         text = pre + body + rng.choice(SUFFIX)
+        if rng.random() < _TYPO_RATE:
+            text = self._typo(text)
         shift = len(pre)
         if rng.random() < 0.6:
             text = text[:1].upper() + text[1:]
@@ -557,7 +624,21 @@ class Generator:
             self.rnp(b, parent, "parent")
         elif form < 0.8:
             self.np(b, obj, "object", state, sliced)
-            b.add(rng.choice(IN + ["goes in", "goes on", "belongs in", "should go in"]))
+            # or the end state said instead of the action: "the mug should end up in the sink"
+            b.add(
+                rng.choice(
+                    IN
+                    + [
+                        "goes in",
+                        "goes on",
+                        "belongs in",
+                        "should go in",
+                        "should end up in",
+                        "needs to be on",
+                    ]
+                    + ["has to be in", "is to be placed on", "must be left in", "ends up on"]
+                )
+            )
             self.rnp(b, parent, "parent")
         elif form < 0.88 and parent == "GarbageCan":
             b.add(

@@ -496,7 +496,7 @@ COMMON_WORDS = frozenset(
     shelf self pelf cape tape nape shape drape grape grapes ape apes apex sofa soda coda boda
     cart card care core cure dart part mart tart wart cars bars jars tars wars pan pen pin pun pot put pit pat
     bed bad bid bud bag beg big bog bug box fox cox lox mop top hop pop cop shop stop drop crop prop
-    cup pup sup cap tap map lap nap rap sap gap egg eggs keg leg peg""".split()
+    cup pup sup cap tap map lap nap rap sap gap egg eggs keg leg peg remove removes removed freeze freezes""".split()
 )
 
 
