@@ -13,8 +13,9 @@ with probability ``rate`` it carries the fault of its kind.
 
 Apart from the action's draw, each observation misses detections (``detection_missed``): each object in view, but
 the one held, is dropped with probability ``miss_probability(distance)`` = ``rate x distance / visibility``, so
-nothing is missed at the agent and ``rate`` is missed at the edge of sight. ``drop_missed`` applies the same rule to
-any detections with a ``distance`` (the gt-frames perception's, say).
+nothing is missed at the agent and ``rate`` is missed at the edge of sight. ``drop_missed`` is the rule for any
+detections with a ``distance``; a perception that makes its own detections (gt-frames) sets ``drop_views`` False
+and calls ``FaultyEnv.miss_detections`` on them, which draws from the episode's stream and records the misses.
 
 An injected failure reaches the wrapped simulator as an interaction with an id that names nothing, so the simulator
 itself counts the failed step toward its limits (ALFRED's 10 failures and 1000 steps) and returns a fresh
@@ -111,8 +112,13 @@ def drop_missed(
 class FaultyEnv:
     """An Environment whose world goes wrong by chance (see the module docstring); other attributes pass through."""
 
-    def __init__(self, env: Environment, config: FaultConfig, visibility: float | None = None) -> None:
+    def __init__(
+        self, env: Environment, config: FaultConfig, visibility: float | None = None, drop_views: bool = True
+    ) -> None:
         self.env = env
+        # Oracle perception: missed detections are dropped from the observation's ObjectViews. A perception that
+        # makes its own detections (gt-frames) sets this False and calls ``miss_detections`` on them instead.
+        self.drop_views = drop_views
         self.config = config
         self.modes = frozenset(config.modes)
         sim_cfg = getattr(env, "config", None)
@@ -276,23 +282,36 @@ class FaultyEnv:
     def _perceive(self, obs: Observation) -> Observation:
         """Drop missed detections, and remember what the agent was shown (the candidates of world changes)."""
         self._step, self._over = obs.step, obs.done
-        if "detection_missed" in self.modes and self.config.rate > 0:
-            kept, missed = drop_missed(
-                obs.objects,
-                self.config.rate,
-                self.visibility,
-                self._see_rng,
-                keep=lambda v: v.object_id == obs.held_object,
+        if self.drop_views:
+            held = obs.held_object
+            kept = self.miss_detections(
+                obs.objects, obs.step, lambda v: v.object_id == held, lambda v: v.object_id
             )
-            if missed:
+            if len(kept) != len(obs.objects):
                 obs = dataclasses.replace(obs, objects=tuple(kept))
-                ids = ",".join(v.object_id for v in missed)
-                self._record(FaultEvent(obs.step, "detection_missed", None, ids, f"{len(missed)} missed"))
         for v in obs.objects:
             self._seen.add(v.object_id)
             if v.is_receptacle and v.state.is_open:
                 self._seen_open.add(v.object_id)
         return obs
+
+    def miss_detections(
+        self,
+        detections: Iterable[D],
+        step: int,
+        keep: Callable[[D], bool] | None = None,
+        name: Callable[[D], str] = lambda d: f"{getattr(d, 'cls', '?')}@{d.distance:.2f}m",
+    ) -> list[D]:
+        """The detections not missed at this step (``drop_missed`` with this episode's seeded stream); the misses
+        are recorded as one ``detection_missed`` event naming each. Nothing is missed with the mode off."""
+        items = list(detections)
+        if "detection_missed" not in self.modes or self.config.rate <= 0:
+            return items
+        kept, missed = drop_missed(items, self.config.rate, self.visibility, self._see_rng, keep)
+        if missed:
+            names = ",".join(name(d) for d in missed)
+            self._record(FaultEvent(step, "detection_missed", None, names, f"{len(missed)} missed"))
+        return kept
 
     def _record(self, event: FaultEvent) -> None:
         self.events.append(event)

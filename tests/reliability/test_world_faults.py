@@ -172,3 +172,23 @@ def test_a_receptacle_left_open_out_of_view_is_shut_and_its_contents_change() ->
     assert shut and shut[0].target == CABINET
     env.env.world.check()
     assert not env.env.world.things[CABINET].is_open  # the belief "it is open" went stale
+
+
+def test_a_perception_with_its_own_detections_applies_the_rule_through_the_injector() -> None:
+    env = FaultyEnv(
+        HouseholdEnv(), FaultConfig(enabled=True, rate=1.0, modes=["detection_missed"]), drop_views=False
+    )
+    obs = env.reset(kitchen_task())
+    assert obs.objects and env.events == []  # the observation's views are left to the perception
+
+    class Det:
+        def __init__(self, cls: str, d: float) -> None:
+            self.cls, self.distance = cls, d
+
+    kept = env.miss_detections(
+        [Det("Apple", 0.0), Det("Mug", 1.5), Det("Knife", 1.5)], 7, keep=lambda d: d.cls == "Knife"
+    )
+    assert [d.cls for d in kept] == ["Apple", "Knife"]  # distance 0 is never missed; the kept one is exempt
+    [event] = env.events
+    assert (event.step, event.mode, event.target) == (7, "detection_missed", "Mug@1.50m")
+    assert env.counts()["detection_missed"] == 1
