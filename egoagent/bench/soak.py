@@ -38,8 +38,8 @@ def soak_episodes(n: int, suite: str = "valid_unseen") -> list[EpisodeSpec]:
     base = load_suite(suite)
     out = []
     for i in range(n):
-        k, e = divmod(i, len(base))
-        e = base[e]
+        k, j = divmod(i, len(base))
+        e = base[j]
         update: dict[str, Any] = {"episode_id": f"soak/{k}/{e.episode_id}"}
         if k:
             update |= {"seed": e.seed + k * SEED_STRIDE, "start_pose": None}
