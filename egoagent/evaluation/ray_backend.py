@@ -176,7 +176,8 @@ class _Driver:
         self.held: list[deque[Any]] = [deque() for _ in actors]  # per actor, its episodes' refs in order
         self.refs: dict[Any, tuple[int, EpisodeSpec]] = {}
         self.pings: dict[Any, int] = {}  # ready() calls to replacement actors
-        self.down: set[int] = set()  # slots whose actor died and whose replacement has not answered yet
+        self.down: set[int] = set()  # slots whose actor has not answered yet (new, or replacing a dead one)
+        self.why = "its actors died"
         self.saved: set[str] = set()
         self.nodes: Counter[str] = Counter()
 
@@ -184,13 +185,14 @@ class _Driver:
         import ray
 
         self.queue.extend(todo)
-        for i in range(len(self.actors)):
-            self._feed(i)
+        for i, actor in enumerate(self.actors):  # an actor gets episodes once it has started (it may never)
+            self.down.add(i)
+            self.pings[actor.ready.remote()] = i
         idle_since = time.monotonic()
         while self.queue or self.refs:
             if not self.refs and not self.pings:
                 raise UserError(
-                    "every Ray actor is gone and none could be restarted",
+                    f"no Ray actor is left that can run episodes ({self.why})",
                     "finished episodes are saved: check the cluster, then run the same command with --resume",
                 )
             ready, _ = ray.wait([*self.refs, *self.pings], num_returns=1, timeout=30.0)
@@ -223,8 +225,9 @@ class _Driver:
 
         try:
             ray.get(ping)
-        except self.lost_errors:
-            return  # the replacement cannot start: this slot takes no more episodes
+        except self.lost_errors as e:
+            self.why = _first_line(e)
+            return  # this actor cannot start: its slot takes no more episodes
         self.down.discard(i)
         self._feed(i)
 

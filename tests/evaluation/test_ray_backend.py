@@ -97,7 +97,7 @@ def test_fake_episodes_on_ray_are_the_pools(tmp_path: Path, local_ray: None) -> 
     assert res.ran == 8 and sum(res.nodes.values()) == 8
     assert episode_docs(res.run) == episode_docs(RunDir(tmp_path / "pool"))
     assert {r["worker"] for r in res.records} != {os.getpid()}  # the actors ran them, not the driver
-    assert len({r["worker"] for r in res.records}) == 2  # two actors, each kept for several episodes
+    assert len({r["worker"] for r in res.records}) <= 2  # 8 episodes in at most 2 actor processes: kept warm
     again = run_batch(
         eps, ray_config(), tmp_path / "ray", resume=True, episode_fn=fake_episode, make_task=fake_task
     )
@@ -141,3 +141,10 @@ def test_smoke_suite_on_ray_matches_the_pool_episode_by_episode(
         json.loads((tmp_path / "ray" / "metrics.json").read_text())["SR"]
         == json.loads((tmp_path / "pool" / "metrics.json").read_text())["SR"]
     )
+
+
+def test_actors_beyond_the_clusters_cpus_wait_and_take_no_episode(tmp_path: Path, local_ray: None) -> None:
+    res = run_batch(
+        episodes(5), ray_config(ray_actors=3), tmp_path / "a", episode_fn=fake_episode, make_task=fake_task
+    )
+    assert res.ran == 5 and len({r["worker"] for r in res.records}) <= 2  # the cluster has 2 CPUs

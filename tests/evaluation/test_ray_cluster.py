@@ -58,23 +58,26 @@ def test_two_nodes_share_the_episodes_and_losing_one_loses_nothing(
     cfg = Config()
     cfg.eval.gt_goal, cfg.eval.backend = True, "ray"
     seen: list[dict[str, Any]] = []
+    removed_after: list[int] = []
 
     def on_done(record: dict[str, Any]) -> None:
         seen.append(record)
-        if len(seen) == 4:  # both actors are busy: one of them is on the node that goes away now
+        if not removed_after and len({r["node"] for r in seen}) == 2:
+            # both nodes have run an episode, and each actor holds its next one: the worker node goes away now
             cluster.remove_node(worker)
+            removed_after.append(len(seen))
 
     res = run_batch(
         episodes(12), cfg, tmp_path / "run", episode_fn=fake_episode, make_task=fake_task, on_done=on_done
     )
-    before = {r["node"] for r in seen[:4]}
-    assert len(before) == 2, "the first episodes ran on both nodes"
+    assert removed_after and removed_after[0] < 10, "episodes ran on both nodes early in the run"
     ids = [r["episode_id"] for r in res.records]
     assert sorted(ids) == sorted(f"fake/{i}" for i in range(12)) and res.ran == 12
     assert len(seen) == 12  # each episode reported once
     assert sum(res.nodes.values()) == 12 and len(res.nodes) == 2
     survivor = next(n for n in res.nodes if seen[-1]["node"] == n)
-    assert all(r["node"] == survivor for r in seen[5:])  # after the removal, only the head node runs episodes
+    after = seen[removed_after[0] + 1 :]  # (the next record may be one the worker node sent just before)
+    assert all(r["node"] == survivor for r in after)  # after the removal, only the head node runs episodes
     retried = [r for r in res.records if r["retried"]]
     assert len(retried) == 1 and retried[0]["node"] == survivor  # the episode the removed node was running
     assert retried[0]["failure_mode"] != "error"
