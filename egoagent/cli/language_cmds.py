@@ -37,7 +37,12 @@ def register(app: typer.Typer) -> None:
                 raise UserError(
                     f"batch file {batch} does not exist", "give a text file with one description a line"
                 )
-            lines = batch.read_text().splitlines()
+            try:
+                lines = batch.read_text().splitlines()
+            except UnicodeDecodeError:
+                raise UserError(f"batch file {batch} is not UTF-8 text") from None
+            except OSError as e:
+                raise UserError(f"cannot read batch file {batch}: {e.strerror or type(e).__name__}") from None
             parser = load_parser(cfg)
             for i, line in enumerate(lines, 1):
                 try:
