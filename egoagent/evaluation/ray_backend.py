@@ -90,10 +90,8 @@ class EpisodeActor:
             import egoagent.agent.episode  # noqa: F401
             import egoagent.planning.dispatch  # noqa: F401
 
-    def ready(self) -> str:
-        return self.node
-
-    def preflight(self) -> str | None:
+    def ready(self) -> str | None:
+        """Load the language module (it stays loaded); the error text if it cannot be loaded."""
         return preflight(self.state)
 
     def run(self, spec: EpisodeSpec, attempt: int) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -139,16 +137,7 @@ def run_on_ray(
 
         for _ in range(max(1, min(n, len(todo)))):
             new_actor()
-        try:
-            problem = ray.get(actors[0].preflight.remote())
-        except ray.exceptions.RayActorError as e:
-            raise UserError(
-                f"the Ray actors cannot start ({_first_line(e)})",
-                "install the same egoagent (`pip install -e '.[ray]'`) on every node of the cluster",
-            ) from None
-        if problem:
-            stop_for_preflight(state.run, fresh, problem)
-        return _Driver(list(actors), new_actor, state, on_done).run(todo)
+        return _Driver(list(actors), new_actor, state, on_done, fresh).run(todo)
     finally:
         for actor in actors:
             with contextlib.suppress(Exception):
@@ -166,11 +155,13 @@ class _Driver:
         new_actor: Callable[[], Any],
         state: _Worker,
         on_done: Callable[[dict[str, Any]], None] | None,
+        fresh: bool,
     ):
         from ray.exceptions import ObjectLostError, OwnerDiedError, RayActorError, WorkerCrashedError
 
         self.lost_errors = (RayActorError, WorkerCrashedError, ObjectLostError, OwnerDiedError)
         self.actors, self.new_actor, self.state, self.on_done = actors, new_actor, state, on_done
+        self.fresh = fresh
         self.deaths = state.attempts  # episode id -> deaths of an actor while running it
         self.queue: deque[EpisodeSpec] = deque()
         self.held: list[deque[Any]] = [deque() for _ in actors]  # per actor, its episodes' refs in order
@@ -191,9 +182,12 @@ class _Driver:
         idle_since = time.monotonic()
         while self.queue or self.refs:
             if not self.refs and not self.pings:
+                if self.fresh and not self.saved:
+                    self.state.run.discard()  # nothing recorded: the same command works once it is fixed
                 raise UserError(
                     f"no Ray actor is left that can run episodes ({self.why})",
-                    "finished episodes are saved: check the cluster, then run the same command with --resume",
+                    "every node needs the same egoagent (`pip install -e '.[ray]'`); finished episodes are "
+                    "saved: run the same command with --resume",
                 )
             ready, _ = ray.wait([*self.refs, *self.pings], num_returns=1, timeout=30.0)
             if not ready:
@@ -224,10 +218,15 @@ class _Driver:
         import ray
 
         try:
-            ray.get(ping)
+            problem = ray.get(ping)
         except self.lost_errors as e:
             self.why = _first_line(e)
             return  # this actor cannot start: its slot takes no more episodes
+        if problem:
+            if not self.saved and not self.refs:  # the first actor up: nothing has run, stop before anything
+                stop_for_preflight(self.state.run, self.fresh, problem)
+            self.why = f"the language module cannot be loaded ({problem})"
+            return
         self.down.discard(i)
         self._feed(i)
 

@@ -148,3 +148,24 @@ def test_actors_beyond_the_clusters_cpus_wait_and_take_no_episode(tmp_path: Path
         episodes(5), ray_config(ray_actors=3), tmp_path / "a", episode_fn=fake_episode, make_task=fake_task
     )
     assert res.ran == 5 and len({r["worker"] for r in res.records}) <= 2  # the cluster has 2 CPUs
+
+
+class BrokenParser:
+    def parse(self, text: str) -> None:
+        raise RuntimeError("size mismatch in the checkpoint")
+
+
+def test_a_language_module_that_cannot_load_stops_the_run_before_any_record(
+    tmp_path: Path, local_ray: None
+) -> None:
+    cfg = ray_config(gt_goal=False)
+    with pytest.raises(UserError, match="language module cannot be loaded.*size mismatch"):
+        run_batch(
+            episodes(3),
+            cfg,
+            tmp_path / "b",
+            episode_fn=fake_episode,
+            make_task=fake_task,
+            parser=BrokenParser(),
+        )
+    assert not (tmp_path / "b").exists()
