@@ -181,6 +181,8 @@ def main(argv: list[str] | None = None) -> int:
     except UserError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    import torch
+
     from egoagent.language.parser import load_parser
 
     t0 = time.perf_counter()
@@ -208,9 +210,12 @@ def main(argv: list[str] | None = None) -> int:
     human = [(d, r) for r in records for d in r["descriptions"]]
     refined = [(r["refined"], r) for r in records if r.get("refined")]
     para = [(p, r) for r in records for p in r.get("paraphrases", [])]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     h, wrong = score(human, model)
     ms = 1000 * (time.perf_counter() - t0) / len(human)
+    cpu_ms = (
+        1000 * (time.process_time() - c0) / len(human)
+    )  # the process's own CPU time: less hit by others' load
     reasons = [screen(d, r) for d, r in human]
     kept = [x for x, why in zip(human, reasons, strict=True) if why is None]
     consistent, kept_wrong = score(kept, model)
@@ -290,7 +295,10 @@ def main(argv: list[str] | None = None) -> int:
         )
     else:
         print(f"  FILM's outputs {a.film} are absent: no FILM figures")
-    print(f"model load {load_s:.1f} s, {ms:.1f} ms per description (one at a time, after loading)")
+    print(
+        f"model load {load_s:.1f} s, {ms:.1f} ms per description (one at a time, after loading; "
+        f"{cpu_ms:.1f} ms of this process's CPU time, {torch.get_num_threads()} thread(s))"
+    )
     if a.errors:
         a.errors.parent.mkdir(parents=True, exist_ok=True)
         with a.errors.open("w") as f:
@@ -346,6 +354,7 @@ def main(argv: list[str] | None = None) -> int:
                 "screened": ff["baseline_screened"],
             },
             "ms_per_description": round(ms, 2),
+            "cpu_ms_per_description": round(cpu_ms, 2),
             "load_seconds": round(load_s, 1),
         },
     )
