@@ -472,8 +472,13 @@ _WORD = re.compile(r"([a-z0-9]+)(?:'[a-z]*)?")
 
 
 def words(text: str) -> list[tuple[str, int, int]]:
-    """Lower-case words with their character spans; a possessive or contraction ending ("toilet's") is dropped."""
-    return [(m.group(1), m.start(1), m.end(1)) for m in _WORD.finditer(text.lower())]
+    """Lower-case words with their character spans; a possessive or contraction ending ("toilet's") is dropped.
+
+    The spans index ``text`` itself: a character whose lower case is longer ("İ" is "i" and a dot) is left as it
+    is, so that lower-casing does not shift the spans after it.
+    """
+    lower = "".join(c if len(c.lower()) != 1 else c.lower() for c in text)
+    return [(m.group(1), m.start(1), m.end(1)) for m in _WORD.finditer(lower)]
 
 
 _KNOWN_WORDS = frozenset(w for key in LEXICON for w in key)
