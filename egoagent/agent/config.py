@@ -57,7 +57,8 @@ class AgentConfig(BaseModel):
     @field_validator("perception")
     @classmethod
     def _known_perception(cls, v: str) -> str:
-        modes = ("oracle", "gt-frames")  # egoagent.perception.api.MODES (the agent does not import perception)
+        # egoagent.perception.api.MODES (the agent does not import perception)
+        modes = ("oracle", "gt-frames")
         if v not in modes:
             raise ValueError(f"unknown perception mode; use one of {', '.join(modes)}")
         return v
