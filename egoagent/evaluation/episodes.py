@@ -9,8 +9,8 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
+from egoagent.domains.alfred.goals import TaskParams, alfred_goal
 from egoagent.errors import UserError
-from egoagent.goals import TaskParams, alfred_goal
 from egoagent.sim.api import TaskSpecParams
 
 

@@ -28,10 +28,10 @@ from typing import Any
 
 from egoagent import envs
 from egoagent.config import Config
+from egoagent.domains.alfred.goals import alfred_goal
 from egoagent.errors import UserError
 from egoagent.evaluation.episodes import EpisodeSpec
 from egoagent.evaluation.store import RunDir, config_hash, git_commit
-from egoagent.goals import alfred_goal
 from egoagent.sim.api import TaskSpec, TaskSpecParams
 
 EpisodeFn = Callable[..., dict[str, Any]]  # (task, config, *, goal_text=None) -> trace
