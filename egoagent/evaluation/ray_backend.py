@@ -1,13 +1,14 @@
 """The Ray backend of ``run_batch``: episodes run in Ray actors that stay warm, and the driver alone writes the run.
 
-Each actor holds one worker state (config, episode and task functions, the language module once loaded); its
-process keeps the planner server and any model up across episodes, as a pool worker does. The driver hands each
-actor one episode at a time (with a second one queued, a dead actor's lost episodes could not be told apart: the
-reply of one that finished can die with it), gives it the next one before it saves the last one's record and
-trace, and writes them through the same ``RunDir`` as the process pool. When an actor dies (its process or its
-whole node), its episode goes back to the front of the queue for the other actors, and its next record says it was
-retried; a new actor replaces the dead one where there is room, and is used once it answers. An episode whose
-actor died twice while running it is recorded as an error, as with the pool.
+Each actor holds one worker state (config, episode and task functions) and loads the language module when it
+starts; the first actor up is the run's preflight. Its process keeps the planner server and any model up across
+episodes, as a pool worker does. The driver hands each actor one episode at a time (with a second one queued, a
+dead actor's lost episodes could not be told apart: the reply of one that finished can die with it), gives it the
+next one before it saves the last one's record and trace, and writes them through the same ``RunDir`` as the
+process pool. When an actor dies (its process or its whole node), its episode goes back to the front of the queue
+for the other actors, and its next record says it was retried; a new actor replaces the dead one where there is
+room, and is used once it answers. An episode whose actor died twice while running it is recorded as an error, as
+with the pool.
 
 No address starts a local cluster with ``eval.workers`` CPUs, stopped at the end; ``auto`` or ``HOST:PORT`` joins
 a running one (``ray start``), which is left running.
@@ -19,6 +20,7 @@ import contextlib
 import logging
 import os
 import signal
+import socket
 import time
 from collections import Counter, deque
 from collections.abc import Callable
@@ -37,9 +39,9 @@ from egoagent.evaluation.runner import (
 
 INSTALL = "pip install 'egoagent[ray]' (`make setup` installs it)"
 QUEUED_PER_ACTOR = 1  # so that the episode of an actor that died is the one it was running
-NO_ACTOR_WAIT_S = (
-    600.0  # give up when no actor has been able to run for this long (the cluster lost its nodes)
-)
+CONNECT_TIMEOUT_S = 10.0
+# Give up when no actor has been able to run for this long (the cluster lost its nodes).
+NO_ACTOR_WAIT_S = 600.0
 
 
 def require_ray() -> None:
@@ -65,14 +67,29 @@ def connect(address: str | None, cpus: int) -> bool:
     if not address:
         ray.init(address="local", num_cpus=cpus, include_dashboard=False, **quiet)
         return True
+    _check_reachable(address)
     try:
         ray.init(address=address, **quiet)
     except (ConnectionError, RuntimeError, ValueError) as e:
         raise UserError(
-            f"cannot join the Ray cluster at {address!r} ({str(e).splitlines()[0] if str(e) else type(e).__name__})",
-            "start one with `ray start --head` (see README, Running on a cluster), or drop --address for a local one",
+            f"cannot join the Ray cluster at {address!r} ({_first_line(e)})",
+            "start one with `ray start --head` (README: Running on a cluster), or drop --address for a local one",
         ) from None
     return True
+
+
+def _check_reachable(address: str) -> None:
+    """A HOST:PORT that nothing answers on is a one-line error now (Ray itself would retry for minutes)."""
+    host, sep, port = address.rpartition(":")
+    if not sep or not port.isdigit() or "://" in address:
+        return  # `auto`, or a form Ray resolves itself
+    try:
+        socket.create_connection((host, int(port)), timeout=CONNECT_TIMEOUT_S).close()
+    except OSError as e:
+        raise UserError(
+            f"no Ray cluster answers at {address} ({e.strerror or type(e).__name__})",
+            "start one with `ray start --head` (README: Running on a cluster), or drop --address for a local one",
+        ) from None
 
 
 class EpisodeActor:
@@ -124,7 +141,12 @@ def run_on_ray(
     """Run ``todo`` on Ray and save each episode in ``state.run``; (episodes run now, episodes by node)."""
     import ray
 
-    started = connect(state.config.eval.address, workers or state.config.eval.workers)
+    try:
+        started = connect(state.config.eval.address, workers or state.config.eval.workers)
+    except UserError:
+        if fresh:
+            state.run.discard()  # nothing recorded: the same command works once the cluster is up
+        raise
     actors: list[Any] = []
     try:
         n = state.config.eval.ray_actors or int(ray.cluster_resources().get("CPU", 1))
@@ -166,7 +188,7 @@ class _Driver:
         self.queue: deque[EpisodeSpec] = deque()
         self.held: list[deque[Any]] = [deque() for _ in actors]  # per actor, its episodes' refs in order
         self.refs: dict[Any, tuple[int, EpisodeSpec]] = {}
-        self.pings: dict[Any, int] = {}  # ready() calls to replacement actors
+        self.pings: dict[Any, int] = {}  # ready() calls of actors that have not answered yet
         self.down: set[int] = set()  # slots whose actor has not answered yet (new, or replacing a dead one)
         self.why = "its actors died"
         self.saved: set[str] = set()
@@ -249,9 +271,8 @@ class _Driver:
         except self.lost_errors:
             self._actor_died(i)
             return
-        except (
-            RayTaskError
-        ) as e:  # the episode code cannot raise (execute records it); this is Ray's own failure
+        except RayTaskError as e:
+            # The episode code cannot raise (execute records what it raises): this is Ray's own failure.
             msg = f"RayTaskError: {str(e).splitlines()[0] if str(e) else ''}"
             record, trace = _lost_record(
                 spec, self.state, "RayTaskError", msg, 1 + self.deaths.get(spec.episode_id, 0)

@@ -1,5 +1,6 @@
 """The Ray backend's driver killed with SIGKILL mid-run, then resumed: every episode appears once, the finished ones
-are not run again, and the local cluster the driver started does not outlive it."""
+are not run again, and the local cluster the driver started does not outlive it. Also: an address nothing answers
+on is a one-line error that leaves nothing behind."""
 
 from __future__ import annotations
 
@@ -17,11 +18,10 @@ from pathlib import Path
 import pytest
 from eval_fakes import HERE
 
+from egoagent.cli import main
 from egoagent.config import REPO_ROOT
 from egoagent.evaluation.report import write_reports
 from egoagent.evaluation.store import RunDir
-
-pytestmark = pytest.mark.slow
 
 SCRIPT = """
 import sys
@@ -49,6 +49,29 @@ def _processes_under(folder: str) -> list[int]:
     return pids
 
 
+def test_an_address_nothing_answers_on_is_a_user_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    pytest.importorskip("ray")
+    out = tmp_path / "r"
+    args = [
+        "eval",
+        "--suite",
+        "smoke",
+        "--gt-goal",
+        "--backend",
+        "ray",
+        "--address",
+        "127.0.0.1:1",
+        "--out",
+        str(out),
+    ]
+    assert main(args) == 2
+    assert "no Ray cluster answers at 127.0.0.1:1" in capsys.readouterr().err
+    assert not out.exists()
+
+
+@pytest.mark.slow
 def test_driver_killed_then_resumed_runs_every_episode_once(tmp_path: Path) -> None:
     pytest.importorskip("ray")
     ray_tmp = tempfile.mkdtemp(
