@@ -8,6 +8,7 @@ ground truth reaches them:
   container inferred from geometry, open or closed from what was seen and done, and the other states (heated,
   cooled, cleaned, sliced, on) from what the agent did, by ALFRED's rules (a heatable thing in a microwave that was
   turned on is hot). The free floor is what depth showed. The held object is the one the agent picked up.
+- A refusal's message is feedback the agent reads ("... is already open" makes the track open).
 - An interaction naming a track is sent as that track's mask in the current frame; a track not in the frame is sent
   with an empty mask, which the simulator refuses ("Bad interact mask"), a failure that counts. The simulator picks
   the target from the mask (``HouseholdEnv.object_at_mask``): a wrong association acts on the wrong thing.
@@ -43,6 +44,9 @@ from egoagent.sim.api import (
 )
 
 GRID = 0.25
+# metres: a track this close to the edge of reach is not offered (its place is an estimate, and what stands at it,
+# a faucet at the back of its basin, may be farther)
+REACH_MARGIN = 0.25
 EMPTY_MASK = np.zeros((VIEW_SIZE, VIEW_SIZE), dtype=bool)
 EMPTY_MASK.flags.writeable = False
 
@@ -95,6 +99,8 @@ class PerceivedEnv:
         obs, cost, info = self.env.step(sent)
         if info.success:
             self._did(action)
+        else:
+            self._told(action, info.error)
         return self._convert(obs), cost, info
 
     # -- actions -------------------------------------------------------------------------------------------------
@@ -116,10 +122,9 @@ class PerceivedEnv:
             tr.set_held(tid)
         elif action.name == "PutObject":
             held = tr.held
+            if held is not None:
+                tr.set_put(held, tid)  # found again in the next frame, where it was put
             tr.set_held(None)
-            if held is not None and held in tr.tracks:
-                t = tr.tracks[held]
-                t.parent, t.position = tid, None  # found again in the next frame, where it was put
         elif action.name in ("OpenObject", "CloseObject"):
             tr.set_open(tid, action.name == "OpenObject")
         elif action.name in ("ToggleObjectOn", "ToggleObjectOff"):
@@ -127,6 +132,16 @@ class PerceivedEnv:
         elif action.name == "SliceObject":
             b.is_sliced = True
         self._effects()
+
+    def _told(self, action: Action, error: str) -> None:
+        """What a refusal says about the target's state (AI2-THOR's messages: "... is already open")."""
+        tid = action.object_id
+        if tid is None or tid not in self.tracker.tracks:
+            return
+        if action.name in ("OpenObject", "CloseObject") and "already" in error:
+            self.tracker.set_open(tid, "already open" in error)
+        elif action.name in ("ToggleObjectOn", "ToggleObjectOff") and "already" in error:
+            self.believed.setdefault(tid, Believed()).is_toggled = "already on" in error
 
     def _effects(self) -> None:
         """ALFRED's appliance rules over the tracks: a running microwave heats, the fridge cools, a running faucet
@@ -197,7 +212,8 @@ class PerceivedEnv:
             return True
         if t.position is None:
             return False
-        return math.hypot(t.position[0] - obs.pose.x, t.position[2] - obs.pose.z) <= self.visibility
+        d = math.hypot(t.position[0] - obs.pose.x, t.position[2] - obs.pose.z)
+        return d <= self.visibility - REACH_MARGIN
 
     def _view(self, t: Track, obs: Observation, distance: float | None = None) -> ObjectView:
         b = self.believed.get(t.track_id, Believed())

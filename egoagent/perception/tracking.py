@@ -24,8 +24,11 @@ from egoagent.sim.camera import CAMERA, project
 NEAR_GATE = 0.12  # metres: centres this close are the same thing
 BOX_MARGIN = 0.03  # metres: a centre this far outside a box still counts as in it
 CHECK_RANGE = 1.5  # metres: a track farther than this is not expected to be detected
-OCCLUSION_MARGIN = 0.1  # metres: depth nearer than the track by more than this hides it
+OCCLUSION_MARGIN = 0.05  # metres: depth nearer than the track by more than this hides it
 HELD_RANGE = 0.8  # metres: a detection of the held class this close to the camera is the held object
+BOX_SHARE = 0.5  # a receptacle's view is of a track when this share of the smaller box is inside the other
+MIN_SIDE = 0.05  # metres: a box seen face-on is given this thickness
+OPENABLE_GATE = 0.45  # metres: an openable receptacle's view this close to its track is of it
 
 
 @dataclass
@@ -41,6 +44,7 @@ class Track:
     last_seen: int
     seen: int = 1
     parent: str | None = None  # the receptacle track it is on or in, inferred from geometry
+    put_by_agent: bool = False  # its container is where the agent put it (not re-inferred until picked up)
     is_open: bool | None = None  # openables: None until seen open or acted on
     best_pose: Pose | None = None  # where it was seen from closest
     best_distance: float = math.inf
@@ -61,6 +65,25 @@ def _dist(a: tuple[float, float, float], b: tuple[float, float, float]) -> float
     return math.dist(a, b)
 
 
+def _overlap_share(
+    alo: tuple[float, ...] | None,
+    ahi: tuple[float, ...] | None,
+    blo: tuple[float, ...] | None,
+    bhi: tuple[float, ...] | None,
+) -> float:
+    """The share of the smaller box inside the larger one (each side at least ``MIN_SIDE``)."""
+    if alo is None or ahi is None or blo is None or bhi is None:
+        return 0.0
+    inter = va = vb = 1.0
+    for k in range(3):
+        a0, a1 = alo[k], max(ahi[k], alo[k] + MIN_SIDE)
+        b0, b1 = blo[k], max(bhi[k], blo[k] + MIN_SIDE)
+        inter *= max(0.0, min(a1, b1) - max(a0, b0))
+        va *= a1 - a0
+        vb *= b1 - b0
+    return inter / min(va, vb)
+
+
 class Tracker:
     """The tracked instances of one episode."""
 
@@ -72,11 +95,21 @@ class Tracker:
 
     # -- association --------------------------------------------------------------------------------------------
     def _matches(self, d: Detection, t: Track) -> float | None:
-        """The cost of giving ``d`` to ``t`` (smaller is better), None when they cannot be one thing."""
+        """The cost of giving ``d`` to ``t`` (smaller is better), None when they cannot be one thing.
+
+        Small things match by their centres; a receptacle, seen a part at a time, when most of the smaller of the
+        two boxes lies inside the other."""
         if d.cls != t.cls or d.position is None or t.position is None:
             return None
         gap = _dist(d.position, t.position)
-        if gap <= NEAR_GATE or _inside(d.position, t.lo, t.hi) or _inside(t.position, d.lo, d.hi):
+        if gap <= NEAR_GATE:
+            return gap
+        if t.cls in vocab.STATIC_RECEPTACLES:
+            if t.cls in vocab.OPENABLE and gap <= OPENABLE_GATE:
+                return gap  # a door, a drawer slid out: the view changes, the thing stays where it was
+            share = _overlap_share(d.lo, d.hi, t.lo, t.hi)
+            return gap if share >= BOX_SHARE else None
+        if _inside(d.position, t.lo, t.hi) or _inside(t.position, d.lo, d.hi):
             return gap
         return None
 
@@ -129,6 +162,7 @@ class Tracker:
                     and u.position is None
                     and u.track_id not in taken
                     and u.track_id != self.held
+                    and u.cls not in vocab.STATIC_RECEPTACLES
                 ]
                 if lost:
                     t = min(lost, key=lambda u: (u.first_seen, u.track_id))
@@ -159,7 +193,9 @@ class Tracker:
         if not first:
             t.seen += 1
             big = t.cls in vocab.STATIC_RECEPTACLES
-            if big and t.lo is not None and t.hi is not None and d.lo is not None and d.hi is not None:
+            if t.cls in vocab.STATIC_RECEPTACLES and t.cls in vocab.OPENABLE:
+                pass  # an openable keeps the place and box it was first seen with (opening changes its look)
+            elif big and t.lo is not None and t.hi is not None and d.lo is not None and d.hi is not None:
                 # a receptacle is seen a part at a time: its box is what all views showed
                 t.lo = tuple(min(a, b) for a, b in zip(t.lo, d.lo, strict=True))  # type: ignore[assignment]
                 t.hi = tuple(max(a, b) for a, b in zip(t.hi, d.hi, strict=True))  # type: ignore[assignment]
@@ -180,6 +216,11 @@ class Tracker:
         for t in self.tracks.values():
             if t.track_id in taken or t.position is None or t.track_id == self.held:
                 continue
+            if t.cls in vocab.STATIC_RECEPTACLES:
+                continue  # furniture does not move: a view that misses it is a partial one
+            box = self.tracks.get(t.parent or "")
+            if box is not None and box.cls in vocab.OPENABLE and not box.is_open:
+                continue  # inside a closed receptacle: not expected in view
             if math.hypot(t.position[0] - percept.pose.x, t.position[2] - percept.pose.z) > CHECK_RANGE:
                 continue
             q = project(percept.pose, t.position, CAMERA)
@@ -202,7 +243,7 @@ class Tracker:
         for t in self.tracks.values():
             if t.cls in vocab.STATIC_RECEPTACLES or t.position is None or t.track_id == self.held:
                 continue
-            if t.last_seen != self.step:  # what is not seen now keeps the container it had
+            if t.last_seen != self.step or t.put_by_agent:  # not seen now, or put by the agent: keeps it
                 continue
             best, best_vol = None, math.inf
             for r in receps:
@@ -232,8 +273,16 @@ class Tracker:
         """The agent picked ``track_id`` up (or put down what it held, with None)."""
         if track_id is not None and track_id in self.tracks:
             t = self.tracks[track_id]
-            t.position, t.parent = None, None
+            t.position, t.parent, t.put_by_agent = None, None, False
         self.held = track_id
+
+    def set_put(self, track_id: str, receptacle: str) -> None:
+        """The agent put ``track_id`` in or on ``receptacle``: that is its container until it is picked up."""
+        if track_id in self.tracks:
+            t = self.tracks[track_id]
+            t.parent, t.position, t.put_by_agent = receptacle, None, True
+        if self.held == track_id:
+            self.held = None
 
     def set_open(self, track_id: str, is_open: bool) -> None:
         if track_id in self.tracks:

@@ -8,6 +8,7 @@ The held object is drawn in front of the camera; it counts as interactable at 0.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -26,13 +27,16 @@ def visible_in_frames(frames: Frames, min_pixels: int = MIN_PIXELS) -> dict[str,
     }
 
 
-def interactable_in_frames(frames: Frames, world: World, min_pixels: int = MIN_PIXELS) -> dict[str, float]:
-    """Visible things within the world's visibility distance, with that distance; the held object at 0.3 m."""
+def interactable_in_frames(
+    frames: Frames, world: World, min_pixels: int = MIN_PIXELS, distance: Callable[[str], float] | None = None
+) -> dict[str, float]:
+    """Visible things within the world's visibility distance, with that distance (``distance``: how to measure it,
+    by default to the thing's recorded place); the held object at 0.3 m."""
     out = {}
     for tid in visible_in_frames(frames, min_pixels):
         if tid == world.held:
             continue
-        d = world.distance(tid)
+        d = (distance or world.distance)(tid)
         if d <= world.geo.visibility:
             out[tid] = d
     if world.held is not None:

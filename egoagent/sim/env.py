@@ -149,8 +149,8 @@ class HouseholdEnv:
 
     def mask_candidates(self, mask: object) -> list[tuple[str, float]]:
         """ALFRED's ``va_interact`` ranking: the things under the mask in the instance frame with their IoU, best
-        first; the held object and what is not interactable (structure, farther than the visibility distance)
-        dropped. There is no minimum overlap."""
+        first; the held object and what is not interactable (structure, farther than the visibility distance,
+        measured to the centre the renderer drew) dropped. There is no minimum overlap."""
         import numpy as np
 
         w = self._require()
@@ -167,12 +167,27 @@ class HouseholdEnv:
             name = fr.names.get(int(i))
             if int(i) < FIRST_THING or name is None or name == w.held:
                 continue
-            if w.distance(name) > w.geo.visibility:
+            if self.drawn_distance(name) > w.geo.visibility:
                 continue
             inter = int(under[i])
             out.append((name, inter / (area + int(total[i]) - inter)))
         out.sort(key=lambda p: (-p[1], p[0]))
         return out
+
+    def drawn_distance(self, tid: str) -> float:
+        """Horizontal metres from the agent to a thing's centre as the renderer draws it (its recorded place when
+        it is not drawn)."""
+        import math
+
+        w = self._require()
+        if self._renderer is None:
+            self.frames()
+        assert self._renderer is not None
+        box = self._renderer.model(w).boxes.get(tid)
+        if box is None:
+            return w.distance(tid)
+        c = (box[0] + box[1]) / 2
+        return math.hypot(float(c[0]) - w.pose.x, float(c[2]) - w.pose.z)
 
     def object_at_mask(self, mask: object) -> str | None:
         """The thing an interaction mask names (the top of ``mask_candidates``), None when nothing is left."""

@@ -106,7 +106,7 @@ OBJECT_BOXES: dict[str, tuple[float, float, float]] = {
     "DeskLamp": (0.2, 0.45, 0.2),
     "DishSponge": (0.1, 0.03, 0.07),
     "Egg": (0.05, 0.06, 0.05),
-    "Faucet": (0.06, 0.25, 0.06),
+    "Faucet": (0.08, 0.3, 0.08),
     "FloorLamp": (0.35, 1.6, 0.35),
     "Fork": (0.2, 0.02, 0.03),
     "Glassbottle": (0.08, 0.28, 0.08),
@@ -397,7 +397,7 @@ def _classify_cells(
             walls.add(c)
         elif c not in covered and c not in outside and d >= 2:
             mass.add(c)
-        elif d <= 3:
+        else:
             plinth.add(c)
     return walls, mass, plinth
 
@@ -546,7 +546,7 @@ def build_model(world: World, ids: dict[str, int]) -> SceneModel:
             c[side] = hhi[side] + w / 2 + 0.05
             y0 = 0.0
         elif t.cls == "Faucet":  # at the back of the basin
-            c[rb.front_axis] = (hlo if rb.front_sign > 0 else hhi)[rb.front_axis] - rb.front_sign * 0.05
+            c[rb.front_axis] = (hlo if rb.front_sign > 0 else hhi)[rb.front_axis] + rb.front_sign * 0.06
             y0 = hhi[1]
         else:
             y0 = hhi[1]
