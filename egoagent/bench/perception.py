@@ -1,0 +1,269 @@
+"""Benchmark: the learned perception on frames of the unseen floor plans (``make bench-perception``).
+
+Frames come from the training data's generator (``egoagent.perception.learned.data``: exploring poses, poses at
+receptacles, the expert's trajectory and look-arounds), on FloorPlan10, 219, 308 and 424 only, with another seed.
+Scored at the frame's 300x300 against the renderer's ground truth:
+
+- mean IoU over the classes present in the ground truth (IoU from the summed confusion of all frames), and the mean
+  over the small object classes alone (pickupable, no side over 0.15 m);
+- depth absolute relative error and the share of pixels within 1.25x of the truth (delta1);
+- for the classes each episode's task names, objects within 1.5 m: detection recall (a ground-truth object of at
+  least 10 pixels is found when a detection of its class resolves to it as ALFRED's mask rule would, by IoU) and
+  precision (a detection within 1.5 m is right when it resolves to a thing of its class);
+- milliseconds per frame on one core (``torch.set_num_threads(1)``): the whole ``perceive`` (network, components,
+  detections, free floor) and the network alone, wall clock and CPU time, beside the ``gt-frames`` perception on the
+  same frames as the baseline measured in the same run.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+
+from egoagent.bench.common import emit, percentile
+from egoagent.perception.learned.classes import NUM_CLASSES, class_map
+from egoagent.perception.learned.data import EVAL_FLOOR_PLANS, Sample, floor_plan_samples
+from egoagent.sim import vocab
+
+TARGET_MS = 40.0
+TARGET_MIOU = 0.6
+TARGET_ABSREL = 0.15
+EPISODES = 2  # per unseen floor plan
+SEED = 1  # the training frames use seed 0
+NEAR = 1.5
+MIN_PIXELS = 10
+SMALL_SIDE = 0.15
+
+
+def small_classes() -> frozenset[str]:
+    from egoagent.sim.render import object_box
+
+    return frozenset(c for c in vocab.PICKUPABLE if max(object_box(c)) <= SMALL_SIDE)
+
+
+def bench_samples(episodes: int = EPISODES, seed: int = SEED) -> list[Sample]:
+    """The benchmark's frames: ``episodes`` sampled episodes on each unseen floor plan."""
+    return [s for fp in EVAL_FLOOR_PLANS for s in floor_plan_samples(fp, episodes, seed)]
+
+
+def fixed_samples(per_plan: int = 8) -> list[Sample]:
+    """A small fixed set for tests: ``per_plan`` frames spread over one episode on each unseen floor plan."""
+    out = []
+    for fp in EVAL_FLOOR_PLANS:
+        got = list(floor_plan_samples(fp, 1, SEED))
+        step = max(1, len(got) // per_plan)
+        out.extend(got[::step][:per_plan])
+    return out
+
+
+class Scores:
+    """Running sums of the segmentation, depth and detection scores over frames."""
+
+    def __init__(self) -> None:
+        self.conf = np.zeros(NUM_CLASSES * NUM_CLASSES, dtype=np.int64)
+        self.rel = 0.0
+        self.good = 0
+        self.pixels = 0
+        self.gt_objects = self.found = self.dets = self.right = 0
+
+    def add_segmentation(self, true: np.ndarray, pred: np.ndarray) -> None:
+        self.conf += np.bincount(
+            true.astype(np.int64).ravel() * NUM_CLASSES + pred.ravel(), minlength=NUM_CLASSES**2
+        )
+
+    def add_depth(self, true: np.ndarray, pred: np.ndarray) -> None:
+        t = np.maximum(true.astype(np.float64), 1e-3)
+        p = np.maximum(pred.astype(np.float64), 1e-3)
+        self.rel += float((np.abs(p - t) / t).sum())
+        self.good += int((np.maximum(p / t, t / p) < 1.25).sum())
+        self.pixels += t.size
+
+    def ious(self) -> dict[str, float]:
+        m = self.conf.reshape(NUM_CLASSES, NUM_CLASSES)
+        inter = np.diag(m).astype(np.float64)
+        gt = m.sum(1)
+        union = gt + m.sum(0) - inter
+        from egoagent.perception.learned.classes import CLASSES
+
+        return {CLASSES[i]: float(inter[i] / union[i]) for i in range(NUM_CLASSES) if gt[i] > 0}
+
+
+def score_detections(sample: Sample, dets: list, scores: Scores) -> None:  # noqa: ANN001 - Detection list
+    """Recall and precision for the task's classes within NEAR metres (see the module docstring)."""
+    from egoagent.sim.camera import backproject
+
+    fr = sample.frames
+    goal = sample.goal_classes
+    inst = fr.instance
+    counts = np.bincount(inst.ravel())
+    near_ids = set()
+    for i in np.nonzero(counts >= MIN_PIXELS)[0].tolist():
+        if fr.classes.get(i) not in goal:
+            continue
+        pts = backproject(fr.pose, fr.depth, inst == i)
+        x, _, z = np.median(pts, axis=0)
+        if np.hypot(x - fr.pose.x, z - fr.pose.z) <= NEAR:
+            near_ids.add(i)
+    found = set()
+    for d in dets:
+        if d.cls not in goal or d.distance > NEAR:
+            continue
+        scores.dets += 1
+        under = np.bincount(inst[d.mask], minlength=len(counts))
+        if not under.any():
+            continue
+        iou = under / (counts + d.mask.sum() - under + 1e-9)
+        hit = int(np.argmax(iou))
+        if fr.classes.get(hit) == d.cls:
+            scores.right += 1
+            if hit in near_ids:
+                found.add(hit)
+    scores.gt_objects += len(near_ids)
+    scores.found += len(found)
+
+
+def evaluate(samples: list[Sample], perception, timing: bool = True) -> dict:  # noqa: ANN001 - LearnedPerception
+    """Every score of the module docstring for ``samples``."""
+    import torch
+
+    from egoagent.perception.api import Percept
+    from egoagent.perception.gt_frames import GtFramesPerception, detections_from_segments, free_cells
+    from egoagent.sim.api import Observation
+    from egoagent.sim.camera import world_coordinates
+
+    gt = GtFramesPerception()
+    scores = Scores()
+    wall, cpu, net_wall, gt_wall = [], [], [], []
+    for s in samples:
+        fr = s.frames
+        obs = Observation(pose=fr.pose, held_object=None, objects=(), frames=fr)
+        t0, c0 = time.perf_counter(), time.process_time()
+        pred = perception.predict(fr.rgb, fr.pose)
+        t1 = time.perf_counter()
+        labels, inst, classes, depth = perception.full_size(pred)
+        xyz = world_coordinates(fr.pose, depth)
+        dets = detections_from_segments(fr.pose, inst, depth, classes, coords=xyz)
+        Percept(fr.pose, dets, free_cells(fr.pose, depth, xyz), depth)
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+        net_wall.append(t1 - t0)
+        if timing:
+            g0 = time.perf_counter()
+            gt.perceive(obs)
+            gt_wall.append(time.perf_counter() - g0)
+        scores.add_segmentation(class_map(fr.instance, fr.classes), labels)
+        scores.add_depth(fr.depth, depth)
+        score_detections(s, dets, scores)
+    ious = scores.ious()
+    small = small_classes()
+    small_ious = [v for c, v in ious.items() if c in small]
+    del torch
+    return {
+        "frames": len(samples),
+        "miou": float(np.mean(list(ious.values()))) if ious else 0.0,
+        "classes": len(ious),
+        "small_miou": float(np.mean(small_ious)) if small_ious else 0.0,
+        "small_classes": len(small_ious),
+        "depth_absrel": scores.rel / max(scores.pixels, 1),
+        "depth_delta1": scores.good / max(scores.pixels, 1),
+        "det_recall": scores.found / max(scores.gt_objects, 1),
+        "det_precision": scores.right / max(scores.dets, 1),
+        "det_objects": scores.gt_objects,
+        "det_detections": scores.dets,
+        "ms_p50": percentile(wall, 50) * 1000,
+        "ms_p95": percentile(wall, 95) * 1000,
+        "cpu_ms_p50": percentile(cpu, 50) * 1000,
+        "net_ms_p50": percentile(net_wall, 50) * 1000,
+        "gt_frames_ms_p50": percentile(gt_wall, 50) * 1000 if gt_wall else None,
+        "ious": ious,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    ap = argparse.ArgumentParser(description="benchmark the learned perception on unseen floor plans")
+    ap.add_argument("--weights", type=Path, default=None)
+    ap.add_argument("--episodes", type=int, default=EPISODES)
+    args = ap.parse_args(argv)
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    import cv2
+    import torch
+
+    from egoagent.perception.learned.data import renderer_digest
+    from egoagent.perception.learned.perception import LearnedPerception
+    from egoagent.perception.learned.weights import WEIGHTS_FILE, read_weights
+
+    torch.set_num_threads(1)
+    cv2.setNumThreads(1)
+    load0 = os.getloadavg()[0]
+    perception = LearnedPerception(args.weights)
+    trained = read_weights(args.weights or WEIGHTS_FILE).get("train", {})
+    t0 = time.perf_counter()
+    samples = bench_samples(args.episodes)
+    render_s = time.perf_counter() - t0
+    r = evaluate(samples, perception)
+    load1 = os.getloadavg()[0]
+    same_renderer = trained.get("renderer") == renderer_digest()
+    print(
+        f"{r['frames']} frames of {', '.join(EVAL_FLOOR_PLANS)} (unseen; rendered in {render_s:.0f} s); "
+        f"weights trained on {len(trained.get('train_floor_plans', []))} training floor plans"
+        + ("" if same_renderer else " WITH ANOTHER RENDERER VERSION")
+    )
+    print(
+        f"  segmentation: mean IoU {r['miou']:.3f} over {r['classes']} classes (target >= {TARGET_MIOU}); "
+        f"small objects {r['small_miou']:.3f} over {r['small_classes']} classes"
+    )
+    print(
+        f"  depth: AbsRel {r['depth_absrel']:.3f} (target <= {TARGET_ABSREL}), delta1 {r['depth_delta1']:.3f}"
+    )
+    print(
+        f"  task objects within {NEAR} m: recall {r['det_recall']:.3f} of {r['det_objects']}, "
+        f"precision {r['det_precision']:.3f} of {r['det_detections']} detections"
+    )
+    ratio = r["ms_p50"] / r["gt_frames_ms_p50"] if r["gt_frames_ms_p50"] else None
+    print(
+        f"  one core: {r['ms_p50']:.1f} ms/frame p50 wall (p95 {r['ms_p95']:.1f}; CPU {r['cpu_ms_p50']:.1f}; "
+        f"network {r['net_ms_p50']:.1f}), target <= {TARGET_MS:.0f}; gt-frames perception "
+        f"{r['gt_frames_ms_p50']:.1f} ms ({ratio:.1f}x); load average {load0:.1f} -> {load1:.1f} on "
+        f"{os.cpu_count()} cores (shared)"
+    )
+    worst = sorted(r["ious"].items(), key=lambda kv: kv[1])[:8]
+    print("  lowest IoU: " + ", ".join(f"{c} {v:.2f}" for c, v in worst))
+    emit(
+        "perception",
+        {
+            "miou": round(r["miou"], 4),
+            "depth_absrel": round(r["depth_absrel"], 4),
+            "ms_per_frame": round(r["ms_p50"], 2),
+            "cpu_ms_per_frame": round(r["cpu_ms_p50"], 2),
+            "network_ms_per_frame": round(r["net_ms_p50"], 2),
+            "ms_p95": round(r["ms_p95"], 2),
+            "small_object_miou": round(r["small_miou"], 4),
+            "depth_delta1": round(r["depth_delta1"], 4),
+            "detection_recall": round(r["det_recall"], 4),
+            "detection_precision": round(r["det_precision"], 4),
+            "gt_frames_ms_per_frame": round(r["gt_frames_ms_p50"], 2),
+            "learned_vs_gt_frames_time": round(ratio, 2) if ratio else None,
+            "frames": r["frames"],
+            "classes": r["classes"],
+            "floor_plans": list(EVAL_FLOOR_PLANS),
+            "same_renderer_as_training": same_renderer,
+            "load_average": [round(load0, 1), round(load1, 1)],
+            "targets": {"ms_per_frame": TARGET_MS, "miou": TARGET_MIOU, "depth_absrel": TARGET_ABSREL},
+            "meets_targets": r["ms_p50"] <= TARGET_MS
+            and r["miou"] >= TARGET_MIOU
+            and r["depth_absrel"] <= TARGET_ABSREL,
+            "class_iou": {c: round(v, 3) for c, v in sorted(r["ious"].items())},
+        },
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    from egoagent.perception.learned.entry import exit_on_user_error
+
+    raise SystemExit(exit_on_user_error(main))

@@ -1,0 +1,85 @@
+"""The network: a small U-Net, RGB (and the camera's known pitch) in, per-pixel class logits and log-depth out.
+
+The input is the RGB frame plus one channel the agent knows without seeing: each pixel's ray elevation (the sine
+of its angle above the horizontal), from the camera model and the pose's horizon. It tells the network where the
+floor would lie at each pixel, which is most of what depth needs.
+
+Four encoder stages (3x3 convolutions, batch norm, ReLU, max pooling) and a bottleneck, a decoder that upsamples,
+adds the stage's skip features through a 1x1 projection and refines with one 3x3 convolution, and two 1x1 heads:
+``NUM_CLASSES`` logits and one log-depth value (metres, natural log). Sized to run a 150x150 frame in well under
+40 ms on one CPU core.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import torch
+from torch import nn
+from torch.nn import functional as F
+
+from egoagent.sim.api import Pose
+from egoagent.sim.camera import Intrinsics, pixel_rays, rotation
+
+WIDTHS = (12, 24, 48, 64, 96)
+IN_CHANNELS = 4  # RGB + ray elevation
+
+
+def _conv(cin: int, cout: int) -> nn.Sequential:
+    return nn.Sequential(
+        nn.Conv2d(cin, cout, 3, padding=1, bias=False), nn.BatchNorm2d(cout), nn.ReLU(inplace=True)
+    )
+
+
+class UNet(nn.Module):
+    """Class logits (N, C, H, W) and log-depth (N, H, W) from normalised RGB and elevation (N, 4, H, W)."""
+
+    def __init__(self, num_classes: int, widths: tuple[int, ...] = WIDTHS) -> None:
+        super().__init__()
+        self.num_classes = num_classes
+        self.widths = tuple(widths)
+        w = self.widths
+        self.enc = nn.ModuleList([nn.Sequential(_conv(IN_CHANNELS, w[0]), _conv(w[0], w[0]))])
+        for a, b in zip(w[:-1], w[1:], strict=True):
+            self.enc.append(nn.Sequential(_conv(a, b), _conv(b, b)))
+        # decoder: from stage k+1 up to stage k
+        self.lateral = nn.ModuleList([nn.Conv2d(w[k], w[k + 1], 1) for k in range(len(w) - 1)])
+        self.refine = nn.ModuleList([_conv(w[k + 1], w[k]) for k in range(len(w) - 1)])
+        self.seg = nn.Conv2d(w[0], num_classes, 1)
+        self.depth = nn.Sequential(_conv(w[0], w[0]), nn.Conv2d(w[0], 1, 1))
+
+    def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        skips = []
+        for k, stage in enumerate(self.enc):
+            if k:
+                x = F.max_pool2d(x, 2, ceil_mode=True)
+            x = stage(x)
+            skips.append(x)
+        for k in range(len(self.enc) - 2, -1, -1):
+            s = skips[k]
+            x = F.interpolate(x, size=s.shape[-2:], mode="bilinear", align_corners=False)
+            x = self.refine[k](x + self.lateral[k](s))
+        return self.seg(x), self.depth(x)[:, 0]
+
+
+MEAN = torch.tensor([0.5, 0.5, 0.5]).view(1, 3, 1, 1)
+STD = torch.tensor([0.25, 0.25, 0.25]).view(1, 3, 1, 1)
+
+
+@functools.lru_cache(maxsize=32)
+def elevation(horizon: int, size: int) -> np.ndarray:
+    """(size, size) float32: the sine of each pixel ray's elevation for a camera pitched by ``horizon`` degrees
+    (+ is down), for a ``size``-pixel frame of the 60-degree camera."""
+    cam = Intrinsics(width=size, height=size)
+    rays = pixel_rays(cam).astype(np.float64)
+    up = rotation(Pose(0.0, 0.0, 0, horizon)) @ np.array([0.0, 1.0, 0.0])
+    e = (rays @ up) / np.linalg.norm(rays, axis=-1)
+    return e.astype(np.float32)
+
+
+def to_input(rgb: torch.Tensor, elev: torch.Tensor) -> torch.Tensor:
+    """uint8 (N, H, W, 3) frames and their (N, H, W) elevation -> the network's float input (N, 4, H, W)."""
+    x = rgb.permute(0, 3, 1, 2).float().div_(255.0)
+    x = (x - MEAN) / STD
+    return torch.cat([x, elev[:, None] * 2.0], 1)

@@ -1,0 +1,101 @@
+"""The ``learned`` Perception mode: the network's class map and depth in place of the ground-truth frames, then
+the same detection code as ``gt-frames``.
+
+The RGB frame is downscaled to the network's input size and run with the elevation channel of the pose's horizon.
+The class map's connected components (opencv, 8-connected) per non-structure class become the instance map, both
+are brought back to 300x300 (nearest for the map, bilinear for depth), and ``gt_frames.detections_from_segments``
+and ``gt_frames.free_cells`` make the percept. Nothing of the simulator's instance or depth frames is read.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from egoagent.errors import UserError
+from egoagent.perception.api import Percept
+from egoagent.perception.gt_frames import detections_from_segments, free_cells
+from egoagent.perception.learned.classes import CLASSES, STRUCTURE_INDICES
+from egoagent.perception.learned.weights import WEIGHTS_FILE, load_model
+from egoagent.sim.api import VIEW_SIZE, Observation, Pose
+from egoagent.sim.camera import world_coordinates
+
+
+@dataclass
+class Prediction:
+    """The network's output for one frame, at the frame's size: class indices (H, W) uint8, depth (H, W) metres."""
+
+    labels: np.ndarray
+    depth: np.ndarray
+
+
+def instances_from_labels(labels: np.ndarray) -> tuple[np.ndarray, dict[int, str]]:
+    """(instance map int32, id -> class) from a class map: one id per connected component of each thing class;
+    structure and background get 0 (no detection)."""
+    inst = np.zeros(labels.shape, dtype=np.int32)
+    classes: dict[int, str] = {}
+    nxt = 1
+    for c in np.unique(labels).tolist():
+        if c in STRUCTURE_INDICES:
+            continue
+        n, comp = cv2.connectedComponents((labels == c).astype(np.uint8), connectivity=8, ltype=cv2.CV_32S)
+        if n <= 1:
+            continue
+        sel = comp > 0
+        inst[sel] = comp[sel] + (nxt - 1)
+        for k in range(n - 1):
+            classes[nxt + k] = CLASSES[c]
+        nxt += n - 1
+    return inst, classes
+
+
+class LearnedPerception:
+    """Detections from the U-Net's class map and depth (see the module docstring)."""
+
+    mode = "learned"
+
+    def __init__(self, weights: Path | None = None) -> None:
+        import os
+
+        path = weights or Path(os.environ.get("EGOAGENT_PERCEPTION_WEIGHTS", WEIGHTS_FILE))
+        self.model, self.size = load_model(Path(path))
+
+    def predict(self, rgb: np.ndarray, pose: Pose) -> Prediction:
+        """Class map and depth for a 300x300 RGB frame seen from ``pose`` (only its horizon is used)."""
+        import torch
+
+        from egoagent.perception.learned.model import elevation, to_input
+
+        small = cv2.resize(rgb, (self.size, self.size), interpolation=cv2.INTER_AREA)
+        x = to_input(
+            torch.from_numpy(small)[None], torch.from_numpy(elevation(int(pose.horizon), self.size))[None]
+        )
+        with torch.inference_mode():
+            seg, logd = self.model(x)
+        labels = seg[0].argmax(0).to(torch.uint8).numpy()
+        depth = torch.exp(logd[0]).numpy()
+        return Prediction(labels, depth)
+
+    def full_size(self, pred: Prediction) -> tuple[np.ndarray, np.ndarray, dict[int, str], np.ndarray]:
+        """(labels, instance map, id -> class, depth) at the frame's 300x300."""
+        inst, classes = instances_from_labels(pred.labels)
+        k = VIEW_SIZE // pred.labels.shape[0]
+        labels = np.repeat(np.repeat(pred.labels, k, 0), k, 1)
+        inst = np.repeat(np.repeat(inst, k, 0), k, 1)
+        depth = cv2.resize(pred.depth, (VIEW_SIZE, VIEW_SIZE), interpolation=cv2.INTER_LINEAR)
+        return labels, inst, classes, depth
+
+    def perceive(self, obs: Observation) -> Percept:
+        fr = obs.frames
+        if fr is None:
+            raise UserError(
+                "learned perception needs rendered RGB frames",
+                "run the simulator with rendering on (render=True)",
+            )
+        _, inst, classes, depth = self.full_size(self.predict(fr.rgb, obs.pose))
+        xyz = world_coordinates(obs.pose, depth)
+        dets = detections_from_segments(obs.pose, inst, depth, classes, coords=xyz)
+        return Percept(obs.pose, dets, free_cells(obs.pose, depth, xyz), depth)

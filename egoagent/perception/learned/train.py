@@ -1,0 +1,233 @@
+"""Training the U-Net on the rendered training frames (``make train-perception``), on CPU, within a time budget.
+
+Batches are random 96x96 crops of the 150x150 frames (flipped left-right at random, brightness and contrast
+jittered), with the elevation channel cropped alongside. The loss is class-weighted cross-entropy (weights
+``freq ** -0.5``, so small objects count) plus the L1 error of log-depth. AdamW with a short warm-up and a cosine
+decay driven by whichever runs out first, the step budget or the wall-clock budget, so a slow shared machine ends
+with a decayed learning rate instead of being cut off mid-schedule. Every frame of a few held-out training floor
+plans is scored at the end (mean IoU, depth AbsRel) and written to the weights' metadata; the unseen floor plans are
+never read here.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import time
+from pathlib import Path
+
+# Two OpenMP threads that spin while they wait are many times slower than one on a loaded machine (measured: 18 s
+# against 3 s a step at load 14 on 2 cores); passive waiting makes two threads no worse than one.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
+import numpy as np  # noqa: E402
+
+from egoagent.config import REPO_ROOT  # noqa: E402
+from egoagent.errors import UserError  # noqa: E402
+from egoagent.perception.learned.classes import NUM_CLASSES  # noqa: E402
+
+DATA_DIR = REPO_ROOT / "results" / "perception" / "data"
+CROP = 96
+MIN_DEPTH, MAX_DEPTH = 0.05, 12.0
+DEPTH_WEIGHT = 2.0
+VAL_EVERY = 23  # every 23rd training floor plan is held out for the end-of-training scores
+
+
+def load_dataset(data_dir: Path) -> dict[str, np.ndarray]:
+    """The arrays ``make perception-data`` wrote, or a one-line UserError saying how to make them."""
+    names = ("rgb", "label", "depth", "plan", "pose")
+    missing = [n for n in names if not (data_dir / f"{n}.npy").exists()]
+    if missing or not (data_dir / "manifest.json").exists():
+        raise UserError(f"no training frames in {data_dir}", "run `make perception-data` first")
+    out = {n: np.load(data_dir / f"{n}.npy") for n in names}
+    out["manifest"] = json.loads((data_dir / "manifest.json").read_text())  # type: ignore[assignment]
+    return out
+
+
+def class_weights(labels: np.ndarray) -> np.ndarray:
+    """Per-class loss weights ``freq ** -0.5``, normalised to a pixel-weighted mean of 1, capped at 10x."""
+    counts = np.bincount(labels.ravel(), minlength=NUM_CLASSES).astype(np.float64)
+    freq = counts / counts.sum()
+    w = np.where(counts > 0, (freq + 1e-9) ** -0.5, 0.0)
+    w /= (w * freq).sum()
+    return np.minimum(w, 10.0 * np.median(w[counts > 0])).astype(np.float32)
+
+
+def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training run, read top to bottom
+    ap = argparse.ArgumentParser(description="train the learned perception's U-Net")
+    ap.add_argument("--data", type=Path, default=DATA_DIR)
+    ap.add_argument("--out", type=Path, default=None, help="weights file (default: the shipped one)")
+    ap.add_argument("--steps", type=int, default=20000)
+    ap.add_argument("--minutes", type=float, default=52.0, help="wall-clock budget of the optimisation loop")
+    ap.add_argument("--batch", type=int, default=12)
+    ap.add_argument("--lr", type=float, default=3e-3)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args(argv)
+
+    import torch
+    from torch.nn import functional as F
+
+    from egoagent.perception.learned.model import UNet, elevation, to_input
+    from egoagent.perception.learned.weights import WEIGHTS_FILE, save_weights
+
+    torch.set_num_threads(args.threads)
+    torch.manual_seed(args.seed)
+    rng = np.random.default_rng(args.seed)
+    t_start = time.perf_counter()
+    load0 = os.getloadavg()[0]
+    ds = load_dataset(args.data)
+    plans = ds["manifest"]["floor_plans"]  # type: ignore[index]
+    val_plans = {i for i in range(len(plans)) if i % VAL_EVERY == VAL_EVERY // 2}
+    is_val = np.isin(ds["plan"], list(val_plans))
+    tr_idx, va_idx = np.nonzero(~is_val)[0], np.nonzero(is_val)[0]
+    rgb = torch.from_numpy(ds["rgb"])
+    labels = torch.from_numpy(ds["label"].astype(np.int64))
+    logd = torch.from_numpy(np.log(np.clip(ds["depth"].astype(np.float32), MIN_DEPTH, MAX_DEPTH)))
+    size = rgb.shape[1]
+    horizons = ds["pose"][:, 3].astype(int)
+    elev = torch.from_numpy(np.stack([elevation(int(h), size) for h in horizons]))
+    weights = torch.from_numpy(class_weights(ds["label"][tr_idx]))
+    print(
+        f"{len(tr_idx)} training frames on {len(plans) - len(val_plans)} floor plans, {len(va_idx)} held out on "
+        f"{', '.join(plans[i] for i in sorted(val_plans))}; {NUM_CLASSES} classes; load average {load0:.1f}",
+        flush=True,
+    )
+
+    model = UNet(NUM_CLASSES)
+    opt = torch.optim.AdamW(model.parameters(), lr=args.lr, weight_decay=1e-4)
+    budget = args.minutes * 60.0
+    warm = 0.03
+    t0 = time.perf_counter()
+    last_print = t0
+    run_seg = run_dep = 0.0
+    step = 0
+    progress = 0.0
+    while True:
+        progress = max(step / args.steps, (time.perf_counter() - t0) / budget)
+        if progress >= 1.0:
+            break
+        lr = args.lr * (progress / warm if progress < warm else 0.5 * (1 + math.cos(math.pi * progress)))
+        for g in opt.param_groups:
+            g["lr"] = lr
+        pick = tr_idx[rng.integers(0, len(tr_idx), args.batch)]
+        ys, xs = rng.integers(0, size - CROP + 1, (2, args.batch))
+        sl = [(slice(y, y + CROP), slice(x, x + CROP)) for y, x in zip(ys, xs, strict=True)]
+        xb = torch.stack([rgb[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
+        eb = torch.stack([elev[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
+        yb = torch.stack([labels[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
+        db = torch.stack([logd[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
+        flip = torch.from_numpy(rng.random(args.batch) < 0.5)
+        xb[flip], eb[flip], yb[flip], db[flip] = (
+            xb[flip].flip(2),
+            eb[flip].flip(2),
+            yb[flip].flip(2),
+            db[flip].flip(2),
+        )
+        x = to_input(xb, eb)
+        gain = torch.from_numpy(rng.uniform(0.85, 1.15, (args.batch, 1, 1, 1)).astype(np.float32))
+        shift = torch.from_numpy(rng.uniform(-0.15, 0.15, (args.batch, 1, 1, 1)).astype(np.float32))
+        x[:, :3] = x[:, :3] * gain + shift
+        seg, dep = model(x)
+        l_seg = F.cross_entropy(seg, yb, weight=weights)
+        l_dep = (dep - db).abs().mean()
+        loss = l_seg + DEPTH_WEIGHT * l_dep
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        opt.step()
+        step += 1
+        run_seg = 0.98 * run_seg + 0.02 * float(l_seg) if step > 1 else float(l_seg)
+        run_dep = 0.98 * run_dep + 0.02 * float(l_dep) if step > 1 else float(l_dep)
+        now = time.perf_counter()
+        if now - last_print >= 30.0:
+            last_print = now
+            el = now - t0
+            done = max(step / args.steps, el / budget)
+            eta = el / done * (1 - done) if done > 0 else 0.0
+            epoch = step * args.batch * CROP * CROP / (len(tr_idx) * size * size)
+            print(
+                f"step {step} (epoch {epoch:.2f} in crop pixels) lr {lr:.2e} loss seg {run_seg:.3f} "
+                f"log-depth L1 {run_dep:.3f}; {step * args.batch / el:.1f} crops/s; {el / 60:.1f} min elapsed, "
+                f"ETA {eta / 60:.1f} min; load {os.getloadavg()[0]:.1f}",
+                flush=True,
+            )
+    train_s = time.perf_counter() - t0
+    epochs = step * args.batch * CROP * CROP / (len(tr_idx) * size * size)
+    print(
+        f"optimisation: {step} steps, {epochs:.2f} epochs (in crop pixels), {train_s / 60:.1f} min",
+        flush=True,
+    )
+
+    model.eval()
+    val = score(model, rgb[va_idx], elev[va_idx], labels[va_idx], logd[va_idx])
+    print(
+        f"held-out training floor plans: mIoU {val['miou']:.3f}, depth AbsRel {val['absrel']:.3f}, "
+        f"delta1 {val['delta1']:.3f}",
+        flush=True,
+    )
+    wall = time.perf_counter() - t_start
+    info = {
+        "data": str(args.data),
+        "frames": int(len(rgb)),
+        "frame_kinds": ds["manifest"].get("kinds"),  # type: ignore[union-attr]
+        "renderer": ds["manifest"].get("renderer"),  # type: ignore[union-attr]
+        "train_frames": int(len(tr_idx)),
+        "train_floor_plans": [p for i, p in enumerate(plans) if i not in val_plans],
+        "heldout_floor_plans": [plans[i] for i in sorted(val_plans)],
+        "steps": step,
+        "batch": args.batch,
+        "crop": CROP,
+        "epochs": round(epochs, 2),
+        "lr": args.lr,
+        "seed": args.seed,
+        "threads": args.threads,
+        "optimisation_minutes": round(train_s / 60, 1),
+        "wall_minutes": round(wall / 60, 1),
+        "load_average_start": round(load0, 1),
+        "load_average_end": round(os.getloadavg()[0], 1),
+        "final_loss": {"seg": round(run_seg, 4), "log_depth_l1": round(run_dep, 4)},
+        "heldout": {k: round(v, 4) for k, v in val.items()},
+    }
+    out = save_weights(model, args.out or WEIGHTS_FILE, info)
+    print(f"weights -> {out} ({out.stat().st_size / 1e6:.2f} MB); wall time {wall / 60:.1f} min")
+    print(json.dumps({"train": "perception", **{k: v for k, v in info.items() if "floor_plans" not in k}}))
+    return 0
+
+
+def score(model, rgb, elev, labels, logd, batch: int = 16) -> dict[str, float]:  # noqa: ANN001 - torch types
+    """Mean IoU over the classes present (in truth or prediction), depth AbsRel and delta1, on whole frames."""
+    import torch
+
+    from egoagent.perception.learned.model import to_input
+
+    inter = np.zeros(NUM_CLASSES)
+    union = np.zeros(NUM_CLASSES)
+    rel, good, n = 0.0, 0.0, 0
+    with torch.inference_mode():
+        for i in range(0, len(rgb), batch):
+            seg, dep = model(to_input(rgb[i : i + batch], elev[i : i + batch]))
+            pred = seg.argmax(1).numpy().ravel()
+            true = labels[i : i + batch].numpy().ravel()
+            inter += np.bincount(true[pred == true], minlength=NUM_CLASSES)
+            union += np.bincount(true, minlength=NUM_CLASSES) + np.bincount(pred, minlength=NUM_CLASSES)
+            d_true = np.exp(logd[i : i + batch].numpy())
+            d_pred = np.exp(dep.numpy())
+            rel += float((np.abs(d_pred - d_true) / d_true).sum())
+            good += float((np.maximum(d_pred / d_true, d_true / d_pred) < 1.25).sum())
+            n += d_true.size
+    union -= inter
+    present = union > 0
+    return {
+        "miou": float((inter[present] / union[present]).mean()) if present.any() else 0.0,
+        "absrel": rel / max(n, 1),
+        "delta1": good / max(n, 1),
+        "classes": int(present.sum()),
+    }
+
+
+if __name__ == "__main__":
+    from egoagent.perception.learned.entry import exit_on_user_error
+
+    raise SystemExit(exit_on_user_error(main))
