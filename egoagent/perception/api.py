@@ -2,7 +2,8 @@
 
 Every mode implements ``Perception.perceive``. ``oracle`` reads the simulator's ground-truth object lists (and so
 carries its ids); ``gt-frames`` reads the rendered instance and depth frames through the detection code a learned
-model will feed (``learned`` comes next, on this same seam) and carries no simulator ids, parents or hidden states.
+model feeds and carries no simulator ids, parents or hidden states; ``learned`` (``egoagent.perception.learned``)
+puts a trained network's class map and depth through that same code.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import numpy as np
 from egoagent.errors import UserError
 from egoagent.sim.api import Observation, Pose
 
-MODES: tuple[str, ...] = ("oracle", "gt-frames")
+MODES: tuple[str, ...] = ("oracle", "gt-frames", "learned")
 
 
 @dataclass
@@ -74,6 +75,10 @@ def make_perception(mode: str) -> Perception:
         from egoagent.perception.oracle import OraclePerception
 
         return OraclePerception()
+    if mode == "learned":
+        from egoagent.perception.learned.perception import LearnedPerception
+
+        return LearnedPerception()
     from egoagent.perception.gt_frames import GtFramesPerception
 
     return GtFramesPerception()
