@@ -36,12 +36,18 @@ def resolve_task(text: str, scene: str | None, seed: int, config: Any) -> tuple[
     if text.endswith(".json"):
         if not p.exists():
             raise UserError(f"task file {p} does not exist")
+        if not p.is_file():
+            raise UserError(f"task file {p} is not a file")
         try:
-            return TaskSpec.model_validate_json(p.read_text()), None
+            return TaskSpec.model_validate_json(p.read_bytes()), None
         except ValueError as e:
             first = str(e).splitlines()[:3]
             raise UserError(f"task file {p} is not a valid task: {' '.join(first)}") from None
     m = re.fullmatch(r"([a-z_]+)/(\d+)", text)
+    if m and len(m.group(2)) > 9:
+        raise UserError(
+            f"suite episode number {m.group(2)[:20]}... is too large", "`egoagent suites list` counts them"
+        )
     if m:
         from egoagent.evaluation.suites import get_task
 

@@ -80,7 +80,8 @@ class Surface:
     tmp: Path  # TMPDIR during the calls
     # temporary directories that live as long as their process: this process's scratch directory for the planner's
     # files (reused, removed at exit) and the planner server's directory (removed when it ends)
-    allowed_tmp: tuple[str, ...] = ("egoplan-", "egoplanner-")
+    # torch's compile cache, which importing transformers' BERT makes (empty, one per user, the same every run)
+    allowed_tmp: tuple[str, ...] = ("egoplan-", "egoplanner-", "torchinductor_")
     inputs_tried: int = 0  # generated inputs (one may be given to several commands)
     codes: Counter[int] = field(default_factory=Counter)
     started: float = field(default_factory=time.perf_counter)

@@ -1,0 +1,93 @@
+"""Fuzz `egoagent parse` with generated descriptions: empty, very long, any unicode, and batch files of them.
+
+Descriptions are made of task words (so that many read as a task), any unicode, the nasty strings, and lengths
+around and far beyond the parser's limit; `--batch` files mix such lines with binary. A description is read
+(exit 0) or refused (exit 2, one line); a batch file answers one JSON object per line it holds.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from egoagent.language.parser import MAX_CHARS
+
+from .harness import fuzz, surface
+from .strategies import NASTY, text
+
+WORDS = (
+    "put",
+    "a",
+    "the",
+    "heated",
+    "chilled",
+    "clean",
+    "sliced",
+    "apple",
+    "potato",
+    "mug",
+    "in",
+    "on",
+    "fridge",
+    "microwave",
+    "counter",
+    "sink",
+    "cabinet",
+    "two",
+    "lamp",
+    "look",
+    "at",
+    "under",
+    "then",
+    "and",
+    "knife",
+    "with",
+    "drawer",
+    ".",
+    ",",
+)
+sentences = st.lists(st.one_of(st.sampled_from(WORDS), text), min_size=1, max_size=25).map(" ".join)
+long_text = st.builds(
+    lambda n, piece: (piece * (n // max(1, len(piece)) + 1))[:n],
+    st.sampled_from((MAX_CHARS - 1, MAX_CHARS, MAX_CHARS + 1, 4_000, 16_000, 200_000)),
+    st.one_of(sentences, st.text(min_size=1, max_size=10)),
+)
+descriptions = st.one_of(
+    sentences,
+    sentences,
+    sentences,
+    st.text(max_size=200),
+    long_text,
+    st.sampled_from(("", " ", "\n", "\t", ".", "?", *NASTY)),
+)
+
+
+def test_parse_surface(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    with surface("parse", capsys, tmp_path) as s:
+
+        @fuzz()
+        @given(
+            description=descriptions,
+            as_json=st.booleans(),
+            batch=st.one_of(st.none(), st.lists(descriptions, max_size=4), st.binary(max_size=64)),
+        )
+        def one(description: str, as_json: bool, batch: list[str] | bytes | None) -> None:
+            s.fresh_inputs()
+            if batch is None:
+                argv = ["parse", *(["--json"] if as_json else []), "--", description]
+                r = s.call(argv, codes=(0, 2))
+                if r.code == 0 and as_json:
+                    assert isinstance(json.loads(r.out), dict)
+                return
+            data = batch if isinstance(batch, bytes) else "\n".join(batch)
+            p = s.write("batch.txt", data)
+            r = s.call(["parse", "--batch", str(p)], codes=(0, 2))
+            if r.code == 0:
+                answers = [json.loads(x) for x in r.out.splitlines()]
+                assert len(answers) == len(p.read_text(errors="replace").splitlines())
+
+        one()
