@@ -50,15 +50,16 @@ class AgentConfig(BaseModel):
     episode_timeout_s: float = Field(300.0, gt=0, description="wall-clock cut-off for one episode")
     perception: str = Field(
         "oracle",
-        description="how the agent perceives: oracle (the simulator's ground-truth lists, fastest) or gt-frames "
-        "(detections from the rendered instance and depth frames, tracked by the agent; no simulator ids)",
+        description="how the agent perceives: oracle (the simulator's ground-truth lists, fastest), gt-frames "
+        "(detections from the rendered instance and depth frames, tracked by the agent; no simulator ids) or "
+        "learned (the same detections from a trained network's class map and depth, from RGB alone)",
     )
 
     @field_validator("perception")
     @classmethod
     def _known_perception(cls, v: str) -> str:
         # egoagent.perception.api.MODES (the agent does not import perception)
-        modes = ("oracle", "gt-frames")
+        modes = ("oracle", "gt-frames", "learned")
         if v not in modes:
             raise ValueError(f"unknown perception mode; use one of {', '.join(modes)}")
         return v
