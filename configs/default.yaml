@@ -44,6 +44,8 @@ language:
   min_confidence: 0.5
   top_k: 3
   threads: 1
+  revise_goal: false
+  revise_after_steps: 200
 eval:
   workers: 1
   out_dir: results

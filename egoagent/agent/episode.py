@@ -99,6 +99,7 @@ def build_trace(
             "error": None,
             "reward": fb.total_reward,
             "stages": {"done": out.stages_done, "total": len(out.goal.stages) if out.goal else 0},
+            **({"goal_revisions": out.revisions} if out.revisions else {}),
             "times": {
                 "simulator": round(out.sim_time, 4),
                 "planning": round(out.planning_time, 4),

@@ -52,6 +52,7 @@ class Outcome:
     last: Feedback = field(default_factory=Feedback)  # the environment's last feedback
     sim_time: float = 0.0
     planning_time: float = 0.0
+    revisions: list[dict[str, Any]] = field(default_factory=list)  # goal revisions (Domain.revise_goal)
 
 
 class EgocentricAgent:
@@ -99,7 +100,7 @@ class EgocentricAgent:
             if self._limits_reached():
                 break
             i = self.out.stages_done
-            stage = goal.stages[i]
+            stage = self.out.goal.stages[i]  # the goal may be revised on the way (Domain.revise_goal)
             bp = self.domain.build_problem(
                 self.ms, stage, f"solve{len(self.out.iterations)}", distrust=frozenset(self.distrust)
             )
@@ -115,8 +116,9 @@ class EgocentricAgent:
                 done = self._execute(call, bp)
                 if done and self.domain.stage_holds(self.ms, stage):
                     self.out.stages_done += 1
-                    self.listen("stage", {"index": i, "of": len(goal.stages), "step": self.ms.step})
-                    self.out.success = self.out.stages_done == len(goal.stages)
+                    n = len(self.out.goal.stages)
+                    self.listen("stage", {"index": i, "of": n, "step": self.ms.step})
+                    self.out.success = self.out.stages_done == n
                 elif not done and not a.fault_recovery:
                     self._fail("an action failed and fault recovery is off", self._last_failure_mode())
                 continue
@@ -134,6 +136,14 @@ class EgocentricAgent:
     def _explore_once(self, solve_call: PlanningCall, stage: Any) -> None:
         a, model = self.cfg.agent, self.explore_model
         anchors = self.domain.anchors(self.ms, stage, frozenset(self.given_up))
+        revise = getattr(self.domain, "revise_goal", None)  # optional: a domain that keeps goal hypotheses
+        revised = revise(self.ms, self.out.goal, not anchors) if revise is not None else None
+        if revised is not None:  # another reading of the goal fits what was seen: explore for it afresh
+            self.out.goal, event = revised
+            self.out.revisions.append(event)
+            self.listen("goal_revised", event)
+            self.given_up.clear()
+            return
         if not anchors:
             mode = (
                 "planner_timeout"

@@ -11,3 +11,13 @@ class LanguageConfig(BaseModel):
     min_confidence: float = Field(0.5, ge=0, le=1, description="below this the parser reports alternatives")
     top_k: int = Field(3, ge=1, le=10, description="how many alternative readings the parser reports")
     threads: int = Field(1, ge=1, le=8, description="CPU threads the language model may use")
+    revise_goal: bool = Field(
+        False,
+        description="keep the parser's readings as goal hypotheses and, once nothing is left to explore, revise "
+        "the goal to a reading whose every class the agent has perceived (ALFRED)",
+    )
+    revise_after_steps: int = Field(
+        200,
+        ge=0,
+        description="steps taken before a goal may be revised while there is still something to explore",
+    )

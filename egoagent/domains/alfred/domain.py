@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any
 from egoagent.agent.domain import Anchor, ExplorationModel, MissedEffect, OrderedGoal, Probe
 from egoagent.domains.alfred.anchors import CELL, RECEPTACLE, missing_classes, rank_anchors
 from egoagent.domains.alfred.effects import check_effect
+from egoagent.domains.alfred.goal_revision import GoalRevision
 from egoagent.domains.alfred.mental_state import MentalState
 from egoagent.domains.alfred.problem import BuiltProblem, build_problem
 from egoagent.domains.alfred.skills import ScanPolicy, expand, look_around
@@ -44,13 +45,22 @@ class AlfredDomain:
         self.cfg = config
         self.exploration = EXPLORATION.with_config(config.agent)
         self.scan = ScanPolicy(horizons=tuple(config.agent.scan_horizons))
+        self.revision: GoalRevision | None = None
 
     def new_mental_state(self) -> MentalState:
         return MentalState()
 
     def goal(self, task: Any, obs: Any, goal_text: str | None) -> OrderedGoal:
         text = goal_text or task.goal
+        self.revision = GoalRevision.for_task(task, goal_text, self.cfg)  # this episode's goal hypotheses
         return OrderedGoal((Goal.from_pddl(text),), text)
+
+    def revise_goal(
+        self, ms: MentalState, goal: OrderedGoal, exhausted: bool
+    ) -> tuple[OrderedGoal, dict[str, Any]] | None:
+        """Before exploring (``exhausted``: nothing left to explore): a goal better backed by what was perceived,
+        and its trace event; None to keep the goal."""
+        return self.revision.revise(ms, exhausted) if self.revision is not None else None
 
     def initial_actions(self, ms: MentalState, rng: random.Random) -> Iterator[Probe]:
         a = self.cfg.agent
