@@ -118,7 +118,7 @@ def _progress(verbose: bool):  # noqa: ANN202
                     f"          [red]failed[/] {data['action']}({data['target'] or ''}): {data['error']}",
                     style="dim",
                 )
-        elif event == "stage":
+        elif event == "stage" and data["of"] > 1:  # an ordered goal's stage ("A, then B")
             console.print(f"          [green]stage {data['index'] + 1} of {data['of']} achieved[/]")
         elif event == "skill_error":
             console.print(f"          [red]cannot execute[/] {data['step']}: {data['error']}", style="dim")
