@@ -68,6 +68,8 @@ def connect(address: str | None, cpus: int) -> bool:
         ray.init(address="local", num_cpus=cpus, include_dashboard=False, **quiet)
         return True
     _check_reachable(address)
+    if os.environ.get("PYTHONHASHSEED"):  # the workers of a joined cluster do not inherit the driver's
+        quiet["runtime_env"] = {"env_vars": {"PYTHONHASHSEED": os.environ["PYTHONHASHSEED"]}}
     try:
         ray.init(address=address, **quiet)
     except (ConnectionError, RuntimeError, ValueError) as e:
