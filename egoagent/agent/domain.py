@@ -20,6 +20,7 @@ One episode, as the loop drives it::
                         domain.check_effect(step, bp, ms) -> None, or a MissedEffect (facts to distrust)
         after a goal plan ran: domain.stage_holds(ms, stage) -> next stage, or success after the last one
     failures are named by domain.action_failure_mode / domain.no_plan_mode, refined by env.diagnose
+    the trace: the loop's records, fb's goal progress and reward, and env.record()'s sections
 
 Types the loop treats as opaque (``Any`` below) belong to the domain: observations, primitive actions (read only
 through ``PrimitiveAction``), goal stages, problem-name bindings and anchor handles.
