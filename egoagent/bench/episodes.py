@@ -1,7 +1,9 @@
 """`make bench-episodes`: success rate and episode wall time per planner on 70 fixed sampled tasks.
 
 10 tasks per ALFRED task type, each on a floor plan of a room that allows it (kitchens, living rooms, bedrooms and
-bathrooms in turn), placement seeds fixed, ground-truth perception and goals. Both planners run the same 70.
+bathrooms in turn), placement seeds fixed, ground-truth goals. Both planners run the same 70 with the oracle's
+perception; then the gt-frames column: the same 70 seen through rendered frames and tracked detections
+(``agent.perception=gt-frames``), with Fast Downward (``--gt-frames-planners`` to change).
 """
 
 from __future__ import annotations
@@ -77,14 +79,24 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--per-type", type=int, default=PER_TYPE)
     ap.add_argument("--planners", default="fast-downward,pyperplan")
     ap.add_argument("--set", action="append", default=[], help="config override")
+    ap.add_argument(
+        "--gt-frames-planners", default="fast-downward", help="planners of the gt-frames column ('' for none)"
+    )
     args = ap.parse_args(argv)
     tasks = bench_tasks(args.per_type)
     print(f"{len(tasks)} tasks: {', '.join(sorted({t.floor_plan for t in tasks}))}")
     figures: dict[str, Any] = {}
-    for planner in args.planners.split(","):
+    for planner in [p for p in args.planners.split(",") if p]:
         figures[planner] = run(planner, tasks, args.set)
         f = figures[planner]
         print(f"{planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s")
+    gt: dict[str, Any] = {}
+    for planner in [p for p in args.gt_frames_planners.split(",") if p]:
+        gt[planner] = run(planner, tasks, [*args.set, "agent.perception=gt-frames"])
+        f = gt[planner]
+        print(f"gt-frames {planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s")
+    if gt:
+        figures["gt-frames"] = gt
     emit("episodes", figures)
 
 

@@ -139,7 +139,46 @@ def write_render(name: str, pose_text: str, out: Path, task_file: Path | None, s
     )
 
 
+def trace_video(trace: Path, out: Path, strip: int) -> None:
+    import json
+
+    from egoagent.sim.camera_video import write_video
+
+    if not trace.exists():
+        raise UserError(f"trace {trace} does not exist")
+    try:
+        doc = json.loads(trace.read_text())
+    except (ValueError, UnicodeDecodeError):
+        raise UserError(
+            f"{trace} is not a JSON trace", "give a trace written by `egoagent run --trace`"
+        ) from None
+    n, differ = write_video(doc, out, strip)
+    typer.echo(
+        f"wrote {out} ({n} frames)" + (f"; {differ} steps replayed with another outcome" if differ else "")
+    )
+
+
+def _trace_group(app: typer.Typer) -> typer.Typer | None:
+    """The `trace` command group (registered by run_cmds), to add `trace video` to."""
+    for g in app.registered_groups:
+        if g.name == "trace" and g.typer_instance is not None:
+            return g.typer_instance
+    return None
+
+
 def register(app: typer.Typer) -> None:
+    group = _trace_group(app)
+    if group is not None:
+
+        @group.command("video")
+        def video(
+            trace: Annotated[Path, typer.Argument(help="a trace written by `egoagent run --trace`")],
+            out: Annotated[Path, typer.Option("--out", help="episode.mp4, episode.gif, or a PNG strip")],
+            strip: Annotated[int, typer.Option("--strip", help="steps in a PNG strip")] = 6,
+        ) -> None:
+            """Replay an episode: egocentric RGB beside a top-down map (path, pose, detections, plan step)."""
+            trace_video(trace, out, strip)
+
     scenes = typer.Typer(help="The 120 ALFRED floor plans.", no_args_is_help=True)
     tasks = typer.Typer(help="Generate tasks on the floor plans.", no_args_is_help=True)
     app.add_typer(scenes, name="scenes")

@@ -4,7 +4,7 @@
 hidden in closed receptacles (``HouseholdEnv``, and wrappers of it), and turns its observations' and steps'
 bookkeeping into ``Feedback``. The observation itself passes through unchanged: the ALFRED mental state reads it.
 With ``sim.faults`` on, the simulator is wrapped in the fault injector (``egoagent.sim.faults``) and the trace
-records its faults.
+records its faults; with ``agent.perception`` other than oracle, the observations are perception's tracks.
 """
 
 from __future__ import annotations
@@ -56,9 +56,12 @@ class AlfredEnv:
         return "object_in_closed_receptacle" if set(self.sim.hidden_classes()) & types else failure_mode
 
     def record(self) -> dict[str, Any]:
-        if not isinstance(self.sim, FaultyEnv):
+        faulty: Any = self.sim
+        while faulty is not None and not isinstance(faulty, FaultyEnv):  # under a perception wrapper, say
+            faulty = vars(faulty).get("env")
+        if faulty is None:
             return {}
-        section = self.sim.trace_section()
+        section = faulty.trace_section()
         return {"faults": section, "result": {"faults": section["counts"]}}
 
 
@@ -77,11 +80,22 @@ def _feedback(obs: Observation, done_reason: str | None, met: int, tot: int) -> 
 
 def make_env(config: Config) -> AlfredEnv:
     """The registry's factory (``egoagent.envs``, id "alfred"): the household simulator with ``config.sim``, inside
-    the fault injector when ``sim.faults.enabled``."""
+    the fault injector when ``sim.faults.enabled``, seen through perception (``agent.perception``): the oracle's
+    ground-truth lists as they are, or, for gt-frames, rendered frames turned into tracked detections
+    (``egoagent.perception.perceived_env``)."""
     from egoagent.sim.env import HouseholdEnv
 
     sim = config.sim
-    return AlfredEnv(wrap(HouseholdEnv(sim), sim.faults, sim.visibility_distance))
+    mode = config.agent.perception
+    inner: Any = wrap(
+        HouseholdEnv(sim, render=True if mode != "oracle" else None), sim.faults, sim.visibility_distance
+    )
+    if mode != "oracle":
+        from egoagent.perception.api import make_perception
+        from egoagent.perception.perceived_env import PerceivedEnv
+
+        inner = PerceivedEnv(inner, make_perception(mode))
+    return AlfredEnv(inner)
 
 
 def make_task(episode: EpisodeSpec) -> TaskSpec:
