@@ -126,6 +126,10 @@ def register(app: typer.Typer) -> None:
             str | None, typer.Option("--levels", help="--env babyai: levels, e.g. GoToObj,BossLevel")
         ] = None,
         seeds: Annotated[str | None, typer.Option("--seeds", help="with --levels: seeds, e.g. 0-99")] = None,
+        perception: Annotated[
+            str | None,
+            typer.Option("--perception", help="agent.perception: oracle (the default) or gt-frames"),
+        ] = None,
     ) -> None:
         """Run a suite or task list (ALFRED), or levels with seeds (--env babyai), in worker processes or on a Ray
         cluster; write metrics, tables, a plot and every trace."""
@@ -137,6 +141,10 @@ def register(app: typer.Typer) -> None:
         if env is not None:
             envs.spec(env)  # an unknown environment lists the known ones (exit 2)
             overrides.append(f"env.name={env}")
+        if perception is not None:
+            from egoagent.perception.api import check_mode
+
+            overrides.append(f"agent.perception={check_mode(perception)}")  # unknown: one line, exit 2
         if gt_goal:
             overrides.append("eval.gt_goal=true")
         if workers:

@@ -159,6 +159,10 @@ def register(app: typer.Typer) -> None:
         env: Annotated[
             str | None, typer.Option("--env", help="environment (env.name): alfred (the default) or babyai")
         ] = None,
+        perception: Annotated[
+            str | None,
+            typer.Option("--perception", help="agent.perception: oracle (the default) or gt-frames"),
+        ] = None,
     ) -> None:
         """Solve one task by egocentric planning; exit 0 if achieved, 1 if not, 2 on bad input."""
         from egoagent import envs
@@ -167,6 +171,10 @@ def register(app: typer.Typer) -> None:
         if env is not None:
             envs.spec(env)  # an unknown environment lists the known ones (exit 2)
             overrides.append(f"env.name={env}")
+        if perception is not None:
+            from egoagent.perception.api import check_mode
+
+            overrides.append(f"agent.perception={check_mode(perception)}")  # unknown: one line, exit 2
         if planner:
             overrides.append(f"planner.name={planner}")
         if save_pddl:

@@ -3,6 +3,8 @@ track go as its mask, and a track out of the frame gets "Bad interact mask", a f
 
 from __future__ import annotations
 
+import pytest
+
 from egoagent.perception.perceived_env import PerceivedEnv
 from egoagent.sim.api import Action
 from egoagent.sim.env import HouseholdEnv
@@ -57,3 +59,14 @@ def test_an_unknown_perception_mode_is_one_line_and_exit_2(capsys) -> None:  # n
     assert main(["config", "--set", "agent.perception=learnt"]) == 2
     err = capsys.readouterr().err.strip()
     assert "agent.perception" in err and "oracle, gt-frames" in err and len(err.splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    "command", [["run", "--task", "smoke/1"], ["eval", "--suite", "smoke", "--limit", "1"]]
+)
+def test_the_perception_option_refuses_an_unknown_mode(command: list[str], capsys, tmp_path) -> None:  # noqa: ANN001
+    from egoagent.cli import main
+
+    assert main([*command, "--perception", "pixels"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "unknown perception mode 'pixels'" in err and len(err.splitlines()) == 1
