@@ -12,14 +12,15 @@ from __future__ import annotations
 
 from egoagent.agent.domain import Anchor
 from egoagent.domains.babyai.mission import Clause
-from egoagent.domains.babyai.navigate import search, unseen_in_cone, view_gain
+from egoagent.domains.babyai.navigate import search_through, unseen_in_cone, view_gain
 from egoagent.domains.babyai.progress import matches
-from egoagent.domains.babyai.state import DIRS, MentalState, add
+from egoagent.domains.babyai.state import DIRS, Cell, MentalState, add, neighbours
 
-GAIN_WEIGHT = 0.5  # steps one unseen cell is worth
-GAIN_CAP = 24  # cells counted per pose at most
-ROOM_GAIN = 16  # what opening a door onto unseen cells is taken to reveal
-TIE_MARGIN = 3.0  # anchors this close to the best are offered together
+GAIN_WEIGHT = 0.1  # steps one unseen cell is worth (measured on 20 seeds of four levels against the bot)
+GAIN_CAP = 40  # cells counted per pose at most
+ROOM_GAIN = 40  # unseen cells opening a door onto unseen cells is taken to reveal
+DOORS_LAST = 0  # 1: doors only once no frontier spot is left (rooms are seen whole first)
+TIE_MARGIN = 0.5  # anchors this close to the best are offered together (the planner picks among them blindly)
 
 
 def spot_name(cell: tuple[int, int], d: int) -> str:
@@ -27,6 +28,25 @@ def spot_name(cell: tuple[int, int], d: int) -> str:
         return f"m{-v}" if v < 0 else str(v)
 
     return f"s_{n(cell[0])}_{n(cell[1])}_{d}"
+
+
+DOOR_COST = 1.0  # steps to open a closed door on the way
+UNLOCK_COST = 10.0  # a locked door whose key is known: fetching the key, roughly
+UNBLOCK_COST = 6.0  # an item in front of a door: picking it up and putting it aside
+
+
+def _extra(ms: MentalState, c: Cell, keys: set[str]) -> float | None:
+    """What entering a cell the agent cannot walk into yet would cost, if the planner can make it free."""
+    t = ms.thing_at(c)
+    if t is None:
+        return None
+    if t.type == "door":
+        if t.state == "locked":
+            return UNLOCK_COST if t.color in keys else None
+        return DOOR_COST
+    if any(ms.cells.get(n) == "door" for n in neighbours(c)):
+        return UNBLOCK_COST
+    return None
 
 
 def rank(
@@ -63,11 +83,12 @@ def rank(
     }
     best = float("inf")
     box_scored: list[tuple[float, Anchor]] = []
-    for (cell, d), steps, _prev, _act in search(ms):
+    door_scored: list[tuple[float, Anchor]] = []
+    for (cell, d), steps in search_through(ms, lambda c: _extra(ms, c, keys)):
         if steps > best + GAIN_WEIGHT * GAIN_CAP + TIE_MARGIN:
             break
         front = add(cell, DIRS[d])
-        if "location" in kinds:
+        if "location" in kinds and ms.passable(cell):
             name = spot_name(cell, d)
             bound = unseen_in_cone(ms, (cell, d))
             if (
@@ -87,12 +108,15 @@ def rank(
                 offered.add(t.id)
                 extra = (4 if t.state == "locked" else 0) + (4 if front != t.pos else 0)
                 score = steps + 1 - GAIN_WEIGHT * ROOM_GAIN + extra
-                scored.append((score, Anchor(t.id, "door", t.id, t)))
-                best = min(best, score)
+                if DOORS_LAST:
+                    door_scored.append((score, Anchor(t.id, "door", t.id, t)))
+                else:
+                    scored.append((score, Anchor(t.id, "door", t.id, t)))
+                    best = min(best, score)
         if "box" in kinds and front in boxes:
             t = boxes.pop(front)
             box_scored.append((steps + 1.0, Anchor(t.id, "box", t.id, t)))
-    pool = scored or box_scored
+    pool = scored or door_scored or box_scored
     if not pool:
         return []
     pool.sort(key=lambda x: (x[0], x[1].name))

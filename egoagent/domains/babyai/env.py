@@ -53,11 +53,7 @@ def level_id(name: str) -> str:
     for cand in (name, f"BabyAI-{name}-v0", f"BabyAI-{name}"):
         if cand in known:
             return cand
-    raise UserError(
-        f"unknown BabyAI level {name!r}",
-        "registered BabyAI levels: "
-        + ", ".join(i.removeprefix("BabyAI-").removesuffix("-v0") for i in known),
-    )
+    raise UserError(f"unknown BabyAI level {name!r}", "registered BabyAI ids: " + ", ".join(known))
 
 
 class BabyAIEnv:

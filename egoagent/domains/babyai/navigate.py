@@ -7,6 +7,7 @@ taking unseen cells as see-through, to count the unseen cells a pose would revea
 
 from __future__ import annotations
 
+import heapq
 from collections import deque
 from collections.abc import Callable, Iterator
 
@@ -36,6 +37,32 @@ def search(ms: MentalState, limit: int = 10_000) -> Iterator[tuple[Pose, int, Po
                 yield p, n + 1, (c, d), a
 
 
+def search_through(ms: MentalState, extra: Callable[[Cell], float | None]) -> Iterator[tuple[Pose, float]]:
+    """Every pose in order of estimated cost when cells the agent cannot enter yet may be entered at ``extra(cell)``
+    more steps (a closed door: opening it; an item in front of a door: moving it aside); None: never."""
+    start: Pose = (ms.pos, ms.dir)
+    best = {start: 0.0}
+    heap: list[tuple[float, int, Pose]] = [(0.0, 0, start)]
+    n = 0
+    while heap:
+        cost, _, pose = heapq.heappop(heap)
+        if cost > best.get(pose, float("inf")):
+            continue
+        yield pose, cost
+        c, d = pose
+        moves: list[tuple[Pose, float]] = [((c, (d - 1) % 4), 1.0), ((c, (d + 1) % 4), 1.0)]
+        ahead = add(c, DIRS[d])
+        if ms.passable(ahead):
+            moves.append(((ahead, d), 1.0))
+        elif (x := extra(ahead)) is not None:
+            moves.append(((ahead, d), 1.0 + x))
+        for p, w in moves:
+            if cost + w < best.get(p, float("inf")):
+                best[p] = cost + w
+                n += 1
+                heapq.heappush(heap, (cost + w, n, p))
+
+
 def path_to(ms: MentalState, goal: Callable[[Pose], bool]) -> tuple[list[int], Pose] | None:
     """The shortest action sequence to a pose satisfying ``goal`` (and that pose), or None."""
     back: dict[Pose, tuple[Pose, int]] = {}
@@ -50,6 +77,16 @@ def path_to(ms: MentalState, goal: Callable[[Pose], bool]) -> tuple[list[int], P
                 acts.append(a)
             return acts[::-1], pose
     return None
+
+
+def facing_costs(ms: MentalState) -> dict[Cell, int]:
+    """For every cell the agent can come to face by a known path: the fewest steps to face it."""
+    out: dict[Cell, int] = {}
+    for (c, d), n, _prev, _act in search(ms):
+        f = add(c, DIRS[d])
+        if f not in out:
+            out[f] = n
+    return out
 
 
 def facing(cell: Cell) -> Callable[[Pose], bool]:

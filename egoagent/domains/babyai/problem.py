@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 from egoagent.agent.domain import Anchor
 from egoagent.domains.babyai.mission import Clause
+from egoagent.domains.babyai.navigate import facing_costs
 from egoagent.domains.babyai.progress import Stage, candidates, replay
 from egoagent.domains.babyai.state import Cell, MentalState, Thing, neighbours
 from egoagent.planning.api import Atom, ExploreSpec, ProblemSpec
@@ -85,6 +86,29 @@ def _goal(stage: Stage, todo: list[tuple[int, Clause]]) -> str:
     return parts[0] if len(parts) == 1 else "(and " + " ".join(parts) + ")"
 
 
+def _nearest(
+    ms: MentalState, cands: list[Thing], cost: dict[Cell, int], near: list[Thing] | None = None
+) -> list[Thing]:
+    """Relevance pruning among the objects a description matches: the held one, and of those the agent can reach
+    by a known path only the nearest (to the agent, or to ``near``'s objects for the other of a pair); all of them
+    when none can be reached (the planner then finds what opens the way)."""
+    held = [t for t in cands if t.id == ms.held]
+    placed = [t for t in cands if t.pos is not None]
+    if near:
+        anchor = [t.pos for t in near if t.pos is not None] or [ms.pos]
+
+        def key(t: Thing) -> tuple[int, str]:
+            assert t.pos is not None
+            return (min(abs(t.pos[0] - a[0]) + abs(t.pos[1] - a[1]) for a in anchor), t.id)
+
+        reach = sorted((t for t in placed if t.pos in cost), key=key)
+    else:
+        reach = sorted((t for t in placed if t.pos in cost), key=lambda t: (cost[t.pos], t.id))  # type: ignore[index]
+    if held and not near:
+        return held + reach[:1]
+    return held + (reach[:1] if reach else placed)
+
+
 def build_problem(
     ms: MentalState,
     stage: Stage,
@@ -102,21 +126,21 @@ def build_problem(
     used_regions: set[int] = {here}
     chosen: dict[str, Thing] = {}
     room = ms.start_room()
+    cost = facing_costs(ms)
     for k, c in enumerate(stage.clauses):
         g = f"g{k}"
         objs[g] = "clause"
         if k not in {i for i, _ in todo}:
             init.add(("achieved", g))
             continue
-        for t in candidates(ms, c.obj, room):
-            if t.pos is not None or t.id == ms.held:
-                chosen[t.id] = t
-                init.add(("match", t.id, g))
+        moved = _nearest(ms, candidates(ms, c.obj, room), cost)
+        for t in moved:
+            chosen[t.id] = t
+            init.add(("match", t.id, g))
         if c.fixed is not None:
-            for t in candidates(ms, c.fixed, room):
-                if t.pos is not None:
-                    chosen[t.id] = t
-                    init.add(("matchFixed", t.id, g))
+            for t in _nearest(ms, candidates(ms, c.fixed, room), cost, moved):
+                chosen[t.id] = t
+                init.add(("matchFixed", t.id, g))
     if ms.held is not None:
         chosen[ms.held] = ms.things[ms.held]
         init.add(("holding", ms.held))
