@@ -140,6 +140,8 @@ class PerceivedEnv:
             return
         if action.name in ("OpenObject", "CloseObject") and "already" in error:
             self.tracker.set_open(tid, "already open" in error)
+        elif action.name == "PutObject" and "is closed" in error:
+            self.tracker.set_open(tid, False)
         elif action.name in ("ToggleObjectOn", "ToggleObjectOff") and "already" in error:
             self.believed.setdefault(tid, Believed()).is_toggled = "already on" in error
 

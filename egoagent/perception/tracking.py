@@ -28,6 +28,7 @@ OCCLUSION_MARGIN = 0.05  # metres: depth nearer than the track by more than this
 HELD_RANGE = 0.8  # metres: a detection of the held class this close to the camera is the held object
 BOX_SHARE = 0.5  # a receptacle's view is of a track when this share of the smaller box is inside the other
 MIN_SIDE = 0.05  # metres: a box seen face-on is given this thickness
+INSIDE_MARGIN = 0.05  # metres: a thing seen this deep inside an openable's box shows it open
 OPENABLE_GATE = 0.45  # metres: an openable receptacle's view this close to its track is of it
 
 
@@ -63,6 +64,15 @@ def _inside(
 
 def _dist(a: tuple[float, float, float], b: tuple[float, float, float]) -> float:
     return math.dist(a, b)
+
+
+def _well_inside(
+    p: tuple[float, float, float], lo: tuple[float, ...] | None, hi: tuple[float, ...] | None
+) -> bool:
+    """Inside a box by ``INSIDE_MARGIN`` on every side (on top of it is not in it)."""
+    if lo is None or hi is None:
+        return False
+    return all(lo[k] + INSIDE_MARGIN <= p[k] <= hi[k] - INSIDE_MARGIN for k in range(3))
 
 
 def _overlap_share(
@@ -260,13 +270,8 @@ class Tracker:
                 if vol < best_vol:
                     best, best_vol = r, vol
             t.parent = best.track_id if best else None
-            if (
-                best is not None
-                and best.cls in vocab.OPENABLE
-                and best.hi is not None
-                and t.position[1] < best.hi[1]
-            ):
-                best.is_open = True  # something seen inside it: it is open
+            if best is not None and best.cls in vocab.OPENABLE and _well_inside(t.position, best.lo, best.hi):
+                best.is_open = True  # something seen well inside it: it is open
 
     # -- what the agent did -------------------------------------------------------------------------------------
     def set_held(self, track_id: str | None) -> None:
