@@ -125,8 +125,8 @@ class HouseholdEnv:
             return t.parent == args[1]
         if predicate == "holds":
             return w.held == t.id
-        if predicate == "near":
-            return t.id in w.visible_cache()
+        if predicate == "near":  # with frames, visibility follows them (ALFRED's 10 pixels, within reach)
+            return t.id in (self.frame_interactable() if self.render else w.visible_cache())
         attr = {
             "isHeated": "is_hot",
             "isCooled": "is_cool",
@@ -173,6 +173,12 @@ class HouseholdEnv:
             out.append((name, inter / (area + int(total[i]) - inter)))
         out.sort(key=lambda p: (-p[1], p[0]))
         return out
+
+    def frame_interactable(self) -> dict[str, float]:
+        """Things interactable by the frames: at least 10 pixels, within reach of their drawn centre."""
+        from egoagent.sim.camera_visibility import interactable_in_frames
+
+        return interactable_in_frames(self.frames(), self._require(), distance=self.drawn_distance)
 
     def drawn_distance(self, tid: str) -> float:
         """Horizontal metres from the agent to a thing's centre as the renderer draws it (its recorded place when
