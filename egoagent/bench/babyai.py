@@ -118,13 +118,48 @@ def run(levels: list[str], seeds: list[int], planner: str) -> dict[str, Any]:
     return out
 
 
+def bot_only(levels: list[str], seeds: list[int]) -> dict[str, Any]:
+    """The bot alone on each level (the anchor for ``make eval-babyai``'s table): success, mean steps over the
+    seeds it solved, hangs, and each seed's (success, steps) so egoagent's runs can be compared seed by seed."""
+    out: dict[str, Any] = {}
+    for level in levels:
+        runs = [bot_episode(level, s) for s in seeds]
+        solved = [r for r in runs if r[0]]
+        out[level] = {
+            "success_rate": round(len(solved) / len(runs), 4),
+            "mean_steps": round(statistics.mean(r[1] for r in solved), 2) if solved else None,
+            "hangs": sum(1 for r in runs if not r[0] and r[2] >= BOT_LIMIT_S),
+            "per_seed": {str(s): [r[0], r[1]] for s, r in zip(seeds, runs, strict=True)},
+        }
+        print(
+            f"{level:16s} bot: success {100 * out[level]['success_rate']:5.1f}%  mean steps "
+            f"{out[level]['mean_steps']}  hangs {out[level]['hangs']}",
+            flush=True,
+        )
+    return out
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--levels", default=",".join(LEVELS))
     ap.add_argument("--seeds", type=int, default=100, help="seeds 0..N-1")
     ap.add_argument("--planner", default="fast-downward")
+    ap.add_argument(
+        "--bot-only", action="store_true", help="the bot alone (to results/bench/babyai_bot.json)"
+    )
     args = ap.parse_args(argv)
     levels = [x.strip() for x in args.levels.split(",") if x.strip()]
+    if args.bot_only:
+        doc = {
+            "bench": "babyai_bot",
+            "seeds": args.seeds,
+            "levels": bot_only(levels, list(range(args.seeds))),
+        }
+        path = REPO_ROOT / "results" / "bench" / "babyai_bot.json"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(doc) + "\n")
+        print(json.dumps({k: v for k, v in doc.items() if k != "levels"} | {"file": str(path)}), flush=True)
+        return
     print(
         f"bench-babyai: {', '.join(levels)}, seeds 0-{args.seeds - 1}, planner {args.planner}, minigrid 3.2.0"
     )

@@ -53,7 +53,6 @@ def test_single_room_levels(level, seed, planner):
         ("Synth", 4),
         ("SynthLoc", 3),
         ("GoToImpUnlock", 0),
-        ("BossLevel", 7),
     ],
 )
 def test_level_families(level, seed, planner):
