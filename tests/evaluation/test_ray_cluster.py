@@ -80,7 +80,8 @@ def test_two_nodes_share_the_episodes_and_losing_one_loses_nothing(
     assert all(r["node"] == survivor for r in after)  # after the removal, only the head node runs episodes
     retried = [r for r in res.records if r["retried"]]
     assert len(retried) == 1 and retried[0]["node"] == survivor  # the episode the removed node was running
-    assert retried[0]["failure_mode"] != "error"
+    # run again, not given up as a dead worker's (seed 7's episode raises, on either attempt)
+    assert "died" not in (retried[0]["error"] or ""), retried[0]
     runs = Counter((tmp_path / "log").read_text().split())
     assert set(runs) == {f"fake-{i}" for i in range(12)}
-    assert sum(runs.values()) == 13  # only the lost episode ran twice
+    assert sum(runs.values()) in (12, 13)  # only the lost episode ran twice (once, if it had not started yet)
