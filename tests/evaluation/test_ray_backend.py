@@ -169,3 +169,14 @@ def test_a_language_module_that_cannot_load_stops_the_run_before_any_record(
             parser=BrokenParser(),
         )
     assert not (tmp_path / "b").exists()
+
+
+def test_the_pool_marks_a_rerun_episode_too(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("EVAL_FAKE_MARKS", str(tmp_path))
+    cfg = ray_config()
+    cfg.eval.backend = "pool"
+    res = run_batch(episodes(4), cfg, tmp_path / "p", workers=1, episode_fn=_dies, make_task=fake_task)
+    by_seed = {r["seed"]: r for r in res.records}
+    assert by_seed[2]["retried"] is True and by_seed[2]["attempt"] == 2 and by_seed[2]["success"] is True
+    assert by_seed[4]["failure_mode"] == "error" and by_seed[4]["attempt"] == 2
+    assert not by_seed[1]["retried"] and not by_seed[3]["retried"]
