@@ -47,6 +47,8 @@ FAILURE_MODES: tuple[str, ...] = (
     "language_error",  # the goal could not be read from the instruction / mission
     "planner_timeout",  # the planner ran out of time and nothing else was left to try
     "step_or_failure_limit",  # the environment ended the episode (step or failure budget)
+    "bad_mask",  # (env's diagnosis) interactions named by a mask that named nothing: target not in the frame
+    "belief_mismatch",  # the agent believed the goal achieved, the environment does not (a perception error)
     "other",
 )
 

@@ -77,6 +77,7 @@ def build_trace(
     reason = out.reason
     if out.success and not success:
         reason = "the agent believed the goal achieved but the simulator does not"
+        failure_mode = "belief_mismatch"
     goal = out.goal.text if out.goal is not None else (goal_text or "")
     extra = dict(env.record())
     doc = {

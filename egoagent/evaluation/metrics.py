@@ -19,6 +19,8 @@ FAILURE_MODES: dict[str, str] = {
     "language_error": "Language error",
     "planner_timeout": "Planner timeout",
     "step_or_failure_limit": "Step or failure limit",
+    "bad_mask": "Bad interact mask (target not in view)",
+    "belief_mismatch": "Believed achieved, was not",
     "other": "Other",
     "error": "Episode raised an error",
 }

@@ -38,17 +38,26 @@ class AlfredEnv:
 
     def __init__(self, sim: AlfredSimulator) -> None:
         self.sim = sim
+        self._failed = 0  # failed actions of the episode, and of them the masks that named nothing
+        self._bad_masks = 0
 
     def reset(self, task: TaskSpec) -> tuple[Observation, Feedback]:
         obs = self.sim.reset(task)
+        self._failed = self._bad_masks = 0
         met, tot = self.sim.goal_progress()
         return obs, _feedback(obs, None, int(met), int(tot))
 
     def step(self, action: Action) -> tuple[Observation, Feedback]:
         obs, _cost, info = self.sim.step(action)  # ALFRED has no reward (its step cost is 1)
+        if not info.success:
+            self._failed += 1
+            self._bad_masks += "Bad interact mask" in info.error
         return obs, _feedback(obs, info.done_reason, info.goal_met, info.goal_total)
 
     def diagnose(self, failure_mode: str, goal: OrderedGoal) -> str:
+        if failure_mode in ("interaction_failed", "step_or_failure_limit", "other"):
+            # most failed actions named a target the frame did not show (perception lost or mis-tracked it)
+            return "bad_mask" if self._bad_masks and 2 * self._bad_masks >= self._failed else failure_mode
         if failure_mode != "object_not_found":
             return failure_mode
         stages: tuple[Goal, ...] = goal.stages  # ALFRED's stages are goal-model goals
