@@ -266,7 +266,10 @@ def register(app: typer.Typer) -> None:
                 mark = "ok " if s["success"] else "ERR"
                 line = f"{mark} {s.get('index', '')!s:>4} {s['action']} {s.get('target') or ''} {s.get('error') or ''}"
                 console.print(Text(line))
-        console.print(Text(json.dumps(r, indent=1)))
+        try:
+            console.print(Text(json.dumps(r, indent=1)))
+        except (RecursionError, ValueError):
+            raise UserError(f"trace {path} has a result too deeply nested to print") from None
 
     @trace_app.command("validate")
     def validate(path: Annotated[Path, typer.Argument(help="trace JSON file")]) -> None:
