@@ -113,6 +113,7 @@ def _dies(task, config, *, goal_text=None):  # type: ignore[no-untyped-def]
     return fake_episode(task, config)
 
 
+@pytest.mark.slow  # three actors die and are replaced: a new process each
 def test_a_dead_actor_costs_only_the_retry_of_its_episode(tmp_path: Path, local_ray: None) -> None:
     res = run_batch(episodes(6), ray_config(), tmp_path / "d", episode_fn=_dies, make_task=fake_task)
     ids = [r["episode_id"] for r in res.records]
