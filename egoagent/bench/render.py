@@ -2,8 +2,10 @@
 
 Run ``python -m egoagent.bench.render``. Poses are drawn (seeded) from each floor plan's reachable grid, with every
 heading and ALFRED's horizons; the world is the bench-sim task's placement. Only ``Renderer.render`` is timed, on one
-core. In the same run: the time of the rendering-free rule's observation (``World.visible``) over the same poses, as
-the baseline, and how often the rule and the frames agree on what is interactable.
+core, in CPU time of this process (``time.process_time``: on a shared machine, wall time counts the other jobs'
+turns too; it is printed as well). In the same run: the time of the rendering-free rule's observation
+(``World.visible``) over the same poses, as the baseline, and how often the rule and the frames agree on what is
+interactable.
 """
 
 from __future__ import annotations
@@ -44,6 +46,7 @@ def main() -> None:
     env = HouseholdEnv()
     per = POSES // len(SCENES)
     times: list[float] = []
+    walls: list[float] = []
     rule_time = 0.0
     pairs = []
     for scene, task_type in SCENES:
@@ -54,23 +57,26 @@ def main() -> None:
         renderer.render(w)  # builds the scene's faces once (cached per floor plan and world state)
         poses = poses_for(env, per, rng)
         for p in poses:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             fr = renderer.render(w, p)
-            times.append(time.perf_counter() - t0)
+            times.append(time.process_time() - c0)
+            walls.append(time.perf_counter() - t0)
             w.pose = p
-            t1 = time.perf_counter()
+            t1 = time.process_time()
             rule = set(w.visible())
-            rule_time += time.perf_counter() - t1
+            rule_time += time.process_time() - t1
             pairs.append((rule, set(interactable_in_frames(fr, w))))
     total = sum(times)
     fps = len(times) / total
+    wall_fps = len(walls) / sum(walls)
     ag = agreement(pairs)
     p50, p95 = percentile(times, 50) * 1000, percentile(times, 95) * 1000
     print(
-        f"{len(times)} frames (RGB + depth + instances, 300x300) over {len(SCENES)} floor plans in {total:.2f} s"
+        f"{len(times)} frames (RGB + depth + instances, 300x300) over {len(SCENES)} floor plans in {total:.2f} s "
+        f"of CPU ({sum(walls):.2f} s wall, load average {os.getloadavg()[0]:.1f})"
     )
     print(
-        f"  {fps:.0f} frames/s; per frame p50 {p50:.2f} ms, p95 {p95:.2f} ms; target {TARGET_FPS:.0f} frames/s"
+        f"  {fps:.0f} frames per CPU second ({wall_fps:.0f} per wall second); per frame p50 {p50:.2f} ms, p95 {p95:.2f} ms; target {TARGET_FPS:.0f} frames/s"
     )
     print(f"  baseline: the rule's visibility without rendering, {len(times) / rule_time:.0f} poses/s")
     print(
@@ -81,6 +87,8 @@ def main() -> None:
         "render",
         {
             "frames_per_s": round(fps, 1),
+            "wall_frames_per_s": round(wall_fps, 1),
+            "load_average_1min": round(os.getloadavg()[0], 2),
             "frames": len(times),
             "ms_p50": round(p50, 3),
             "ms_p95": round(p95, 3),
