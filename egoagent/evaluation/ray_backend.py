@@ -28,8 +28,8 @@ from typing import Any
 
 from egoagent.errors import UserError
 from egoagent.evaluation.episodes import EpisodeSpec
-from egoagent.evaluation.runner import (
-    _Worker,
+from egoagent.evaluation.worker import (
+    WorkerState,
     execute,
     failed_trace,
     make_record,
@@ -97,13 +97,13 @@ def _check_reachable(address: str) -> None:
 class EpisodeActor:
     """One warm worker: runs episodes one at a time and returns their record and trace (it writes nothing)."""
 
-    def __init__(self, state: _Worker) -> None:
+    def __init__(self, state: WorkerState) -> None:
         import ray
 
         signal.signal(signal.SIGINT, signal.SIG_IGN)  # the driver handles Ctrl-C
         self.state = state
         self.node = f"{ray.util.get_node_ip_address()}/{ray.get_runtime_context().get_node_id()[:8]}"
-        from egoagent.evaluation.runner import default_episode_fn
+        from egoagent.evaluation.worker import default_episode_fn
 
         if state.episode_fn is default_episode_fn:  # import the agent once, when the actor starts
             import egoagent.agent.episode  # noqa: F401
@@ -125,7 +125,7 @@ def _first_line(e: BaseException) -> str:
 
 
 def _lost_record(
-    spec: EpisodeSpec, state: _Worker, kind: str, message: str, attempt: int
+    spec: EpisodeSpec, state: WorkerState, kind: str, message: str, attempt: int
 ) -> tuple[dict, dict]:
     err = {"type": kind, "message": message, "traceback": ""}
     trace = failed_trace(spec, None, state.config, "other", err, 0.0)
@@ -134,7 +134,7 @@ def _lost_record(
 
 def run_on_ray(
     todo: list[EpisodeSpec],
-    state: _Worker,
+    state: WorkerState,
     *,
     fresh: bool,
     workers: int | None,
@@ -177,7 +177,7 @@ class _Driver:
         self,
         actors: list[Any],
         new_actor: Callable[[], Any],
-        state: _Worker,
+        state: WorkerState,
         on_done: Callable[[dict[str, Any]], None] | None,
         fresh: bool,
     ):

@@ -96,7 +96,7 @@ def test_the_trace_section_of_a_real_episode_follows_the_schema() -> None:
 
 
 def test_the_episode_record_carries_the_traces_fault_counts() -> None:
-    from egoagent.evaluation.runner import make_record
+    from egoagent.evaluation.worker import make_record
     from tests.evaluation.eval_fakes import episodes
 
     spec = episodes(1)[0]
