@@ -19,7 +19,6 @@ from egoagent.errors import UserError
 
 if TYPE_CHECKING:
     from egoagent.agent.domain import Environment
-    from egoagent.config import Config
     from egoagent.evaluation.episodes import EpisodeSpec
 
 
@@ -67,8 +66,9 @@ def _load(entry: str) -> Callable[..., Any]:
     return getattr(importlib.import_module(module), func)
 
 
-def make_env(name: str, config: Config) -> Environment:
-    """A new environment of id ``name`` built from ``config``; ``TypeError`` if its factory returns something
+def make_env(name: str, config: BaseModel) -> Environment:
+    """A new environment of id ``name`` built from ``config`` (the whole ``egoagent.config.Config``, which imports
+    this module for its ``env`` section: hence the plain type); ``TypeError`` if its factory returns something
     that does not implement the ``Environment`` protocol (naming the missing methods)."""
     from egoagent.agent.domain import Environment
 
