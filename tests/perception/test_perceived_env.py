@@ -70,3 +70,21 @@ def test_the_perception_option_refuses_an_unknown_mode(command: list[str], capsy
     assert main([*command, "--perception", "pixels"]) == 2
     err = capsys.readouterr().err.strip()
     assert "unknown perception mode 'pixels'" in err and len(err.splitlines()) == 1
+
+
+def test_the_fault_injectors_missed_detections_reach_gt_frames() -> None:
+    from egoagent.sim.config import FaultConfig
+    from egoagent.sim.faults import FaultyEnv
+
+    sim = HouseholdEnv(render=True)
+    faulty = FaultyEnv(sim, FaultConfig(enabled=True, rate=1.0, modes=["detection_missed"]), 1.5)
+    env = PerceivedEnv(faulty)
+    env.reset(kitchen_task())
+    clean = PerceivedEnv(HouseholdEnv(render=True))
+    clean.reset(kitchen_task())
+    assert env.missed > 0  # at rate 1 a detection at distance d is missed with probability d / 1.5
+    events = [e for e in faulty.events if e.mode == "detection_missed" and "(frames)" in e.detail]
+    assert events and faulty.counts()["detection_missed"] >= env.missed
+    assert (
+        len(env.tracker.tracks) == len(clean.tracker.tracks) - env.missed
+    )  # each miss is a thing not tracked
