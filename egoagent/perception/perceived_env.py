@@ -80,6 +80,9 @@ class PerceivedEnv:
         self.believed: dict[str, Believed] = {}
         self.visibility = float(getattr(getattr(env, "config", None), "visibility_distance", 1.5))
         self.last_percept: Percept | None = None
+        self.blocked: set[tuple[int, int]] = (
+            set()
+        )  # cells a MoveAhead into failed: never offered as free again
         self.missed = 0  # detections dropped by the fault injector's rule this episode
 
     def __getattr__(self, name: str) -> Any:  # goal_progress, hidden_classes, world, ... of the simulator
@@ -91,16 +94,25 @@ class PerceivedEnv:
     def reset(self, task: TaskSpec) -> Observation:
         self.tracker = Tracker()
         self.believed = {}
+        self.blocked = set()
         self.missed = 0
         return self._convert(self.env.reset(task))
 
     def step(self, action: Action) -> tuple[Observation, float, StepInfo]:
         sent = self._as_mask(action)
+        before = (
+            getattr(getattr(self.env, "world", None), "pose", None) if action.name == "MoveAhead" else None
+        )
         obs, cost, info = self.env.step(sent)
         if info.success:
             self._did(action)
         else:
             self._told(action, info.error)
+            if action.name == "MoveAhead" and before is not None:  # the cell ahead is not floor to stand on
+                th = math.radians(before.rotation)
+                self.blocked.add(
+                    (round(before.x / GRID + math.sin(th)), round(before.z / GRID + math.cos(th)))
+                )
         return self._convert(obs), cost, info
 
     # -- actions -------------------------------------------------------------------------------------------------
@@ -206,7 +218,7 @@ class PerceivedEnv:
         ]
         if held is not None and all(v.object_id != held for v in views):
             views.append(self._view(self.tracker.tracks[held], obs, distance=0.3))
-        nav = tuple(sorted((a * GRID, b * GRID) for a, b in percept.free_cells))
+        nav = tuple(sorted((a * GRID, b * GRID) for a, b in percept.free_cells - self.blocked))
         return dataclasses.replace(obs, held_object=held, objects=tuple(views), navigable=nav)
 
     def _within_reach(self, t: Track, obs: Observation) -> bool:

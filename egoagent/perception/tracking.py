@@ -29,7 +29,12 @@ HELD_RANGE = 0.8  # metres: a detection of the held class this close to the came
 BOX_SHARE = 0.5  # a receptacle's view is of a track when this share of the smaller box is inside the other
 MIN_SIDE = 0.05  # metres: a box seen face-on is given this thickness
 INSIDE_MARGIN = 0.05  # metres: a thing seen this deep inside an openable's box shows it open
-OPENABLE_GATE = 0.45  # metres: an openable receptacle's view this close to its track is of it
+OPENABLE_GATE = (
+    0.45  # metres across the floor: a receptacle's view this close to its track (at a shared height)
+)
+HEIGHT_SHARE = (
+    0.3  # is of it; stacked drawers and cabinets share too little height to be taken for each other
+)
 
 
 @dataclass
@@ -75,6 +80,19 @@ def _well_inside(
     return all(lo[k] + INSIDE_MARGIN <= p[k] <= hi[k] - INSIDE_MARGIN for k in range(3))
 
 
+def _height_share(
+    alo: tuple[float, ...] | None,
+    ahi: tuple[float, ...] | None,
+    blo: tuple[float, ...] | None,
+    bhi: tuple[float, ...] | None,
+) -> float:
+    """The share of the shorter of two height ranges that the other covers."""
+    if alo is None or ahi is None or blo is None or bhi is None:
+        return 0.0
+    inter = min(ahi[1], bhi[1]) - max(alo[1], blo[1])
+    return max(0.0, inter) / max(min(ahi[1] - alo[1], bhi[1] - blo[1]), MIN_SIDE)
+
+
 def _overlap_share(
     alo: tuple[float, ...] | None,
     ahi: tuple[float, ...] | None,
@@ -115,8 +133,11 @@ class Tracker:
         if gap <= NEAR_GATE:
             return gap
         if t.cls in vocab.STATIC_RECEPTACLES:
-            if t.cls in vocab.OPENABLE and gap <= OPENABLE_GATE:
-                return gap  # a door, a drawer slid out: the view changes, the thing stays where it was
+            # furniture does not move: a view of it (a door opened, a drawer slid out, a part of a tall fridge)
+            # is of a track near it across the floor at a height they share, or mostly inside its box
+            across = math.hypot(d.position[0] - t.position[0], d.position[2] - t.position[2])
+            if across <= OPENABLE_GATE and _height_share(d.lo, d.hi, t.lo, t.hi) >= HEIGHT_SHARE:
+                return across
             share = _overlap_share(d.lo, d.hi, t.lo, t.hi)
             return gap if share >= BOX_SHARE else None
         if _inside(d.position, t.lo, t.hi) or _inside(t.position, d.lo, d.hi):

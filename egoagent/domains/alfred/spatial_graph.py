@@ -73,10 +73,14 @@ class SpatialGraph:
             self.seen_from.setdefault(PoseKey.of(pose), set()).update(ids)
 
     def mark_blocked(self, pose: Pose) -> None:
-        """A MoveAhead from ``pose`` failed: never plan that move again."""
+        """A MoveAhead from ``pose`` failed: never plan that move again, nor (until the free floor is seen there
+        again) any other move into that cell, unless the agent has stood in it."""
         c = pose_cell(pose)
         d = AHEAD[int(pose.rotation) % 360]
-        self.blocked.add((c, (c[0] + d[0], c[1] + d[1])))
+        nxt = (c[0] + d[0], c[1] + d[1])
+        self.blocked.add((c, nxt))
+        if nxt not in self.visited:
+            self.free.discard(nxt)
 
     def neighbours(self, s: NavState) -> Iterable[tuple[str, NavState]]:
         cx, cz, rot = s
