@@ -184,7 +184,7 @@ class Tracker:
         # a detection with no placed track to join takes a track of its class that lost its place (the thing moved
         # and is found again), else starts a track of its own
         for i, d in enumerate(free):
-            t = given.get(i)
+            t = given.get(i)  # type: ignore[assignment]
             if t is None:
                 lost = [
                     u
@@ -228,9 +228,10 @@ class Tracker:
                 pass  # an openable keeps the place and box it was first seen with (opening changes its look)
             elif big and t.lo is not None and t.hi is not None and d.lo is not None and d.hi is not None:
                 # a receptacle is seen a part at a time: its box is what all views showed
-                t.lo = tuple(min(a, b) for a, b in zip(t.lo, d.lo, strict=True))  # type: ignore[assignment]
-                t.hi = tuple(max(a, b) for a, b in zip(t.hi, d.hi, strict=True))  # type: ignore[assignment]
-                t.position = tuple((a + b) / 2 for a, b in zip(t.lo, t.hi, strict=True))  # type: ignore[assignment]
+                lo = (min(t.lo[0], d.lo[0]), min(t.lo[1], d.lo[1]), min(t.lo[2], d.lo[2]))
+                hi = (max(t.hi[0], d.hi[0]), max(t.hi[1], d.hi[1]), max(t.hi[2], d.hi[2]))
+                t.lo, t.hi = lo, hi
+                t.position = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2)
             else:
                 t.position, t.lo, t.hi = d.position, d.lo, d.hi
         t.last_seen = self.step

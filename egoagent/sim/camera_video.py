@@ -214,7 +214,8 @@ def write_video(trace: dict[str, Any], out: Path, strip_frames: int = 6) -> tupl
     tmp = out.with_name(out.stem + ".part" + out.suffix)
     if suffix == ".mp4":
         h, w = frames[0].shape[:2]
-        vw = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*"mp4v"), FPS, (w, h))
+        fourcc = cv2.VideoWriter_fourcc(*"mp4v")  # type: ignore[attr-defined]
+        vw = cv2.VideoWriter(str(tmp), fourcc, FPS, (w, h))
         if not vw.isOpened():
             raise UserError("opencv cannot write mp4 here", "write a GIF instead: --out episode.gif")
         for f in frames:

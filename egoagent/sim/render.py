@@ -418,9 +418,10 @@ def _cell_faces(cells: set[tuple[int, int]], height: float, colour: np.ndarray, 
             for a, bs in lines.items():
                 bs.sort()
                 start = prev = bs[0]
-                for b in bs[1:] + [None]:  # type: ignore[list-item]
-                    if b is not None and b == prev + 1:
-                        prev = b
+                nexts: list[int | None] = [*bs[1:], None]
+                for nb_ in nexts:
+                    if nb_ is not None and nb_ == prev + 1:
+                        prev = nb_
                         continue
                     p = (a + 0.5 * sign) * GRID
                     q0, q1 = (start - 0.5) * GRID, (prev + 0.5) * GRID
@@ -432,8 +433,8 @@ def _cell_faces(cells: set[tuple[int, int]], height: float, colour: np.ndarray, 
                         normal = (0.0, 0.0, float(sign))
                     corners.append(quad)
                     normals.append(normal)
-                    if b is not None:
-                        start = prev = b
+                    if nb_ is not None:
+                        start = prev = nb_
     if height < CEILING - 1e-6:  # tops, merged into runs along x
         rows: dict[int, list[int]] = {}
         for cx, cz in cells:
