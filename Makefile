@@ -9,8 +9,9 @@ export HF_HUB_OFFLINE := 1
 export TRANSFORMERS_OFFLINE := 1
 
 .PHONY: setup demo test test-fast lint data config-defaults \
-        bench-sim bench-planning bench-episodes bench-eval bench-language bench-render \
-        eval-smoke eval-seen eval-unseen eval-new-tasks ablations faults soak kill-test train-language clean
+        bench-sim bench-planning bench-episodes bench-eval bench-language bench-render bench-perception \
+        eval-smoke eval-seen eval-unseen eval-new-tasks ablations faults soak kill-test train-language \
+        perception-data train-perception clean
 
 setup: $(STAMP)
 
@@ -60,6 +61,10 @@ bench-babyai: setup
 # one core, as the issue's target is stated
 bench-render: setup
 	OMP_NUM_THREADS=1 $(BIN)/python -m egoagent.bench.render
+
+# the learned perception on frames of the unseen floor plans, one core
+bench-perception: setup
+	OMP_NUM_THREADS=1 $(BIN)/python -m egoagent.bench.perception
 
 # ---- evaluation runs (resumable: an interrupted target carries on where it stopped) ---------------------------------------------------------
 eval-smoke: setup
@@ -117,6 +122,13 @@ fuzz: setup
 # ---- language model ------------------------------------------------------------------------------------------
 train-language: setup
 	$(BIN)/python -m egoagent.language.train
+
+# ---- learned perception: frames of ALFRED's training floor plans (never the unseen ones), then the U-Net -------
+perception-data: setup
+	$(BIN)/python -m egoagent.perception.learned.data
+
+train-perception: setup
+	$(BIN)/python -m egoagent.perception.learned.train
 
 # ---- data: re-derive egoagent/data from the alfworld 0.4.2 wheel (MIT), read without its dependencies ------
 data: setup
