@@ -1,0 +1,56 @@
+"""The shipped weights: they load offline, they are small, and a missing or corrupt file is a one-line error."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from egoagent.errors import UserError
+from egoagent.perception.api import make_perception
+from egoagent.perception.learned.perception import LearnedPerception
+from egoagent.perception.learned.weights import WEIGHTS_FILE, read_weights
+
+
+def test_shipped_weights_load_and_fit_the_budget() -> None:
+    assert WEIGHTS_FILE.stat().st_size <= 20 * 1024 * 1024
+    doc = read_weights()
+    assert doc["train"]["steps"] > 0
+    p = make_perception("learned")
+    assert p.mode == "learned" and isinstance(p, LearnedPerception)
+
+
+@pytest.mark.parametrize("content", [None, b"not a torch file", b"PK\x03\x04 broken zip"])
+def test_missing_or_corrupt_weights_name_the_file_and_the_fix(tmp_path: Path, content: bytes | None) -> None:
+    path = tmp_path / "unet.pt"
+    if content is not None:
+        path.write_bytes(content)
+    with pytest.raises(UserError) as e:
+        LearnedPerception(path)
+    msg = str(e.value)
+    assert str(path) in msg and "make train-perception" in msg and "\n" not in msg
+
+
+def test_a_torch_file_of_something_else_is_refused(tmp_path: Path) -> None:
+    import torch
+
+    path = tmp_path / "other.pt"
+    torch.save({"state_dict": {"w": torch.zeros(2)}}, path)
+    with pytest.raises(UserError, match="make train-perception"):
+        LearnedPerception(path)
+
+
+def test_bad_weights_exit_2_with_one_line(tmp_path: Path) -> None:
+    path = tmp_path / "unet.pt"
+    path.write_bytes(b"\x00" * 64)
+    out = subprocess.run(
+        [sys.executable, "-m", "egoagent.bench.perception", "--weights", str(path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert out.returncode == 2
+    lines = [line for line in out.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and str(path) in lines[0] and "make train-perception" in lines[0]
