@@ -119,6 +119,7 @@ _UNDER_FIXTURES = {"SinkBasin", "CounterTop", "BathtubBasin"}
 _PART_OF = re.compile(r"^\s+(of|in|on|under|beneath|below|inside)(\s+(the|a|an|your))?\s*$")
 _PARTS = {"Drawer", "Shelf", "Cabinet"}
 _KNIVES = {"Knife", "ButterKnife"}
+_OBJECT2 = ROLES.index("object2")
 _CUT = re.compile(CUES["slice"])
 _KNIFE_AS_TOOL = 0.1  # how much less a knife counts as the object when the text cuts a named sliceable thing
 
@@ -446,6 +447,11 @@ class Parser:
                 score *= _MISFIT
             if cls["object"] in _KNIVES and cuts and task != "look_at_obj_in_light":
                 score *= _KNIFE_AS_TOOL
+            if "object2" not in picks:
+                # a reading that leaves out a thing the role head reads as a second, different object to move
+                # ("a book and a credit card") counts that much less
+                used = set(combo)
+                score *= 1.0 - max((float(p_role[j, _OBJECT2]) for j in idx if j not in used), default=0.0)
             # pick_two: both object names ("a pencil ... another pencil") count as the object
             if best is None or score > best[1]:
                 best = (picks, score)

@@ -116,3 +116,19 @@ def test_a_container_on_the_way_carries_the_thing(
     got_type, p = _read(parser, text)
     assert got_type == _M and (p["mrecep_target"], p["parent_target"]) == (mrecep, parent)
     assert obj is None or p["object_target"] == obj
+
+
+@pytest.mark.parametrize(
+    ("text", "obj", "obj2"),
+    [
+        # a reading that leaves out a second, different thing to move counts less than the one that moves both
+        ("Set a candle and a watch on the dresser.", "Candle", "Watch"),
+        # (known gap: "a pen and a cell phone" is still read as one object, the role head calling the pen a tool)
+    ],
+)
+def test_two_different_things_are_both_moved(parser: Parser, text: str, obj: str, obj2: str) -> None:
+    got_type, p = _read(parser, text)
+    assert got_type == "pick_two_diff_obj_and_place" and {p["object_target"], p.get("object2_target")} == {
+        obj,
+        obj2,
+    }
