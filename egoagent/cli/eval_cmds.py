@@ -128,7 +128,7 @@ def register(app: typer.Typer) -> None:
         seeds: Annotated[str | None, typer.Option("--seeds", help="with --levels: seeds, e.g. 0-99")] = None,
         perception: Annotated[
             str | None,
-            typer.Option("--perception", help="agent.perception: oracle (the default) or gt-frames"),
+            typer.Option("--perception", help="agent.perception: oracle (the default), gt-frames or learned"),
         ] = None,
     ) -> None:
         """Run a suite or task list (ALFRED), or levels with seeds (--env babyai), in worker processes or on a Ray

@@ -161,7 +161,7 @@ def register(app: typer.Typer) -> None:
         ] = None,
         perception: Annotated[
             str | None,
-            typer.Option("--perception", help="agent.perception: oracle (the default) or gt-frames"),
+            typer.Option("--perception", help="agent.perception: oracle (the default), gt-frames or learned"),
         ] = None,
     ) -> None:
         """Solve one task by egocentric planning; exit 0 if achieved, 1 if not, 2 on bad input."""
