@@ -26,12 +26,19 @@ def write_json_atomic(path: Path, doc: Any) -> None:
     """Write JSON to ``path`` so that readers only ever see the old file or the complete new one."""
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    with open(tmp, "w") as f:
-        json.dump(doc, f, indent=1, default=str)
-        f.write("\n")
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "w") as f:
+            json.dump(doc, f, indent=1, default=str)
+            f.write("\n")
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except (
+        BaseException
+    ):  # a full disk, an I/O error, an interrupt: the old file stays and no temporary is left
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
 
 
 def git_commit() -> str | None:
