@@ -17,6 +17,7 @@ import math
 import os
 import time
 from pathlib import Path
+from typing import Any
 
 # Two OpenMP threads that spin while they wait are many times slower than one on a loaded machine (measured: 18 s
 # against 3 s a step at load 14 on 2 cores); passive waiting makes two threads no worse than one.
@@ -35,14 +36,14 @@ DEPTH_WEIGHT = 2.0
 VAL_EVERY = 23  # every 23rd training floor plan is held out for the end-of-training scores
 
 
-def load_dataset(data_dir: Path) -> dict[str, np.ndarray]:
+def load_dataset(data_dir: Path) -> dict[str, Any]:
     """The arrays ``make perception-data`` wrote, or a one-line UserError saying how to make them."""
     names = ("rgb", "label", "depth", "plan", "pose")
     missing = [n for n in names if not (data_dir / f"{n}.npy").exists()]
     if missing or not (data_dir / "manifest.json").exists():
         raise UserError(f"no training frames in {data_dir}", "run `make perception-data` first")
-    out = {n: np.load(data_dir / f"{n}.npy") for n in names}
-    out["manifest"] = json.loads((data_dir / "manifest.json").read_text())  # type: ignore[assignment]
+    out: dict[str, Any] = {n: np.load(data_dir / f"{n}.npy") for n in names}
+    out["manifest"] = json.loads((data_dir / "manifest.json").read_text())
     return out
 
 
@@ -79,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     t_start = time.perf_counter()
     load0 = os.getloadavg()[0]
     ds = load_dataset(args.data)
-    plans = ds["manifest"]["floor_plans"]  # type: ignore[index]
+    plans = ds["manifest"]["floor_plans"]
     val_plans = {i for i in range(len(plans)) if i % VAL_EVERY == VAL_EVERY // 2}
     is_val = np.isin(ds["plan"], list(val_plans))
     tr_idx, va_idx = np.nonzero(~is_val)[0], np.nonzero(is_val)[0]
@@ -171,8 +172,8 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     info = {
         "data": str(args.data),
         "frames": int(len(rgb)),
-        "frame_kinds": ds["manifest"].get("kinds"),  # type: ignore[union-attr]
-        "renderer": ds["manifest"].get("renderer"),  # type: ignore[union-attr]
+        "frame_kinds": ds["manifest"].get("kinds"),
+        "renderer": ds["manifest"].get("renderer"),
         "train_frames": int(len(tr_idx)),
         "train_floor_plans": [p for i, p in enumerate(plans) if i not in val_plans],
         "heldout_floor_plans": [plans[i] for i in sorted(val_plans)],
