@@ -19,31 +19,6 @@ from typing import Any, Literal
 from egoagent.errors import UserError
 from egoagent.planning.pddl import parse_sexpr
 
-# Names of ALFRED's catalogue still read from here by packages not yet moved to egoagent.domains.alfred.goals.
-# They resolve on first use (never at import, so neither module imports the other while loading).
-_CATALOGUE = frozenset(
-    {
-        "ALFRED_TASK_TYPES",
-        "NEW_TASK_TYPES",
-        "TASK_TYPES",
-        "REQUIRED_PARAMS",
-        "STATE_CONDITIONS",
-        "APPLIANCE",
-        "TaskParams",
-        "alfred_goal",
-        "parse_structured_goal",
-    }
-)
-
-
-def __getattr__(name: str) -> Any:
-    if name in _CATALOGUE:
-        from egoagent.domains.alfred import goals as catalogue
-
-        return getattr(catalogue, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
 Kind = Literal["obj", "receptacle"]
 
 # Goal predicates and the kinds of their arguments. ``near`` means "the agent stands where it can interact with the

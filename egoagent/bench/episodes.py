@@ -14,7 +14,7 @@ from typing import Any
 
 from egoagent.bench.common import emit, percentile
 from egoagent.config import load_config
-from egoagent.goals import ALFRED_TASK_TYPES
+from egoagent.domains.alfred.goals import ALFRED_TASK_TYPES
 from egoagent.sim import vocab
 from egoagent.sim.api import TaskSpec
 from egoagent.sim.scenes import list_scenes

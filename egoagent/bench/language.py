@@ -24,8 +24,8 @@ from typing import Any
 from egoagent.bench.common import emit
 from egoagent.bench.language_screen import REASONS, screen
 from egoagent.config import REPO_ROOT
+from egoagent.domains.alfred.goals import TaskParams
 from egoagent.errors import UserError
-from egoagent.goals import TaskParams
 from egoagent.language.baseline import keyword_parse
 
 DATA = REPO_ROOT.parent / "shared" / "data" / "alfred_language" / "valid_seen.jsonl"

@@ -20,10 +20,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from egoagent.errors import UserError
-from egoagent.evaluation.episodes import EpisodeSpec, read_jsonl, write_jsonl
-from egoagent.evaluation.templates import describe
-from egoagent.goals import (
+from egoagent.domains.alfred.goals import (
     ALFRED_TASK_TYPES,
     APPLIANCE,
     NEW_TASK_TYPES,
@@ -31,6 +28,9 @@ from egoagent.goals import (
     TaskParams,
     alfred_goal,
 )
+from egoagent.errors import UserError
+from egoagent.evaluation.episodes import EpisodeSpec, read_jsonl, write_jsonl
+from egoagent.evaluation.templates import describe
 from egoagent.sim.api import TaskSpec, TaskSpecParams
 
 SUITE_DIR = Path(__file__).resolve().parent.parent / "data" / "suites"

@@ -22,8 +22,9 @@ from typing import Any
 import numpy as np
 import torch
 
+from egoagent.domains.alfred.goals import TaskParams, alfred_goal
 from egoagent.errors import UserError
-from egoagent.goals import Goal, TaskParams, alfred_goal
+from egoagent.goals import Goal
 from egoagent.language.config import LanguageConfig
 from egoagent.language.context import best_reading
 from egoagent.language.generate import PARSED_TYPES, ROLES

@@ -11,8 +11,9 @@ from __future__ import annotations
 import random
 from typing import Any
 
+from egoagent.domains.alfred.goals import APPLIANCE, STATE_CONDITIONS, TASK_TYPES, TaskParams, alfred_goal
 from egoagent.errors import UserError
-from egoagent.goals import APPLIANCE, STATE_CONDITIONS, TASK_TYPES, Goal, TaskParams, alfred_goal
+from egoagent.goals import Goal
 from egoagent.sim import vocab
 from egoagent.sim.api import TaskSpec, TaskSpecParams
 from egoagent.sim.geometry import geometry

@@ -110,11 +110,3 @@ def test_goal_predicates_have_the_pddl_domains_signatures() -> None:
             assert {"atLocation", "objectAtLocation"} <= set(dom.predicates)
             continue
         assert tuple(t for _, t in dom.predicates[pred]) == kinds, pred
-
-
-def test_the_catalogue_is_still_found_under_its_old_name() -> None:
-    import egoagent.goals as goals
-
-    assert goals.alfred_goal is alfred_goal and goals.TaskParams is TaskParams
-    with pytest.raises(AttributeError):
-        goals.no_such_name  # noqa: B018

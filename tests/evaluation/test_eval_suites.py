@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from egoagent.domains.alfred.goals import ALFRED_TASK_TYPES, NEW_TASK_TYPES
 from egoagent.errors import UserError
 from egoagent.evaluation.suites import (
     UNSEEN_FLOOR_PLANS,
@@ -19,7 +20,6 @@ from egoagent.evaluation.suites import (
     parse_floor_plans,
     suite_episode,
 )
-from egoagent.goals import ALFRED_TASK_TYPES, NEW_TASK_TYPES
 
 
 def test_suite_sizes_mixes_and_floor_plans() -> None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from egoagent.goals import TaskParams
+from egoagent.domains.alfred.goals import TaskParams
 from egoagent.language.hypotheses import GoalHypotheses, needed_classes
 from egoagent.language.parser import Reading
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
+from egoagent.domains.alfred.goals import TaskParams, alfred_goal
 from egoagent.errors import UserError
-from egoagent.goals import TaskParams, alfred_goal
 from egoagent.planning.api import ExploreSpec, ProblemSpec
 from egoagent.planning.dispatch import DEFAULT_DOMAIN, resolve
 from egoagent.planning.explore import explore_problem, map_back

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from egoagent.domains.alfred.goals import TaskParams, alfred_goal
 from egoagent.errors import UserError
-from egoagent.goals import TaskParams, alfred_goal
 from egoagent.sim.api import VIEW_SIZE, Action, Environment
 from egoagent.sim.config import SimConfig
 from egoagent.sim.env import HouseholdEnv

@@ -6,8 +6,8 @@ import json
 
 import pytest
 
+from egoagent.domains.alfred.goals import TASK_TYPES, TaskParams, alfred_goal
 from egoagent.errors import UserError
-from egoagent.goals import TASK_TYPES, TaskParams, alfred_goal
 from egoagent.sim import vocab
 from egoagent.sim.env import HouseholdEnv
 from egoagent.sim.expert import solve

@@ -9,7 +9,7 @@ import pytest
 
 from egoagent.agent.episode import run_episode
 from egoagent.config import REPO_ROOT, load_config
-from egoagent.goals import TaskParams
+from egoagent.domains.alfred.goals import TaskParams
 from egoagent.language.parser import load_parser
 from egoagent.sim import tasks
 
