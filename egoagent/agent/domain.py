@@ -46,6 +46,7 @@ FAILURE_MODES: tuple[str, ...] = (
     "object_in_closed_receptacle",  # (env's diagnosis) the missing object exists but is enclosed
     "language_error",  # the goal could not be read from the instruction / mission
     "planner_timeout",  # the planner ran out of time and nothing else was left to try
+    "planner_error",  # the planner failed (crashed, bad output, invalid plan) and nothing else was left to try
     "step_or_failure_limit",  # the environment ended the episode (step or failure budget)
     "bad_mask",  # (env's diagnosis) interactions named by a mask that named nothing: target not in the frame
     "belief_mismatch",  # the agent believed the goal achieved, the environment does not (a perception error)

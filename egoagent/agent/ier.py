@@ -36,6 +36,8 @@ Planner = Callable[[ProblemSpec, str], PlanningCall]  # (problem, mode) -> recor
 Listener = Callable[[str, dict[str, Any]], None]
 
 REPEAT_LIMIT = 3  # the same goal plan made this often without success ends the episode
+# A planner call's status that, when nothing is left to try, is the episode's failure mode (else the domain's).
+PLANNER_FAILURE_MODES = {"timeout": "planner_timeout", "error": "planner_error"}
 
 
 @dataclass
@@ -145,12 +147,14 @@ class EgocentricAgent:
             self.given_up.clear()
             return
         if not anchors:
-            mode = (
-                "planner_timeout"
-                if solve_call.status == "timeout"
-                else self.domain.no_plan_mode(self.ms, stage)
+            # A planner that timed out or failed, not the world, is why no plan was found: say so.
+            mode = PLANNER_FAILURE_MODES.get(solve_call.status) or self.domain.no_plan_mode(self.ms, stage)
+            why = (
+                f": {_first_line(solve_call.reason)}"
+                if solve_call.status == "error" and solve_call.reason
+                else ""
             )
-            self._fail("no plan for the goal and nothing left to explore", mode)
+            self._fail(f"no plan for the goal and nothing left to explore{why}", mode)
             return
         excl = model.irreversible_actions if a.irreversible_after_goal_plan else ()
         spec = ExploreSpec(
@@ -170,8 +174,14 @@ class EgocentricAgent:
         if call.status != "solved":
             # These anchors cannot be reached by any plan: set them aside and try the others next iteration.
             self.given_up.update(x.key for x in anchors)
-            if call.status == "timeout" and not self.domain.anchors(self.ms, stage, frozenset(self.given_up)):
-                self._fail("the planner timed out", "planner_timeout")
+            mode = PLANNER_FAILURE_MODES.get(call.status)
+            if mode and not self.domain.anchors(self.ms, stage, frozenset(self.given_up)):
+                what = (
+                    "timed out"
+                    if call.status == "timeout"
+                    else f"failed: {_first_line(call.reason) or 'no reason given'}"
+                )
+                self._fail(f"the planner {what}", mode)
             return
         done = self._execute(call, bp)
         # An anchor named by an exploration action of the plan is explored (or was tried): never offered again.
@@ -269,3 +279,9 @@ class EgocentricAgent:
         if not self.failed:
             return "other"
         return self.domain.action_failure_mode(self.last_failed_action)
+
+
+def _first_line(text: str, limit: int = 200) -> str:
+    """A planner's error text as one short line for the episode's reason (the trace keeps it whole)."""
+    lines = text.strip().splitlines()
+    return lines[0][:limit] if lines else ""

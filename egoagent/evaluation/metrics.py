@@ -18,6 +18,7 @@ FAILURE_MODES: dict[str, str] = {
     "object_in_closed_receptacle": "Object in closed receptacle",
     "language_error": "Language error",
     "planner_timeout": "Planner timeout",
+    "planner_error": "Planner error",
     "step_or_failure_limit": "Step or failure limit",
     "bad_mask": "Bad interact mask (target not in view)",
     "belief_mismatch": "Believed achieved, was not",
