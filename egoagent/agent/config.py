@@ -58,7 +58,7 @@ class AgentConfig(BaseModel):
     @field_validator("perception")
     @classmethod
     def _known_perception(cls, v: str) -> str:
-        # egoagent.perception.api.MODES (the agent does not import perception)
+        # egoagent.perception.modes.MODES (the agent does not import perception)
         modes = ("oracle", "gt-frames", "learned")
         if v not in modes:
             raise ValueError(f"unknown perception mode; use one of {', '.join(modes)}")

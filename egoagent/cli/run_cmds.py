@@ -172,7 +172,7 @@ def register(app: typer.Typer) -> None:
             envs.spec(env)  # an unknown environment lists the known ones (exit 2)
             overrides.append(f"env.name={env}")
         if perception is not None:
-            from egoagent.perception.api import check_mode
+            from egoagent.perception.modes import check_mode
 
             overrides.append(f"agent.perception={check_mode(perception)}")  # unknown: one line, exit 2
         if planner:

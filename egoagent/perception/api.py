@@ -13,10 +13,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from egoagent.errors import UserError
 from egoagent.sim.api import Observation, Pose
-
-MODES: tuple[str, ...] = ("oracle", "gt-frames", "learned")
 
 
 @dataclass
@@ -56,29 +53,3 @@ class Perception(Protocol):
     mode: str
 
     def perceive(self, obs: Observation) -> Percept: ...
-
-
-def check_mode(mode: str) -> str:
-    """The mode, or a one-line UserError naming the ones there are."""
-    if mode not in MODES:
-        raise UserError(
-            f"unknown perception mode {mode!r}",
-            f"use one of {', '.join(MODES)} (agent.perception or --perception)",
-        )
-    return mode
-
-
-def make_perception(mode: str) -> Perception:
-    """The implementation of a mode."""
-    check_mode(mode)
-    if mode == "oracle":
-        from egoagent.perception.oracle import OraclePerception
-
-        return OraclePerception()
-    if mode == "learned":
-        from egoagent.perception.learned.perception import LearnedPerception
-
-        return LearnedPerception()
-    from egoagent.perception.gt_frames import GtFramesPerception
-
-    return GtFramesPerception()

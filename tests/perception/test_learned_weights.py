@@ -9,9 +9,9 @@ from pathlib import Path
 import pytest
 
 from egoagent.errors import UserError
-from egoagent.perception.api import make_perception
 from egoagent.perception.learned.perception import LearnedPerception
 from egoagent.perception.learned.weights import WEIGHTS_FILE, read_weights
+from egoagent.perception.modes import make_perception
 
 
 def test_shipped_weights_load_and_fit_the_budget() -> None:

@@ -10,8 +10,8 @@ import pytest
 
 from egoagent.bench.render import poses_for
 from egoagent.errors import UserError
-from egoagent.perception.api import check_mode, make_perception
 from egoagent.perception.gt_frames import GtFramesPerception
+from egoagent.perception.modes import check_mode, make_perception
 from egoagent.perception.tracking import Tracker
 from egoagent.sim.api import Action, Pose
 from egoagent.sim.env import HouseholdEnv

@@ -100,7 +100,7 @@ def make_env(config: Config) -> AlfredEnv:
         HouseholdEnv(sim, render=True if mode != "oracle" else None), sim.faults, sim.visibility_distance
     )
     if mode != "oracle":
-        from egoagent.perception.api import make_perception
+        from egoagent.perception.modes import make_perception
         from egoagent.perception.perceived_env import PerceivedEnv
 
         inner = PerceivedEnv(inner, make_perception(mode))
