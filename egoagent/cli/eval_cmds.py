@@ -8,7 +8,6 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-from rich.console import Console
 from rich.markdown import Markdown
 from rich.progress import (
     BarColumn,
@@ -19,7 +18,7 @@ from rich.progress import (
     TimeRemainingColumn,
 )
 
-from egoagent.cli.common import ConfigOpt, SetOpt, make_config
+from egoagent.cli.common import ConfigOpt, SetOpt, make_config, make_console
 from egoagent.errors import UserError
 
 
@@ -78,7 +77,7 @@ def _warn_if_older(run_dir: Path, resume: bool) -> None:
 
 
 def print_report(md: str) -> None:
-    Console().print(Markdown(md))
+    make_console().print(Markdown(md))  # lines stay whole when piped
 
 
 def register(app: typer.Typer) -> None:
@@ -142,7 +141,7 @@ def register(app: typer.Typer) -> None:
             envs.spec(env)  # an unknown environment lists the known ones (exit 2)
             overrides.append(f"env.name={env}")
         if perception is not None:
-            from egoagent.perception.api import check_mode
+            from egoagent.perception.modes import check_mode
 
             overrides.append(f"agent.perception={check_mode(perception)}")  # unknown: one line, exit 2
         if gt_goal:
@@ -183,6 +182,7 @@ def register(app: typer.Typer) -> None:
             TimeElapsedColumn(),
             TextColumn("ETA"),
             TimeRemainingColumn(),
+            console=make_console(),
         ) as bar:
             job = bar.add_task(name, total=len(eps), sr="-")
 
