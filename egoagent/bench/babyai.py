@@ -58,7 +58,7 @@ def bot_episode(level: str, seed: int, limit_s: float = BOT_LIMIT_S) -> tuple[bo
             _obs, reward, terminated, truncated, _info = env.step(action)
             steps += 1
             if terminated or truncated:
-                won = bool(terminated and reward > 0)
+                won = bool(terminated and float(reward) > 0)
                 break
     except _Hang:
         won = False

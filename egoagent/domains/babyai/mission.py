@@ -133,7 +133,7 @@ def parse_mission(text: str) -> Mission:
         raise _bad(text, "it is empty")
     if ", then " in s:
         a, _, b = s.partition(", then ")
-        stages = (_part(a, text), _part(b, text))
+        stages: tuple[tuple[Clause, ...], ...] = (_part(a, text), _part(b, text))
     elif " after you " in s:
         a, _, b = s.partition(" after you ")
         stages = (_part(b, text), _part(a, text))

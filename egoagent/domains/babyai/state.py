@@ -153,7 +153,7 @@ class MentalState:
         if action == TOGGLE and was_closed and (d := self.thing_at(front)) is not None and d.state == "open":
             opened = d.id
         ahead = self.thing_at(self.front)
-        near = ()
+        near: tuple[str, ...] = ()
         if dropped is not None:
             near = tuple(x.id for n in neighbours(front) if (x := self.thing_at(n)) is not None)
         self.events.append(Event(obs.step, ahead.id if ahead else None, picked, opened, dropped, near))
