@@ -39,10 +39,20 @@ def resolve_task(text: str, scene: str | None, seed: int, config: Any) -> tuple[
         if not p.is_file():
             raise UserError(f"task file {p} is not a file")
         try:
-            return TaskSpec.model_validate_json(p.read_bytes()), None
+            task = TaskSpec.model_validate_json(p.read_bytes())
         except ValueError as e:
             first = str(e).splitlines()[:3]
             raise UserError(f"task file {p} is not a valid task: {' '.join(first)}") from None
+        from egoagent.sim.placement import check_world
+        from egoagent.sim.scenes import load_scene as load_floor_plan
+
+        try:  # the placement too, before the simulator builds a world on it
+            check_world(
+                task.world, task.floor_plan, [r.id for r in load_floor_plan(task.floor_plan).receptacles]
+            )
+        except UserError as e:
+            raise UserError(f"task file {p}: {e.problem}", e.fix) from None
+        return task, None
     m = re.fullmatch(r"([a-z_]+)/(\d+)", text)
     if m and len(m.group(2)) > 9:
         raise UserError(

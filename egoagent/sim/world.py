@@ -18,6 +18,7 @@ from typing import Any
 from egoagent.sim import vocab
 from egoagent.sim.api import Pose
 from egoagent.sim.geometry import HEADINGS, HORIZON_MAX, HORIZON_MIN, HORIZON_STEP, SceneGeometry, cell
+from egoagent.sim.placement import check_world
 from egoagent.sim.scenes import Scene
 
 HAND = "<hand>"
@@ -89,6 +90,7 @@ class World:
     def __init__(self, geo: SceneGeometry, world: dict[str, Any], pose: Pose) -> None:
         self.geo = geo
         self.scene = geo.scene
+        check_world(world, self.scene.name, [r.id for r in self.scene.receptacles])  # UserError when damaged
         self.things: dict[str, Thing] = {}
         for r in self.scene.receptacles:
             self.things[r.id] = Thing(r.id, r.cls, "receptacle", position=r.position)

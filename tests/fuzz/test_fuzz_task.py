@@ -2,7 +2,8 @@
 
 PDDL goals are built from the domain's predicates and ALFRED's classes, with unknown names, wrong arities, free
 variables, quantifiers, deep nesting and damage; structured goals from the task types and classes with odd
-parts; suite ids from the suites and odd numbers; task files from a sampled task, damaged at any depth. Most
+parts; suite ids from the suites and odd numbers; task files from a sampled task, damaged at any depth, its
+placement too (parents that name nothing, parent cycles, unknown classes, wrong types). Most
 episodes stop after one primitive step (the surface is the goal, not the episode); a few run 40 steps, so that
 the accepted goals also reach the planner.
 """
@@ -25,7 +26,7 @@ from egoagent.sim import vocab
 from egoagent.sim.tasks import TASK_TYPES, sample_task
 
 from .harness import fuzz, surface
-from .strategies import NASTY, damaged_text, dumps, mutated, nested, text
+from .strategies import NASTY, damaged_text, dumps, json_values, mutated, nested, text
 
 DOMAIN = load_domain(DEFAULT_DOMAIN)
 PREDICATES = sorted(DOMAIN.predicates)
@@ -98,23 +99,57 @@ suite_ids = st.builds(
 )
 
 
+OBJECT_IDS = [o["id"] for o in TASK["world"]["objects"]]
+RECEPTACLE_IDS = sorted({o["parent"] for o in TASK["world"]["objects"] if o["parent"] not in OBJECT_IDS})
+
+
+@st.composite
+def damaged_placement(draw: st.DrawFn) -> dict[str, Any]:
+    """The sampled task's placement with its links broken: parents that name nothing, parent cycles (an object
+    its own parent, or a ring of objects), an unknown or misspelt class, a held object that is also placed."""
+    world = copy.deepcopy(TASK["world"])
+    objs = world["objects"]
+    for _ in range(draw(st.integers(1, 3))):
+        how = draw(st.sampled_from(("parent", "parent", "cycle", "class", "held", "fixture", "lists")))
+        i = draw(st.integers(0, len(objs) - 1))
+        if how == "parent":
+            objs[i]["parent"] = draw(
+                st.one_of(
+                    st.sampled_from(OBJECT_IDS),
+                    st.tuples(st.sampled_from(RECEPTACLE_IDS), st.sampled_from(("", "x", "|"))).map("".join),
+                    st.none(),
+                    text,
+                    json_values,
+                )
+            )
+        elif how == "cycle":
+            ring = draw(st.lists(st.integers(0, len(objs) - 1), min_size=1, max_size=4, unique=True))
+            for a, b in zip(ring, ring[1:] + ring[:1], strict=True):
+                objs[a]["parent"] = objs[b]["id"]
+        elif how == "class":
+            objs[i]["class"] = draw(st.one_of(st.sampled_from(CLASSES), text, json_values))
+        elif how == "held":
+            world["held"] = draw(st.one_of(st.sampled_from(OBJECT_IDS), text, json_values))
+        elif how == "fixture":
+            world["fixtures"][0][draw(st.sampled_from(("host", "class", "id")))] = draw(
+                st.one_of(st.sampled_from(RECEPTACLE_IDS), text, json_values)
+            )
+        else:
+            world[draw(st.sampled_from(("open", "toggled", "objects", "fixtures")))] = draw(
+                st.one_of(st.lists(st.sampled_from(OBJECT_IDS + RECEPTACLE_IDS), max_size=3), json_values)
+            )
+    return world
+
+
 @st.composite
 def task_file(draw: st.DrawFn) -> str | bytes:
-    how = draw(st.sampled_from(("mutated", "mutated", "mutated", "damaged", "real", "known")))
-    if how == "mutated":
-        # The placement ("world") is left whole: TaskSpec does not check it, and the simulator trusts it (a missing
-        # id raises KeyError in World, a parent cycle would loop in World.anchor). Reported to the sim's owner.
-        doc = draw(mutated({k: v for k, v in TASK.items() if k != "world"}))
-        if isinstance(doc, dict) and draw(st.integers(0, 9)) > 0:
-            doc["world"] = copy.deepcopy(TASK["world"])
-        return dumps(doc, draw)
-    if how == "damaged":  # the text around the placement, which stays whole (see above)
-        out = draw(damaged_text(json.dumps({k: v for k, v in TASK.items() if k != "world"})))
-        try:
-            doc = json.loads(out)
-        except ValueError:
-            return out
-        return json.dumps({**doc, "world": TASK["world"]}) if isinstance(doc, dict) else out
+    how = draw(st.sampled_from(("mutated", "mutated", "placement", "placement", "damaged", "real", "known")))
+    if how == "mutated":  # any field at any depth, the placement ("world") included
+        return dumps(draw(mutated(TASK)), draw)
+    if how == "placement":  # the rest whole, so that the placement is what is read
+        return json.dumps({**TASK, "world": draw(damaged_placement())})
+    if how == "damaged":
+        return draw(damaged_text(json.dumps(TASK)))
     if how == "real":
         return json.dumps(TASK)
     return draw(st.sampled_from(("", "{}", "[]", "null", '{"task_id": 1}', "{" * 100_000)))
