@@ -116,7 +116,10 @@ class EgocentricAgent:
                     )
                     break
                 done = self._execute(call, bp)
-                if done and self.domain.stage_holds(self.ms, stage):
+                # An environment that ends the episode on its last successful action (BabyAI on success) ends
+                # the plan early too: the stage is checked all the same.
+                ended = self.out.last.done and self.out.last.success
+                if (done or ended) and self.domain.stage_holds(self.ms, stage):
                     self.out.stages_done += 1
                     n = len(self.out.goal.stages)
                     self.listen("stage", {"index": i, "of": n, "step": self.ms.step})

@@ -108,3 +108,4 @@ def test_ordered_missions_done_in_order(level, seed, planner):
     assert done_at[0] == 0 and 0 < done_at[1] < done_at[2] == len(events)
     stages = [it["stage"] for it in out.iterations]
     assert stages == sorted(stages) and stages[-1] == 1
+    assert out.stages_done == 2 and out.success  # the stage the environment's ending step achieved counts too
