@@ -28,6 +28,13 @@ from egoagent.planning.protocol import Call, fields, to_args
 GRACE_S = 2.0  # how long a server that is let go may take to end
 
 
+def planner_env() -> dict[str, str]:
+    """The planner processes' environment: ours, with a fixed hash seed. The planners (Fast Downward's translator,
+    pyperplan) keep facts in sets and dicts, whose order, and so which of several equally short plans comes out,
+    follows the process's hash seed; fixed, every call answers the same from one run (or machine) to the next."""
+    return {**os.environ, "PYTHONHASHSEED": "0"}
+
+
 def server_on() -> bool:
     return os.environ.get("EGOAGENT_NO_PLANNER_SERVER") != "1"
 
@@ -73,6 +80,7 @@ class PlannerServer:
                 stdin=subprocess.PIPE,
                 stdout=subprocess.PIPE,
                 start_new_session=True,
+                env=planner_env(),
             )
             self._buf = b""
             self._kept = {}
@@ -198,7 +206,9 @@ def run_call(
 def fresh_process(call: Call, deadline: float) -> tuple[int | None, str]:
     """The planner server's code for one call in a fresh Python process (``server --once``)."""
     return run_until(
-        [sys.executable, "-m", "egoagent.planning.server", "--once", call.kind, *to_args(call)], deadline
+        [sys.executable, "-m", "egoagent.planning.server", "--once", call.kind, *to_args(call)],
+        deadline,
+        env=planner_env(),
     )
 
 

@@ -13,6 +13,7 @@ from contextlib import contextmanager
 
 import tarski.fstrips as fs
 import tarski.model
+from tarski.io import fstrips as tio
 from tarski.io.fstrips import FstripsWriter
 from tarski.syntax import Constant, Formula, Variable, exists, forall, land, lor, neg, symref
 from tarski.theories import Theory
@@ -297,6 +298,30 @@ class _Writer(FstripsWriter):
 
     def get_actions(self) -> str:
         return "\n".join(self.action_texts)
+
+    def print_instance(self, constant_objects: list[Constant] | None = None) -> str:
+        """tarski's instance text with the initial state in sorted order: tarski prints it in the order of its
+        sets, which Python's per-process hash seed decides, so the same problem would read differently (and a
+        planner's choice among equal plans change) from one process to the next."""
+        constants = {symref(c) for c in constant_objects} if constant_objects else set()
+        atoms = sorted(
+            f"({sig[0]} {tio.print_term_ref_list(point)})"
+            for sig, ext in self.problem.init.predicate_extensions.items()
+            for point in ext
+        )
+        return tio.load_tpl("fstrips_instance.tpl").format(
+            header_info="",
+            domain_name=self.problem.domain_name,
+            problem_name=self.problem.name,
+            objects=tio.print_objects(
+                [c for c in self.problem.language.constants() if symref(c) not in constants]
+            ),
+            init=tio.linebreaks(atoms, indentation=2, indent_first=False),
+            goal=tio.print_goal(self.problem),
+            constraints=tio.print_problem_constraints(self.problem),
+            domain_bounds=tio.print_domain_bounds(self.problem),
+            metric=tio.print_problem_metric(self.problem),
+        )
 
     def get_types(self) -> str:
         if "types" not in self.sections:

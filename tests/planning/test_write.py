@@ -115,3 +115,40 @@ def test_an_action_written_before_is_checked_again_against_the_calls_constants()
     without.constants.clear()
     with pytest.raises(UserError, match="unknown object or variable 'lid'"):
         write_pddl(without, "p", {"b1": "box"}, set(), "(and)")
+
+
+_WRITE_ONE = """
+import sys
+from egoagent.planning.dispatch import DEFAULT_DOMAIN
+from egoagent.planning.explore import explore_problem
+from egoagent.planning.pddl import load_domain
+from egoagent.planning.write import write_pddl
+from tests.planning.conftest import fridge_exploration
+
+spec = fridge_exploration()
+domain, problem, _ = explore_problem(load_domain(DEFAULT_DOMAIN), spec)
+sys.stdout.write(write_pddl(domain, problem.name, problem.objects, problem.init, problem.goal)[1])
+"""
+
+
+def test_the_problem_text_is_the_same_whatever_the_processs_hash_seed() -> None:
+    """tarski keeps the initial state in sets, whose order Python's per-process hash seed decides; the text (and
+    so the planner's choice among equally short plans) must not change from one process to the next."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    texts = {
+        subprocess.run(
+            [sys.executable, "-c", _WRITE_ONE],
+            cwd=root,
+            env={**os.environ, "PYTHONHASHSEED": seed, "PYTHONPATH": str(root)},
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        for seed in ("1", "2", "3")
+    }
+    assert len(texts) == 1 and "(:init" in next(iter(texts))
