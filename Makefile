@@ -56,7 +56,7 @@ bench-language: setup
 # BabyAI (issue 15): egoagent and the BabyAI bot on BossLevel and GoToImpUnlock, seeds 0-99
 .PHONY: bench-babyai
 bench-babyai: setup
-	PYTHONHASHSEED=0 $(BIN)/python -m egoagent.bench.babyai $(ARGS)
+	$(BIN)/python -m egoagent.bench.babyai $(ARGS)
 
 # one core, as the issue's target is stated
 bench-render: setup
@@ -79,12 +79,11 @@ eval-unseen: setup
 eval-new-tasks: setup
 	$(EGO) eval --suite new_tasks --workers 2 --out results/new_tasks --resume $(ARGS)
 
-# BabyAI's 19 levels of the BabyAI paper (its PutNext as PutNextS6N3), 100 seeds each; PYTHONHASHSEED fixed because
-# the planner's choice among equal plans follows the order the problem's facts are written in
+# BabyAI's 19 levels of the BabyAI paper (its PutNext as PutNextS6N3), 100 seeds each
 BABYAI_LEVELS := GoToObj,GoToRedBallGrey,GoToRedBall,GoToLocal,PutNextLocal,PickupLoc,GoToObjMaze,GoTo,Pickup,UnblockPickup,Open,Unlock,PutNextS6N3,Synth,SynthLoc,GoToSeq,SynthSeq,GoToImpUnlock,BossLevel
 .PHONY: eval-babyai
 eval-babyai: setup
-	PYTHONHASHSEED=0 $(EGO) eval --env babyai --levels $(BABYAI_LEVELS) --seeds 0-99 --workers 2 \
+	$(EGO) eval --env babyai --levels $(BABYAI_LEVELS) --seeds 0-99 --workers 2 \
 	    --out results/babyai --resume $(ARGS)
 
 # The paper's ablation table on a fixed subset of valid_unseen (20 episodes per task type), one run per preset.
