@@ -35,6 +35,10 @@ OPENABLE_GATE = (
 HEIGHT_SHARE = (
     0.3  # is of it; stacked drawers and cabinets share too little height to be taken for each other
 )
+# metres across the floor: an openable the agent opened looks different from every pose (a door swung out, a drawer
+# slid out, seen from the side), so an unmatched view of its class this close, at most of its height, is of it
+OPENED_GATE = 0.8
+OPENED_HEIGHT_SHARE = 0.5
 
 
 @dataclass
@@ -185,6 +189,13 @@ class Tracker:
         # and is found again), else starts a track of its own
         for i, d in enumerate(free):
             t = given.get(i)  # type: ignore[assignment]
+            if t is None and d.cls in vocab.OPENABLE and d.cls in vocab.STATIC_RECEPTACLES:
+                t = self._opened_near(d, taken)
+                if t is not None:
+                    self._refresh(t, d, percept.pose)
+                elif self._opened_near(d, set()) is not None:
+                    t = self._new(d, percept.pose)  # beside a view of an opened one: a part of it, open too
+                    t.is_open = True
             if t is None:
                 lost = [
                     u
@@ -211,6 +222,19 @@ class Tracker:
         self._forget_missing(percept, taken)
         self._infer_containment()
         return out
+
+    def _opened_near(self, d: Detection, taken: set[str]) -> Track | None:
+        """The track believed open, of ``d``'s class and not yet matched, that ``d`` is a changed view of."""
+        best, best_gap = None, math.inf
+        for u in self.tracks.values():
+            if u.cls != d.cls or u.is_open is not True or u.position is None or u.track_id in taken:
+                continue
+            assert d.position is not None
+            across = math.hypot(d.position[0] - u.position[0], d.position[2] - u.position[2])
+            if across <= OPENED_GATE and across < best_gap:
+                if _height_share(d.lo, d.hi, u.lo, u.hi) >= OPENED_HEIGHT_SHARE:
+                    best, best_gap = u, across
+        return best
 
     def _new(self, d: Detection, pose: Pose) -> Track:
         n = self._counts.get(d.cls, 0) + 1

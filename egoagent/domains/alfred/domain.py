@@ -44,7 +44,9 @@ class AlfredDomain:
     def __init__(self, config: Config) -> None:
         self.cfg = config
         self.exploration = EXPLORATION.with_config(config.agent)
-        self.scan = ScanPolicy(horizons=tuple(config.agent.scan_horizons))
+        self.scan = ScanPolicy(
+            horizons=tuple(config.agent.scan_horizons), find_target=config.agent.perception != "oracle"
+        )
         self.revision: GoalRevision | None = None
 
     def new_mental_state(self) -> MentalState:

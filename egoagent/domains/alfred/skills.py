@@ -27,10 +27,38 @@ class ScanPolicy:
 
     horizons: tuple[int, ...] = (30, 0)
     turns: int = 4
+    # seen through frames, an interaction names its target by its mask in the current frame: when the target is not
+    # in view, look up and down for it first, and fail the skill (so the agent replans) rather than send no mask
+    find_target: bool = False
+
+
+HORIZON_RANGE = (-30, 60)
 
 
 def expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> Iterator[Action]:
     """Primitive actions for one plan step. Reads ``ms`` lazily: call ``next`` only after updating it."""
+    for a in _expand(step, bp, ms, scan):
+        if scan.find_target and a.object_id is not None:
+            yield from _find(a.object_id, ms)
+        yield a
+
+
+def _find(oid: str, ms: MentalState) -> Iterator[Action]:
+    """Look up and down until ``oid`` is in view (nearest horizons first); a SkillError if it never is."""
+    if oid in ms.visible_now or oid == ms.held:
+        return
+    h0 = int(ms.pose.horizon)
+    for d in (15, -15, 30, -30, 45):
+        want = h0 + d
+        if not HORIZON_RANGE[0] <= want <= HORIZON_RANGE[1]:
+            continue
+        yield from (Action(x) for x in ms.graph.horizon_actions(int(ms.pose.horizon), want))
+        if oid in ms.visible_now:
+            return
+    raise SkillError(f"{oid} is not in view from here")
+
+
+def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> Iterator[Action]:
     name, args = step[0].lower(), step[1:]
     if name.startswith("explore_"):  # ExploreAct copies execute as their original action
         name = name[len("explore_") :].split("__")[0]
@@ -79,8 +107,9 @@ def expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> I
         yield Action("PickupObject", o)
     elif name == "cleanobject":
         o, sink = target(1), target(2)
-        faucets = sorted(i for i in ms.visible_now if ms.objects[i].cls == "Faucet")
-        faucet = next((i for i in faucets if ms.objects[i].parent == sink), faucets[0] if faucets else None)
+        faucet = _faucet(ms, sink, ms.visible_now)
+        if faucet is None and scan.find_target:  # one seen before: looked for when it is its turn
+            faucet = _faucet(ms, sink, set(ms.objects))
         if faucet is None:
             raise SkillError("no faucet in view at the sink")
         yield Action("PutObject", sink)
@@ -91,6 +120,12 @@ def expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> I
         yield Action("SliceObject", target(1))
     else:
         raise SkillError(f"no skill for plan step {step}")
+
+
+def _faucet(ms: MentalState, sink: str, among: set[str]) -> str | None:
+    """A faucet of ``among``: the sink's own first."""
+    faucets = sorted(i for i in among if i in ms.objects and ms.objects[i].cls == "Faucet")
+    return next((i for i in faucets if ms.objects[i].parent == sink), faucets[0] if faucets else None)
 
 
 def _open_if_closed(rid: str, ms: MentalState) -> Iterator[Action]:
