@@ -6,9 +6,9 @@ followed by ``egoagent eval ... --resume``; the last resume runs to the end. It 
 exactly one record and one trace, that no temporary file and no process of the run is left (the workers die with
 the driver, the planner servers when their worker's pipe closes; the planner scratch directories of killed
 workers, which nothing can remove at a SIGKILL, are counted apart), and that the metrics, and every episode's
-result, equal the uninterrupted run's. The moments are uniform between 0.2 s and the time the uninterrupted run
-took to record its first episode plus one share (1 / kills) of its episodes' time, so some kills land while the
-driver starts and most while episodes run; the last resume runs what the kills left.
+result, equal the uninterrupted run's. Each kill lands while episodes run: at a moment drawn uniformly from 0 to
+two shares (2 / kills) of the uninterrupted run's episode time, counted from when a worker of that driver starts
+its first episode; so the kills spread over the whole run, and the last resume runs what they left.
 """
 
 from __future__ import annotations
@@ -88,18 +88,19 @@ def kill_test(
     if p.returncode != 0:
         raise RuntimeError(f"the uninterrupted run failed (exit {p.returncode}); see {out / 'ref.log'}")
     start_s = first if first is not None else ref_s
-    hi = start_s + max(0.5, ref_s - start_s) / max(1, kills)
+    share = 2 * max(0.5, ref_s - start_s) / max(1, kills)  # on average one share of the run's work a round
 
     rng = random.Random(seed)
     log: list[dict[str, Any]] = []
     leftovers = 0
     t1 = time.perf_counter()
     for i in range(kills):
-        at = rng.uniform(0.2, hi)
+        at = rng.uniform(0.0, share)
         p = _spawn(eval_command(suite, limit, workers, killed, overrides), env, out / "killed.log")
         before = _records(killed)
+        started = _episodes_started(killed, time.time(), p)  # the moment is drawn from here on
         try:
-            p.wait(timeout=at)
+            p.wait(timeout=at if started else 0.0)
             log.append({"kill": i, "at_s": round(at, 2), "killed": False, "exit": p.returncode})
             if p.returncode != 0:
                 raise RuntimeError(f"a resumed run failed (exit {p.returncode}); see {out / 'killed.log'}")
@@ -148,7 +149,7 @@ def kill_test(
         "episodes": len(episodes),
         "kills": len(landed),
         "kills_mid_run": mid_run,
-        "kill_window_s": [0.2, round(hi, 2)],
+        "kill_window_s": [0.0, round(share, 2)],
         "uninterrupted_s": round(ref_s, 1),
         "killed_run_s": round(time.perf_counter() - t1, 1),
         "records": check["records"],
@@ -172,6 +173,21 @@ def kill_test(
     return figures
 
 
+def _episodes_started(run: Path, since: float, p: subprocess.Popen[bytes], limit: float = 300.0) -> bool:
+    """Wait until a worker of this driver has started an episode (a ``running/`` marker newer than ``since``);
+    False if the driver ended first."""
+    deadline = time.monotonic() + limit
+    while p.poll() is None and time.monotonic() < deadline:
+        folder = run / "running"
+        try:
+            if folder.exists() and any(m.stat().st_mtime >= since for m in folder.iterdir()):
+                return True
+        except FileNotFoundError:  # a marker removed while looking
+            pass
+        time.sleep(0.02)
+    return p.poll() is None
+
+
 def _spawn(cmd: list[str], env: dict[str, str], log: Path) -> subprocess.Popen[bytes]:
     """Start ``cmd`` with its output appended to ``log`` (the file is the child's alone once it runs)."""
     with open(log, "ab") as f:
@@ -180,8 +196,8 @@ def _spawn(cmd: list[str], env: dict[str, str], log: Path) -> subprocess.Popen[b
 
 def report_line(k: dict[str, Any]) -> str:
     return (
-        f"kill test: {k['kills']} SIGKILLs of the driver ({k['kills_mid_run']} after episodes had finished "
-        f"in that round) over {k['episodes']} episodes, each resumed: {k['records']} records, lost {k['lost']}, "
+        f"kill test: {k['kills']} SIGKILLs of the driver while episodes ran ({k['kills_mid_run']} after an "
+        f"episode had finished in that round) over {k['episodes']} episodes, each resumed: {k['records']} records, lost {k['lost']}, "
         f"duplicated {k['duplicated']}, temp files left {k['temp_files_left']} (and "
         f"{k['scratch_dirs_left_by_killed_workers']} planner scratch dirs of killed workers), processes left "
         f"{k['processes_left']}, metrics equal to the uninterrupted run's: {k['metrics_equal']} "
