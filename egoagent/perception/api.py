@@ -44,6 +44,10 @@ class Percept:
     detections: list[Detection]
     free_cells: frozenset[tuple[int, int]] = frozenset()
     depth: np.ndarray | None = field(default=None, repr=False)
+    # of the free cells, those assumed free under the view's lower edge (no ray reached their floor), and the cells
+    # where depth showed an obstacle: a blind cell once seen blocked is not offered as free (``PerceivedEnv``)
+    blind_cells: frozenset[tuple[int, int]] = frozenset()
+    obstacle_cells: frozenset[tuple[int, int]] = frozenset()
 
 
 @runtime_checkable

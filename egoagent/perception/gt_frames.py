@@ -83,11 +83,20 @@ def _cell_counts(cx: np.ndarray, cz: np.ndarray) -> dict[tuple[int, int], int]:
 def free_cells(
     pose: Pose, depth: np.ndarray, coords: tuple[np.ndarray, ...] | None = None
 ) -> frozenset[tuple[int, int]]:
+    """Grid cells (0.25 m indices) seen to be free floor, from depth alone (see ``floor_cells``)."""
+    free, _blind, _obstacles = floor_cells(pose, depth, coords)
+    return free
+
+
+def floor_cells(
+    pose: Pose, depth: np.ndarray, coords: tuple[np.ndarray, ...] | None = None
+) -> tuple[frozenset[tuple[int, int]], frozenset[tuple[int, int]], frozenset[tuple[int, int]]]:
     """Grid cells (0.25 m indices) seen to be free floor, from depth alone.
 
     A cell is free when floor points fall in it and hardly any obstacle points (between the floor and
     ``OBSTACLE_TOP``). The cells between the agent and a free cell, under the lower edge of the view, count as free
-    when no obstacle was seen in them: the rays above them passed over nothing."""
+    when no obstacle was seen in them: the rays above them passed over nothing. Returns the free cells, those of them
+    assumed so (blind), and the cells with obstacle points and no free floor."""
     xyz = world_coordinates(pose, depth) if coords is None else coords
     pts = np.stack([a[::FREE_STRIDE, ::FREE_STRIDE].ravel() for a in xyz], 1)
     near = np.hypot(pts[:, 0] - pose.x, pts[:, 2] - pose.z) <= FREE_RANGE
@@ -126,7 +135,8 @@ def free_cells(
                 ahead = ((q[0] - here[0]) * fx + (q[1] - here[1]) * fz) * GRID
                 if q not in out and ahead <= blind + GRID / 2:
                     gap.add(q)
-    return frozenset(out | gap)
+    obstacles = frozenset(c for c, n in block_n.items() if n >= MIN_FLOOR_POINTS and c not in out)
+    return frozenset(out | gap), frozenset(gap), obstacles
 
 
 class GtFramesPerception:
@@ -143,4 +153,5 @@ class GtFramesPerception:
             )
         xyz = world_coordinates(obs.pose, fr.depth)
         dets = detections_from_segments(obs.pose, fr.instance, fr.depth, fr.classes, coords=xyz)
-        return Percept(obs.pose, dets, free_cells(obs.pose, fr.depth, xyz), fr.depth)
+        free, blind, obstacles = floor_cells(obs.pose, fr.depth, xyz)
+        return Percept(obs.pose, dets, free, fr.depth, blind, obstacles)

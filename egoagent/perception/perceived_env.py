@@ -84,6 +84,7 @@ class PerceivedEnv:
             set()
         )  # cells a MoveAhead into failed: never offered as free again
         self.missed = 0  # detections dropped by the fault injector's rule this episode
+        self.obstacles: set[tuple[int, int]] = set()  # cells depth showed an obstacle in (and no floor)
 
     def __getattr__(self, name: str) -> Any:  # goal_progress, hidden_classes, world, ... of the simulator
         if name == "env":
@@ -95,6 +96,7 @@ class PerceivedEnv:
         self.tracker = Tracker()
         self.believed = {}
         self.blocked = set()
+        self.obstacles = set()
         self.missed = 0
         return self._convert(self.env.reset(task))
 
@@ -181,28 +183,22 @@ class PerceivedEnv:
 
     # -- observations --------------------------------------------------------------------------------------------
     def _missed(self, percept: Percept, obs: Observation) -> Percept:
-        """The fault injector's missed-detection rule on these detections, when one is inside and the mode is on."""
-        from egoagent.sim.faults import FaultEvent, FaultyEnv, drop_missed
+        """The fault injector's missed-detection rule on these detections, when one is inside (it records them)."""
+        from egoagent.sim.faults import FaultyEnv
 
         inner: Any = self.env
         while inner is not None and not isinstance(inner, FaultyEnv):
             inner = inner.__dict__.get("env")
-        if inner is None or "detection_missed" not in inner.modes or inner.config.rate <= 0:
+        if inner is None:
             return percept
         held = self.tracker.tracks.get(self.tracker.held or "")
-        kept, missed = drop_missed(
+        before = len(percept.detections)
+        kept = inner.miss_detections(
             percept.detections,
-            inner.config.rate,
-            inner.visibility,
-            inner._see_rng,
+            obs.step,
             keep=lambda d: held is not None and d.cls == held.cls and d.distance <= 0.8,
         )
-        if missed:
-            self.missed += len(missed)
-            names = ",".join(f"{d.cls}@{d.distance:.2f}m" for d in missed)
-            inner._record(
-                FaultEvent(obs.step, "detection_missed", None, names, f"{len(missed)} missed (frames)")
-            )
+        self.missed += before - len(kept)
         return dataclasses.replace(percept, detections=kept)
 
     def _convert(self, obs: Observation) -> Observation:
@@ -218,7 +214,10 @@ class PerceivedEnv:
         ]
         if held is not None and all(v.object_id != held for v in views):
             views.append(self._view(self.tracker.tracks[held], obs, distance=0.3))
-        nav = tuple(sorted((a * GRID, b * GRID) for a, b in percept.free_cells - self.blocked))
+        self.obstacles |= percept.obstacle_cells
+        self.obstacles -= percept.free_cells - percept.blind_cells  # its floor seen now
+        free = percept.free_cells - self.blocked - (percept.blind_cells & self.obstacles)
+        nav = tuple(sorted((a * GRID, b * GRID) for a, b in free))
         return dataclasses.replace(obs, held_object=held, objects=tuple(views), navigable=nav)
 
     def _within_reach(self, t: Track, obs: Observation) -> bool:

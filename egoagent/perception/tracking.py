@@ -337,7 +337,17 @@ class Tracker:
 
     def set_open(self, track_id: str, is_open: bool) -> None:
         if track_id in self.tracks:
-            self.tracks[track_id].is_open = is_open
+            t = self.tracks[track_id]
+            t.is_open = is_open
+            if is_open and t.position is not None:
+                # copies of it from views a part at a time (their boxes overlap, at its height) open with it
+                for u in self.of_class(t.cls):
+                    if u is t or u.position is None or u.is_open:
+                        continue
+                    if _height_share(u.lo, u.hi, t.lo, t.hi) < OPENED_HEIGHT_SHARE:
+                        continue
+                    if _inside(u.position, t.lo, t.hi) or _inside(t.position, u.lo, u.hi):
+                        u.is_open = True
 
     # -- queries ------------------------------------------------------------------------------------------------
     def of_class(self, cls: str) -> list[Track]:
