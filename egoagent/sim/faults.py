@@ -344,6 +344,9 @@ def _relocate(w: World, tid: str, parent: str) -> None:
     w.version += 1  # the visibility and goal caches are keyed on it
 
 
-def wrap(env: Environment, config: FaultConfig, visibility: float | None = None) -> Environment:
-    """``env`` wrapped in the fault injector when ``config.enabled``, else ``env`` itself."""
-    return FaultyEnv(env, config, visibility) if config.enabled else env
+def wrap(
+    env: Environment, config: FaultConfig, visibility: float | None = None, drop_views: bool = True
+) -> Environment:
+    """``env`` wrapped in the fault injector when ``config.enabled``, else ``env`` itself. ``drop_views`` False
+    for a perception that makes its own detections and misses them through ``FaultyEnv.miss_detections``."""
+    return FaultyEnv(env, config, visibility, drop_views) if config.enabled else env

@@ -77,14 +77,29 @@ def test_the_fault_injectors_missed_detections_reach_gt_frames() -> None:
     from egoagent.sim.faults import FaultyEnv
 
     sim = HouseholdEnv(render=True)
-    faulty = FaultyEnv(sim, FaultConfig(enabled=True, rate=1.0, modes=["detection_missed"]), 1.5)
+    config = FaultConfig(enabled=True, rate=1.0, modes=["detection_missed"])
+    faulty = FaultyEnv(sim, config, 1.5, drop_views=False)
     env = PerceivedEnv(faulty)
     env.reset(kitchen_task())
     clean = PerceivedEnv(HouseholdEnv(render=True))
     clean.reset(kitchen_task())
     assert env.missed > 0  # at rate 1 a detection at distance d is missed with probability d / 1.5
-    events = [e for e in faulty.events if e.mode == "detection_missed" and "(frames)" in e.detail]
-    assert events and faulty.counts()["detection_missed"] >= env.missed
+    events = [e for e in faulty.events if e.mode == "detection_missed"]
+    # Only the frames' detections are missed (and counted), never the simulator's views besides them.
+    assert events and faulty.counts()["detection_missed"] == env.missed
     assert (
         len(env.tracker.tracks) == len(clean.tracker.tracks) - env.missed
     )  # each miss is a thing not tracked
+
+
+def test_gt_frames_episodes_miss_detections_once_not_also_the_simulators_views() -> None:
+    from egoagent.config import load_config
+    from egoagent.domains.alfred.env import make_env
+    from egoagent.sim.faults import FaultyEnv
+
+    cfg = load_config(None, ["agent.perception=gt-frames", "sim.faults.enabled=true"])
+    perceived = make_env(cfg).sim
+    assert isinstance(perceived, PerceivedEnv) and isinstance(perceived.env, FaultyEnv)
+    assert perceived.env.drop_views is False
+    oracle = make_env(load_config(None, ["sim.faults.enabled=true"])).sim
+    assert isinstance(oracle, FaultyEnv) and oracle.drop_views is True

@@ -96,8 +96,11 @@ def make_env(config: Config) -> AlfredEnv:
 
     sim = config.sim
     mode = config.agent.perception
+    frames = (
+        mode != "oracle"
+    )  # perception from frames misses its own detections (PerceivedEnv), not the views
     inner: Any = wrap(
-        HouseholdEnv(sim, render=True if mode != "oracle" else None), sim.faults, sim.visibility_distance
+        HouseholdEnv(sim, render=True if frames else None), sim.faults, sim.visibility_distance, not frames
     )
     if mode != "oracle":
         from egoagent.perception.modes import make_perception
