@@ -16,7 +16,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import threading
 import time
 from collections.abc import Callable
@@ -24,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from egoagent.planning.protocol import Call, fields, to_args
+from egoagent.planning.scratch import make_dir
 
 GRACE_S = 2.0  # how long a server that is let go may take to end
 
@@ -74,7 +74,7 @@ class PlannerServer:
     def _start(self) -> subprocess.Popen[bytes]:
         if self._proc is None or self._proc.poll() is not None:
             self._remove_plan_dir()
-            self._plan_dir = tempfile.mkdtemp(prefix="egoplanner-")  # its searches' plans; removed with it
+            self._plan_dir = str(make_dir("egoplanner-"))  # its searches' plans; removed with it
             self._proc = subprocess.Popen(
                 [sys.executable, "-m", "egoagent.planning.server", "--plan-dir", self._plan_dir],
                 stdin=subprocess.PIPE,

@@ -2,6 +2,8 @@
 
 A fresh temporary directory per call costs its creation and removal; rewriting files in place is worse on ext4,
 which flushes a truncated file's new data when it is closed. So each call gets the same directory, emptied first.
+A process killed with SIGKILL cannot remove its directories: their names carry the process id, and the first
+process to make one removes those of processes that no longer exist (``sweep_stale``).
 """
 
 from __future__ import annotations
@@ -19,11 +21,45 @@ _made: list[tuple[int, Path]] = []
 _cleanup_for: list[int] = []  # the process that registered the clean-up (a forked child registers its own)
 
 
+PREFIX = "egoplan-"
+_swept: set[tuple[int, str]] = set()  # (process, prefix) swept already
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
+
+
+def sweep_stale(prefix: str) -> None:
+    """Remove the temporary directories ``<prefix><pid>-*`` of processes that no longer exist (killed ones)."""
+    root = Path(tempfile.gettempdir())
+    with os.scandir(root) as entries:
+        for e in entries:
+            if not e.name.startswith(prefix) or not e.is_dir(follow_symlinks=False):
+                continue
+            pid = e.name[len(prefix) :].split("-", 1)[0]
+            if pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
+                shutil.rmtree(e.path, ignore_errors=True)
+
+
+def make_dir(prefix: str) -> Path:
+    """A new temporary directory named for this process, after the dead processes' ones are swept (once)."""
+    if (os.getpid(), prefix) not in _swept:
+        _swept.add((os.getpid(), prefix))
+        sweep_stale(prefix)
+    return Path(tempfile.mkdtemp(prefix=f"{prefix}{os.getpid()}-"))
+
+
 def scratch_dir() -> Path:
     """This thread's scratch directory, empty."""
     d: Path | None = getattr(_local, "dir", None)
     if d is None or getattr(_local, "pid", None) != os.getpid() or not d.is_dir():
-        d = Path(tempfile.mkdtemp(prefix="egoplan-"))
+        d = make_dir(PREFIX)
         _local.dir, _local.pid = d, os.getpid()
         _register_cleanup()
         _made.append((os.getpid(), d))
