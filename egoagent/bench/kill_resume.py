@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from egoagent.bench import procs
-from egoagent.bench.soak import check_run
+from egoagent.bench.procs import check_run
 from egoagent.evaluation.store import RunDir
 
 RECORD_KEYS = ("success", "gc_met", "gc_total", "path_length", "failures", "failure_mode", "faults")

@@ -1,5 +1,5 @@
 """Processes and files of a run, read from Linux's /proc: which processes carry a run's tag, their peak memory,
-open files, and the temporary files a run leaves behind.
+open files, and the temporary files a run leaves behind; and whether its run directory lost or doubled episodes.
 
 A run is tagged by an environment variable (``TAG_VAR``) given to the process that starts it: forked workers and
 the processes they start (the planner server) inherit it, so every process of the run can be found, even one that
@@ -13,6 +13,10 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
+
+from egoagent.evaluation.episodes import EpisodeSpec, safe_name
+from egoagent.evaluation.store import RunDir
 
 TAG_VAR = "EGOAGENT_RUN_TAG"
 PLANNER_SERVER = "egoagent.planning.server"
@@ -135,3 +139,21 @@ class Sampler:
     def _loop(self) -> None:
         while not self._stop.wait(self.interval):
             self.sample()
+
+
+def check_run(path: Path, episodes: list[EpisodeSpec]) -> dict[str, Any]:
+    """Episodes lost (no record or no trace), counted twice (two records of one id) and files of no episode."""
+    run = RunDir(path)
+    want = {safe_name(e.episode_id) for e in episodes}
+    recs = [p.stem for p in (path / "records").glob("*.json")]
+    traces = [p.stem for p in (path / "traces").glob("*.json")]
+    ids = [r["episode_id"] for r in run.records()]
+    return {
+        "episodes": len(episodes),
+        "records": len(recs),
+        "traces": len(traces),
+        "lost": len(want - set(recs)) + len(want - set(traces)),
+        "duplicated": len(ids) - len(set(ids)),
+        "strays": len(set(recs) - want) + len(set(traces) - want),
+        "running_markers": len(list((path / "running").glob("*"))) if (path / "running").exists() else 0,
+    }

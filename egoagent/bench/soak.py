@@ -22,11 +22,11 @@ from typing import Any
 
 from egoagent.bench import procs
 from egoagent.bench.common import emit
+from egoagent.bench.procs import check_run
 from egoagent.config import REPO_ROOT, load_config
-from egoagent.evaluation.episodes import EpisodeSpec, safe_name
+from egoagent.evaluation.episodes import EpisodeSpec
 from egoagent.evaluation.report import write_reports
 from egoagent.evaluation.runner import run_batch
-from egoagent.evaluation.store import RunDir
 from egoagent.evaluation.suites import load_suite
 
 SEED_STRIDE = 1_000_003  # pass k of the suite places its episodes with seed + k * SEED_STRIDE
@@ -45,24 +45,6 @@ def soak_episodes(n: int, suite: str = "valid_unseen") -> list[EpisodeSpec]:
             update |= {"seed": e.seed + k * SEED_STRIDE, "start_pose": None}
         out.append(e.model_copy(update=update))
     return out
-
-
-def check_run(path: Path, episodes: list[EpisodeSpec]) -> dict[str, Any]:
-    """Episodes lost (no record or no trace), counted twice (two records of one id) and files of no episode."""
-    run = RunDir(path)
-    want = {safe_name(e.episode_id) for e in episodes}
-    recs = [p.stem for p in (path / "records").glob("*.json")]
-    traces = [p.stem for p in (path / "traces").glob("*.json")]
-    ids = [r["episode_id"] for r in run.records()]
-    return {
-        "episodes": len(episodes),
-        "records": len(recs),
-        "traces": len(traces),
-        "lost": len(want - set(recs)) + len(want - set(traces)),
-        "duplicated": len(ids) - len(set(ids)),
-        "strays": len(set(recs) - want) + len(set(traces) - want),
-        "running_markers": len(list((path / "running").glob("*"))) if (path / "running").exists() else 0,
-    }
 
 
 def soak(n: int, workers: int, rate: float, out: Path, gt_goal: bool = False) -> dict[str, Any]:

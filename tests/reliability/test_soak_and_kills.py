@@ -14,7 +14,8 @@ import pytest
 
 from egoagent.bench import procs
 from egoagent.bench.kill_resume import kill_test
-from egoagent.bench.soak import check_run, soak_episodes
+from egoagent.bench.procs import check_run
+from egoagent.bench.soak import soak_episodes
 from egoagent.config import REPO_ROOT
 from egoagent.evaluation.store import write_json_atomic
 
