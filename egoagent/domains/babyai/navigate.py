@@ -2,7 +2,10 @@
 
 A path is the shortest sequence of minigrid's turn and forward actions, so turns count as the steps they are.
 ``view_gain`` replays minigrid's visibility rule (walls and closed doors hide what is behind them) on the known map,
-taking unseen cells as see-through, to count the unseen cells a pose would reveal.
+taking unseen cells as see-through, except an unseen cell that continues a known wall line (two known wall or door
+cells in a row ahead of it): BabyAI's walls run in straight lines, so such a cell is most likely wall too, and taking
+it as see-through would promise the rooms behind the wall (minigrid's view spreads sideways along a row). It still
+counts as a cell to reveal (it may be a door).
 """
 
 from __future__ import annotations
@@ -122,9 +125,38 @@ def unseen_in_cone(ms: MentalState, pose: Pose) -> int:
     return sum(1 for col in _OFFSETS[d] for ox, oy in col if (x + ox, y + oy) not in cells)
 
 
-def _opaque(ms: MentalState, c: Cell) -> bool:
+WALL_LINE_REACH = 8  # unseen cells a known wall line is taken to go on for (a BabyAI room is 8 cells a side)
+
+
+def wall_guess(ms: MentalState) -> set[Cell]:
+    """Unseen cells taken to be wall: those continuing a known line of wall (or door) cells, at most
+    ``WALL_LINE_REACH`` cells on. Cached on the mental state until it has seen another cell."""
+    cached = ms.__dict__.get("_wall_guess")
+    if cached is not None and cached[0] == len(ms.cells):
+        return cached[1]
+    cells = ms.cells
+    out: set[Cell] = set()
+    for c, kind in cells.items():
+        if kind not in ("wall", "door"):
+            continue
+        for dx, dy in DIRS:
+            back = (c[0] - dx, c[1] - dy)
+            if cells.get(back) not in ("wall", "door"):
+                continue
+            n = (c[0] + dx, c[1] + dy)
+            k = 0
+            while n not in cells and k < WALL_LINE_REACH:
+                out.add(n)
+                n, k = (n[0] + dx, n[1] + dy), k + 1
+    ms.__dict__["_wall_guess"] = (len(cells), out)
+    return out
+
+
+def _opaque(ms: MentalState, c: Cell, guess: set[Cell]) -> bool:
     kind = ms.cells.get(c)
-    if kind is None or kind == "empty":
+    if kind is None:
+        return c in guess
+    if kind == "empty":
         return False
     if kind == "wall":
         return True
@@ -135,9 +167,11 @@ def _opaque(ms: MentalState, c: Cell) -> bool:
 
 
 def visible(ms: MentalState, pose: Pose) -> list[Cell]:
-    """The cells a pose would see, by minigrid's rule, with unseen cells taken as see-through."""
+    """The cells a pose would see, by minigrid's rule, with unseen cells taken as see-through (but for those
+    ``wall_guess`` takes to be wall)."""
     cells = view_cells(pose)
-    opaque = [[_opaque(ms, c) for c in col] for col in cells]
+    guess = wall_guess(ms)
+    opaque = [[_opaque(ms, c, guess) for c in col] for col in cells]
     mask = [[False] * VIEW for _ in range(VIEW)]
     mask[VIEW // 2][VIEW - 1] = True
     for j in reversed(range(VIEW)):

@@ -79,3 +79,21 @@ def test_an_opened_box_gives_what_it_held():
     key = ms.thing_at(where)
     assert key is not None and key.type == "key" and key.from_box
     assert ms.things[box.id].pos is None
+
+
+def test_an_unseen_cell_continuing_a_wall_line_is_taken_as_wall():
+    from egoagent.domains.babyai.navigate import view_gain, wall_guess
+
+    # A known wall row y=-1 from x=-3 to x=1, floor below it; the row goes on unseen to the east.
+    ms = MentalState()
+    for x in range(-3, 2):
+        ms.cells[(x, -1)] = "wall"
+        for y in range(0, 3):
+            ms.cells[(x, y)] = "empty"
+    guess = wall_guess(ms)
+    assert {(2, -1), (3, -1), (9, -1)} <= guess and (10, -1) not in guess
+    assert (2, 0) not in guess and (2, -2) not in guess  # only the line's continuation
+    # Facing north-east along the wall, the agent may reveal the row's unseen cells but not the rows behind it.
+    ms.pos, ms.dir = (1, 0), 0
+    gain = set(view_gain(ms, ((1, 0), 3)))
+    assert (2, -1) in gain and not any(y < -1 for _x, y in gain)
