@@ -76,10 +76,11 @@ def test_the_planning_package_has_no_import_circle() -> None:
 
 
 def test_the_planner_process_layers() -> None:
-    """fd_codes and protocol are the bottom; the client and the server sit on them and never on each other."""
+    """fd_codes, protocol and scratch (temporary directories) are the bottom; the client and the server sit on
+    them and never on each other."""
     g = graph()
-    assert g["fd_codes"] == set() and g["protocol"] == set()
-    assert g["client"] <= {"protocol"}
+    assert g["fd_codes"] == set() and g["protocol"] == set() and g["scratch"] == set()
+    assert g["client"] <= {"protocol", "scratch"}
     assert not g["server"] & {"client", "engines", "dispatch"}
     for worker_side in ("translate", "searches", "up_path", "pyperplan_run"):
         assert not g[worker_side] & {"client", "engines", "dispatch", "server"}, worker_side
