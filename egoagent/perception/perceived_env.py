@@ -47,6 +47,7 @@ GRID = 0.25
 # metres: a track this close to the edge of reach is not offered (its place is an estimate, and what stands at it,
 # a faucet at the back of its basin, may be farther)
 REACH_MARGIN = 0.25
+SMALL_MARGIN = 0.08  # metres: a small thing's (not a receptacle's) margin is this plus half its seen width
 EMPTY_MASK = np.zeros((VIEW_SIZE, VIEW_SIZE), dtype=bool)
 EMPTY_MASK.flags.writeable = False
 
@@ -226,7 +227,11 @@ class PerceivedEnv:
         if t.position is None:
             return False
         d = math.hypot(t.position[0] - obs.pose.x, t.position[2] - obs.pose.z)
-        return d <= self.visibility - REACH_MARGIN
+        margin = REACH_MARGIN
+        if t.cls not in vocab.STATIC_RECEPTACLES and t.lo is not None and t.hi is not None:
+            # a small thing's place is off by at most about half its size (depth sees its near side)
+            margin = min(REACH_MARGIN, SMALL_MARGIN + max(t.hi[0] - t.lo[0], t.hi[2] - t.lo[2]) / 2)
+        return d <= self.visibility - margin
 
     def _view(self, t: Track, obs: Observation, distance: float | None = None) -> ObjectView:
         b = self.believed.get(t.track_id, Believed())
