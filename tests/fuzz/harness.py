@@ -29,6 +29,8 @@ EXAMPLES = int(os.environ.get("EGOAGENT_FUZZ_EXAMPLES", "25"))
 SEED = int(os.environ.get("EGOAGENT_FUZZ_SEED", "17"))
 HANG_S = float(os.environ.get("EGOAGENT_FUZZ_HANG_S", "30"))  # one input taking longer than this is a hang
 OUT = os.environ.get("EGOAGENT_FUZZ_OUT")
+OUT_PATH = Path(OUT).resolve() if OUT else None  # resolved here: the surfaces run in their own directories
+PROGRESS_EVERY = 250
 
 
 def fuzz(examples: int | None = None) -> Callable[[Any], Any]:
@@ -96,8 +98,14 @@ class Surface:
         return p
 
     def fresh_inputs(self) -> None:
-        """A new input: its files' directory emptied, and it counted."""
+        """A new input: its files' directory emptied, and it counted (every ``PROGRESS_EVERY`` inputs the count so
+        far goes to ``OUT/<surface>.progress.json``, so a run stopped early still says how far it got)."""
         self.inputs_tried += 1
+        if OUT_PATH and self.inputs_tried % PROGRESS_EVERY == 0:
+            doc = {"surface": self.name, "inputs": self.inputs_tried, "calls": sum(self.codes.values())}
+            doc["seconds"] = round(time.perf_counter() - self.started, 1)
+            OUT_PATH.mkdir(parents=True, exist_ok=True)
+            (OUT_PATH / f"{self.name}.progress.json").write_text(json.dumps(doc) + "\n")
         for p in self.inputs.iterdir():
             if p.is_dir() and not p.is_symlink():
                 shutil.rmtree(p)
