@@ -205,6 +205,9 @@ class Tracker:
                     and u.track_id not in taken
                     and u.track_id != self.held
                     and u.cls not in vocab.STATIC_RECEPTACLES
+                    and (
+                        not u.put_by_agent or self._at_parent(d, u)
+                    )  # what the agent put is found where it was put
                 ]
                 if lost:
                     t = min(lost, key=lambda u: (u.first_seen, u.track_id))
@@ -222,6 +225,14 @@ class Tracker:
         self._forget_missing(percept, taken)
         self._infer_containment()
         return out
+
+    def _at_parent(self, d: Detection, u: Track) -> bool:
+        box = self.tracks.get(u.parent or "")
+        if box is None or box.lo is None or box.hi is None or d.position is None:
+            return True
+        x, y, z = d.position
+        m = OPENED_GATE / 2
+        return box.lo[0] - m <= x <= box.hi[0] + m and box.lo[2] - m <= z <= box.hi[2] + m
 
     def _opened_near(self, d: Detection, taken: set[str]) -> Track | None:
         """The track believed open, of ``d``'s class and not yet matched, that ``d`` is a changed view of."""
