@@ -35,23 +35,7 @@ def task_of(task_type: str) -> TaskSpec:
     return by_id[BENCH[task_type]]
 
 
-# Measured at the commit that wrote this: these two fail with pyperplan (its plans take other paths, and the
-# episodes end on perception's failures: "the same plan 3 times", 10 failed actions). Fast Downward solves both.
-KNOWN_FAILURES = {
-    ("pick_clean_then_place_in_recep", "pyperplan"),
-    ("pick_cool_then_place_in_recep", "pyperplan"),
-}
-CASES = [
-    pytest.param(
-        t,
-        planner,
-        marks=[pytest.mark.xfail(reason="known gt-frames failure, see KNOWN_FAILURES", strict=False)]
-        if (t, planner) in KNOWN_FAILURES
-        else [],
-    )
-    for t in [*KITCHEN, *BENCH]
-    for planner in ("fast-downward", "pyperplan")
-]
+CASES = [pytest.param(t, planner) for t in [*KITCHEN, *BENCH] for planner in ("fast-downward", "pyperplan")]
 
 
 @pytest.mark.parametrize(("task_type", "planner"), CASES)
