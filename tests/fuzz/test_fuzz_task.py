@@ -131,9 +131,11 @@ def damaged_placement(draw: st.DrawFn) -> dict[str, Any]:
         elif how == "held":
             world["held"] = draw(st.one_of(st.sampled_from(OBJECT_IDS), text, json_values))
         elif how == "fixture":
-            world["fixtures"][0][draw(st.sampled_from(("host", "class", "id")))] = draw(
-                st.one_of(st.sampled_from(RECEPTACLE_IDS), text, json_values)
-            )
+            fixtures = world["fixtures"]  # a list of objects unless an earlier round replaced it ("lists")
+            if isinstance(fixtures, list) and fixtures and isinstance(fixtures[0], dict):
+                fixtures[0][draw(st.sampled_from(("host", "class", "id")))] = draw(
+                    st.one_of(st.sampled_from(RECEPTACLE_IDS), text, json_values)
+                )
         else:
             world[draw(st.sampled_from(("open", "toggled", "objects", "fixtures")))] = draw(
                 st.one_of(st.lists(st.sampled_from(OBJECT_IDS + RECEPTACLE_IDS), max_size=3), json_values)
