@@ -38,7 +38,11 @@ def register(app: typer.Typer) -> None:
                     f"batch file {batch} does not exist", "give a text file with one description a line"
                 )
             try:
-                lines = batch.read_text().splitlines()
+                # A line ends at a newline only: str.splitlines would also cut at vertical tabs and Unicode
+                # separators, turning one long line into hundreds of descriptions with wrong line numbers.
+                lines = [ln.removesuffix("\r") for ln in batch.read_text().split("\n")]
+                if lines and lines[-1] == "":
+                    lines.pop()
             except UnicodeDecodeError:
                 raise UserError(f"batch file {batch} is not UTF-8 text") from None
             except OSError as e:

@@ -88,6 +88,7 @@ def test_parse_surface(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> No
             r = s.call(["parse", "--batch", str(p)], codes=(0, 2))
             if r.code == 0:
                 answers = [json.loads(x) for x in r.out.splitlines()]
-                assert len(answers) == len(p.read_text(errors="replace").splitlines())
+                lines = p.read_text(errors="replace").split("\n")  # a line ends at a newline only
+                assert len(answers) == len(lines) - (lines[-1] == "")
 
         one()

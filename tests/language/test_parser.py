@@ -107,6 +107,11 @@ def test_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["parse", "--batch", str(f)]) == 0
     lines = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
     assert [x["task_type"] for x in lines] == ["pick_two_obj_and_place", "look_at_obj_in_light"]
+    # Lines end at newlines only: a vertical tab or a Unicode line separator inside a line does not cut it.
+    f.write_text("Put two pencils\x0bin the drawer.\r\nsing\u2028me a song\n")
+    assert main(["parse", "--batch", str(f)]) == 0
+    lines = [json.loads(x) for x in capsys.readouterr().out.split("\n") if x]
+    assert len(lines) == 2 and lines[1] == {"line": 2, "error": lines[1]["error"]}
     assert main(["parse", ""]) == 2
     assert main(["parse", "sing me a song"]) == 2
     assert "names no object" in capsys.readouterr().err
