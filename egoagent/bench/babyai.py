@@ -10,7 +10,8 @@ wall-clock limit: a ``replan`` that does not return in time is the bot's failure
      "p50_s": ...}, ...}}
 
 ``mean_steps`` is egoagent's over every seed, ``bot_mean_steps`` the bot's over the seeds it solved, and the ratio
-line compares the two on the seeds the bot solved. ``p50_s`` is egoagent's median wall time per episode.
+line compares the two on the seeds the bot solved. ``p50_s`` is egoagent's median wall time per episode, and
+``unsolvable_seeds`` the seeds no agent can win (``egoagent.bench.babyai_solvable``, from the true grid).
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ import statistics
 import time
 from typing import Any
 
+from egoagent.bench.babyai_solvable import unsolvable_seeds
 from egoagent.config import REPO_ROOT
 
 LEVELS = ("BossLevel", "GoToImpUnlock")
@@ -109,11 +111,18 @@ def run(levels: list[str], seeds: list[int], planner: str) -> dict[str, Any]:
             f"{ours_same / bot_mean:.2f}",
             flush=True,
         )
+        bad = unsolvable_seeds(level, seeds)
+        print(
+            f"{'':14s} unsolvable for any agent (babyai_solvable): {len(bad)} seeds {bad}; highest possible "
+            f"success {100 * (len(seeds) - len(bad)) / len(seeds):.1f}%",
+            flush=True,
+        )
         out[level] = {
             "success_rate": round(sr, 4),
             "mean_steps": round(ours_mean, 2),
             "bot_mean_steps": round(bot_mean, 2),
             "p50_s": round(p50, 3),
+            "unsolvable_seeds": bad,
         }
     return out
 

@@ -1,0 +1,112 @@
+"""Which BabyAI seeds no agent can solve: a check on minigrid's true grid, for benchmarks only (never the agent).
+
+A seed counts as solvable when every object its mission names (type and colour; location words are ignored) can be
+reached from the start: a breadth-first search over the grid that stops at walls and at locked doors whose key it
+has not reached, then starts again with the keys it did reach (lying free or inside a box), until no new key turns
+up. A door the mission says to open must also be unlocked or have its key reached. It over-approximates what an agent can do (objects are passable, since they can be moved aside), so a seed it
+calls unsolvable is unsolvable for any agent: the environment's success check can never fire there.
+
+``python -m egoagent.bench.babyai_solvable --level GoToImpUnlock --seeds 100`` prints the unsolvable seeds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import contextlib
+import io
+from typing import Any
+
+
+def _descs(instr: Any) -> list[tuple[Any, bool]]:
+    """Every object description of a (possibly compound) BabyAI instruction, each with whether it must be opened."""
+    out = []
+    for attr in ("instr_a", "instr_b"):
+        if hasattr(instr, attr):
+            out += _descs(getattr(instr, attr))
+    opens = type(instr).__name__ == "OpenInstr"
+    for attr in ("desc", "desc_move", "desc_fixed"):
+        if hasattr(instr, attr):
+            out.append((getattr(instr, attr), opens))
+    return out
+
+
+def reachable_objects(env: Any) -> tuple[list[Any], set[str]]:
+    """The world objects reachable from the agent's start, opening locked doors only with keys reached first, and
+    the colours of the keys reached."""
+    base = env.unwrapped
+    grid = base.grid
+    start = tuple(base.agent_pos)
+    keys: set[str] = set()
+    while True:
+        seen = {start}
+        queue = collections.deque([start])
+        found: list[Any] = []
+        new_keys: set[str] = set()
+        while queue:
+            x, y = queue.popleft()
+            for nx, ny in ((x + 1, y), (x - 1, y), (x, y + 1), (x, y - 1)):
+                if not (0 <= nx < grid.width and 0 <= ny < grid.height) or (nx, ny) in seen:
+                    continue
+                cell = grid.get(nx, ny)
+                if cell is not None:
+                    if cell.type == "wall":
+                        continue
+                    found.append(cell)
+                    inner = getattr(cell, "contains", None)
+                    for thing in (cell, inner):
+                        if thing is not None and thing.type == "key":
+                            new_keys.add(thing.color)
+                    if inner is not None:
+                        found.append(inner)
+                    if cell.type == "door" and cell.is_locked and cell.color not in keys:
+                        continue
+                seen.add((nx, ny))
+                queue.append((nx, ny))
+        if new_keys <= keys:
+            return found, keys
+        keys |= new_keys
+
+
+def solvable(env: Any) -> bool:
+    """True unless some object the mission names can never be reached (see the module docstring)."""
+    found, keys = reachable_objects(env)
+    return all(
+        any(
+            d.type == o.type
+            and (d.color is None or d.color == o.color)
+            and not (opens and getattr(o, "is_locked", False) and o.color not in keys)
+            for o in found
+        )
+        for d, opens in _descs(env.unwrapped.instrs)
+    )
+
+
+def unsolvable_seeds(level: str, seeds: list[int]) -> list[int]:
+    """The seeds of ``BabyAI-<level>-v0`` among ``seeds`` that no agent can solve."""
+    import gymnasium as gym
+    import minigrid  # noqa: F401 - registers the levels
+
+    env = gym.make(f"BabyAI-{level}-v0")
+    bad = []
+    for seed in seeds:
+        with contextlib.redirect_stdout(io.StringIO()):  # level generation prints "Sampling rejected"
+            env.reset(seed=seed)
+        if not solvable(env):
+            bad.append(seed)
+    env.close()
+    return bad
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--level", default="GoToImpUnlock", help="a BabyAI level name, e.g. GoToImpUnlock")
+    ap.add_argument("--seeds", type=int, default=100, help="seeds 0..N-1")
+    args = ap.parse_args(argv)
+    bad = unsolvable_seeds(args.level, list(range(args.seeds)))
+    print(f"{args.level}, seeds 0-{args.seeds - 1}: {len(bad)} unsolvable for any agent: {bad}")
+    print(f"highest success rate any agent can reach: {100 * (args.seeds - len(bad)) / args.seeds:.1f}%")
+
+
+if __name__ == "__main__":
+    main()
