@@ -22,6 +22,21 @@ def make_config(config: Path | None, overrides: list[str] | None) -> Config:
     return load_config(config, overrides or [])
 
 
+def world_overrides(set_: list[str] | None, env: str | None, perception: str | None) -> list[str]:
+    """The --set overrides, then those of --env and --perception, each checked first (unknown: one line, exit 2)."""
+    overrides = list(set_ or [])
+    if env is not None:
+        from egoagent import envs
+
+        envs.spec(env)  # an unknown environment lists the known ones
+        overrides.append(f"env.name={env}")
+    if perception is not None:
+        from egoagent.perception.modes import check_mode
+
+        overrides.append(f"agent.perception={check_mode(perception)}")
+    return overrides
+
+
 # How wide a console that is not a terminal lays out what has a width (tables); printed lines are never wrapped.
 PIPE_WIDTH = 240
 

@@ -18,7 +18,7 @@ from rich.progress import (
     TimeRemainingColumn,
 )
 
-from egoagent.cli.common import ConfigOpt, SetOpt, make_config, make_console
+from egoagent.cli.common import ConfigOpt, SetOpt, make_config, make_console, world_overrides
 from egoagent.errors import UserError
 
 
@@ -132,18 +132,10 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Run a suite or task list (ALFRED), or levels with seeds (--env babyai), in worker processes or on a Ray
         cluster; write metrics, tables, a plot and every trace."""
-        from egoagent import envs
         from egoagent.evaluation.report import markdown_report, write_reports
         from egoagent.evaluation.runner import run_batch
 
-        overrides = list(set_ or [])
-        if env is not None:
-            envs.spec(env)  # an unknown environment lists the known ones (exit 2)
-            overrides.append(f"env.name={env}")
-        if perception is not None:
-            from egoagent.perception.modes import check_mode
-
-            overrides.append(f"agent.perception={check_mode(perception)}")  # unknown: one line, exit 2
+        overrides = world_overrides(set_, env, perception)
         if gt_goal:
             overrides.append("eval.gt_goal=true")
         if workers:

@@ -11,7 +11,7 @@ import typer
 from rich.table import Table
 from rich.text import Text
 
-from egoagent.cli.common import ConfigOpt, SetOpt, make_config, make_console
+from egoagent.cli.common import ConfigOpt, SetOpt, make_config, make_console, world_overrides
 from egoagent.errors import UserError
 
 console = make_console()
@@ -177,14 +177,7 @@ def register(app: typer.Typer) -> None:
         """Solve one task by egocentric planning; exit 0 if achieved, 1 if not, 2 on bad input."""
         from egoagent import envs
 
-        overrides = list(set_ or [])
-        if env is not None:
-            envs.spec(env)  # an unknown environment lists the known ones (exit 2)
-            overrides.append(f"env.name={env}")
-        if perception is not None:
-            from egoagent.perception.modes import check_mode
-
-            overrides.append(f"agent.perception={check_mode(perception)}")  # unknown: one line, exit 2
+        overrides = world_overrides(set_, env, perception)
         if planner:
             overrides.append(f"planner.name={planner}")
         if save_pddl:
