@@ -1,8 +1,12 @@
 """Training the U-Net on the rendered training frames (``make train-perception``), on CPU, within a time budget.
 
-Batches are random 96x96 crops of the 150x150 frames (flipped left-right at random, brightness and contrast
-jittered), with the elevation channel cropped alongside. The loss is class-weighted cross-entropy (weights
-``freq ** -0.5``, so small objects count) plus the L1 error of log-depth. AdamW with a short warm-up and a cosine
+Batches are 96x96 crops of the 150x150 frames (flipped left-right at random, brightness and contrast jittered),
+with the elevation channel cropped alongside. Most crops are centred near a pixel of a thing class drawn uniformly
+over the classes the training frames contain (``BALANCED``), the rest anywhere: small objects cover a tiny share of
+the pixels, and a crop drawn anywhere would show most of them a handful of times in a short run. The loss is
+class-weighted cross-entropy plus the L1 error of log-depth; the class weights are ``freq ** -0.5`` of the class
+frequencies in crops drawn that way (measured on a few hundred drawn batches), so the rare classes are not counted
+twice over, once by the sampling and again by the weights. AdamW with a short warm-up and a cosine
 decay driven by whichever runs out first, the step budget or the wall-clock budget, so a slow shared machine ends
 with a decayed learning rate instead of being cut off mid-schedule. Every frame of a few held-out training floor
 plans is scored at the end (mean IoU, depth AbsRel) and written to the weights' metadata; the unseen floor plans are
@@ -34,6 +38,10 @@ CROP = 96
 MIN_DEPTH, MAX_DEPTH = 0.05, 12.0
 DEPTH_WEIGHT = 2.0
 VAL_EVERY = 23  # every 23rd training floor plan is held out for the end-of-training scores
+BALANCED = 0.6  # share of the crops centred near a pixel of a class drawn uniformly over the thing classes
+CENTRE_STRIDE = 3  # candidate crop centres: every 3rd pixel of the class map, each way
+CHECKPOINT_EVERY = 600.0  # seconds between checkpoints of the weights during the run
+PRINT_EVERY = float(os.environ.get("EGOAGENT_TRAIN_PRINT_EVERY", "30"))
 
 
 def load_dataset(data_dir: Path) -> dict[str, Any]:
@@ -47,9 +55,60 @@ def load_dataset(data_dir: Path) -> dict[str, Any]:
     return out
 
 
-def class_weights(labels: np.ndarray) -> np.ndarray:
-    """Per-class loss weights ``freq ** -0.5``, normalised to a pixel-weighted mean of 1, capped at 10x."""
-    counts = np.bincount(labels.ravel(), minlength=NUM_CLASSES).astype(np.float64)
+class CropSampler:
+    """Top-left corners of training crops: a share ``balanced`` centred (with jitter) on a pixel of a thing class
+    drawn uniformly over the classes present, the rest uniformly anywhere in the frame."""
+
+    def __init__(
+        self, labels: np.ndarray, frames: np.ndarray, rng: np.random.Generator, balanced: float = BALANCED
+    ) -> None:
+        from egoagent.perception.learned.classes import STRUCTURE_INDICES
+
+        self.frames, self.rng, self.balanced = frames, rng, balanced
+        self.size = labels.shape[1]
+        grid = labels[frames][:, ::CENTRE_STRIDE, ::CENTRE_STRIDE]
+        flat = grid.ravel()
+        order = np.argsort(flat, kind="stable")
+        bounds = np.searchsorted(flat[order], np.arange(NUM_CLASSES + 1))
+        self.per_class: dict[int, np.ndarray] = {}
+        for c in range(NUM_CLASSES):
+            if c not in STRUCTURE_INDICES and bounds[c + 1] > bounds[c]:
+                self.per_class[c] = order[bounds[c] : bounds[c + 1]]
+        self.classes = np.array(sorted(self.per_class))
+        self.grid_shape = grid.shape
+
+    def draw(self, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(frame indices, crop top rows, crop left columns) for ``n`` crops."""
+        rng, size, half = self.rng, self.size, CROP // 2
+        frames = self.frames[rng.integers(0, len(self.frames), n)]
+        ys, xs = rng.integers(0, size - CROP + 1, (2, n))
+        for k in np.nonzero(rng.random(n) < self.balanced)[0] if len(self.classes) else ():
+            cells = self.per_class[int(rng.choice(self.classes))]
+            f, gy, gx = np.unravel_index(cells[rng.integers(0, len(cells))], self.grid_shape)
+            jy, jx = rng.integers(-CROP // 4, CROP // 4 + 1, 2)
+            frames[k] = self.frames[f]
+            ys[k] = np.clip(gy * CENTRE_STRIDE - half + jy, 0, size - CROP)
+            xs[k] = np.clip(gx * CENTRE_STRIDE - half + jx, 0, size - CROP)
+        return frames, ys, xs
+
+
+def sampled_class_weights(labels: np.ndarray, sampler: CropSampler, batches: int = 300) -> np.ndarray:
+    """``class_weights`` of the class frequencies in crops drawn by ``sampler`` (a copy of its generator)."""
+    import copy
+
+    probe = copy.copy(sampler)
+    probe.rng = np.random.default_rng(12345)
+    counts = np.zeros(NUM_CLASSES, dtype=np.int64)
+    for _ in range(batches):
+        for f, y, x in zip(*probe.draw(16), strict=True):
+            counts += np.bincount(labels[f, y : y + CROP, x : x + CROP].ravel(), minlength=NUM_CLASSES)
+    return class_weights_from_counts(counts)
+
+
+def class_weights_from_counts(counts: np.ndarray) -> np.ndarray:
+    """Per-class loss weights ``freq ** -0.5``, normalised to a pixel-weighted mean of 1, capped at 10x the
+    median; 0 for a class never seen."""
+    counts = counts.astype(np.float64)
     freq = counts / counts.sum()
     w = np.where(counts > 0, (freq + 1e-9) ** -0.5, 0.0)
     w /= (w * freq).sum()
@@ -66,6 +125,10 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     ap.add_argument("--lr", type=float, default=3e-3)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--balanced", type=float, default=BALANCED, help="share of crops centred on a rare class")
+    ap.add_argument(
+        "--checkpoint", type=Path, default=None, help="weights written every 10 min during the run"
+    )
     args = ap.parse_args(argv)
 
     import torch
@@ -90,19 +153,21 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     size = rgb.shape[1]
     horizons = ds["pose"][:, 3].astype(int)
     elev = torch.from_numpy(np.stack([elevation(int(h), size) for h in horizons]))
-    weights = torch.from_numpy(class_weights(ds["label"][tr_idx]))
+    sampler = CropSampler(ds["label"], tr_idx, rng, args.balanced)
+    weights = torch.from_numpy(sampled_class_weights(ds["label"], sampler))
     print(
         f"{len(tr_idx)} training frames on {len(plans) - len(val_plans)} floor plans, {len(va_idx)} held out on "
         f"{', '.join(plans[i] for i in sorted(val_plans))}; {NUM_CLASSES} classes; load average {load0:.1f}",
         flush=True,
     )
 
-    model = UNet(NUM_CLASSES)
+    # channels-last convolutions measured ~25% faster per step than the default layout on this CPU
+    model = UNet(NUM_CLASSES).to(memory_format=torch.channels_last)
     opt = torch.optim.AdamW(model.parameters(), lr=args.lr, weight_decay=1e-4)
     budget = args.minutes * 60.0
     warm = 0.03
     t0 = time.perf_counter()
-    last_print = t0
+    last_print = last_ckpt = t0
     run_seg = run_dep = 0.0
     step = 0
     progress = 0.0
@@ -113,8 +178,7 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
         lr = args.lr * (progress / warm if progress < warm else 0.5 * (1 + math.cos(math.pi * progress)))
         for g in opt.param_groups:
             g["lr"] = lr
-        pick = tr_idx[rng.integers(0, len(tr_idx), args.batch)]
-        ys, xs = rng.integers(0, size - CROP + 1, (2, args.batch))
+        pick, ys, xs = sampler.draw(args.batch)
         sl = [(slice(y, y + CROP), slice(x, x + CROP)) for y, x in zip(ys, xs, strict=True)]
         xb = torch.stack([rgb[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
         eb = torch.stack([elev[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
@@ -131,7 +195,7 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
         gain = torch.from_numpy(rng.uniform(0.85, 1.15, (args.batch, 1, 1, 1)).astype(np.float32))
         shift = torch.from_numpy(rng.uniform(-0.15, 0.15, (args.batch, 1, 1, 1)).astype(np.float32))
         x[:, :3] = x[:, :3] * gain + shift
-        seg, dep = model(x)
+        seg, dep = model(x.contiguous(memory_format=torch.channels_last))
         l_seg = F.cross_entropy(seg, yb, weight=weights)
         l_dep = (dep - db).abs().mean()
         loss = l_seg + DEPTH_WEIGHT * l_dep
@@ -139,10 +203,13 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
         loss.backward()
         opt.step()
         step += 1
-        run_seg = 0.98 * run_seg + 0.02 * float(l_seg) if step > 1 else float(l_seg)
-        run_dep = 0.98 * run_dep + 0.02 * float(l_dep) if step > 1 else float(l_dep)
+        run_seg = 0.98 * run_seg + 0.02 * l_seg.item() if step > 1 else l_seg.item()
+        run_dep = 0.98 * run_dep + 0.02 * l_dep.item() if step > 1 else l_dep.item()
         now = time.perf_counter()
-        if now - last_print >= 30.0:
+        if args.checkpoint is not None and now - last_ckpt >= CHECKPOINT_EVERY:
+            last_ckpt = now
+            save_weights(model, args.checkpoint, {"checkpoint_step": step})
+        if now - last_print >= PRINT_EVERY:
             last_print = now
             el = now - t0
             done = max(step / args.steps, el / budget)
@@ -180,6 +247,7 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
         "steps": step,
         "batch": args.batch,
         "crop": CROP,
+        "balanced_crops": args.balanced,
         "epochs": round(epochs, 2),
         "lr": args.lr,
         "seed": args.seed,
