@@ -40,6 +40,7 @@ agent:
   max_iterations: 200
   episode_timeout_s: 300.0
   perception: oracle
+  perception_gt: []
 language:
   min_confidence: 0.5
   top_k: 3

@@ -55,6 +55,21 @@ class AgentConfig(BaseModel):
         "learned (the same detections from a trained network's class map and depth, from RGB alone)",
     )
 
+    perception_gt: list[str] = Field(
+        default_factory=list,
+        description="with perception=learned, the network outputs taken from the rendered ground-truth frames "
+        "instead: segmentation, depth (the paper's w/ gt segmentation and w/ gt depth ablations)",
+    )
+
+    @field_validator("perception_gt")
+    @classmethod
+    def _known_gt_outputs(cls, v: list[str]) -> list[str]:
+        # egoagent.perception.learned.perception.GT_OUTPUTS
+        bad = [x for x in v if x not in ("segmentation", "depth")]
+        if bad:
+            raise ValueError(f"unknown ground-truth output {', '.join(bad)}; use segmentation or depth")
+        return v
+
     @field_validator("perception")
     @classmethod
     def _known_perception(cls, v: str) -> str:

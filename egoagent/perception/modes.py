@@ -20,9 +20,14 @@ def check_mode(mode: str) -> str:
     return mode
 
 
-def make_perception(mode: str) -> Perception:
-    """The implementation of a mode."""
+def make_perception(mode: str, gt: tuple[str, ...] | list[str] = ()) -> Perception:
+    """The implementation of a mode; ``gt``: the learned outputs taken from the rendered frames instead."""
     check_mode(mode)
+    if gt and mode != "learned":
+        raise UserError(
+            f"agent.perception_gt={list(gt)} needs agent.perception=learned, not {mode}",
+            "set agent.perception=learned, or leave agent.perception_gt empty",
+        )
     if mode == "oracle":
         from egoagent.perception.oracle import OraclePerception
 
@@ -30,7 +35,7 @@ def make_perception(mode: str) -> Perception:
     if mode == "learned":
         from egoagent.perception.learned.perception import LearnedPerception
 
-        return LearnedPerception()
+        return LearnedPerception(gt=gt)
     from egoagent.perception.gt_frames import GtFramesPerception
 
     return GtFramesPerception()

@@ -106,7 +106,7 @@ def make_env(config: Config) -> AlfredEnv:
         from egoagent.perception.modes import make_perception
         from egoagent.perception.perceived_env import PerceivedEnv
 
-        inner = PerceivedEnv(inner, make_perception(mode))
+        inner = PerceivedEnv(inner, make_perception(mode, config.agent.perception_gt))
     return AlfredEnv(inner)
 
 

@@ -4,11 +4,15 @@ the same detection code as ``gt-frames``.
 The RGB frame is downscaled to the network's input size and run with the elevation channel of the pose's horizon.
 The class map's connected components (opencv, 8-connected) per non-structure class become the instance map, both
 are brought back to 300x300 (nearest for the map, bilinear for depth), and ``gt_frames.detections_from_segments``
-and ``gt_frames.free_cells`` make the percept. Nothing of the simulator's instance or depth frames is read.
+and ``gt_frames.floor_cells`` make the percept. Nothing of the simulator's instance or depth frames is read, unless
+``gt`` names outputs to take from them instead (``agent.perception_gt``, the paper's w/ gt segmentation and w/ gt
+depth ablations): ``segmentation`` replaces the class map's instances by the rendered instance frame and its
+classes, ``depth`` replaces the predicted depth by the rendered one. With both, the network is not run at all.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,11 +21,13 @@ import numpy as np
 
 from egoagent.errors import UserError
 from egoagent.perception.api import Percept
-from egoagent.perception.gt_frames import detections_from_segments, free_cells
+from egoagent.perception.gt_frames import detections_from_segments, floor_cells
 from egoagent.perception.learned.classes import CLASSES, STRUCTURE_INDICES
 from egoagent.perception.learned.weights import WEIGHTS_FILE, load_model
 from egoagent.sim.api import VIEW_SIZE, Observation, Pose
 from egoagent.sim.camera import world_coordinates
+
+GT_OUTPUTS: tuple[str, ...] = ("segmentation", "depth")  # what ``gt`` may take from the rendered frames
 
 
 @dataclass
@@ -57,11 +63,20 @@ class LearnedPerception:
 
     mode = "learned"
 
-    def __init__(self, weights: Path | None = None) -> None:
+    def __init__(self, weights: Path | None = None, gt: Iterable[str] = ()) -> None:
         import os
 
-        path = weights or Path(os.environ.get("EGOAGENT_PERCEPTION_WEIGHTS", WEIGHTS_FILE))
-        self.model, self.size = load_model(Path(path))
+        self.gt = frozenset(gt)
+        unknown = sorted(self.gt - set(GT_OUTPUTS))
+        if unknown:
+            raise UserError(
+                f"unknown ground-truth output {', '.join(unknown)} for learned perception",
+                f"use any of {', '.join(GT_OUTPUTS)} (agent.perception_gt)",
+            )
+        self.model, self.size = None, 0
+        if self.gt != set(GT_OUTPUTS):  # with every output from the frames, no network is needed
+            path = weights or Path(os.environ.get("EGOAGENT_PERCEPTION_WEIGHTS", WEIGHTS_FILE))
+            self.model, self.size = load_model(Path(path))
 
     def predict(self, rgb: np.ndarray, pose: Pose) -> Prediction:
         """Class map and depth for a 300x300 RGB frame seen from ``pose`` (only its horizon is used)."""
@@ -95,7 +110,15 @@ class LearnedPerception:
                 "learned perception needs rendered RGB frames",
                 "run the simulator with rendering on (render=True)",
             )
-        _, inst, classes, depth = self.full_size(self.predict(fr.rgb, obs.pose))
+        if self.model is None:
+            inst, classes, depth = fr.instance, fr.classes, fr.depth
+        else:
+            _, inst, classes, depth = self.full_size(self.predict(fr.rgb, obs.pose))
+            if "segmentation" in self.gt:
+                inst, classes = fr.instance, fr.classes
+            if "depth" in self.gt:
+                depth = fr.depth
         xyz = world_coordinates(obs.pose, depth)
         dets = detections_from_segments(obs.pose, inst, depth, classes, coords=xyz)
-        return Percept(obs.pose, dets, free_cells(obs.pose, depth, xyz), depth)
+        free, blind, obstacles = floor_cells(obs.pose, depth, xyz)
+        return Percept(obs.pose, dets, free, depth, blind, obstacles)
