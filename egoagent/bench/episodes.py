@@ -3,13 +3,17 @@
 10 tasks per ALFRED task type, each on a floor plan of a room that allows it (kitchens, living rooms, bedrooms and
 bathrooms in turn), placement seeds fixed, ground-truth goals. Both planners run the same 70 with the oracle's
 perception; then the gt-frames column: the same 70 seen through rendered frames and tracked detections
-(``agent.perception=gt-frames``), with Fast Downward (``--gt-frames-planners`` to change).
+(``agent.perception=gt-frames``), with Fast Downward (``--gt-frames-planners`` to change); then the learned column:
+the same 70 seen through the trained network's class map and depth from RGB alone (``agent.perception=learned``),
+with Fast Downward (``--learned-planners``). Each column gives success, p50 and p90 episode wall time, and the
+failures by failure mode.
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from collections import Counter
 from typing import Any
 
 from egoagent.bench.common import emit, percentile
@@ -51,6 +55,7 @@ def run(planner: str, tasks: list[TaskSpec], overrides: list[str]) -> dict[str, 
 
     cfg = load_config(None, [f"planner.name={planner}", *overrides])
     walls, ok, failed = [], 0, []
+    modes: Counter[str] = Counter()
     for i, task in enumerate(tasks):
         t = time.perf_counter()
         doc = run_episode(task, cfg)
@@ -59,6 +64,7 @@ def run(planner: str, tasks: list[TaskSpec], overrides: list[str]) -> dict[str, 
         ok += bool(r["success"])
         if not r["success"]:
             failed.append(f"{task.task_id}: {r['failure_mode']} ({r['reason']})")
+            modes[str(r["failure_mode"])] += 1
         print(
             f"  {planner:<14} {i + 1:>2}/{len(tasks)} {task.task_id:<55} "
             f"{'ok ' if r['success'] else 'FAIL'} {walls[-1]:6.2f} s  {r['path_length']:>4} steps",
@@ -71,6 +77,7 @@ def run(planner: str, tasks: list[TaskSpec], overrides: list[str]) -> dict[str, 
         "p50_s": round(percentile(walls, 50), 3),
         "p90_s": round(percentile(walls, 90), 3),
         "episodes": len(tasks),
+        "failure_modes": dict(modes.most_common()),
     }
 
 
@@ -81,6 +88,12 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--set", action="append", default=[], help="config override")
     ap.add_argument(
         "--gt-frames-planners", default="fast-downward", help="planners of the gt-frames column ('' for none)"
+    )
+    ap.add_argument(
+        "--learned-planners", default="fast-downward", help="planners of the learned column ('' for none)"
+    )
+    ap.add_argument(
+        "--name", default="episodes", help="results/bench/<name>.json (for a run of some columns)"
     )
     args = ap.parse_args(argv)
     tasks = bench_tasks(args.per_type)
@@ -97,7 +110,14 @@ def main(argv: list[str] | None = None) -> None:
         print(f"gt-frames {planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s")
     if gt:
         figures["gt-frames"] = gt
-    emit("episodes", figures)
+    learned: dict[str, Any] = {}
+    for planner in [p for p in args.learned_planners.split(",") if p]:
+        learned[planner] = run(planner, tasks, [*args.set, "agent.perception=learned"])
+        f = learned[planner]
+        print(f"learned {planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s")
+    if learned:
+        figures["learned"] = learned
+    emit(args.name, figures)
 
 
 if __name__ == "__main__":
