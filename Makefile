@@ -86,9 +86,11 @@ eval-babyai: setup
 	$(EGO) eval --env babyai --levels $(BABYAI_LEVELS) --seeds 0-99 --workers 2 \
 	    --out results/babyai --resume $(ARGS)
 
-# The paper's ablation table on a fixed subset of valid_unseen (20 episodes per task type), one run per preset.
+# The paper's ablation tables on a fixed subset of valid_unseen (20 episodes per task type), one run per preset;
+# the learned_* presets are both tables on learned perception. A part: make ablations PRESETS='configs/ablations/learned_*.yaml'
+PRESETS ?= configs/ablations/*.yaml
 ablations: setup
-	for p in configs/ablations/*.yaml; do \
+	for p in $(PRESETS); do \
 	  n=$$(basename $$p .yaml); \
 	  $(EGO) eval --suite ablation --config $$p --workers 2 --out results/ablations/$$n --resume $(ARGS) || exit 1; \
 	done
