@@ -133,7 +133,7 @@ def evaluate(samples: list[Sample], perception, timing: bool = True) -> dict:  #
     import torch
 
     from egoagent.perception.api import Percept
-    from egoagent.perception.gt_frames import GtFramesPerception, detections_from_segments, free_cells
+    from egoagent.perception.gt_frames import GtFramesPerception, detections_from_segments, floor_cells
     from egoagent.sim.api import Observation
     from egoagent.sim.camera import world_coordinates
 
@@ -149,7 +149,8 @@ def evaluate(samples: list[Sample], perception, timing: bool = True) -> dict:  #
         labels, inst, classes, depth = perception.full_size(pred)
         xyz = world_coordinates(fr.pose, depth)
         dets = detections_from_segments(fr.pose, inst, depth, classes, coords=xyz)
-        Percept(fr.pose, dets, free_cells(fr.pose, depth, xyz), depth)
+        free, blind, obstacles = floor_cells(fr.pose, depth, xyz)
+        Percept(fr.pose, dets, free, depth, blind, obstacles)
         wall.append(time.perf_counter() - t0)
         cpu.append(time.process_time() - c0)
         net_wall.append(t1 - t0)

@@ -54,3 +54,27 @@ def test_bad_weights_exit_2_with_one_line(tmp_path: Path) -> None:
     assert out.returncode == 2
     lines = [line for line in out.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and str(path) in lines[0] and "make train-perception" in lines[0]
+
+
+def test_folding_the_batch_norms_keeps_the_outputs() -> None:
+    import torch
+
+    from egoagent.perception.learned.classes import NUM_CLASSES
+    from egoagent.perception.learned.model import UNet, fold_batch_norm
+
+    torch.manual_seed(0)
+    net = UNet(NUM_CLASSES)
+    net.train()
+    with torch.no_grad():  # batch statistics that are not the identity
+        for _ in range(3):
+            net(torch.randn(2, 4, 40, 40) * 2 + 0.5)
+    net.eval()
+    x = torch.randn(1, 4, 40, 40)
+    with torch.inference_mode():
+        seg, dep = net(x)
+        folded = fold_batch_norm(net)
+        assert not any(isinstance(m, torch.nn.BatchNorm2d) for m in folded.modules())
+        seg2, dep2 = folded.to(memory_format=torch.channels_last)(
+            x.contiguous(memory_format=torch.channels_last)
+        )
+    assert torch.allclose(seg, seg2, atol=1e-4) and torch.allclose(dep, dep2, atol=1e-4)

@@ -83,3 +83,27 @@ def to_input(rgb: torch.Tensor, elev: torch.Tensor) -> torch.Tensor:
     x = rgb.permute(0, 3, 1, 2).float().div_(255.0)
     x = (x - MEAN) / STD
     return torch.cat([x, elev[:, None] * 2.0], 1)
+
+
+def fold_batch_norm(model: UNet) -> UNet:
+    """The network in eval mode with each batch norm folded into the convolution before it (same outputs up to
+    rounding, fewer passes over the feature maps at inference)."""
+    model.eval()
+    for module in model.modules():
+        if not isinstance(module, nn.Sequential):
+            continue
+        layers = list(module)
+        for k in range(len(layers) - 1):
+            conv, bn = layers[k], layers[k + 1]
+            if not (isinstance(conv, nn.Conv2d) and isinstance(bn, nn.BatchNorm2d)):
+                continue
+            assert bn.running_var is not None and bn.running_mean is not None
+            scale = bn.weight.detach() / torch.sqrt(bn.running_var + bn.eps)
+            fused = nn.Conv2d(conv.in_channels, conv.out_channels, conv.kernel_size, padding=conv.padding)
+            with torch.no_grad():
+                fused.weight.copy_(conv.weight * scale.view(-1, 1, 1, 1))
+                b = conv.bias.detach() if conv.bias is not None else torch.zeros_like(bn.running_mean)
+                fused.bias.copy_((b - bn.running_mean) * scale + bn.bias.detach())
+            module[k] = fused
+            module[k + 1] = nn.Identity()
+    return model

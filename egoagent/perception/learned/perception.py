@@ -89,7 +89,7 @@ class LearnedPerception:
             torch.from_numpy(small)[None], torch.from_numpy(elevation(int(pose.horizon), self.size))[None]
         )
         with torch.inference_mode():
-            seg, logd = self.model(x)
+            seg, logd = self.model(x.contiguous(memory_format=torch.channels_last))
         labels = seg[0].argmax(0).to(torch.uint8).numpy()
         depth = torch.exp(logd[0]).numpy()
         return Prediction(labels, depth)

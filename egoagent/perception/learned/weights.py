@@ -64,8 +64,12 @@ def read_weights(path: Path = WEIGHTS_FILE) -> dict[str, Any]:
 
 @functools.lru_cache(maxsize=2)
 def load_model(path: Path = WEIGHTS_FILE) -> tuple[Any, int]:
-    """(the network in eval mode, float32, its input size) from the weights file."""
-    from egoagent.perception.learned.model import UNet
+    """(the network in eval mode, float32, batch norms folded, channels-last, its input size) from the weights
+    file. Folding and the channels-last layout measured 27.4 -> 16.9 ms of CPU a frame for the network on one
+    core."""
+    import torch
+
+    from egoagent.perception.learned.model import UNet, fold_batch_norm
 
     doc = read_weights(path)
     model = UNet(NUM_CLASSES, tuple(doc["widths"]))
@@ -75,5 +79,5 @@ def load_model(path: Path = WEIGHTS_FILE) -> tuple[Any, int]:
         raise UserError(
             f"learned perception weights {path} do not fit the network ({str(e).splitlines()[0][:80]})", FIX
         ) from None
-    model.eval()
+    model = fold_batch_norm(model).to(memory_format=torch.channels_last)
     return model, int(doc["input_size"])
