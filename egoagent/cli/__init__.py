@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import importlib
 import sys
 
@@ -79,6 +80,15 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         typer.echo("interrupted", err=True)
         return 130
+    except OSError as e:  # a path the user gave that no file system takes; any other OSError is a bug
+        if e.errno != errno.ENAMETOOLONG:
+            raise
+        name = str(e.filename or "")
+        typer.echo(
+            f"error: {one_line(f'file name too long for the file system (255 bytes a name): {name[:80]}')}",
+            err=True,
+        )
+        return 2
     except _ClickException as e:  # usage errors (unknown option, missing argument): one line, like any
         if type(e).__name__ == "NoArgsIsHelpError":  # a bare command group: its help is the answer
             e.show()

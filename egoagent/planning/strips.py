@@ -10,6 +10,7 @@ goals are conjunctions); they raise ``NotStrips``.
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Iterable
 
 from egoagent.planning.api import Atom
@@ -17,6 +18,11 @@ from egoagent.planning.pddl import ActionSchema, Domain, SExpr, parse_sexpr, typ
 
 GOAL_ACTION = "reach-goal"
 GOAL_FACT = "goal-reached"
+
+
+# The most initial facts the closed-world and equality compilations may add (they grow as the product of the
+# objects of the predicate's types: (neq-location-location ?a ?b) over 2,000 locations is 4 million facts).
+MAX_COMPILED_FACTS = 100_000
 
 
 class NotStrips(ValueError):
@@ -117,6 +123,16 @@ def to_strips(
     d.actions = new_actions
 
     by_type = _objects_by_type(d, all_objects)
+    added = sum(
+        math.prod(len(by_type.get(t, [])) for _, t in sig)
+        for sig in [d.predicates[p] for p in negated]
+        + [[("?a", t1), ("?b", t2)] for _, t1, t2 in equalities.values()]
+    )
+    if added > MAX_COMPILED_FACTS:  # a bound known before any is made: writing 4 million took over 40 s
+        raise NotStrips(
+            f"compiling it to STRIPS would add about {added:,} initial facts (over {MAX_COMPILED_FACTS:,}); "
+            "fast-downward reads the problem as it is"
+        )
     for p in negated:
         sig = d.predicates[p]
         d.predicates[f"not-{p}"] = sig

@@ -31,6 +31,7 @@ HANG_S = float(os.environ.get("EGOAGENT_FUZZ_HANG_S", "30"))  # one input taking
 OUT = os.environ.get("EGOAGENT_FUZZ_OUT")
 OUT_PATH = Path(OUT).resolve() if OUT else None  # resolved here: the surfaces run in their own directories
 PROGRESS_EVERY = 250
+TIMES = os.environ.get("EGOAGENT_FUZZ_TIMES")  # a file to append each call's seconds, exit code and argv to
 
 
 def fuzz(examples: int | None = None) -> Callable[[Any], Any]:
@@ -51,8 +52,9 @@ def fuzz(examples: int | None = None) -> Callable[[Any], Any]:
     return wrap
 
 
-class Hang(Exception):
-    pass
+class Hang(BaseException):
+    """A call that took too long. Not an ``Exception``: the code under test must not catch it as its own error
+    (the planner's dispatch turns any ``Exception`` into an error status, which hid a 32 s call)."""
 
 
 @contextlib.contextmanager
@@ -88,6 +90,8 @@ class Surface:
     codes: Counter[int] = field(default_factory=Counter)
     started: float = field(default_factory=time.perf_counter)
     rejections: Counter[str] = field(default_factory=Counter)
+    call_seconds: float = 0.0  # in main() itself; the rest of the run is hypothesis making the inputs
+    slowest: list[tuple[float, str]] = field(default_factory=list)  # the few slowest calls, with their argv
 
     def write(self, name: str, data: str | bytes) -> Path:
         p = self.inputs / name
@@ -117,9 +121,17 @@ class Surface:
     ) -> Result:
         """``main(argv)`` with the checks; ``leaves``: the files in ``inputs`` the call is meant to write."""
         before = {p.name for p in self.inputs.iterdir()}
+        t = time.perf_counter()
         with bounded():
             code = main(argv)
+        took = time.perf_counter() - t
+        self.call_seconds += took
+        if len(self.slowest) < 5 or took > self.slowest[-1][0]:
+            self.slowest = sorted([*self.slowest, (took, _short(argv))], reverse=True)[:5]
         out, err = self.capsys.readouterr()
+        if TIMES:
+            with open(TIMES, "a") as f:
+                f.write(json.dumps([round(took, 4), code, _short(argv), err[:100]]) + "\n")
         self.codes[code] += 1
         assert "Traceback (most recent call last)" not in out + err, (argv, out[-3000:], err[-3000:])
         assert code in codes, (argv, code, out[-2000:], err[-2000:])
@@ -143,6 +155,8 @@ class Surface:
             "exit_codes": {str(k): v for k, v in sorted(self.codes.items())},
             "tracebacks": 0,  # a traceback fails the run before this is written
             "seconds": round(time.perf_counter() - self.started, 1),
+            "call_seconds": round(self.call_seconds, 1),
+            "slowest_calls": [[round(t, 2), a] for t, a in self.slowest],
             "seed": SEED,
             "rejections": dict(self.rejections.most_common(8)),
         }
@@ -157,6 +171,11 @@ class Result:
     code: int
     out: str
     err: str
+
+
+def _short(argv: list[str]) -> str:
+    """An argv for the report: each argument cut to 40 characters, file paths to their names."""
+    return " ".join((Path(a).name if "/" in a and len(a) < 300 else a)[:40] for a in argv)
 
 
 def _kind(line: str) -> str:
