@@ -6,6 +6,8 @@ or value raises ``UserError`` naming it and, for a key, the allowed ones.
 
 from __future__ import annotations
 
+import copy
+import functools
 from pathlib import Path
 from typing import Any
 
@@ -114,6 +116,13 @@ def _bracket_depth(text: str) -> int:
     return deepest
 
 
+@functools.lru_cache(maxsize=8)
+def _parse_yaml(text: str) -> Any:
+    """A YAML text's value, kept for the next call with the same text: PyYAML's pure-Python reader takes 2 ms for
+    ``configs/default.yaml``, which every in-process command (tests, the fuzzer) would read again."""
+    return yaml.safe_load(text)
+
+
 def load_yaml(path: Path) -> dict[str, Any]:
     if "\x00" in str(path):
         raise UserError(f"config file name {str(path)!r} holds a NUL character")
@@ -125,7 +134,7 @@ def load_yaml(path: Path) -> dict[str, Any]:
         text = path.read_text()
         if _bracket_depth(text) > MAX_DEPTH:  # PyYAML takes quadratic time on deep flow nesting
             raise RecursionError
-        data = yaml.safe_load(text) or {}
+        data = copy.deepcopy(_parse_yaml(text)) or {}
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark else ""
