@@ -233,6 +233,15 @@ def main(argv: list[str] | None = None) -> int:
     def ours(text: str) -> tuple[str, TaskParams] | None:  # the readings scored above, not parsed again
         return parsed[text] if text in parsed else model(text)
 
+    # where egoagent's wrong fields fall: per FILM field, how many wrong by screen reason (None: passes the screen)
+    by_field: dict[str, dict[str, int]] = {k: defaultdict(int) for k in (*FILM_FIELDS, "exact")}
+    for (text, rec), why in zip(human, reasons, strict=True):
+        oks = film_fields(ours(text), rec)
+        for k, v in oks.items():
+            if not v:
+                by_field[k][why or "passes_screen"] += 1
+        if not all(oks.values()):
+            by_field["exact"][why or "passes_screen"] += 1
     ff = {
         "ours": score_film_fields(human, ours),
         "ours_screened": score_film_fields(kept, ours),
@@ -287,6 +296,13 @@ def main(argv: list[str] | None = None) -> int:
                 f"  {name:17s} all n={s['n']} task type {s['task_type']:.3f} exact {s['exact']:.3f}   "
                 f"screened n={sc['n']} task type {sc['task_type']:.3f} exact {sc['exact']:.3f}"
             )
+    print(
+        "  egoagent's wrong fields by screen reason: "
+        + "; ".join(
+            f"{k} {sum(v.values())} (" + ", ".join(f"{r} {c}" for r, c in sorted(v.items())) + ")"
+            for k, v in by_field.items()
+        )
+    )
     if "film" in ff:
         print(
             f"  egoagent - FILM: task type {ff['ours']['task_type'] - ff['film']['task_type']:+.3f}, "
@@ -344,6 +360,7 @@ def main(argv: list[str] | None = None) -> int:
             "ours_film_fields": {
                 "task_type": ff["ours"]["task_type"],
                 "exact": ff["ours"]["exact"],
+                "wrong_by_screen_reason": {k: dict(sorted(v.items())) for k, v in by_field.items()},
                 "all": ff["ours"],
                 "screened": ff["ours_screened"],
             },

@@ -296,6 +296,23 @@ _VERTICAL = {
 }
 
 
+# Ordinals and positions that say which shelf, drawer or cabinet is meant.
+ORDINALS = [
+    "second",
+    "third",
+    "top",
+    "bottom",
+    "middle",
+    "lowest",
+    "highest",
+    "upper",
+    "lower",
+    "first",
+    "left",
+]
+_ORDERED = {"Shelf", "Drawer", "Cabinet"}
+
+
 # The verbs a description may open with, and the ways an order is told of someone else or passed on.
 _VERBS = frozenset(
     w
@@ -436,7 +453,13 @@ class Generator:
             if self.rng.random() < 0.92
             else ""
         )
+        # which shelf or drawer, by an ordinal or its position: a place, not a count ("the second shelf")
+        ordinal = cls in _ORDERED and self.rng.random() < 0.2
+        if ordinal:
+            b.add(self.rng.choice(ORDINALS))
         b.add(name, role)
+        if ordinal and self.rng.random() < 0.4:
+            b.add(self.rng.choice(["from the top", "from the bottom", "from the left", "from the right"]))
         if landmark < 0:
             landmark = {"parent": 0.2, "mrecep": 0.04}.get(role, 0.0)
         if role in ("parent", "other", "mrecep") and self.rng.random() < landmark:
@@ -723,6 +746,24 @@ class Generator:
                     b.add("it")
                     self.instr(b, k, 0.4)
             elif form < 0.88:  # put an apple in the microwave (to heat it), then put it in the garbage can
+                if (
+                    rng.random() < 0.25
+                ):  # or the way told as stops: take an apple to the microwave, then to ...
+                    b.add(rng.choice(MOVE))
+                    self.np(b, obj, "object", "", sliced)
+                    self.src(b, {parent})
+                    b.add(rng.choice(["to", "over to", ", to", "into"]))
+                    self.rnp(b, STATE[kinds[0]][3], "other")
+                    for k, v in zip(kinds[1:], verbs[1:], strict=True):
+                        b.add(rng.choice([", ", " and "]) + v)
+                        b.add("it")
+                        self.instr(b, k, 0.5)
+                    b.add(rng.choice([", then to", ", to", " and then to", ", then over to", " then to"]))
+                    self.rnp(b, parent, "parent")
+                    ex = self._finish(b, task, TaskParams(obj, parent, object_sliced=sliced))
+                    if ex and "parent" in ex.roles:
+                        return ex
+                    continue
                 b.add(rng.choice(PUT))
                 self.np(b, obj, "object", "", sliced)
                 b.add(rng.choice(["in", "into", "inside"]))

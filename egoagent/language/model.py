@@ -27,12 +27,14 @@ DIM = 384
 # "cooktop", "scrubber") do not count.
 CUES: dict[str, str] = {
     "heat": r"\b(heat(s|ed|ing|up)?|hot|warm(s|ed|ing|er)?|microwaved|microwaving|cook(s|ed|ing)?|zap\w*|nuk\w*|toast(s|ed|ing)?)\b",
-    "cool": r"\b(cool(s|ed|ing|er)?|cold\w*|chill\w*|refrigerat(e|es|ed|ing)|freez(e|es|ing)|frozen|icy|ice)\b",
+    "cool": r"\b(cool(s|ed|ing|er)?|cold\w*|chill\w*|refrigerat(e|es|ed|ing)|freez(e|es|ing)|frozen|icy|ice(?! cream))\b",
     "clean": r"\b(clean(s|ed|ing)?|wash(es|ed|ing)?|rins\w*|scrub(s|bed|bing)?|wet|sanitiz\w*|soak\w*)\b",
     "microwave": r"\b(microwave|oven|stove)\b",
     "fridge": r"\b(fridge|refrigerator|freezer|icebox)\b",
     "sink": r"\b(sink|faucet|tap|water|basin)\b",
-    "two": r"\b(two|2|both|pair|couple|another|second|other|twice|each)\b",
+    # "second" counts, but not as an ordinal that says which place ("the second shelf", "second from the top")
+    "two": r"\b(two|2|both|pair|couple|another|second(?!\s+(from|top|bottom|highest|lowest|shel\w*|drawer\w*|"
+    r"cabinet\w*|cupboard\w*|rack\w*|row\w*|level\w*|tier\w*))|other|twice|each)\b",
     "look": r"\b(look\w*|examin\w*|inspect\w*|check\w*|observ\w*|view\w*|stud\w*|see|read\w*)\b",
     "light": r"\b(light\w*|lamp\w*|turn\w*|switch\w*|illuminat\w*)\b",
     "slice": r"\b(slic\w*|piece\w*|cut\w*|chop\w*|wedge\w*|chunk\w*|half|halves)\b",
@@ -217,6 +219,45 @@ class Heads(nn.Module):
             nn.Dropout(0.1),
             nn.Linear(hidden, n_roles),
         )
+
+
+class HeadEnsemble(nn.Module):
+    """Several ``Heads`` trained alike from different seeds on the same features; their probabilities are
+    averaged, each member's task head seeing its own role head's summary (as in training). Averaging takes out much
+    of the seed-to-seed variance of small heads trained on generated sentences, at a negligible cost per parse."""
+
+    def __init__(self, members: list[Heads]) -> None:
+        super().__init__()
+        self.members = nn.ModuleList(members)
+
+    @classmethod
+    def from_state(cls, state: dict[str, torch.Tensor], n_types: int, n_roles: int) -> HeadEnsemble:
+        """From a state dict of ``HeadEnsemble`` ("members.K.…") or of a single ``Heads``."""
+        if not any(k.startswith("members.") for k in state):
+            state = {"members.0." + k: v for k, v in state.items()}
+        n = 1 + max(int(k.split(".")[1]) for k in state)
+        ens = cls([Heads(n_types, n_roles) for _ in range(n)])
+        ens.load_state_dict({k: v.float() for k, v in state.items()})
+        return ens
+
+    @torch.no_grad()
+    def predict(
+        self, sent: np.ndarray, mentions: Sequence[Mention], mention_x: np.ndarray
+    ) -> tuple[np.ndarray, float, np.ndarray]:
+        """Task-type probabilities, P(sliced) and per-name role probabilities, averaged over the members."""
+        xs = torch.tensor(sent[None])
+        xm = torch.tensor(mention_x)
+        p_type = p_sliced = p_role = None
+        for h in self.members:
+            pr = torch.softmax(h.role(xm), -1).numpy()
+            xt = torch.cat([xs, torch.tensor(role_summary(mentions, pr)[None])], 1)
+            pt = torch.softmax(h.task(xt), -1)[0].numpy()
+            ps = float(torch.sigmoid(h.sliced(xs))[0, 0])
+            p_type = pt if p_type is None else p_type + pt
+            p_role = pr if p_role is None else p_role + pr
+            p_sliced = ps if p_sliced is None else p_sliced + ps
+        k = len(self.members)
+        return p_type / k, p_sliced / k, p_role / k
 
 
 @dataclass

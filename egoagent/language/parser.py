@@ -28,7 +28,7 @@ from egoagent.goals import Goal
 from egoagent.language.config import LanguageConfig
 from egoagent.language.context import best_reading
 from egoagent.language.generate import PARSED_TYPES, ROLES
-from egoagent.language.model import CUES, STATE_WORDS, Encoder, Heads, featurize, role_summary
+from egoagent.language.model import CUES, STATE_WORDS, Encoder, HeadEnsemble, Heads, featurize
 from egoagent.language.vocab import (
     CLEANABLE,
     COOLABLE,
@@ -122,6 +122,9 @@ _PARTS = {"Drawer", "Shelf", "Cabinet"}
 _KNIVES = {"Knife", "ButterKnife"}
 _OBJECT2 = ROLES.index("object2")
 _CUT = re.compile(CUES["slice"])
+_CHANGE_UNDONE = 0.3  # how much less the plain placing counts when the text says a state change
+_OWN_APPLIANCE = 0.2  # how much less a reading counts whose final place is the appliance of its own change
+_OWN = {"heat": "Microwave", "cool": "Fridge"}  # (a cleaned thing may well end in a sink or a tub)
 _KNIFE_AS_TOOL = 0.1  # how much less a knife counts as the object when the text cuts a named sliceable thing
 
 
@@ -300,9 +303,9 @@ def _compatible(role: str, cls: str, picks: dict[str, int], ms: list[Mention]) -
 class Parser:
     """Description -> ParseResult with the loaded encoder and heads."""
 
-    def __init__(self, encoder: Encoder, heads: Heads, config: LanguageConfig) -> None:
+    def __init__(self, encoder: Encoder, heads: Heads | HeadEnsemble, config: LanguageConfig) -> None:
         self.encoder = encoder
-        self.heads = heads.eval()
+        self.heads = (heads if isinstance(heads, HeadEnsemble) else HeadEnsemble([heads])).eval()
         self.config = config
 
     def parse(self, text: str) -> ParseResult:
@@ -321,14 +324,9 @@ class Parser:
                 )
         feats = featurize(self.encoder, texts, mentions)
         out = []
-        with torch.no_grad():
-            for t, ms, f in zip(texts, mentions, feats, strict=True):
-                xs = torch.tensor(f.sent[None])
-                p_role = torch.softmax(self.heads.role(torch.tensor(f.mentions)), -1).numpy()
-                xt = torch.cat([xs, torch.tensor(role_summary(ms, p_role)[None])], 1)
-                p_type = torch.softmax(self.heads.task(xt), -1)[0].numpy()
-                p_sliced = float(torch.sigmoid(self.heads.sliced(xs))[0, 0])
-                out.append(self._decide(t, ms, p_type, p_sliced, p_role))
+        for t, ms, f in zip(texts, mentions, feats, strict=True):
+            p_type, p_sliced, p_role = self.heads.predict(f.sent, ms, f.mentions)
+            out.append(self._decide(t, ms, p_type, p_sliced, p_role))
         return out
 
     def _decide(
@@ -347,11 +345,22 @@ class Parser:
             p_type = p_type / p_type.sum()
             p_role = p_role.copy()
             p_role[carrier] = np.eye(len(ROLES))[ROLES.index("mrecep")]
+        if any(said.values()):
+            # a reading that leaves out a change the text says ("put a wet sponge on the counter") counts less
+            simple = PARSED_TYPES.index("pick_and_place_simple")
+            p_type = p_type.copy()
+            p_type[simple] *= _CHANGE_UNDONE
+            p_type = p_type / p_type.sum()
         marks = _landmarks(text, ms)
         if marks:
             p_role = p_role.copy()
             p_role[marks] = np.eye(len(ROLES))[ROLES.index("other")]
-        for ti in np.argsort(-p_type)[: self.config.top_k + 2]:
+        # the likeliest task types the text allows (a type whose change is unsaid, or that the names cannot fill,
+        # is passed over and the next one read instead)
+        read_types = 0
+        for ti in np.argsort(-p_type):
+            if read_types == self.config.top_k + 2:
+                break
             task = PARSED_TYPES[int(ti)]
             if task == "look_at_obj_in_light" and not looks:
                 continue
@@ -363,6 +372,7 @@ class Parser:
             picks, score = assigned
             if task in _SINGLE and not said[_SINGLE[task]] and not _passes_through(task, ms, picks):
                 continue
+            read_types += 1
             vals: dict[str, str] = {}
             alts: dict[str, list[tuple[str, float]]] = {}
             named = [m.cls for m in ms]
@@ -391,6 +401,11 @@ class Parser:
                 * score
                 * (p_sliced if sliced else 1 - p_sliced if obj in SLICEABLE else 1.0)
             )
+            changes = _COMBINED.get(task, (_SINGLE[task],) if task in _SINGLE else ())
+            if any(vals.get("parent_target") == _OWN.get(k) for k in changes):
+                # ALFRED's tasks never end in the appliance of their own change: the thing goes there and on;
+                # "... put it in the fridge, then back in the microwave" is cooled, not heated
+                conf *= _OWN_APPLIANCE
             readings.append(Reading(task, TaskParams(object_sliced=sliced, **vals), conf))
             # The other classes an ambiguous name may mean ("lamp": DeskLamp or FloorLamp).
             for r, others in alts.items():
@@ -491,9 +506,8 @@ def _load(config_json: str) -> Parser:
     torch.set_num_threads(config.threads)
     if not WEIGHTS.exists():
         raise UserError(f"the language heads {WEIGHTS} are missing", "run make train-language")
-    heads = Heads(len(PARSED_TYPES), len(ROLES))
     state = torch.load(WEIGHTS, map_location="cpu", weights_only=True)
-    heads.load_state_dict({k: v.float() for k, v in state.items()})
+    heads = HeadEnsemble.from_state(state, len(PARSED_TYPES), len(ROLES))
     return Parser(Encoder(), heads, config)
 
 

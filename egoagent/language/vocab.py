@@ -125,7 +125,16 @@ NAMES: dict[str, tuple[str, ...]] = {
         "kitchen island",
     ),
     "CreditCard": ("credit card", "creditcard", "card", "debit card", "bank card"),
-    "Cup": ("cup", "glass", "drinking glass", "tumbler"),
+    "Cup": (
+        "cup",
+        "glass",
+        "drinking glass",
+        "tumbler",
+        "wine glass",
+        "glass cup",
+        "water glass",
+        "drinking cup",
+    ),
     "Desk": ("desk", "writing desk", "computer desk"),
     "DeskLamp": (
         "desk lamp",
@@ -214,6 +223,7 @@ NAMES: dict[str, tuple[str, ...]] = {
         "big spoon",
         "large spoon",
         "dipper",
+        "ice cream scoop",
     ),
     "Laptop": ("laptop", "lap top", "computer", "notebook computer", "laptop computer"),
     "LaundryHamper": (
@@ -224,11 +234,39 @@ NAMES: dict[str, tuple[str, ...]] = {
         "laundry bin",
         "basket",
     ),
-    "Lettuce": ("lettuce", "head of lettuce", "cabbage", "lettuce head"),
+    "Lettuce": (
+        "lettuce",
+        "head of lettuce",
+        "cabbage",
+        "lettuce head",
+        "green vegetable",
+        "leafy vegetable",
+        "leafy greens",
+        "greens",
+    ),
     "Microwave": ("microwave", "microwave oven", "oven"),
     "Mug": ("mug", "coffee mug", "coffee cup", "tea cup", "teacup"),
-    "Newspaper": ("newspaper", "news paper", "paper", "magazine"),
-    "Ottoman": ("ottoman", "footstool", "foot stool", "pouf", "footrest"),
+    "Newspaper": (
+        "newspaper",
+        "news paper",
+        "paper",
+        "magazine",
+        "newsletter",
+        "pamphlet",
+        "brochure",
+        "flyer",
+    ),
+    "Ottoman": (
+        "ottoman",
+        "footstool",
+        "foot stool",
+        "pouf",
+        "footrest",
+        "foot rest",
+        "stool",
+        "hassock",
+        "bench",
+    ),
     "Pan": ("pan", "frying pan", "skillet", "fry pan", "saute pan"),
     "PaperTowelRoll": ("paper towel roll", "paper towels", "paper towel", "roll of paper towels"),
     "Pen": ("pen", "ballpoint pen", "ink pen"),
@@ -412,6 +450,7 @@ _IRREGULAR = {
     "cupboards": "cupboards",
     "lettuce": "lettuces",
     "bread": "breads",
+    "greens": "greens",
 }
 _UNCOUNTABLE_PREFIX = ("chest of", "bar of", "box of", "roll of", "set of", "head of", "loaf of", "bottle of")
 
@@ -547,22 +586,64 @@ def correct(word: str) -> str:
     return best[0][1]
 
 
+# Words that may stand between the words of a name without changing what it names: colours, materials, shapes
+# ("the small black table" is a small table, "a large metal spoon" a large spoon). At most two are passed over.
+INNER_MODIFIERS = frozenset(
+    """black white red blue green yellow brown gray grey pink purple orange silver gold golden dark beige tan
+    metal metallic steel stainless wooden wood plastic ceramic porcelain round square rectangular""".split()
+)
+_MAX_INNER = 2
+MATERIAL_NAMES = frozenset({"glass", "paper"})
+
+
+def _match_at(toks: list[tuple[str, int, int]], i: int) -> tuple[int, tuple[tuple[str, ...], bool]] | None:
+    """The longest name starting at token ``i``: (index of its last token, lexicon entry), or None. A name's
+    words are matched as they stand first; failing a name of two or more words, colour, material and shape words
+    between its words are passed over."""
+    for n in range(min(_MAX_WORDS, len(toks) - i), 0, -1):
+        hit = LEXICON.get(tuple(t[0] for t in toks[i : i + n]))
+        if hit is not None:
+            if n > 1 or toks[i][0] in INNER_MODIFIERS:
+                return i + n - 1, hit
+            break
+    else:
+        hit = None
+    # the words of the name with the modifiers inside it left out: "small [black] table"
+    seq, j, skipped = [i], i + 1, 0
+    while j < len(toks) and len(seq) < _MAX_WORDS:
+        if toks[j][0] in INNER_MODIFIERS and skipped < _MAX_INNER:
+            skipped += 1
+        else:
+            seq.append(j)
+        j += 1
+    for n in range(len(seq), 1, -1):
+        if seq[n - 1] - i + 1 == n:
+            break  # no modifier passed over: tried above
+        loose = LEXICON.get(tuple(toks[k][0] for k in seq[:n]))
+        if loose is not None:
+            return seq[n - 1], loose
+    return (i, hit) if hit is not None else None
+
+
 def find_mentions(text: str) -> list[Mention]:
     """Every known name in ``text`` (typos of names corrected), longest match first, left to right, not overlapping."""
     toks = [(correct(w), a, b) for w, a, b in words(text)]
     out: list[Mention] = []
     i = 0
     while i < len(toks):
-        for n in range(min(_MAX_WORDS, len(toks) - i), 0, -1):
-            key = tuple(t[0] for t in toks[i : i + n])
-            hit = LEXICON.get(key)
-            if hit is not None:
-                start, end = toks[i][1], toks[i + n - 1][2]
-                out.append(Mention(start, end, text[start:end], hit[0], hit[1]))
-                i += n
-                break
-        else:
+        found = _match_at(toks, i)
+        if found is None:
             i += 1
+            continue
+        last, hit = found
+        # a material that is also a name ("glass", "paper") right before another name is what that thing is made
+        # of: "a glass bowl" is a bowl, "a paper plate" a plate
+        if last == i and toks[i][0] in MATERIAL_NAMES and i + 1 < len(toks) and _match_at(toks, i + 1):
+            i += 1
+            continue
+        start, end = toks[i][1], toks[last][2]
+        out.append(Mention(start, end, text[start:end], hit[0], hit[1]))
+        i = last + 1
     return _merge_containers(text, out)
 
 

@@ -132,3 +132,54 @@ def test_two_different_things_are_both_moved(parser: Parser, text: str, obj: str
         obj,
         obj2,
     }
+
+
+@pytest.mark.parametrize(
+    ("text", "role", "cls"),
+    [
+        # colour, material and shape words inside a name do not hide it: "small [wooden] table", "large [steel] spoon"
+        ("Put the candle on the small wooden table.", "parent_target", "SideTable"),
+        ("Rinse the large steel spoon and leave it on the counter.", "object_target", "Ladle"),
+        ("Examine the book under the tall black lamp.", "toggle_target", "FloorLamp"),
+    ],
+)
+def test_modifiers_inside_a_name(parser: Parser, text: str, role: str, cls: str) -> None:
+    assert _read(parser, text)[1][role] == cls
+
+
+@pytest.mark.parametrize(
+    ("text", "role", "cls"),
+    [
+        # everyday names of ALFRED's classes: a wine glass is a glass to drink from, a stool a low seat
+        ("Warm the wine glass and put it in the cabinet.", "object_target", "Cup"),
+        ("Put the newsletter in the drawer.", "object_target", "Newspaper"),
+        ("Wash the green vegetable and put it on the counter.", "object_target", "Lettuce"),
+        ("Put the remote on the stool.", "parent_target", "Ottoman"),
+    ],
+)
+def test_everyday_names(parser: Parser, text: str, role: str, cls: str) -> None:
+    assert _read(parser, text)[1][role] == cls
+
+
+def test_ice_cream_is_no_cooling_word(parser: Parser) -> None:
+    # a cue word inside a compound name ("ice cream scoop") does not say the state change
+    got_type, p = _read(parser, "Put a rinsed ice cream scoop in the drawer.")
+    assert got_type == "pick_clean_then_place_in_recep" and p["object_target"] == "Ladle"
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        # an ordinal that says which place is meant is not a count
+        "Put the vase on the second shelf from the top.",
+        "Place the watch in the second drawer.",
+    ],
+)
+def test_an_ordinal_place_is_not_a_count(parser: Parser, text: str) -> None:
+    assert _read(parser, text)[0] == _S
+
+
+def test_the_way_told_as_stops_implies_the_change(parser: Parser) -> None:
+    # the appliance is a stop on the way ("to the fridge, then to the table"): its change is the task
+    got_type, p = _read(parser, "Take the mug to the fridge, then to the coffee table.")
+    assert got_type == "pick_cool_then_place_in_recep" and p["parent_target"] == "CoffeeTable"

@@ -314,3 +314,28 @@ def test_names_built_on_state_words_are_not_state_words() -> None:
     ):
         assert not any(r.search(text) for r in STATE_WORDS.values()), text
     assert STATE_WORDS["cool"].search("refrigerate it") and STATE_WORDS["clean"].search("scrubbed")
+
+
+@pytest.mark.parametrize(
+    ("text", "cls"),
+    [
+        # colour, material and shape words inside a name are passed over (at most two)
+        ("the small black table", "SideTable"),
+        ("a large stainless steel spoon", "Ladle"),
+        ("the tall white lamp", "FloorLamp"),
+        # a material that is also a name, right before another name, is what that thing is made of
+        ("a chilled glass bowl", "Bowl"),
+        ("the paper plate", "Plate"),
+        # but a name of its own stays whole
+        ("a glass bottle", "Glassbottle"),
+        ("the metal rack", "Cart"),
+    ],
+)
+def test_modifiers_and_materials_in_names(text: str, cls: str) -> None:
+    ms = find_mentions(text)
+    assert len(ms) == 1 and ms[0].cls == cls
+
+
+def test_a_modifier_is_passed_over_only_inside_a_name() -> None:
+    # "small" names nothing alone: the colour after it does not glue it to a later, unrelated name
+    assert [m.cls for m in find_mentions("a small red apple on the table")] == ["Apple", "DiningTable"]
