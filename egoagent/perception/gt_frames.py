@@ -99,10 +99,12 @@ def floor_cells(
     assumed so (blind), and the cells with obstacle points and no free floor."""
     xyz = world_coordinates(pose, depth) if coords is None else coords
     pts = np.stack([a[::FREE_STRIDE, ::FREE_STRIDE].ravel() for a in xyz], 1)
-    near = np.hypot(pts[:, 0] - pose.x, pts[:, 2] - pose.z) <= FREE_RANGE
-    pts = pts[near]
     cx = np.round(pts[:, 0] / GRID).astype(np.int64)
     cz = np.round(pts[:, 2] / GRID).astype(np.int64)
+    # the range applies to whole cells: cut point by point, a plinth cell at the limit keeps only the foot of its
+    # near face, points at floor height, and looks free
+    near = np.hypot(cx * GRID - pose.x, cz * GRID - pose.z) <= FREE_RANGE
+    pts, cx, cz = pts[near], cx[near], cz[near]
     floor = np.abs(pts[:, 1]) < FLOOR_EPS
     blocked = (pts[:, 1] >= FLOOR_EPS) & (pts[:, 1] < OBSTACLE_TOP)
     floor_n = _cell_counts(cx[floor], cz[floor])
