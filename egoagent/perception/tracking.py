@@ -38,6 +38,9 @@ HEIGHT_SHARE = (
 # metres across the floor: an openable the agent opened looks different from every pose (a door swung out, a drawer
 # slid out, seen from the side), so an unmatched view of its class this close, at most of its height, is of it
 OPENED_GATE = 0.8
+BASINS = frozenset({"SinkBasin", "BathtubBasin"})
+FAUCET_REACH = 0.3  # metres across the floor from a basin's box: a faucet this close is that basin's
+CANONICAL_SHARE = 0.8  # a receptacle track this much inside an older one's box of its class is a part of it
 OPENED_HEIGHT_SHARE = 0.5
 
 
@@ -97,6 +100,12 @@ def _height_share(
     return max(0.0, inter) / max(min(ahi[1] - alo[1], bhi[1] - blo[1]), MIN_SIDE)
 
 
+def _volume(lo: tuple[float, ...] | None, hi: tuple[float, ...] | None) -> float:
+    if lo is None or hi is None:
+        return 0.0
+    return math.prod(max(hi[k] - lo[k], MIN_SIDE) for k in range(3))
+
+
 def _overlap_share(
     alo: tuple[float, ...] | None,
     ahi: tuple[float, ...] | None,
@@ -124,6 +133,9 @@ class Tracker:
         self._counts: dict[str, int] = {}
         self.step = 0
         self.held: str | None = None
+        # the openable the agent just opened or closed, with its mask then: its new look is at that place in the
+        # next frame, seen from the same pose (see ``update``)
+        self._acted: tuple[str, np.ndarray] | None = None
 
     # -- association --------------------------------------------------------------------------------------------
     def _matches(self, d: Detection, t: Track) -> float | None:
@@ -142,6 +154,10 @@ class Tracker:
             across = math.hypot(d.position[0] - t.position[0], d.position[2] - t.position[2])
             if across <= OPENABLE_GATE and _height_share(d.lo, d.hi, t.lo, t.hi) >= HEIGHT_SHARE:
                 return across
+            # a part of it seen alone (the top edge of a cabinet under a counter, a sliver at the frame's edge)
+            # lies within what was seen of it, or what was seen of it lies within the new view
+            if _inside(d.position, t.lo, t.hi) or _inside(t.position, d.lo, d.hi):
+                return gap
             share = _overlap_share(d.lo, d.hi, t.lo, t.hi)
             return gap if share >= BOX_SHARE else None
         if _inside(d.position, t.lo, t.hi) or _inside(t.position, d.lo, d.hi):
@@ -157,6 +173,7 @@ class Tracker:
         out: list[tuple[Detection, Track]] = []
         taken: set[str] = set()
         free: list[Detection] = []
+        acted, self._acted = self._acted, None
         held = self.tracks.get(self.held) if self.held else None
         for d in dets:
             if (
@@ -170,8 +187,23 @@ class Tracker:
                 out.append((d, held))
             else:
                 free.append(d)
+        given: dict[int, Track] = {}
+        if acted is not None and acted[0] in self.tracks:
+            # the openable just opened or closed changed its look (a door out, a drawer slid out, or back): the
+            # view of its class overlapping where it was in the frame, from the same pose, is of it
+            t = self.tracks[acted[0]]
+            ov = [(int((d.mask & acted[1]).sum()), i) for i, d in enumerate(free) if d.cls == t.cls]
+            if ov and max(ov)[0] > 0:
+                i = max(ov)[1]
+                given[i] = t
+                taken.add(t.track_id)
+                if not t.is_open:  # closed again: what shows now is its body, whatever was seen of it open
+                    d = free[i]
+                    t.position, t.lo, t.hi = d.position, d.lo, d.hi
         pairs = []
         for i, d in enumerate(free):
+            if i in given:
+                continue
             for t in self.tracks.values():
                 if t.track_id in taken:
                     continue
@@ -179,7 +211,6 @@ class Tracker:
                 if cost is not None:
                     pairs.append((cost, i, t.track_id))
         pairs.sort()
-        given: dict[int, Track] = {}
         for _, i, tid in pairs:
             if i in given or tid in taken:
                 continue
@@ -259,8 +290,8 @@ class Tracker:
         if not first:
             t.seen += 1
             big = t.cls in vocab.STATIC_RECEPTACLES
-            if t.cls in vocab.STATIC_RECEPTACLES and t.cls in vocab.OPENABLE:
-                pass  # an openable keeps the place and box it was first seen with (opening changes its look)
+            if big and t.cls in vocab.OPENABLE and t.is_open:
+                pass  # an open one keeps the box it was seen with closed (a door out, a drawer slid out)
             elif big and t.lo is not None and t.hi is not None and d.lo is not None and d.hi is not None:
                 # a receptacle is seen a part at a time: its box is what all views showed
                 lo = (min(t.lo[0], d.lo[0]), min(t.lo[1], d.lo[1]), min(t.lo[2], d.lo[2]))
@@ -326,9 +357,49 @@ class Tracker:
                 vol = (r.hi[0] - r.lo[0]) * (r.hi[2] - r.lo[2])
                 if vol < best_vol:
                     best, best_vol = r, vol
+            if t.cls == "Faucet":  # it stands at the back of its basin, above its rim: the basin next to it
+                best = self._basin_of(t) or best
+            best = self._canonical(best) if best is not None else None
             t.parent = best.track_id if best else None
             if best is not None and best.cls in vocab.OPENABLE and _well_inside(t.position, best.lo, best.hi):
                 best.is_open = True  # something seen well inside it: it is open
+
+    def _basin_of(self, f: Track) -> Track | None:
+        """The basin track nearest a faucet across the floor, if its box (widened by ``FAUCET_REACH``) holds it."""
+        assert f.position is not None
+        x, _, z = f.position
+        best, best_d = None, math.inf
+        for r in self.tracks.values():
+            if r.cls not in BASINS or r.lo is None or r.hi is None or r.position is None:
+                continue
+            dx = max(r.lo[0] - x, 0.0, x - r.hi[0])
+            dz = max(r.lo[2] - z, 0.0, z - r.hi[2])
+            d = math.hypot(dx, dz)
+            if d <= FAUCET_REACH and d < best_d:
+                best, best_d = r, d
+        return best
+
+    def _canonical(self, r: Track) -> Track:
+        """The receptacle a thing is in: ``r``, or the older track of its class whose box holds most of ``r``'s (a
+        part of it first seen alone and tracked as a thing of its own), so that one receptacle's contents and
+        fixtures share one container."""
+        older = [
+            u
+            for u in self.tracks.values()
+            if u.cls == r.cls
+            and u.first_seen < r.first_seen
+            and u.position is not None
+            and _overlap_share(r.lo, r.hi, u.lo, u.hi) >= CANONICAL_SHARE
+            and _volume(r.lo, r.hi) <= _volume(u.lo, u.hi)
+        ]
+        return min(older, key=lambda u: (u.first_seen, u.track_id)) if older else r
+
+    def container(self, track_id: str | None) -> str | None:
+        """The canonical receptacle track of ``track_id`` (see ``_canonical``), None for None."""
+        r = self.tracks.get(track_id or "")
+        if r is None or r.cls not in vocab.STATIC_RECEPTACLES:
+            return track_id
+        return self._canonical(r).track_id
 
     # -- what the agent did -------------------------------------------------------------------------------------
     def set_held(self, track_id: str | None) -> None:
@@ -346,10 +417,13 @@ class Tracker:
         if self.held == track_id:
             self.held = None
 
-    def set_open(self, track_id: str, is_open: bool) -> None:
+    def set_open(self, track_id: str, is_open: bool, acted: bool = False) -> None:
+        """``track_id`` is open (or closed); ``acted``: the agent just opened or closed it."""
         if track_id in self.tracks:
             t = self.tracks[track_id]
             t.is_open = is_open
+            if acted and t.mask is not None and t.cls in vocab.STATIC_RECEPTACLES:
+                self._acted = (track_id, t.mask)
             if is_open and t.position is not None:
                 # copies of it from views a part at a time (their boxes overlap, at its height) open with it
                 for u in self.of_class(t.cls):
