@@ -86,6 +86,10 @@ class PerceivedEnv:
         )  # cells a MoveAhead into failed: never offered as free again
         self.missed = 0  # detections dropped by the fault injector's rule this episode
         self.obstacles: set[tuple[int, int]] = set()  # cells depth showed an obstacle in (and no floor)
+        self.floor_seen: set[tuple[int, int]] = set()  # cells whose floor depth showed free (not assumed so)
+        self.just_put: str | None = None  # the track the last action put down (see ``_convert``)
+        # (track, cell) pairs where an interaction sent with the track's mask named nothing within reach
+        self.out_of_reach: set[tuple[str, tuple[int, int]]] = set()
 
     def __getattr__(self, name: str) -> Any:  # goal_progress, hidden_classes, world, ... of the simulator
         if name == "env":
@@ -98,11 +102,15 @@ class PerceivedEnv:
         self.believed = {}
         self.blocked = set()
         self.obstacles = set()
+        self.floor_seen = set()
         self.missed = 0
+        self.just_put = None
+        self.out_of_reach = set()
         return self._convert(self.env.reset(task))
 
     def step(self, action: Action) -> tuple[Observation, float, StepInfo]:
         sent = self._as_mask(action)
+        self.just_put = None
         before = (
             getattr(getattr(self.env, "world", None), "pose", None) if action.name == "MoveAhead" else None
         )
@@ -139,9 +147,10 @@ class PerceivedEnv:
             held = tr.held
             if held is not None:
                 tr.set_put(held, tid)  # found again in the next frame, where it was put
+                self.just_put = held
             tr.set_held(None)
         elif action.name in ("OpenObject", "CloseObject"):
-            tr.set_open(tid, action.name == "OpenObject")
+            tr.set_open(tid, action.name == "OpenObject", acted=True)
         elif action.name in ("ToggleObjectOn", "ToggleObjectOff"):
             b.is_toggled = action.name == "ToggleObjectOn"
         elif action.name == "SliceObject":
@@ -153,7 +162,14 @@ class PerceivedEnv:
         tid = action.object_id
         if tid is None or tid not in self.tracker.tracks:
             return
-        if action.name in ("OpenObject", "CloseObject") and "already" in error:
+        if "Bad interact mask" in error:
+            # the simulator dropped everything under the track's mask as out of reach: its place was
+            # underestimated (a mug deep in a fridge): not offered from this cell again
+            pose = self.last_percept.pose if self.last_percept is not None else None  # where it was sent from
+            t = self.tracker.tracks[tid]
+            if pose is not None and t.mask is not None and t.mask.any():
+                self.out_of_reach.add((tid, (round(pose.x / GRID), round(pose.z / GRID))))
+        elif action.name in ("OpenObject", "CloseObject") and "already" in error:
             self.tracker.set_open(tid, "already open" in error)
         elif action.name == "PutObject" and "is closed" in error:
             self.tracker.set_open(tid, False)
@@ -178,8 +194,13 @@ class PerceivedEnv:
                     if t.cls in vocab.COOLABLE or t.cls in vocab.COOLABLE_PIECES:
                         self.believed.setdefault(t.track_id, Believed()).is_cool = True
             elif r.cls == "Faucet" and rb.is_toggled and r.parent is not None:
+                basin = tr.container(r.parent)
                 for t in tr.tracks.values():
-                    if t.parent == r.parent and (t.cls in vocab.CLEANABLE or t.cls in vocab.CLEANABLE_PIECES):
+                    if (
+                        t.parent is not None
+                        and tr.container(t.parent) == basin
+                        and (t.cls in vocab.CLEANABLE or t.cls in vocab.CLEANABLE_PIECES)
+                    ):
                         self.believed.setdefault(t.track_id, Believed()).is_clean = True
 
     # -- observations --------------------------------------------------------------------------------------------
@@ -208,23 +229,46 @@ class PerceivedEnv:
         self.tracker.update(percept)
         self._effects()
         held = self.tracker.held
-        views = [
-            self._view(t, obs, 0.3 if t.track_id == held else None)
-            for t in self.tracker.in_view()
-            if self._within_reach(t, obs)
-        ]
+        views, sighted = [], []
+        for t in self.tracker.in_view():
+            if self._within_reach(t, obs):
+                views.append(self._view(t, obs, 0.3 if t.track_id == held else None))
+            elif t.position is not None:
+                sighted.append((t.track_id, t.cls, round(t.position[0], 3), round(t.position[2], 3)))
         if held is not None and all(v.object_id != held for v in views):
             views.append(self._view(self.tracker.tracks[held], obs, distance=0.3))
+        put = self.tracker.tracks.get(self.just_put or "")
+        if put is not None and put.position is None and all(v.object_id != put.track_id for v in views):
+            # what the agent just put down is where it put it, seen or not (inside a safe below the view, say):
+            # its container is its belief until it is seen again or picked up
+            box = self.tracker.tracks.get(put.parent or "")
+            at = box.position if box is not None and box.position is not None else None
+            near = math.hypot(at[0] - obs.pose.x, at[2] - obs.pose.z) if at is not None else 0.5
+            views.append(self._view(put, obs, distance=near))
         self.obstacles |= percept.obstacle_cells
-        self.obstacles -= percept.free_cells - percept.blind_cells  # its floor seen now
+        self.floor_seen |= percept.free_cells - percept.blind_cells
+        self.obstacles -= self.floor_seen  # its floor was seen
         free = percept.free_cells - self.blocked - (percept.blind_cells & self.obstacles)
         nav = tuple(sorted((a * GRID, b * GRID) for a, b in free))
-        return dataclasses.replace(obs, held_object=held, objects=tuple(views), navigable=nav)
+        # a cell only ever assumed free (under the view's lower edge) that depth now shows an obstacle in is taken
+        # back; one whose floor was seen keeps it (an overhanging top seen from elsewhere is no obstacle)
+        taken_back = percept.obstacle_cells - self.floor_seen
+        seen_blocked = tuple(sorted((a * GRID, b * GRID) for a, b in taken_back))
+        return dataclasses.replace(
+            obs,
+            held_object=held,
+            objects=tuple(views),
+            navigable=nav,
+            blocked=seen_blocked,
+            sighted=tuple(sighted),
+        )
 
     def _within_reach(self, t: Track, obs: Observation) -> bool:
         if t.track_id == self.tracker.held:
             return True
         if t.position is None:
+            return False
+        if (t.track_id, (round(obs.pose.x / GRID), round(obs.pose.z / GRID))) in self.out_of_reach:
             return False
         d = math.hypot(t.position[0] - obs.pose.x, t.position[2] - obs.pose.z)
         margin = REACH_MARGIN

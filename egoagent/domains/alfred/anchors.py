@@ -15,11 +15,13 @@ from egoagent.agent.config import AgentConfig
 from egoagent.agent.domain import Anchor
 from egoagent.domains.alfred.mental_state import Belief, MentalState
 from egoagent.domains.alfred.problem import cell_name, interest_classes, relevant_classes
-from egoagent.domains.alfred.spatial_graph import Cell
+from egoagent.domains.alfred.spatial_graph import GRID, Cell
 from egoagent.goals import Goal
 from egoagent.sim import vocab
 
 NEAR_CELLS = 6  # 1.5 m in grid cells: "near" a frontier cell for object preference
+SIGHT_REACH = 1.0  # metres: a known free cell this close to a thing seen beyond reach brings it within reach
+SIGHT_TRIES = 2  # cells given up near a sighting before it is no longer a reason to go there
 SCAN_COST = 8  # primitive steps of a look-around on arriving at a frontier cell
 CELL, RECEPTACLE = "location", "receptacle"  # ALFRED's anchor types (agent.anchor_types)
 
@@ -69,8 +71,11 @@ def rank_anchors(
         return dist[b.pose.cell] + 1.0 - (3.0 if a.object_preference and b.cls in holders else 0.0)
 
     promising = [b for b in closed if b.cls in holders or not missing]
+    sight = _sighting_cells(ms, goal, dist, given_up) if use_cells else []
     tiers: list[list[tuple[float, Any]]] = [
-        [(cell_cost(c), c) for c in cells_at(a.frontier_spacing_m)] + [(rec_cost(b), b) for b in promising],
+        [(cell_cost(c), c) for c in cells_at(a.frontier_spacing_m)]
+        + [(cell_cost(c) - 3.0, c) for c in sight]
+        + [(rec_cost(b), b) for b in promising],
         [(cell_cost(c), c) for c in cells_at(a.frontier_spacing_m / 2)],
         [(cell_cost(c), c) for c in cells_at(0.25)],
         [(rec_cost(b), b) for b in closed if b not in promising],
@@ -83,6 +88,27 @@ def rank_anchors(
         best = [x for _, x in tier if type(x) is kind][: a.max_anchors]
         return [_anchor(x) for x in best]
     return []
+
+
+def _sighting_cells(
+    ms: MentalState, goal: Goal, dist: dict[Cell, int], given_up: frozenset[str]
+) -> list[Cell]:
+    """Known free cells within reach of a relevant thing seen only from beyond reach (a basin across the room):
+    going there and looking around brings it into the mental state. A sighting near which ``SIGHT_TRIES`` cells
+    were given up is not pursued further."""
+    need = relevant_classes(goal)
+    r = SIGHT_REACH / GRID
+    out: set[Cell] = set()
+    for oid, (cls, (x, z)) in ms.sighted.items():
+        b = ms.objects.get(oid)
+        if cls not in need or (b is not None and b.pose is not None):
+            continue
+        gx, gz = x / GRID, z / GRID
+        near = [c for c in dist if (c[0] - gx) ** 2 + (c[1] - gz) ** 2 <= r * r]
+        if sum(1 for c in near if cell_name(c) in given_up) >= SIGHT_TRIES:
+            continue
+        out.update(c for c in near if cell_name(c) not in given_up)
+    return sorted(out)
 
 
 def _anchor(x: Cell | Belief) -> Anchor:

@@ -47,6 +47,8 @@ class MentalState:
     held: str | None = None
     pose: Pose = field(default_factory=lambda: Pose(0.0, 0.0, 0, 0))
     visible_now: set[str] = field(default_factory=set)
+    # things seen beyond reach and not known within it (perception from frames): id -> (class, (x, z))
+    sighted: dict[str, tuple[str, tuple[float, float]]] = field(default_factory=dict)
     step: int = 0
     _counts: dict[str, int] = field(default_factory=dict)
 
@@ -68,7 +70,11 @@ class MentalState:
         if self.held is not None and self.held in self.objects:
             b = self.objects[self.held]
             b.parent, b.pose = None, None
-        self.graph.observe(obs.pose, obs.navigable, self.visible_now)
+        for oid, cls, x, z in obs.sighted:
+            self.sighted[oid] = (cls, (x, z))
+        for oid in [o for o in self.sighted if o == self.held or o in self.visible_now]:
+            del self.sighted[oid]
+        self.graph.observe(obs.pose, obs.navigable, self.visible_now, obs.blocked)
 
     def _see(self, view: ObjectView, here: PoseKey) -> None:
         b = self.objects.get(view.object_id)

@@ -113,6 +113,7 @@ def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> 
         if faucet is None:
             raise SkillError("no faucet in view at the sink")
         yield Action("PutObject", sink)
+        yield from _to_see(faucet, ms, scan)
         yield Action("ToggleObjectOn", faucet)
         yield Action("ToggleObjectOff", faucet)
         yield Action("PickupObject", o)
@@ -120,6 +121,19 @@ def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> 
         yield Action("SliceObject", target(1))
     else:
         raise SkillError(f"no skill for plan step {step}")
+
+
+def _to_see(oid: str, ms: MentalState, scan: ScanPolicy) -> Iterator[Action]:
+    """Seen through frames, a thing out of view here (a faucet at the far end of a long basin) is looked for from
+    where it was seen before: go there first."""
+    b = ms.objects.get(oid)
+    if not scan.find_target or oid in ms.visible_now or b is None or b.pose is None:
+        return
+    if b.pose.cell == PoseKey.of(ms.pose).cell and b.pose.rotation == int(ms.pose.rotation) % 360:
+        return
+    path = ms.graph.path(ms.pose, b.pose)
+    if path is not None:
+        yield from (Action(a) for a in path)
 
 
 def _faucet(ms: MentalState, sink: str, among: set[str]) -> str | None:

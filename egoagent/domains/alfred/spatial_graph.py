@@ -62,12 +62,19 @@ class SpatialGraph:
     seen_from: dict[PoseKey, set[str]] = field(default_factory=dict)
 
     def observe(
-        self, pose: Pose, navigable: Iterable[tuple[float, float]], object_ids: Iterable[str]
+        self,
+        pose: Pose,
+        navigable: Iterable[tuple[float, float]],
+        object_ids: Iterable[str],
+        blocked: Iterable[tuple[float, float]] = (),
     ) -> None:
+        """Fold one view in: its free cells, and (perceived from frames) the cells now seen not to be free, which
+        an earlier view may have taken for free (floor hidden under the view's lower edge)."""
         here = pose_cell(pose)
         self.free.add(here)
         self.visited.add(here)
         self.free.update(cell_of(x, z) for x, z in navigable)
+        self.free.difference_update({cell_of(x, z) for x, z in blocked} - self.visited)
         ids = set(object_ids)
         if ids:
             self.seen_from.setdefault(PoseKey.of(pose), set()).update(ids)
