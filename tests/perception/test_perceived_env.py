@@ -103,3 +103,33 @@ def test_gt_frames_episodes_miss_detections_once_not_also_the_simulators_views()
     assert perceived.env.drop_views is False
     oracle = make_env(load_config(None, ["sim.faults.enabled=true"])).sim
     assert isinstance(oracle, FaultyEnv) and oracle.drop_views is True
+
+
+class _Blind:
+    """gt-frames perception that stops seeing one class when told to (what is put down lies out of view)."""
+
+    mode = "gt-frames"
+
+    def __init__(self) -> None:
+        from egoagent.perception.gt_frames import GtFramesPerception
+
+        self.inner, self.hide = GtFramesPerception(), ""
+
+    def perceive(self, obs):  # noqa: ANN001, ANN201
+        p = self.inner.perceive(obs)
+        p.detections = [d for d in p.detections if d.cls != self.hide]
+        return p
+
+
+def test_what_the_agent_put_down_unseen_is_where_it_put_it() -> None:
+    sim = HouseholdEnv(render=True)
+    blind = _Blind()
+    env = PerceivedEnv(sim, blind)
+    env.reset(kitchen_task())
+    env.step(Action("PickupObject", "Apple_1"))
+    blind.hide = "Apple"
+    obs, _, info = env.step(Action("PutObject", "CounterTop_1"))
+    apple = obs.visible("Apple_1")
+    assert info.success and apple is not None and apple.parent_id == "CounterTop_1"
+    obs, _, _ = env.step(Action("RotateLeft"))
+    assert obs.visible("Apple_1") is None  # reported once, where it was put; the mental state keeps it

@@ -93,3 +93,22 @@ def test_explore_problem_marks_anchors_unvisited() -> None:
     )
     assert bp.spec.objects["c_2_0"] == "location" and bp.cells["c_2_0"] == (2, 0)
     assert ("unvisited", "c_2_0") in bp.spec.init and ("unvisited", "fridge_1") in bp.spec.init
+
+
+def test_a_thing_sighted_beyond_reach_is_an_anchor_until_seen_within_it() -> None:
+    from egoagent.agent.config import AgentConfig
+    from egoagent.domains.alfred.anchors import CELL, RECEPTACLE, rank_anchors
+
+    ms = MentalState()
+    free = tuple((0.25 * i, 0.0) for i in range(12))
+    ms.update(
+        Observation(
+            pose=P0, held_object=None, objects=(), navigable=free, sighted=(("Fridge_1", "Fridge", 2.5, 0.5),)
+        )
+    )
+    goal = alfred_goal("pick_cool_then_place_in_recep", TaskParams("Apple", "CounterTop"))
+    anchors = rank_anchors(ms, goal, frozenset(), AgentConfig(frontier_spacing_m=5.0), (CELL, RECEPTACLE))
+    cells = [a.ref for a in anchors]
+    assert cells and all(abs(c[0] * 0.25 - 2.5) ** 2 + 0.25 <= 1.0 for c in cells)  # within 1 m of the fridge
+    ms.update(Observation(pose=P0, held_object=None, objects=(view("Fridge_1", "Fridge"),), navigable=free))
+    assert "Fridge_1" not in ms.sighted

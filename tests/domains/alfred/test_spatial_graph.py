@@ -42,3 +42,10 @@ def test_distances_count_turns() -> None:
     g = corridor(3)
     d = g.distances_from(Pose(0.0, 0.0, 180, 0))
     assert d[cell_of(0.0, 0.0)] == 0 and d[(0, 1)] == 3  # two turns, one move
+
+
+def test_cells_seen_blocked_are_taken_back_unless_stood_in() -> None:
+    g = corridor(4)
+    g.observe(Pose(0.0, 0.25, 0, 0), [], [], blocked=[(0.0, 0.25), (0.0, 0.5)])
+    assert (0, 2) not in g.free and (0, 1) in g.free  # (0,1) the agent stands in
+    assert g.path(Pose(0.0, 0.25, 0, 0), (0, 3)) is None

@@ -1,0 +1,69 @@
+"""Association of receptacles seen a part at a time, of an openable whose look the agent just changed, and of a
+faucet to its basin: synthetic detections with known boxes, so each rule is checked on its own."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from egoagent.perception.api import Detection, Percept
+from egoagent.perception.tracking import Tracker
+from egoagent.sim.api import Pose
+
+POSE = Pose(0.0, 0.0, 0, 30)
+
+
+def det(cls: str, lo: tuple[float, float, float], hi: tuple[float, float, float], cols: slice) -> Detection:
+    mask = np.zeros((300, 300), bool)
+    mask[100:200, cols] = True
+    pos = tuple((a + b) / 2 for a, b in zip(lo, hi, strict=True))
+    return Detection(
+        cls, mask, 1.0, pos, lo, hi, distance=float(np.hypot(pos[0], pos[2])), pixels=int(mask.sum())
+    )  # type: ignore[arg-type]
+
+
+def frame(tr: Tracker, *dets: Detection) -> None:
+    tr.update(Percept(POSE, list(dets)))
+
+
+def test_a_sliver_of_a_receptacle_inside_what_was_seen_of_it_is_the_same_track() -> None:
+    tr = Tracker()
+    frame(tr, det("Cabinet", (0.1, 0.13, 2.1), (0.6, 0.65, 2.61), slice(0, 100)))
+    # its top edge alone, under a counter: flat, at the box's top, far from its centre
+    frame(tr, det("Cabinet", (0.18, 0.64, 2.54), (0.34, 0.64, 2.61), slice(100, 120)))
+    assert [t.track_id for t in tr.of_class("Cabinet")] == ["Cabinet_1"]
+
+
+def test_stacked_drawers_stay_two() -> None:
+    tr = Tracker()
+    frame(tr, det("Drawer", (0.0, 0.1, 1.0), (0.5, 0.4, 1.5), slice(0, 50)))
+    frame(tr, det("Drawer", (0.0, 0.42, 1.0), (0.5, 0.72, 1.5), slice(50, 100)))
+    assert len(tr.of_class("Drawer")) == 2
+
+
+def test_the_openable_just_opened_is_the_view_at_its_place_in_the_next_frame() -> None:
+    tr = Tracker()
+    frame(tr, det("Fridge", (-3.15, 0.0, 4.06), (-2.45, 1.8, 4.8), slice(0, 100)))
+    fridge = tr.of_class("Fridge")[0]
+    tr.set_open(fridge.track_id, True, acted=True)
+    # open, its segment is the door swung out: a box far from the closed one, but where it was in the frame
+    frame(tr, det("Fridge", (-2.45, 0.0, 3.3), (-1.7, 1.8, 4.06), slice(60, 160)))
+    assert [t.track_id for t in tr.of_class("Fridge")] == [fridge.track_id] and fridge.is_open
+    assert fridge.lo == (-3.15, 0.0, 4.06)  # it keeps the box it was seen with closed
+
+
+def test_a_faucet_belongs_to_the_basin_beside_it_and_parts_to_the_older_track() -> None:
+    tr = Tracker()
+    frame(
+        tr,
+        det("CounterTop", (-3.0, 0.0, 0.3), (-1.5, 0.95, 0.9), slice(0, 100)),
+        det("SinkBasin", (-2.93, 0.75, 0.48), (-2.43, 0.95, 0.88), slice(100, 150)),
+    )
+    # a part of the basin seen alone, a faucet at its back, above its rim (over the counter, not in the basin's box)
+    frame(
+        tr,
+        det("SinkBasin", (-2.69, 0.93, 0.48), (-2.43, 0.95, 0.88), slice(150, 170)),
+        det("Faucet", (-2.72, 0.95, 0.9), (-2.64, 1.25, 0.95), slice(170, 180)),
+    )
+    faucet = tr.of_class("Faucet")[0]
+    assert faucet.parent == "SinkBasin_1"
+    assert tr.container("SinkBasin_1") == "SinkBasin_1"
