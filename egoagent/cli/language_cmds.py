@@ -40,7 +40,9 @@ def register(app: typer.Typer) -> None:
             try:
                 # A line ends at a newline only: str.splitlines would also cut at vertical tabs and Unicode
                 # separators, turning one long line into hundreds of descriptions with wrong line numbers.
-                lines = [ln.removesuffix("\r") for ln in batch.read_text().split("\n")]
+                # (read without Python's newline translation, which would also end a line at a lone \r)
+                with batch.open(newline="") as f:
+                    lines = [ln.removesuffix("\r") for ln in f.read().split("\n")]
                 if lines and lines[-1] == "":
                     lines.pop()
             except UnicodeDecodeError:

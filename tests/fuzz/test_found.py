@@ -96,3 +96,12 @@ def test_a_hang_is_not_caught_as_the_code_s_own_error() -> None:
                 time.sleep(5)
             except Exception:  # noqa: BLE001 - what the code under test does
                 pass
+
+
+def test_a_batch_line_ends_at_a_newline_only(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """read_text() ended a line at a lone carriage return too: a fuzzed batch of 40 lines, its long ones full of
+    \\r, was read as 2,200 descriptions (60 s, past the hang limit) with line numbers no editor shows."""
+    p = tmp_path / "batch.txt"
+    p.write_bytes(b"put a mug in the sink\rthe\r\r\rx\r\nlook at a vase under the lamp\n\n")
+    assert main(["parse", "--batch", str(p)]) == 0
+    assert len(capsys.readouterr().out.splitlines()) == 3  # the lines between newlines, \r\n's \r dropped
