@@ -40,7 +40,8 @@ HEIGHT_SHARE = (
 OPENED_GATE = 0.8
 BASINS = frozenset({"SinkBasin", "BathtubBasin"})
 FAUCET_REACH = 0.3  # metres across the floor from a basin's box: a faucet this close is that basin's
-CANONICAL_SHARE = 0.8  # a receptacle track this much inside an older one's box of its class is a part of it
+CANONICAL_SHARE = 0.8
+SAME_POSE_IOU = 0.3  # from an unchanged pose, a receptacle's segment overlaps its last mask at least this much  # a receptacle track this much inside an older one's box of its class is a part of it
 OPENED_HEIGHT_SHARE = 0.5
 
 
@@ -136,6 +137,9 @@ class Tracker:
         # the openable the agent just opened or closed, with its mask then: its new look is at that place in the
         # next frame, seen from the same pose (see ``update``)
         self._acted: tuple[str, np.ndarray] | None = None
+        # the last frame's pose and the masks its receptacles had: from the same pose, a receptacle is the
+        # segment of its class over its last mask (an interaction changes a frame, not where furniture is)
+        self._last: tuple[Pose, dict[str, np.ndarray]] | None = None
 
     # -- association --------------------------------------------------------------------------------------------
     def _matches(self, d: Detection, t: Track) -> float | None:
@@ -200,6 +204,24 @@ class Tracker:
                 if not t.is_open:  # closed again: what shows now is its body, whatever was seen of it open
                     d = free[i]
                     t.position, t.lo, t.hi = d.position, d.lo, d.hi
+        if self._last is not None and self._last[0] == percept.pose:
+            overlaps = []
+            for tid, m in self._last[1].items():
+                t = self.tracks.get(tid)
+                if t is None or tid in taken:
+                    continue
+                area = int(m.sum())
+                for i, d in enumerate(free):
+                    if i in given or d.cls != t.cls:
+                        continue
+                    inter = int((d.mask & m).sum())
+                    iou = inter / max(1, area + d.pixels - inter)
+                    if iou >= SAME_POSE_IOU:
+                        overlaps.append((-iou, i, tid))
+            for _, i, tid in sorted(overlaps):
+                if i not in given and tid not in taken:
+                    given[i] = self.tracks[tid]
+                    taken.add(tid)
         pairs = []
         for i, d in enumerate(free):
             if i in given:
@@ -241,7 +263,8 @@ class Tracker:
                     )  # what the agent put is found where it was put
                 ]
                 if lost:
-                    t = min(lost, key=lambda u: (u.first_seen, u.track_id))
+                    # what the agent put down here first (it is here), then the longest known
+                    t = min(lost, key=lambda u: (not u.put_by_agent, u.first_seen, u.track_id))
                     t.position, t.lo, t.hi = d.position, d.lo, d.hi
                     t.best_distance = math.inf
                     taken.add(t.track_id)
@@ -255,6 +278,10 @@ class Tracker:
             out.append((d, t))
         self._forget_missing(percept, taken)
         self._infer_containment()
+        self._last = (
+            percept.pose,
+            {t.track_id: t.mask for d, t in out if t.cls in vocab.STATIC_RECEPTACLES and t.mask is not None},
+        )
         return out
 
     def _at_parent(self, d: Detection, u: Track) -> bool:
@@ -361,8 +388,15 @@ class Tracker:
                 best = self._basin_of(t) or best
             best = self._canonical(best) if best is not None else None
             t.parent = best.track_id if best else None
-            if best is not None and best.cls in vocab.OPENABLE and _well_inside(t.position, best.lo, best.hi):
-                best.is_open = True  # something seen well inside it: it is open
+            if (
+                best is not None
+                and best.cls in vocab.OPENABLE
+                and best.is_open is None
+                and _well_inside(t.position, best.lo, best.hi)
+            ):
+                # something seen well inside it shows it open, unless the agent knows better (it closed it, or
+                # was told it is closed): a box sunk into a counter holds what stands on the counter
+                best.is_open = True
 
     def _basin_of(self, f: Track) -> Track | None:
         """The basin track nearest a faucet across the floor, if its box (widened by ``FAUCET_REACH``) holds it."""

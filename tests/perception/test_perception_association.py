@@ -67,3 +67,26 @@ def test_a_faucet_belongs_to_the_basin_beside_it_and_parts_to_the_older_track() 
     faucet = tr.of_class("Faucet")[0]
     assert faucet.parent == "SinkBasin_1"
     assert tr.container("SinkBasin_1") == "SinkBasin_1"
+
+
+def test_from_the_same_pose_a_receptacle_is_the_segment_over_its_last_mask() -> None:
+    tr = Tracker()
+    frame(tr, det("Fridge", (-3.15, 0.0, 4.06), (-2.45, 1.8, 4.8), slice(0, 100)))
+    fridge = tr.of_class("Fridge")[0]
+    fridge.is_open = True
+    # after a put into it, from where the agent stands: the same pixels, a box that reads differently
+    frame(tr, det("Fridge", (-2.45, 0.0, 3.2), (-1.6, 1.8, 4.06), slice(10, 110)))
+    assert [t.track_id for t in tr.of_class("Fridge")] == [fridge.track_id] and fridge.mask is not None
+
+
+def test_a_receptacle_known_closed_is_not_taken_for_open_by_what_shows_inside_its_box() -> None:
+    tr = Tracker()
+    frame(tr, det("Microwave", (0.0, 0.9, 0.0), (0.5, 1.2, 0.4), slice(0, 100)))
+    mw = tr.of_class("Microwave")[0]
+    tr.set_open(mw.track_id, False)  # "... is closed: open it before putting an object in it"
+    frame(
+        tr,
+        det("Microwave", (0.0, 0.9, 0.0), (0.5, 1.2, 0.4), slice(0, 100)),
+        det("Apple", (0.2, 0.95, 0.15), (0.28, 1.03, 0.23), slice(120, 130)),  # sunk into the counter with it
+    )
+    assert mw.is_open is False

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import random
 from collections.abc import Iterator, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -27,6 +28,7 @@ from egoagent.sim.api import Action
 if TYPE_CHECKING:
     from egoagent.config import Config
 
+FLOOR_HORIZON = 60  # degrees down: the view's lower edge then reaches the agent's feet
 PDDL_PATH = Path(__file__).resolve().parents[3] / "pddl" / "alfred.pddl"
 EXPLORATION = ExplorationModel(
     anchor_types=(CELL, RECEPTACLE),
@@ -44,8 +46,9 @@ class AlfredDomain:
     def __init__(self, config: Config) -> None:
         self.cfg = config
         self.exploration = EXPLORATION.with_config(config.agent)
+        frames = config.agent.perception != "oracle"
         self.scan = ScanPolicy(
-            horizons=tuple(config.agent.scan_horizons), find_target=config.agent.perception != "oracle"
+            horizons=tuple(config.agent.scan_horizons), find_target=frames, nearest_first=frames
         )
         self.revision: GoalRevision | None = None
 
@@ -70,7 +73,12 @@ class AlfredDomain:
             yield from self._random_walk(ms, rng, a.init_observation_steps)
         elif not a.look_around_at_start:
             return
-        yield from (Probe(action) for action in look_around(ms, self.scan))
+        scan = self.scan
+        if scan.find_target and FLOOR_HORIZON not in scan.horizons:
+            # seen through frames, the floor around the start is under the view's lower edge at the usual
+            # horizons: look down at it once, or a start in a nook knows no cell to move to
+            scan = replace(scan, horizons=(*scan.horizons, FLOOR_HORIZON))
+        yield from (Probe(action) for action in look_around(ms, scan))
 
     def _random_walk(self, ms: MentalState, rng: random.Random, n: int) -> Iterator[Probe]:
         """The paper's initial observation phase: ``n`` random exploration steps (a failed one does not stop it)."""

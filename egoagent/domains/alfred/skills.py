@@ -30,6 +30,8 @@ class ScanPolicy:
     # seen through frames, an interaction names its target by its mask in the current frame: when the target is not
     # in view, look up and down for it first, and fail the skill (so the agent replans) rather than send no mask
     find_target: bool = False
+    # start at the scan horizon nearest the camera's (the horizon changes are steps, each a frame to render)
+    nearest_first: bool = False
 
 
 HORIZON_RANGE = (-30, 60)
@@ -167,7 +169,10 @@ def _move(dest: str, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> Ite
 
 def look_around(ms: MentalState, scan: ScanPolicy) -> Iterator[Action]:
     """Turn full circle at each scan horizon, so everything within reach of this cell is seen once."""
-    for i, h in enumerate(scan.horizons):
+    horizons = list(scan.horizons)
+    if scan.nearest_first:
+        horizons.sort(key=lambda h: abs(h - int(ms.pose.horizon)))
+    for i, h in enumerate(horizons):
         yield from (Action(a) for a in ms.graph.horizon_actions(int(ms.pose.horizon), h))
         for _ in range(scan.turns - 1):
             yield Action("RotateRight" if i % 2 == 0 else "RotateLeft")
