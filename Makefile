@@ -110,14 +110,15 @@ kill-test: setup
 	$(BIN)/python -m egoagent.bench.soak --episodes 0 --kills 20 $(ARGS)
 
 # Generated inputs on every input surface (hypothesis, seeded, reproducible): FUZZ_EXAMPLES per surface, each
-# through the CLI's main() in-process, a few in fresh processes; counts per surface in results/fuzz/.
+# through the CLI's main() in-process, a few in fresh processes; counts per surface in results/fuzz/. The surfaces
+# run in two groups of about equal CPU time, one on each core (xdist_group marks in tests/fuzz).
 .PHONY: fuzz
 FUZZ_EXAMPLES ?= 10000
 FUZZ_SEED ?= 17
 fuzz: setup
 	rm -rf results/fuzz
 	EGOAGENT_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) EGOAGENT_FUZZ_SEED=$(FUZZ_SEED) EGOAGENT_FUZZ_OUT=results/fuzz \
-	    $(PYTEST) tests/fuzz -n 2 -q -p no:cacheprovider
+	    $(PYTEST) tests/fuzz -n 2 --dist loadgroup -q -p no:cacheprovider
 	$(BIN)/python -m tests.fuzz.summary results/fuzz
 
 # ---- language model ------------------------------------------------------------------------------------------

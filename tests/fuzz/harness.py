@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import resource
 import shutil
 import signal
 import time
@@ -89,7 +90,9 @@ class Surface:
     inputs_tried: int = 0  # generated inputs (one may be given to several commands)
     codes: Counter[int] = field(default_factory=Counter)
     started: float = field(default_factory=time.perf_counter)
+    cpu_started: float = field(default_factory=lambda: _cpu())
     rejections: Counter[str] = field(default_factory=Counter)
+    fixtures: set[str] = field(default_factory=set)  # files in ``inputs`` kept from one input to the next
     call_seconds: float = 0.0  # in main() itself; the rest of the run is hypothesis making the inputs
     slowest: list[tuple[float, str]] = field(default_factory=list)  # the few slowest calls, with their argv
 
@@ -99,6 +102,14 @@ class Surface:
             p.write_bytes(data)
         else:
             p.write_text(data, errors="surrogateescape")
+        return p
+
+    def fixture(self, name: str, data: bytes | None) -> Path:
+        """A file (or, for ``None``, a directory) in ``inputs`` that every input may name: made once, kept."""
+        p = self.inputs / name
+        if name not in self.fixtures:
+            self.fixtures.add(name)
+            p.mkdir() if data is None else p.write_bytes(data)
         return p
 
     def fresh_inputs(self) -> None:
@@ -111,6 +122,8 @@ class Surface:
             OUT_PATH.mkdir(parents=True, exist_ok=True)
             (OUT_PATH / f"{self.name}.progress.json").write_text(json.dumps(doc) + "\n")
         for p in self.inputs.iterdir():
+            if p.name in self.fixtures:
+                continue
             if p.is_dir() and not p.is_symlink():
                 shutil.rmtree(p)
             else:
@@ -122,8 +135,11 @@ class Surface:
         """``main(argv)`` with the checks; ``leaves``: the files in ``inputs`` the call is meant to write."""
         before = {p.name for p in self.inputs.iterdir()}
         t = time.perf_counter()
-        with bounded():
-            code = main(argv)
+        try:
+            with bounded():
+                code = main(argv)
+        except Hang as e:
+            raise Hang(f"{e}: {_short(argv)}; its input is kept in {self.keep_input(argv)}") from None
         took = time.perf_counter() - t
         self.call_seconds += took
         if len(self.slowest) < 5 or took > self.slowest[-1][0]:
@@ -147,6 +163,15 @@ class Surface:
         assert not extra, (argv, extra)
         return Result(code, out, err)
 
+    def keep_input(self, argv: list[str]) -> Path:
+        """A copy of the input's files and its argv (in ``OUT`` if set), to run again: hypothesis does not
+        report an input that raised ``Hang``, nor shrink it (each try could take the hang limit)."""
+        where = (OUT_PATH or self.work.parent) / f"{self.name}.hang"
+        shutil.rmtree(where, ignore_errors=True)
+        shutil.copytree(self.inputs, where / "inputs", symlinks=True)
+        (where / "argv.json").write_text(json.dumps(argv) + "\n")
+        return where
+
     def report(self) -> dict[str, Any]:
         doc = {
             "surface": self.name,
@@ -156,6 +181,9 @@ class Surface:
             "tracebacks": 0,  # a traceback fails the run before this is written
             "seconds": round(time.perf_counter() - self.started, 1),
             "call_seconds": round(self.call_seconds, 1),
+            # CPU time of this process and of its children that ended (planner servers, searches): wall time on a
+            # shared machine also counts the waits for a core
+            "cpu_seconds": round(_cpu() - self.cpu_started, 1),
             "slowest_calls": [[round(t, 2), a] for t, a in self.slowest],
             "seed": SEED,
             "rejections": dict(self.rejections.most_common(8)),
@@ -171,6 +199,11 @@ class Result:
     code: int
     out: str
     err: str
+
+
+def _cpu() -> float:
+    me, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + children.ru_utime + children.ru_stime
 
 
 def _short(argv: list[str]) -> str:

@@ -53,18 +53,38 @@ json_values = st.recursive(
 )
 
 
+# Strategies are built once, here: one built inside a draw is validated again on every input (hypothesis's
+# recursive_property), which cost more than many of the calls under test.
+_TENTH = st.integers(0, 9)
+_BOOL = st.booleans()
+_ONE_TO_THREE = st.integers(1, 3)
+_ACTIONS = st.sampled_from(("replace", "recurse", "recurse", "drop", "add"))
+_HOW = st.sampled_from(("truncate", "splice", "unbalance", "unicode", "bytes", "repeat", "empty", "same"))
+_BRACKETS = st.sampled_from("()[]{}\"'")
+_ONE_TO_FOUR = st.integers(1, 4)
+_SOME_UNICODE = st.text(min_size=1, max_size=20)
+_SOME_BYTES = st.binary(min_size=1, max_size=64)
+_TWO_TO_FOUR = st.integers(2, 4)
+_EMPTY = st.sampled_from(("", " ", "\n", "\ufeff", "\x00"))
+_DUMPS = st.sampled_from(("plain", "plain", "indent", "utf16", "bom"))
+
+
+def _index(draw: st.DrawFn, n: int) -> int:
+    return draw(st.integers(0, n - 1))
+
+
 @st.composite
 def mutated(draw: st.DrawFn, base: Any, depth: int = 0) -> Any:
     """``base`` with a few of its values replaced, keys dropped or added, at any depth."""
-    if depth > 6 or not isinstance(base, dict | list) or draw(st.integers(0, 9)) == 0:
-        return draw(json_values) if draw(st.booleans()) else base
+    if depth > 6 or not isinstance(base, dict | list) or draw(_TENTH) == 0:
+        return draw(json_values) if draw(_BOOL) else base
     items = list(base.items()) if isinstance(base, dict) else list(enumerate(base))
     out = dict(base) if isinstance(base, dict) else list(base)
-    for _ in range(draw(st.integers(1, 3))):
+    for _ in range(draw(_ONE_TO_THREE)):
         if not items:
             break
-        k, v = draw(st.sampled_from(items))
-        action = draw(st.sampled_from(("replace", "recurse", "recurse", "drop", "add")))
+        k, v = items[_index(draw, len(items))]
+        action = draw(_ACTIONS)
         if action == "replace":
             out[k] = draw(json_values)
         elif action == "recurse":
@@ -79,9 +99,7 @@ def mutated(draw: st.DrawFn, base: Any, depth: int = 0) -> Any:
 @st.composite
 def damaged_text(draw: st.DrawFn, base: str) -> str | bytes:
     """``base`` truncated, spliced, with brackets unbalanced or unicode put in, or replaced by bytes."""
-    how = draw(
-        st.sampled_from(("truncate", "splice", "unbalance", "unicode", "bytes", "repeat", "empty", "same"))
-    )
+    how = draw(_HOW)
     if how == "truncate":
         return base[: draw(st.integers(0, max(0, len(base) - 1)))]
     if how == "splice":
@@ -90,21 +108,21 @@ def damaged_text(draw: st.DrawFn, base: str) -> str | bytes:
         return base[:i] + draw(text) + base[j:]
     if how == "unbalance":
         s = base
-        for _ in range(draw(st.integers(1, 4))):
+        for _ in range(draw(_ONE_TO_FOUR)):
             i = draw(st.integers(0, len(s)))
-            s = s[:i] + draw(st.sampled_from("()[]{}\"'")) + s[i:]
+            s = s[:i] + draw(_BRACKETS) + s[i:]
         return s
     if how == "unicode":
         i = draw(st.integers(0, len(base)))
-        return base[:i] + draw(st.text(min_size=1, max_size=20)) + base[i:]
+        return base[:i] + draw(_SOME_UNICODE) + base[i:]
     if how == "bytes":
         raw = base.encode()
         i = draw(st.integers(0, len(raw)))
-        return raw[:i] + draw(st.binary(min_size=1, max_size=64)) + raw[i:]
+        return raw[:i] + draw(_SOME_BYTES) + raw[i:]
     if how == "repeat":
-        return base * draw(st.integers(2, 4))
+        return base * draw(_TWO_TO_FOUR)
     if how == "empty":
-        return draw(st.sampled_from(("", " ", "\n", "\ufeff", "\x00")))
+        return draw(_EMPTY)
     return base
 
 
@@ -114,7 +132,7 @@ def nested(opening: str, closing: str, depth: int, inner: str = "") -> str:
 
 def dumps(doc: Any, draw: st.DrawFn) -> str | bytes:
     """A JSON text of ``doc``, in one of the ways a file might hold it."""
-    how = draw(st.sampled_from(("plain", "plain", "indent", "utf16", "bom")))
+    how = draw(_DUMPS)
     s = json.dumps(doc, indent=1 if how == "indent" else None)
     if how == "utf16":
         return s.encode("utf-16")

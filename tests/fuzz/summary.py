@@ -19,14 +19,17 @@ def main(argv: list[str]) -> int:
         codes = ", ".join(f"exit {k}: {v}" for k, v in d["exit_codes"].items())
         print(
             f"{name:<7} {d['inputs']:>6} inputs, {d['calls']:>6} calls, {d['tracebacks']} tracebacks "
-            f"({codes}) in {d['seconds']:.0f} s, seed {d['seed']}"
+            f"({codes}) in {d['seconds']:.0f} s ({d.get('cpu_seconds', 0):.0f} s CPU), seed {d['seed']}; slowest "
+            f"call {d['slowest_calls'][0][0] if d.get('slowest_calls') else 0:.2f} s"
         )
     missing = [s for s in SURFACES if s not in docs]
     if missing:
         print(f"missing: {', '.join(missing)} (their run failed or was not run)")
     summary = {
         "surfaces": {
-            n: {k: d[k] for k in ("inputs", "calls", "tracebacks", "exit_codes", "seconds")}
+            n: {
+                k: d.get(k) for k in ("inputs", "calls", "tracebacks", "exit_codes", "seconds", "cpu_seconds")
+            }
             for n, d in docs.items()
         },
         "seed": next(iter(docs.values()))["seed"] if docs else None,

@@ -7,7 +7,6 @@ overrides with any key and any YAML value.
 
 from __future__ import annotations
 
-import copy
 from pathlib import Path
 from typing import Any
 
@@ -21,7 +20,13 @@ from egoagent.config import DEFAULT_CONFIG
 from .harness import fuzz, surface
 from .strategies import NASTY, damaged_text, json_values, mutated, nested, text
 
-DEFAULTS: dict[str, Any] = yaml.safe_load(DEFAULT_CONFIG.read_text())
+# `make fuzz` runs the surfaces on two workers (`--dist loadgroup`), in two groups of about equal CPU time at
+# 10,000 inputs: plan, task and the fresh processes; parse, config and trace
+pytestmark = pytest.mark.xdist_group("fuzz-b")
+
+DEFAULT_TEXT = DEFAULT_CONFIG.read_text()
+DEFAULTS: dict[str, Any] = yaml.safe_load(DEFAULT_TEXT)
+_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)  # libyaml's writer: the inputs are made faster
 KEYS = [f"{sec}.{key}" for sec, body in DEFAULTS.items() if isinstance(body, dict) for key in body]
 
 
@@ -33,36 +38,38 @@ def _bomb(levels: int) -> str:
     return "\n".join(lines)
 
 
+_KINDS = st.sampled_from(("mutated", "mutated", "mutated", "damaged", "bomb", "deep", "extends", "known"))
+_MUTATED = mutated(DEFAULTS)  # mutated() copies what it changes
+_DAMAGED = damaged_text(DEFAULT_TEXT)
+_BOMB_AT = st.sampled_from(("sim:\n  max_steps: *a{n}", "sim: *a{n}", "planner:\n  name: *a{n}", "x: *a{n}"))
+_BOMB_LEVELS = st.integers(2, 9)
+_DEPTHS = st.sampled_from((10, 1_000, 50_000))
+_TARGETS = st.sampled_from(
+    ("../default.yaml", "config.yaml", ".", "missing.yaml", "binary.yaml", "dir.yaml", "/dev/null", "a\x00b")
+)
+_KNOWN = st.sampled_from(
+    ("", "[]", "1", "null", "~", "---\n...", "sim: 1", "sim:\n  - 1", "\t\tx", "a: b: c")
+)
+_BOOL = st.booleans()
+
+
 @st.composite
 def config_files(draw: st.DrawFn) -> str | bytes:
-    kind = draw(
-        st.sampled_from(("mutated", "mutated", "mutated", "damaged", "bomb", "deep", "extends", "known"))
-    )
+    kind = draw(_KINDS)
     if kind == "mutated":
-        doc = draw(mutated(copy.deepcopy(DEFAULTS)))
-        return yaml.safe_dump(doc, allow_unicode=draw(st.booleans()))
+        return yaml.dump(draw(_MUTATED), Dumper=_DUMPER, allow_unicode=draw(_BOOL))
     if kind == "damaged":
-        return draw(damaged_text(DEFAULT_CONFIG.read_text()))
+        return draw(_DAMAGED)
     if kind == "bomb":
-        where = draw(
-            st.sampled_from(("sim:\n  max_steps: *a{n}", "sim: *a{n}", "planner:\n  name: *a{n}", "x: *a{n}"))
-        )
-        n = draw(st.integers(2, 9))
+        where = draw(_BOMB_AT)
+        n = draw(_BOMB_LEVELS)
         return _bomb(n) + "\n" + where.format(n=n - 1) + "\n"
     if kind == "deep":
-        depth = draw(st.sampled_from((10, 1_000, 50_000)))
-        return "sim:\n  max_steps: " + nested("[", "]", depth, "1") + "\n"
+        return "sim:\n  max_steps: " + nested("[", "]", draw(_DEPTHS), "1") + "\n"
     if kind == "extends":
-        target = draw(
-            st.sampled_from(
-                ("../default.yaml", "config.yaml", ".", "missing.yaml", "binary.yaml", "/dev/null", "a\x00b")
-            )
-        )
-        target = draw(st.one_of(st.just(target), text))
-        return yaml.safe_dump({"extends": target, "planner": {"timeout_s": draw(json_values)}})
-    return draw(
-        st.sampled_from(("", "[]", "1", "null", "~", "---\n...", "sim: 1", "sim:\n  - 1", "\t\tx", "a: b: c"))
-    )
+        target = draw(text) if draw(_BOOL) else draw(_TARGETS)
+        return yaml.dump({"extends": target, "planner": {"timeout_s": draw(json_values)}}, Dumper=_DUMPER)
+    return draw(_KNOWN)
 
 
 ODD_VALUES = (
@@ -103,12 +110,12 @@ def test_config_surface(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> N
             s.fresh_inputs()
             argv = ["config"]
             if data is not None:
-                (s.inputs / "dir.yaml").mkdir()
-                s.write("binary.yaml", b"\x00\xff\xfe" * 10)
+                s.fixture("dir.yaml", None)
+                s.fixture("binary.yaml", b"\x00\xff\xfe" * 10)
                 argv += ["--config", str(s.write("config.yaml", data))]
             for o in sets:
                 argv += ["--set", o]
-            r = s.call(argv, codes=(0, 2), leaves=("dir.yaml",))
+            r = s.call(argv, codes=(0, 2))
             if r.code == 0:
                 assert yaml.safe_load(r.out).keys() == DEFAULTS.keys()
 

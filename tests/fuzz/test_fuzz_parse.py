@@ -19,6 +19,10 @@ from egoagent.language.parser import MAX_CHARS
 from .harness import fuzz, surface
 from .strategies import NASTY, text
 
+# `make fuzz` runs the surfaces on two workers (`--dist loadgroup`), in two groups of about equal CPU time at
+# 10,000 inputs: plan, task and the fresh processes; parse, config and trace
+pytestmark = pytest.mark.xdist_group("fuzz-b")
+
 WORDS = (
     "put",
     "a",
@@ -53,9 +57,12 @@ WORDS = (
 sentences = st.lists(st.one_of(st.sampled_from(WORDS), text), min_size=1, max_size=25).map(" ".join)
 long_text = st.builds(
     lambda n, piece: (piece * (n // max(1, len(piece)) + 1))[:n],
-    st.sampled_from((MAX_CHARS - 1, MAX_CHARS, MAX_CHARS + 1, 4_000, 16_000, 200_000)),
+    # at the limit, read (a description of 1,000 characters takes the parser about 0.15 s), or past it, refused
+    # at once; one in nine at the limit, so that the refusals, which cost nothing, are most of them
+    st.sampled_from((MAX_CHARS, *[MAX_CHARS + 1, 4_000, 16_000, 200_000] * 2)),
     st.one_of(sentences, st.text(min_size=1, max_size=10)),
 )
+BATCH_LINES = 40  # the most lines of a generated batch file
 descriptions = st.one_of(
     sentences,
     sentences,
@@ -84,11 +91,18 @@ def test_parse_surface(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> No
                     assert isinstance(json.loads(r.out), dict)
                 return
             data = batch if isinstance(batch, bytes) else "\n".join(batch)
+            if isinstance(data, str) and data.count("\n") > BATCH_LINES:
+                # a long description made of a piece holding a newline is thousands of lines: each a
+                # description parsed in turn (linear, but past the hang limit under load), so kept to a few
+                data = "\n".join(data.split("\n")[:BATCH_LINES])
             p = s.write("batch.txt", data)
+            if data == b"":  # a name no file system takes (255 bytes at most)
+                p = s.inputs / ("x" * 300)
             r = s.call(["parse", "--batch", str(p)], codes=(0, 2))
             if r.code == 0:
                 answers = [json.loads(x) for x in r.out.splitlines()]
-                lines = p.read_text(errors="replace").split("\n")  # a line ends at a newline only
+                # a line ends at a newline only (a \r before it is dropped)
+                lines = [x.removesuffix("\r") for x in p.read_bytes().decode().split("\n")]
                 assert len(answers) == len(lines) - (lines[-1] == "")
 
         one()

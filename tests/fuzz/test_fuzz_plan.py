@@ -7,6 +7,7 @@ default), sometimes pyperplan or blind search; the timeout is sometimes odd too.
 
 from __future__ import annotations
 
+import functools
 import re
 from pathlib import Path
 
@@ -22,6 +23,10 @@ from tests.planning.conftest import DATA, skill_problem
 
 from .harness import fuzz, surface
 from .strategies import damaged_text, nested, text
+
+# `make fuzz` runs the surfaces on two workers (`--dist loadgroup`), in two groups of about equal CPU time at
+# 10,000 inputs: plan, task and the fresh processes; parse, config and trace
+pytestmark = pytest.mark.xdist_group("fuzz-a")
 
 ALFRED = DEFAULT_DOMAIN.read_text()
 GRIPPER = (DATA / "gripper_rooms.pddl").read_text()
@@ -80,14 +85,37 @@ REQUIREMENTS = (
 )
 
 
+# Strategies are built once, at import: one built inside a draw is validated again on every input.
+_ONE_TO_FOUR = st.integers(1, 4)
+_SWAP_HOW = st.sampled_from(("keyword", "other", "text", "drop", "dup"))
+_KEYWORD = st.sampled_from(KEYWORDS)
+_DEPTHS = st.sampled_from((3, 100, 1_000, 20_000, 200_000))
+_OPS = st.sampled_from(("(and ", "(not ", "(or ", "(", "(exists (?x - location) "))
+_HUGE_HOW = st.sampled_from(("objects", "places", "name"))
+_COUNTS = st.sampled_from((200, 2_000, 20_000))
+_KINDS = st.sampled_from(("obj", "receptacle", "itemtype"))
+_EVERY = st.sampled_from((7, 13))
+_NAME_LENGTHS = st.sampled_from((1_000, 100_000))
+_REQUIREMENTS = st.lists(st.sampled_from(REQUIREMENTS), min_size=1, max_size=4)
+_NAME = st.text(min_size=1, max_size=12).filter(lambda s: s.strip())
+_TENTH = st.integers(0, 9)
+_PROBLEM = st.sampled_from(PROBLEMS)
+_WHICH = st.sampled_from(("problem", "problem", "problem", "domain", "both"))
+
+
+@functools.cache
+def _tokens(base: str) -> tuple[str, ...]:
+    return tuple(TOKEN.findall(base))
+
+
 @st.composite
 def token_swap(draw: st.DrawFn, base: str) -> str:
-    tokens = TOKEN.findall(base)
-    for _ in range(draw(st.integers(1, 4))):
+    tokens = list(_tokens(base))
+    for _ in range(draw(_ONE_TO_FOUR)):
         i = draw(st.integers(0, len(tokens) - 1))
-        how = draw(st.sampled_from(("keyword", "other", "text", "drop", "dup")))
+        how = draw(_SWAP_HOW)
         if how == "keyword":
-            tokens[i] = draw(st.sampled_from(KEYWORDS))
+            tokens[i] = draw(_KEYWORD)
         elif how == "other":
             tokens[i] = tokens[draw(st.integers(0, len(tokens) - 1))]
         elif how == "text":
@@ -101,36 +129,45 @@ def token_swap(draw: st.DrawFn, base: str) -> str:
 
 @st.composite
 def deep_goal(draw: st.DrawFn, base: str) -> str:
-    depth = draw(st.sampled_from((3, 100, 1_000, 20_000, 200_000)))
-    op = draw(st.sampled_from(("(and ", "(not ", "(or ", "(", "(exists (?x - location) ")))
+    depth = draw(_DEPTHS)
+    op = draw(_OPS)
     goal = nested(op, ")", depth, "(atLocation loc_1)")
     return re.sub(r"\(:goal .*\)\s*\)\s*$", lambda m: f"(:goal {goal}))", base, flags=re.S)
 
 
 @st.composite
 def huge(draw: st.DrawFn, base: str) -> str:
-    if draw(st.booleans()):
-        n = draw(st.sampled_from((200, 2_000)))
-        objs = " ".join(f"loc_x{i}" for i in range(n))
-        facts = " ".join(f"(atLocation loc_x{i})" for i in range(0, n, draw(st.sampled_from((1, 7)))))
+    """Big inputs, sized so that each costs the planner little: thousands of objects (pruned before planning),
+    a floor plan of 100 places, or one name of 100,000 characters. (Thousands of places cost the search seconds
+    each: a timeout, which the odd ``--timeout`` values reach at no cost.)"""
+    how = draw(_HUGE_HOW)
+    if how == "objects":
+        n = draw(_COUNTS)
+        objs = " ".join(f"thing_x{i}" for i in range(n))
+        kind = draw(_KINDS)
+        return base.replace("(:objects", f"(:objects {objs} - {kind}", 1)
+    if how == "places":
+        objs = " ".join(f"loc_x{i}" for i in range(100))
+        facts = " ".join(f"(atLocation loc_x{i})" for i in range(0, 100, draw(_EVERY)))
         base = base.replace("(:objects", f"(:objects {objs} - location", 1)
         return base.replace("(:init", f"(:init {facts}", 1)
-    name = "l" * draw(st.sampled_from((1_000, 100_000)))
+    name = "l" * draw(_NAME_LENGTHS)
     return base.replace("loc_1", name)
 
 
 @st.composite
 def requirements(draw: st.DrawFn, base: str) -> str:
-    reqs = " ".join(draw(st.lists(st.sampled_from(REQUIREMENTS), min_size=1, max_size=4)))
+    reqs = " ".join(draw(_REQUIREMENTS))
     out = re.sub(r"\(:requirements[^)]*\)", f"(:requirements {reqs})", base, count=1)
     return out if out != base else base.replace("(:domain", f"(:requirements {reqs}) (:domain", 1)
 
 
 @st.composite
 def unicode_names(draw: st.DrawFn, base: str) -> str:
-    return base.replace("loc_1", draw(st.text(min_size=1, max_size=12).filter(lambda s: s.strip())))
+    return base.replace("loc_1", draw(_NAME))
 
 
+@functools.cache  # one strategy per base text (there are seven)
 def damage(base: str) -> st.SearchStrategy[str | bytes]:
     return st.one_of(
         damaged_text(base),
@@ -145,20 +182,24 @@ def damage(base: str) -> st.SearchStrategy[str | bytes]:
 
 @st.composite
 def pddl_pair(draw: st.DrawFn) -> tuple[str | bytes, str | bytes]:
-    if draw(st.integers(0, 9)) == 0:
+    if draw(_TENTH) == 0:
         domain, problem = GRIPPER, GRIPPER_PROBLEM
     else:
-        domain, problem = ALFRED, draw(st.sampled_from(PROBLEMS))
-    which = draw(st.sampled_from(("problem", "problem", "problem", "domain", "both", "neither")))
+        domain, problem = ALFRED, draw(_PROBLEM)
+    # both whole only through damage() leaving them so (about one pair in eight): solving the same few problems
+    # thousands of times would add nothing
+    which = draw(_WHICH)
     d = draw(damage(domain)) if which in ("domain", "both") else domain
     p = draw(damage(problem)) if which in ("problem", "both") else problem
     return d, p
 
 
 planners = st.sampled_from(("fast-downward",) * 8 + ("pyperplan", "blind-bfs"))
+# a short limit: a valid input here solves in about 0.03 s, and a hard one should cost at most this
 timeouts = st.one_of(
-    st.just("5"), st.just("5"), st.just("5"), st.sampled_from(("0", "-1", "nan", "inf", "1e-9", "x"))
+    st.just("1"), st.just("1"), st.just("1"), st.sampled_from(("0", "-1", "nan", "inf", "1e-9", "x"))
 )
+LONG_NAME = "x" * 300  # longer than a file name may be (255 bytes)
 
 
 def test_plan_surface(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
@@ -167,13 +208,27 @@ def test_plan_surface(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> Non
 
         @fuzz()
         @given(
-            pair=pddl_pair(), planner=planners, timeout=timeouts, as_json=st.booleans(), save=st.booleans()
+            pair=pddl_pair(),
+            planner=planners,
+            timeout=timeouts,
+            as_json=st.booleans(),
+            save=st.booleans(),
+            odd_path=st.integers(0, 99),
         )
         def one(
-            pair: tuple[str | bytes, str | bytes], planner: str, timeout: str, as_json: bool, save: bool
+            pair: tuple[str | bytes, str | bytes],
+            planner: str,
+            timeout: str,
+            as_json: bool,
+            save: bool,
+            odd_path: int,
         ) -> None:
             s.fresh_inputs()
             dom, prob = s.write("domain.pddl", pair[0]), s.write("problem.pddl", pair[1])
+            if odd_path == 0:  # a name no file system takes, or a directory
+                dom = s.inputs / LONG_NAME
+            elif odd_path == 1:
+                prob = s.inputs
             argv = ["plan", str(dom), str(prob), "--planner", planner, "--timeout", timeout]
             argv += ["--json"] if as_json else []
             argv += ["--save-pddl", str(s.inputs / "saved")] if save else []

@@ -21,6 +21,10 @@ from .test_fuzz_plan import pddl_pair
 from .test_fuzz_task import tasks
 from .test_fuzz_trace import trace_files
 
+# `make fuzz` runs the surfaces on two workers (`--dist loadgroup`), in two groups of about equal CPU time at
+# 10,000 inputs: plan, task and the fresh processes; parse, config and trace
+pytestmark = pytest.mark.xdist_group("fuzz-a")
+
 EGOAGENT = str(Path(sys.executable).with_name("egoagent"))
 
 

@@ -8,6 +8,7 @@ binary, truncated and re-encoded files. Both commands agree: a file is a trace f
 from __future__ import annotations
 
 import copy
+import json
 from pathlib import Path
 from typing import Any
 
@@ -19,6 +20,10 @@ from egoagent.agent.trace import validation_errors
 
 from .harness import fuzz, surface
 from .strategies import NASTY, damaged_text, dumps, mutated, nested
+
+# `make fuzz` runs the surfaces on two workers (`--dist loadgroup`), in two groups of about equal CPU time at
+# 10,000 inputs: plan, task and the fresh processes; parse, config and trace
+pytestmark = pytest.mark.xdist_group("fuzz-b")
 
 VALID: dict[str, Any] = {
     "schema_version": 1,
@@ -83,34 +88,42 @@ VALID: dict[str, Any] = {
 }
 
 
+_KINDS = st.sampled_from(
+    ("mutated", "mutated", "mutated", "valid_text", "damaged", "deep", "number", "known")
+)
+_MUTATED = mutated(VALID)  # mutated() copies what it changes
+_NASTY = st.sampled_from(NASTY)
+_SHORT_TEXT = st.text(max_size=50)
+_DAMAGED = damaged_text(json.dumps(VALID))
+_DEPTHS = st.sampled_from((10, 500, 5_000, 100_000))
+_INNER = st.sampled_from(("", "1", '"x"', "[]"))
+_BOOL = st.booleans()
+_DIGITS = st.integers(1, 20_000)
+_KNOWN = st.sampled_from(('{"schema_version": 1, "steps": "x"}', "[]", "null", "1", '"trace"', "{}", "{"))
+
+
 @st.composite
 def trace_files(draw: st.DrawFn) -> str | bytes:
-    kind = draw(
-        st.sampled_from(("mutated", "mutated", "mutated", "valid_text", "damaged", "deep", "number", "known"))
-    )
+    kind = draw(_KINDS)
     if kind == "mutated":
-        return dumps(draw(mutated(copy.deepcopy(VALID))), draw)
+        return dumps(draw(_MUTATED), draw)
     if kind == "valid_text":  # valid, with nasty strings where the schema allows any string
         doc = copy.deepcopy(VALID)
-        doc["task"]["task_id"] = draw(st.sampled_from(NASTY))
-        doc["goal"] = draw(st.text(max_size=50)) + draw(st.sampled_from(NASTY))
-        doc["iterations"][0]["plan"] = [draw(st.sampled_from(NASTY))]
-        doc["steps"][1]["error"] = draw(st.sampled_from(NASTY))
+        doc["task"]["task_id"] = draw(_NASTY)
+        doc["goal"] = draw(_SHORT_TEXT) + draw(_NASTY)
+        doc["iterations"][0]["plan"] = [draw(_NASTY)]
+        doc["steps"][1]["error"] = draw(_NASTY)
         return dumps(doc, draw)
     if kind == "damaged":
-        return draw(damaged_text(dumps(VALID, lambda s: "plain")))  # type: ignore[arg-type, return-value]
+        return draw(_DAMAGED)
     if kind == "deep":
-        depth = draw(st.sampled_from((10, 500, 5_000, 100_000)))
-        inner = draw(st.sampled_from(("", "1", '"x"', "[]")))
-        if draw(st.booleans()):
+        depth, inner = draw(_DEPTHS), draw(_INNER)
+        if draw(_BOOL):
             return '{"schema_version": 1, "steps": ' + nested("[", "]", depth, inner) + "}"
         return nested('{"a": ', "}", depth, "1")
     if kind == "number":
-        digits = draw(st.integers(1, 20_000))
-        return '{"schema_version": 1, "seed": ' + "9" * digits + "}"
-    return draw(
-        st.sampled_from(('{"schema_version": 1, "steps": "x"}', "[]", "null", "1", '"trace"', "{}", "{"))
-    )
+        return '{"schema_version": 1, "seed": ' + "9" * draw(_DIGITS) + "}"
+    return draw(_KNOWN)
 
 
 def test_trace_surface(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
@@ -118,10 +131,12 @@ def test_trace_surface(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> No
     with surface("trace", capsys, tmp_path) as s:
 
         @fuzz()
-        @given(data=trace_files(), steps=st.booleans())
-        def one(data: str | bytes, steps: bool) -> None:
+        @given(data=trace_files(), steps=st.booleans(), odd_path=st.integers(0, 99))
+        def one(data: str | bytes, steps: bool, odd_path: int) -> None:
             s.fresh_inputs()
             p = s.write("trace.json", data)
+            if odd_path < 2:  # a name no file system takes (255 bytes at most), or a directory
+                p = s.inputs / ("x" * 300) if odd_path == 0 else s.inputs
             shown = s.call(["trace", "show", str(p), *(["--steps"] if steps else [])], codes=(0, 2))
             checked = s.call(["trace", "validate", str(p)], codes=(0, 2))
             assert shown.code == checked.code, (shown, checked)
