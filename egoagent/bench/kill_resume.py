@@ -6,9 +6,10 @@ followed by ``egoagent eval ... --resume``; the last resume runs to the end. It 
 exactly one record and one trace, that no temporary file and no process of the run is left (the workers die with
 the driver, the planner servers when their worker's pipe closes; the planner scratch directories of killed
 workers, which nothing can remove at a SIGKILL, are counted apart), and that the metrics, and every episode's
-result, equal the uninterrupted run's. Each kill lands while episodes run: at a moment drawn uniformly from 0 to
-two shares (2 / kills) of the uninterrupted run's episode time, counted from when a worker of that driver starts
-its first episode; so the kills spread over the whole run, and the last resume runs what they left.
+result, equal the uninterrupted run's. The kills are spread over the run's progress, not over wall time: kill i
+waits until a number of episodes drawn from the i-th of ``kills`` equal shares of the run are done and a worker of
+that driver runs one, then a moment drawn from 0 to one episode's mean time; where each landed (episodes done, and
+the episodes running) is in the figures.
 """
 
 from __future__ import annotations
@@ -88,24 +89,33 @@ def kill_test(
     if p.returncode != 0:
         raise RuntimeError(f"the uninterrupted run failed (exit {p.returncode}); see {out / 'ref.log'}")
     start_s = first if first is not None else ref_s
-    share = 2 * max(0.5, ref_s - start_s) / max(1, kills)  # on average one share of the run's work a round
+    from egoagent.evaluation.episodes import read_jsonl
 
+    order = {e.episode_id: i for i, e in enumerate(read_jsonl(ref / "episodes.jsonl")[1])}
+    n = len(order)
+    # one worker's mean time for an episode, once started: the kill lands within about one episode of its target
+    episode_s = max(0.05, (ref_s - start_s) * workers / max(1, n))
     rng = random.Random(seed)
+    targets = kill_targets(rng, n, kills)
+
     log: list[dict[str, Any]] = []
     leftovers = 0
     t1 = time.perf_counter()
-    for i in range(kills):
-        at = rng.uniform(0.0, share)
+    for i, target in enumerate(targets):
         p = _spawn(eval_command(suite, limit, workers, killed, overrides), env, out / "killed.log")
         before = _records(killed)
-        started = _episodes_started(killed, time.time(), p)  # the moment is drawn from here on
+        reached = _progress(
+            killed, target, time.time(), p
+        )  # episodes done >= target, and one of ours running
+        delay = rng.uniform(0.0, episode_s)
         try:
-            p.wait(timeout=at if started else 0.0)
-            log.append({"kill": i, "at_s": round(at, 2), "killed": False, "exit": p.returncode})
+            p.wait(timeout=delay if reached else 0.0)
+            log.append({"kill": i, "target": target, "killed": False, "exit": p.returncode})
             if p.returncode != 0:
                 raise RuntimeError(f"a resumed run failed (exit {p.returncode}); see {out / 'killed.log'}")
             break  # the run finished before this kill: nothing left to interrupt
         except subprocess.TimeoutExpired:
+            done, running = _records(killed), sorted(order.get(e, -1) for e in RunDir(killed).running_ids())
             os.kill(p.pid, signal.SIGKILL)  # the driver only: the rest must end by itself
             p.wait()
         left = procs.wait_gone(tag, timeout=15.0)
@@ -118,9 +128,12 @@ def kill_test(
         log.append(
             {
                 "kill": i,
-                "at_s": round(at, 2),
+                "target": target,
                 "killed": True,
                 "records_before": before,
+                "done_at_kill": done,  # episodes with a record when the SIGKILL was sent
+                "running_at_kill": running,  # the episodes (their index in the run) workers were running
+                "after_s": round(delay, 2),
                 "after": _records(killed),
             }
         )
@@ -132,8 +145,6 @@ def kill_test(
         raise RuntimeError(f"the final resume failed (exit {p.returncode}); see {out / 'final.log'}")
     leftovers += len(procs.wait_gone(tag, timeout=15.0))
 
-    from egoagent.evaluation.episodes import read_jsonl
-
     episodes = read_jsonl(killed / "episodes.jsonl")[1]
     check = check_run(killed, episodes)
     ref_metrics, ref_eps = _results(ref)
@@ -143,13 +154,14 @@ def kill_test(
     # counted apart, as what SIGKILL leaves, not what a run leaves.
     scratch = [p for p in procs.private_tmp_left(killed_tmp) if p.parent == killed_tmp]
     landed = [k for k in log if k["killed"]]
-    mid_run = sum(1 for k in landed if k["after"] > k["records_before"])
     figures = {
         "suite": suite,
         "episodes": len(episodes),
         "kills": len(landed),
-        "kills_mid_run": mid_run,
-        "kill_window_s": [0.0, round(share, 2)],
+        "kills_while_running": sum(1 for k in landed if k["running_at_kill"]),
+        "kill_targets": targets,
+        "done_at_kills": [k["done_at_kill"] for k in landed],
+        "episode_s": round(episode_s, 2),
         "uninterrupted_s": round(ref_s, 1),
         "killed_run_s": round(time.perf_counter() - t1, 1),
         "records": check["records"],
@@ -173,14 +185,30 @@ def kill_test(
     return figures
 
 
-def _episodes_started(run: Path, since: float, p: subprocess.Popen[bytes], limit: float = 300.0) -> bool:
-    """Wait until a worker of this driver has started an episode (a ``running/`` marker newer than ``since``);
-    False if the driver ended first."""
+def kill_targets(rng: random.Random, episodes: int, kills: int) -> list[int]:
+    """How many episodes are to be done at each kill: one drawn uniformly from each of ``kills`` equal shares of
+    1 .. episodes - 1, so that the kills are random and spread over the whole run (a moment drawn from wall time
+    fell near the start: each resumed driver first pays the workers' start-up)."""
+    span = max(1, episodes - 1)
+    out = []
+    for i in range(kills):
+        lo, hi = 1 + i * span // kills, (i + 1) * span // kills
+        out.append(rng.randint(lo, max(lo, hi)))
+    return out
+
+
+def _progress(run: Path, target: int, since: float, p: subprocess.Popen[bytes], limit: float = 600.0) -> bool:
+    """Wait until ``target`` episodes of the run are done and a worker of this driver runs one (a ``running/``
+    marker newer than ``since``); False if the driver ended first."""
     deadline = time.monotonic() + limit
     while p.poll() is None and time.monotonic() < deadline:
         folder = run / "running"
         try:
-            if folder.exists() and any(m.stat().st_mtime >= since for m in folder.iterdir()):
+            if (
+                _records(run) >= target
+                and folder.exists()
+                and any(m.stat().st_mtime >= since for m in folder.iterdir())
+            ):
                 return True
         except FileNotFoundError:  # a marker removed while looking
             pass
@@ -196,11 +224,11 @@ def _spawn(cmd: list[str], env: dict[str, str], log: Path) -> subprocess.Popen[b
 
 def report_line(k: dict[str, Any]) -> str:
     return (
-        f"kill test: {k['kills']} SIGKILLs of the driver while episodes ran ({k['kills_mid_run']} after an "
-        f"episode had finished in that round) over {k['episodes']} episodes, each resumed: {k['records']} records, lost {k['lost']}, "
-        f"duplicated {k['duplicated']}, temp files left {k['temp_files_left']} (and "
-        f"{k['scratch_dirs_left_by_killed_workers']} planner scratch dirs of killed workers), processes left "
-        f"{k['processes_left']}, metrics equal to the uninterrupted run's: {k['metrics_equal']} "
-        f"(every episode's result: {k['episodes_equal']}); uninterrupted {k['uninterrupted_s']:.0f} s, "
-        f"killed and resumed {k['killed_run_s']:.0f} s"
+        f"kill test: {k['kills']} SIGKILLs of the driver over {k['episodes']} episodes, with "
+        f"{', '.join(map(str, k['done_at_kills']))} episodes done at them ({k['kills_while_running']} while "
+        f"episodes ran), each resumed: {k['records']} records, lost {k['lost']}, duplicated {k['duplicated']}, "
+        f"temp files left {k['temp_files_left']} (and {k['scratch_dirs_left_by_killed_workers']} planner scratch "
+        f"dirs of killed workers), processes left {k['processes_left']}, metrics equal to the uninterrupted "
+        f"run's: {k['metrics_equal']} (every episode's result: {k['episodes_equal']}); uninterrupted "
+        f"{k['uninterrupted_s']:.0f} s, killed and resumed {k['killed_run_s']:.0f} s"
     )

@@ -101,6 +101,23 @@ def test_a_short_soak_with_faults_leaks_nothing_and_loses_nothing(tmp_path: Path
 def test_random_kills_of_the_driver_then_resume_give_the_uninterrupted_runs_metrics(tmp_path: Path) -> None:
     k = kill_test(tmp_path, kills=3, seed=0, suite="smoke", limit=None, workers=2, timeout=600)
     assert k["kills"] >= 1, k["log"]
+    # each kill landed once its share of the run was done, while a worker of that driver ran an episode
+    assert all(done >= t for done, t in zip(k["done_at_kills"], k["kill_targets"], strict=False)), k["log"]
+    assert k["kills_while_running"] == k["kills"], k["log"]
     assert k["records"] == 14 and k["lost"] == 0 and k["duplicated"] == 0 and k["strays"] == 0
     assert k["temp_files_left"] == 0 and k["processes_left"] == 0
     assert k["metrics_equal"] and k["episodes_equal"], k["episodes_differing"]
+
+
+def test_kill_targets_are_random_and_spread_over_the_whole_run() -> None:
+    import random
+
+    from egoagent.bench.kill_resume import kill_targets
+
+    t = kill_targets(random.Random(0), 200, 20)
+    assert len(t) == 20 and t == sorted(t) and len(set(t)) == 20
+    assert all(
+        1 + i * 199 // 20 <= x <= (i + 1) * 199 // 20 for i, x in enumerate(t)
+    )  # one in each twentieth
+    assert t != kill_targets(random.Random(1), 200, 20) and t == kill_targets(random.Random(0), 200, 20)
+    assert kill_targets(random.Random(0), 14, 3)[-1] <= 13
