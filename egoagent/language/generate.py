@@ -620,7 +620,12 @@ class Generator:
         rng = self.rng
         if sliced and self._slice_intro(b, obj):
             b.add(rng.choice(PUT))
-            b.add(rng.choice(["a slice", "a piece", "one slice", "a slice of it", "it", "a piece of it"]))
+            if (
+                state
+            ):  # the change is said of the slice ("a heated slice"): a label never says more than the text
+                b.add(f"{_an(state)} {state} {rng.choice(['slice', 'piece', 'slice of it'])}")
+            else:
+                b.add(rng.choice(["a slice", "a piece", "one slice", "a slice of it", "it", "a piece of it"]))
             b.add(rng.choice(IN))
             self.rnp(b, parent, "parent")
             return
@@ -631,6 +636,9 @@ class Generator:
             self.src(b, {parent})
             b.add(rng.choice(IN))
             self.rnp(b, parent, "parent")
+            if rng.random() < 0.06:  # a thing of the same kind as a landmark: "next to the other mugs"
+                b.add(rng.choice(["next to the other", "beside the other", "by the other", "with the other"]))
+                b.add(self.name(obj, pl=rng.random() < 0.6), "other")
         elif form < 0.55:
             b.add(rng.choice(PICK))
             self.np(b, obj, "object", state, sliced)

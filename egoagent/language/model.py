@@ -34,7 +34,8 @@ CUES: dict[str, str] = {
     "sink": r"\b(sink|faucet|tap|water|basin)\b",
     # "second" counts, but not as an ordinal that says which place ("the second shelf", "second from the top")
     "two": r"\b(two|2|both|pair|couple|another|second(?!\s+(from|top|bottom|highest|lowest|shel\w*|drawer\w*|"
-    r"cabinet\w*|cupboard\w*|rack\w*|row\w*|level\w*|tier\w*))|other|twice|each)\b",
+    r"cabinet\w*|cupboard\w*|rack\w*|row\w*|level\w*|tier\w*))|other(?!\s+(side|end|half|corner|wall|room))|twice|"
+    r"each)\b",
     "look": r"\b(look\w*|examin\w*|inspect\w*|check\w*|observ\w*|view\w*|stud\w*|see|read\w*)\b",
     "light": r"\b(light\w*|lamp\w*|turn\w*|switch\w*|illuminat\w*)\b",
     "slice": r"\b(slic\w*|piece\w*|cut\w*|chop\w*|wedge\w*|chunk\w*|half|halves)\b",
@@ -52,6 +53,8 @@ _SAID_BY_USE = {
     "clean": r"|\b(turn|switch) on the (water|faucet|tap)\b|\bunder the (water|faucet|tap)\b",
 }
 STATE_WORDS = {k: re.compile(CUES[k] + _SAID_BY_USE[k]) for k in ("heat", "cool", "clean")}
+# the change said by the use of its appliance, read with the names in place ("microwave it", "fridge to chill")
+SAID_BY_USE = {k: re.compile(v[1:]) for k, v in _SAID_BY_USE.items()}
 _CUE_RE = {k: re.compile(v) for k, v in CUES.items()}
 N_CUES = len(CUES) + 4
 N_MENTION = 6 + 4 + 6 + 2
@@ -134,10 +137,17 @@ class Encoder:
         return sent.astype(np.float32), per
 
 
+# "next to the other soaps": a thing of the same kind named as a landmark is not a second one to move
+_OTHER_AS_LANDMARK = re.compile(
+    r"\b(next to|beside|besides|by|near|behind|in front of|left of|right of|close to|with|among|between) the other\b"
+)
+
+
 def cue_features(text: str, mentions: Sequence[Mention]) -> np.ndarray:
     """Which cue words occur, how many names, plural objects, movable receptacles and lamps are named."""
     low = text.lower()
-    cues = [1.0 if r.search(low) else 0.0 for r in _CUE_RE.values()]
+    counted = _OTHER_AS_LANDMARK.sub(" ", low)
+    cues = [1.0 if r.search(counted if k == "two" else low) else 0.0 for k, r in _CUE_RE.items()]
     n_pl = sum(1 for m in mentions if m.plural and m.cls in PICKUPABLE)
     n_mov = sum(1 for m in mentions if m.cls in MOVABLE_RECEPTACLES)
     n_lamp = sum(1 for m in mentions if m.cls in LAMPS)

@@ -28,9 +28,10 @@ from egoagent.goals import Goal
 from egoagent.language.config import LanguageConfig
 from egoagent.language.context import best_reading
 from egoagent.language.generate import PARSED_TYPES, ROLES
-from egoagent.language.model import CUES, STATE_WORDS, Encoder, HeadEnsemble, Heads, featurize
+from egoagent.language.model import CUES, SAID_BY_USE, STATE_WORDS, Encoder, HeadEnsemble, Heads, featurize
 from egoagent.language.vocab import (
     CLEANABLE,
+    COMMON_WORDS,
     COOLABLE,
     HEATABLE,
     LAMPS,
@@ -203,6 +204,46 @@ def _unnamed_candidates(task: str, role: str, vals: dict[str, str], named: list[
     return out or sorted(_FITS[role])
 
 
+# The state-change verbs of five letters or more, by change: a word one slip away from one of them (a letter
+# wrong, missing, added, or two swapped: "rinesd", "claened") says that change, unless it is a known word.
+_STATE_FORMS = {
+    "heat": "heated heating warmed warming microwaved microwaving cooked cooking".split(),
+    "cool": "cooled cooling chill chilled chilling refrigerate refrigerated freeze frozen colder".split(),
+    "clean": "clean cleaned cleaning washed washing rinse rinsed rinsing scrubbed scrubbing".split(),
+}
+_FORM_KIND = {w: k for k, ws in _STATE_FORMS.items() for w in ws}
+
+
+def _one_slip(a: str, b: str) -> bool:
+    """Whether ``a`` and ``b`` differ by one edit or one swap of neighbouring letters (and are not equal)."""
+    if a == b or abs(len(a) - len(b)) > 1:
+        return False
+    if len(a) == len(b):
+        diff = [i for i in range(len(a)) if a[i] != b[i]]
+        return len(diff) == 1 or (
+            len(diff) == 2
+            and diff[1] == diff[0] + 1
+            and a[diff[0]] == b[diff[1]]
+            and a[diff[1]] == b[diff[0]]
+        )
+    short, long_ = (a, b) if len(a) < len(b) else (b, a)
+    i = next((j for j in range(len(short)) if short[j] != long_[j]), len(short))
+    return short[i:] == long_[i + 1 :]
+
+
+def changes_said(unnamed: str, low: str = "") -> dict[str, bool]:
+    """Which state changes a text says: by the cue words outside its names (``unnamed``: the names blanked out),
+    by a slip of one of them, or by the use of the appliance (``low``: the text in lower case, names in place)."""
+    said = {k: bool(r.search(unnamed) or SAID_BY_USE[k].search(low)) for k, r in STATE_WORDS.items()}
+    for w in set(re.findall(r"[a-z]{5,}", unnamed)):
+        if w in COMMON_WORDS or w in _FORM_KIND:
+            continue
+        kinds = {k for f, k in _FORM_KIND.items() if _one_slip(w, f)}
+        if len(kinds) == 1:
+            said[kinds.pop()] = True
+    return said
+
+
 def check_description(text: str) -> None:
     """``UserError`` (one line) if ``text`` is empty or longer than ``MAX_CHARS``: checked before any parsing."""
     if not text or not text.strip():
@@ -335,7 +376,7 @@ class Parser:
         readings: list[Reading] = []
         low = text.lower()
         unnamed = without_names(low, ms)
-        said = {k: bool(r.search(unnamed)) for k, r in STATE_WORDS.items()}
+        said = changes_said(unnamed, low)
         looks = bool(_LOOK_OR_LIGHT.search(low)) or any(m.cls in LAMPS for m in ms)
         carrier = _carrier(text, ms)
         cut = bool(_CUT.search(unnamed))
