@@ -35,6 +35,9 @@ agent:
   scan_horizons:
   - 30
   - 0
+  frames_scan_horizons:
+  - 45
+  - 0
   frontier_spacing_m: 1.0
   max_anchors: 3
   max_iterations: 200

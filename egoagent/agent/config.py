@@ -42,6 +42,11 @@ class AgentConfig(BaseModel):
         default_factory=lambda: [30, 0],
         description="camera horizons of the look-around at a new frontier cell",
     )
+    frames_scan_horizons: list[int] = Field(
+        default_factory=lambda: [45, 0],
+        description="the same when perceiving through frames (gt-frames, learned): at 45 degrees down the "
+        "60-degree camera sees the floor from 0.42 m and what stands within reach below its level",
+    )
     frontier_spacing_m: float = Field(
         1.0, gt=0, description="a frontier cell is this far from every visited cell"
     )

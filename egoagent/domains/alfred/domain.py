@@ -47,9 +47,8 @@ class AlfredDomain:
         self.cfg = config
         self.exploration = EXPLORATION.with_config(config.agent)
         frames = config.agent.perception != "oracle"
-        self.scan = ScanPolicy(
-            horizons=tuple(config.agent.scan_horizons), find_target=frames, nearest_first=frames
-        )
+        horizons = config.agent.frames_scan_horizons if frames else config.agent.scan_horizons
+        self.scan = ScanPolicy(horizons=tuple(horizons), find_target=frames, nearest_first=frames)
         self.revision: GoalRevision | None = None
 
     def new_mental_state(self) -> MentalState:

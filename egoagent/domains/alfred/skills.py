@@ -57,6 +57,12 @@ def _find(oid: str, ms: MentalState) -> Iterator[Action]:
         yield from (Action(x) for x in ms.graph.horizon_actions(int(ms.pose.horizon), want))
         if oid in ms.visible_now:
             return
+    # not in view at any horizon: it moved or was hidden, or was never where it was believed seen from; it and
+    # what is believed in it here are not planned with again until seen (else the same plan fails the same way)
+    here = PoseKey.of(ms.pose).cell
+    for b in ms.objects.values():
+        if b.object_id == oid or (b.parent == oid and b.pose is not None and b.pose.cell == here):
+            b.pose = None
     raise SkillError(f"{oid} is not in view from here")
 
 
