@@ -51,10 +51,12 @@ def detections_from_segments(
     if not keep:
         return []
     xyz = world_coordinates(pose, depth) if coords is None else coords
+    flat_xyz = [a.ravel() for a in xyz]
     out = []
     for i in keep:
         mask = instance == i
-        own = [a[mask] for a in xyz]
+        at = np.flatnonzero(mask)  # one pass over the frame, then gathers of the segment's own pixels
+        own = [a[at] for a in flat_xyz]
         lo = [float(a.min()) for a in own]
         hi = [float(a.max()) for a in own]
         pos = [float(a.mean()) for a in own]
