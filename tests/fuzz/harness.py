@@ -222,9 +222,17 @@ def surface(name: str, capsys: pytest.CaptureFixture[str], tmp_path: Path) -> It
     """A surface's run in its own empty directories (current directory and TMPDIR); its counts at the end."""
     import tempfile
 
+    import egoagent.config
+
     work, inputs, tmp = tmp_path / "work", tmp_path / "inputs", tmp_path / "tmp"
     for d in (work, inputs, tmp):
         d.mkdir()
+    # The defaults as the run found them (also what a generated `extends: ../default.yaml` names): the code is
+    # imported once, and a change to configs/default.yaml in the shared checkout during a long run (a new key)
+    # would make every later call a rejection of that key.
+    old_default = egoagent.config.DEFAULT_CONFIG
+    egoagent.config.DEFAULT_CONFIG = tmp_path / "default.yaml"
+    egoagent.config.DEFAULT_CONFIG.write_text(old_default.read_text())
     old_cwd, old_env, old_tempdir = Path.cwd(), os.environ.get("TMPDIR"), tempfile.tempdir
     os.chdir(work)
     os.environ["TMPDIR"] = str(tmp)
@@ -234,6 +242,7 @@ def surface(name: str, capsys: pytest.CaptureFixture[str], tmp_path: Path) -> It
         yield s
     finally:
         os.chdir(old_cwd)
+        egoagent.config.DEFAULT_CONFIG = old_default
         tempfile.tempdir = old_tempdir
         if old_env is None:
             os.environ.pop("TMPDIR", None)
