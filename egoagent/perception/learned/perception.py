@@ -75,6 +75,11 @@ class LearnedPerception:
             )
         self.model, self.size = None, 0
         if self.gt != set(GT_OUTPUTS):  # with every output from the frames, no network is needed
+            import torch
+
+            # one core: OpenMP threads that spin while they wait made a frame 5x slower on the shared machine
+            # (measured 716 ms against 144 ms a perceive at load 8 with torch's default of 2 threads)
+            torch.set_num_threads(1)
             path = weights or Path(os.environ.get("EGOAGENT_PERCEPTION_WEIGHTS", WEIGHTS_FILE))
             self.model, self.size = load_model(Path(path))
 
