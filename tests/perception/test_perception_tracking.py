@@ -48,12 +48,29 @@ def test_free_floor_from_depth_is_the_reachable_grid() -> None:
     env.reset(kitchen_task())
     assert env.world is not None
     reach = env.world.geo.cells
-    seen = inside = 0
+    seen = inside = floor_seen = floor_inside = 0
     for p in poses_for(env, 40, random.Random(5)):
-        cells = GtFramesPerception().perceive(render_at(env, p)).free_cells
-        seen += len(cells)
-        inside += len(cells & reach)
+        per = GtFramesPerception().perceive(render_at(env, p))
+        seen += len(per.free_cells)
+        inside += len(per.free_cells & reach)
+        shown = (
+            per.free_cells - per.blind_cells
+        )  # floor depth showed, not assumed under the view's lower edge
+        floor_seen += len(shown)
+        floor_inside += len(shown & reach)
     assert seen > 200 and inside >= 0.95 * seen
+    assert floor_seen > 200 and floor_inside >= 0.99 * floor_seen  # floor depth showed: nearly always right
+
+
+def test_a_plinth_cell_at_the_range_limit_is_not_free() -> None:
+    """Cut point by point at 2.5 m, a plinth cell kept only the foot of its near face, points at floor height."""
+    from egoagent.bench.episodes import bench_tasks
+
+    env = HouseholdEnv(render=True)
+    env.reset(next(t for t in bench_tasks(2) if t.floor_plan == "FloorPlan13"))
+    assert env.world is not None and (-1, 9) not in env.world.geo.cells
+    per = GtFramesPerception().perceive(render_at(env, Pose(-2.75, 3.0, 90, 30)))
+    assert (-1, 9) not in per.free_cells
 
 
 def test_one_object_from_two_poses_is_one_track() -> None:
