@@ -126,7 +126,8 @@ _CUT = re.compile(CUES["slice"])
 _CHANGE_UNDONE = 0.3  # how much less the plain placing counts when the text says a state change
 _OWN_APPLIANCE = 0.2  # how much less a reading counts whose final place is the appliance of its own change
 _OWN = {"heat": "Microwave", "cool": "Fridge"}  # (a cleaned thing may well end in a sink or a tub)
-_KNIFE_AS_TOOL = 0.1  # how much less a knife counts as the object when the text cuts a named sliceable thing
+_KNIFE_AS_TOOL = 0.1
+_LEFT_OUT = 0.2  # how much less a reading counts that moves one of two things the text joins by "and"  # how much less a knife counts as the object when the text cuts a named sliceable thing
 
 
 @dataclass(frozen=True)
@@ -294,6 +295,26 @@ def _carrier(text: str, ms: list[Mention]) -> int | None:
     return None
 
 
+def _conjoined_things(text: str, ms: list[Mention], cut: bool) -> frozenset[tuple[int, int]]:
+    """Pairs of names (both ways) of two different things to pick up joined by "and" ("a book and a tissue box"),
+    neither a container that could carry the other, nor a knife beside a thing the text cuts (the tool)."""
+    low = text.lower()
+    out = set()
+    for i in range(len(ms) - 1):
+        a, b = ms[i], ms[i + 1]
+        if (
+            a.cls in PICKUPABLE
+            and b.cls in PICKUPABLE
+            and a.cls != b.cls
+            and not _holds(a, b)
+            and not _holds(b, a)
+            and not (cut and {a.cls, b.cls} & _KNIVES)
+            and _AND.match(low[a.end : b.start])
+        ):
+            out |= {(i, i + 1), (i + 1, i)}
+    return frozenset(out)
+
+
 def _landmarks(text: str, ms: list[Mention]) -> list[int]:
     """Names that only say which drawer, shelf or cabinet is meant ("the bottom drawer of the desk")."""
     low = text.lower()
@@ -392,6 +413,13 @@ class Parser:
             p_type = p_type.copy()
             p_type[simple] *= _CHANGE_UNDONE
             p_type = p_type / p_type.sum()
+        pairs = _conjoined_things(text, ms, cut)
+        if pairs and carrier is None:
+            # "a book and a tissue box" taken to one place: two different things are moved (the other readings
+            # count as much less as when a container carries the thing)
+            two = PARSED_TYPES.index("pick_two_diff_obj_and_place")
+            p_type = np.where(np.arange(len(p_type)) == two, max(p_type[two], 0.5), p_type * _CARRIES_WEIGHT)
+            p_type = p_type / p_type.sum()
         marks = _landmarks(text, ms)
         if marks:
             p_role = p_role.copy()
@@ -407,7 +435,7 @@ class Parser:
                 continue
             if task in _COMBINED and not all(said[k] for k in _COMBINED[task]):
                 continue
-            assigned = self._assign(task, ms, p_role, cut)
+            assigned = self._assign(task, ms, p_role, cut, pairs)
             if assigned is None:
                 continue
             picks, score = assigned
@@ -472,7 +500,11 @@ class Parser:
 
     @staticmethod
     def _assign(
-        task: str, ms: list[Mention], p_role: np.ndarray, cut: bool = False
+        task: str,
+        ms: list[Mention],
+        p_role: np.ndarray,
+        cut: bool = False,
+        pairs: frozenset[tuple[int, int]] = frozenset(),
     ) -> tuple[dict[str, int], float] | None:
         """The names that best fill the task type's roles (one name per role, classes fitting): picks and score."""
         roles = _type_roles(task)
@@ -509,6 +541,9 @@ class Parser:
                 # ("a book and a credit card") counts that much less
                 used = set(combo)
                 score *= 1.0 - max((float(p_role[j, _OBJECT2]) for j in idx if j not in used), default=0.0)
+                # and one that leaves out a thing the text joins to the object by "and" counts less still
+                if any((picks["object"], j) in pairs for j in idx if j not in used):
+                    score *= _LEFT_OUT
             # pick_two: both object names ("a pencil ... another pencil") count as the object
             if best is None or score > best[1]:
                 best = (picks, score)

@@ -71,3 +71,23 @@ def test_the_change_said_by_using_the_appliance() -> None:
     text = "Microwave the egg and put it on the counter."
     unnamed = text.lower().replace("microwave", " " * 9)
     assert P.changes_said(unnamed, text.lower())["heat"]
+
+
+def test_two_different_things_joined_by_and_are_both_moved() -> None:
+    # the heads lean to moving one thing, but the text joins two different things by "and" to one place
+    r = _decide(
+        "Place a book and a tissue box on the shelf.",
+        {"pick_and_place_simple": 0.78, "pick_two_obj_and_place": 0.16, "pick_two_diff_obj_and_place": 0.06},
+        ["object", "object2", "parent"],
+    )
+    assert r.task_type == "pick_two_diff_obj_and_place"
+    assert {r.params.object_target, r.params.object2_target} == {"Book", "TissueBox"}
+
+
+def test_a_knife_joined_to_a_thing_the_text_cuts_is_no_second_thing() -> None:
+    r = _decide(
+        "Cut the bread, then carry a knife and a slice of bread to the counter.",
+        {"pick_and_place_simple": 0.7, "pick_two_diff_obj_and_place": 0.3},
+        ["object", "other", "object", "parent"],
+    )
+    assert r.task_type == "pick_and_place_simple"
