@@ -25,7 +25,8 @@ def test_learned_perception_episode_with_each_planner(planner: str) -> None:
     )
     doc = run_episode(instantiate(spec), cfg)
     assert validation_errors(doc) == []
-    # measured: reached in 54 steps (Fast Downward) and 48 (pyperplan), 4 failed actions each
+    # reached with both planners by the weights of 2026-12-15 04:15 (both runs and the bad-weights test: 112 s at
+    # load ~8); the 906-step weights before them took 54 and 48 steps, with 4 failed actions each
     assert doc["result"]["success"], doc["result"]
 
 
