@@ -27,8 +27,11 @@ def room_contents() -> tuple[frozenset[str], ...]:
     return tuple(out)
 
 
-def best_reading(candidates: Sequence[str], others: Iterable[str]) -> list[tuple[str, float]]:
-    """``candidates`` ranked by P(c) * prod P(o | c) over the other named classes, with normalised scores."""
+def best_reading(
+    candidates: Sequence[str], others: Iterable[str], prior: bool = True
+) -> list[tuple[str, float]]:
+    """``candidates`` ranked by P(c) * prod P(o | c) over the other named classes, with normalised scores; without
+    ``prior``, by the other classes' evidence alone (prod P(o | c))."""
     rooms = room_contents()
     others = [o for o in others if o not in candidates]
     if not rooms or len(candidates) < 2:
@@ -36,7 +39,7 @@ def best_reading(candidates: Sequence[str], others: Iterable[str]) -> list[tuple
     logs = []
     for c in candidates:
         with_c = [r for r in rooms if c in r]
-        lp = math.log((len(with_c) + 1) / (len(rooms) + 2))
+        lp = math.log((len(with_c) + 1) / (len(rooms) + 2)) if prior else 0.0
         for o in others:
             lp += math.log((sum(1 for r in with_c if o in r) + 0.5) / (len(with_c) + 1))
         logs.append(lp)

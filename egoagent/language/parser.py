@@ -127,6 +127,7 @@ _CHANGE_UNDONE = 0.3  # how much less the plain placing counts when the text say
 _OWN_APPLIANCE = 0.2  # how much less a reading counts whose final place is the appliance of its own change
 _OWN = {"heat": "Microwave", "cool": "Fridge"}  # (a cleaned thing may well end in a sink or a tub)
 _KNIFE_AS_TOOL = 0.1
+_PRIOR_OVERRULES = False  # whether the rooms' class frequencies alone may overrule a name's usual reading
 _LEFT_OUT = 0.2  # how much less a reading counts that moves one of two things the text joins by "and"  # how much less a knife counts as the object when the text cuts a named sliceable thing
 
 
@@ -455,9 +456,13 @@ class Parser:
                 cands = [c for c in ms[i].classes if c in _FITS[r]]
                 fitting = [c for c in cands if _compatible(r, c, picks, ms)]
                 cands = fitting or cands
-                ranked = best_reading(cands, [c for j, c in enumerate(named) if j != i])
-                default = next(p for c, p in ranked if c == cands[0])
-                choice = ranked[0][0] if ranked[0][1] >= _CONTEXT_MARGIN * default else cands[0]
+                others = [c for j, c in enumerate(named) if j != i]
+                ranked = best_reading(cands, others)
+                # the usual reading of the name stands unless the other things named favour another one enough
+                # (how common each class is in the rooms ranks the alternatives but does not overrule the name)
+                evidence = dict(best_reading(cands, others, prior=_PRIOR_OVERRULES))
+                top = max(cands, key=lambda c: evidence[c])
+                choice = top if evidence[top] >= _CONTEXT_MARGIN * evidence[cands[0]] else cands[0]
                 if r == "parent" and _under_fixture(text, ms[i]) and "Cabinet" not in named:
                     ranked = [("Cabinet", 1.0), *ranked]
                     choice = "Cabinet"

@@ -91,3 +91,11 @@ def test_a_knife_joined_to_a_thing_the_text_cuts_is_no_second_thing() -> None:
         ["object", "other", "object", "parent"],
     )
     assert r.task_type == "pick_and_place_simple"
+
+
+def test_how_common_a_class_is_does_not_overrule_a_name() -> None:
+    # mugs are in more of ALFRED's rooms than cups, but "cup" still reads as a cup when nothing else named says
+    # otherwise (the rooms' frequencies only rank the alternatives)
+    r = _decide("Heat a cup.", {"pick_heat_then_place_in_recep": 1.0}, ["object"])
+    assert r.params.object_target == "Cup"
+    assert any(a.params.object_target == "Mug" for a in r.alternatives)
