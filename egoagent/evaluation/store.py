@@ -41,6 +41,16 @@ def write_json_atomic(path: Path, doc: Any) -> None:
         raise
 
 
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
+
+
 def git_commit() -> str | None:
     try:
         out = subprocess.run(
@@ -103,10 +113,24 @@ class RunDir:
                     f"cannot resume {self.path}: it was run on a different episode list",
                     "resume with the same --suite/--tasks/--limit, or use --out NEW_DIR",
                 )
+            self.sweep_temporaries()
             return
         self.path.mkdir(parents=True, exist_ok=True)
         write_jsonl(self.path / "episodes.jsonl", episodes)
         write_json_atomic(self.manifest_path, manifest)
+
+    def sweep_temporaries(self) -> list[Path]:
+        """Remove what a killed writer left: temporaries of ``write_json_atomic`` whose process is gone (a SIGKILL
+        between the write and the rename; the kill test left two in 20 kills). The file each was for is as it was,
+        and its episode, having no record, runs again. A live process's temporary is left alone."""
+        gone = []
+        for folder in (self.path, self.path / "records", self.path / "traces"):
+            for p in folder.glob(".*.tmp") if folder.is_dir() else []:
+                pid = p.name.rsplit(".", 2)[-2]
+                if pid.isdigit() and not _alive(int(pid)):
+                    p.unlink(missing_ok=True)
+                    gone.append(p)
+        return gone
 
     def discard(self) -> None:
         """Undo :meth:`start` of a run that recorded nothing (its own two files, then the folders if empty)."""

@@ -121,3 +121,20 @@ def test_kill_targets_are_random_and_spread_over_the_whole_run() -> None:
     )  # one in each twentieth
     assert t != kill_targets(random.Random(1), 200, 20) and t == kill_targets(random.Random(0), 200, 20)
     assert kill_targets(random.Random(0), 14, 3)[-1] <= 13
+
+
+def test_a_resume_removes_the_temporaries_of_killed_writers_only(tmp_path: Path) -> None:
+    """A SIGKILL between write_json_atomic's write and its rename left `.NAME.PID.tmp` in records/ (the kill test
+    found two in 20 kills); the next resume removes those of dead processes and leaves a live writer's."""
+    from egoagent.evaluation.store import RunDir
+
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    run = RunDir(tmp_path / "run")
+    for folder in ("records", "traces"):
+        (run.path / folder).mkdir(parents=True)
+        (run.path / folder / f".smoke__1.json.{dead.pid}.tmp").write_text("{")
+        (run.path / folder / f".smoke__2.json.{os.getpid()}.tmp").write_text("{")  # a live writer: this test
+    gone = run.sweep_temporaries()
+    assert sorted(p.parent.name for p in gone) == ["records", "traces"]
+    assert [p.name for p in procs.temp_files(run.path)] == [f".smoke__2.json.{os.getpid()}.tmp"] * 2
