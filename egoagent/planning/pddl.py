@@ -217,18 +217,24 @@ def _load(path: str, mtime: float) -> Domain:
         ) from None
 
 
+def _check_file(p: Path, what: str) -> None:
+    """A one-line error when ``p`` is not a readable file: missing, or a directory."""
+    if p.is_dir():
+        raise UserError(f"{what} file {p} is a directory", f"give the path of a PDDL {what} file in it")
+    if not p.is_file():
+        raise UserError(f"{what} file {p} does not exist", f"give an existing PDDL {what} file")
+
+
 def load_domain(path: str | Path) -> Domain:
     """The domain in ``path``, parsed once per file version."""
     p = Path(path)
-    if not p.is_file():
-        raise UserError(f"domain file {p} does not exist", "give an existing PDDL domain file")
+    _check_file(p, "domain")
     return _load(str(p.resolve()), p.stat().st_mtime)
 
 
 def load_problem(path: str | Path) -> ProblemSpec:
     p = Path(path)
-    if not p.is_file():
-        raise UserError(f"problem file {p} does not exist", "give an existing PDDL problem file")
+    _check_file(p, "problem")
     try:
         return parse_problem(p.read_text())[1]
     except ValueError as e:

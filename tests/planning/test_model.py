@@ -198,3 +198,14 @@ def test_pruning_keeps_what_the_goal_needs_and_plans_still_validate() -> None:
     ]
     assert validate_plan(d, small.objects, small.init, goal, plan)[0]
     assert validate_plan(d, objs, init, goal, plan)[0]
+
+
+def test_a_directory_given_as_a_pddl_file_is_named_as_one(tmp_path):
+    from egoagent.planning.pddl import load_problem
+
+    with pytest.raises(UserError, match="is a directory"):
+        load_domain(tmp_path)
+    with pytest.raises(UserError, match="is a directory"):
+        load_problem(tmp_path)
+    with pytest.raises(UserError, match="does not exist"):
+        load_problem(tmp_path / "missing.pddl")
