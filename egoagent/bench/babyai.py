@@ -20,13 +20,13 @@ import argparse
 import contextlib
 import io
 import json
-import signal
 import statistics
 import time
 from typing import Any
 
 from egoagent.bench.babyai_solvable import unsolvable_seeds
 from egoagent.config import REPO_ROOT
+from egoagent.processes import alarm
 
 LEVELS = ("BossLevel", "GoToImpUnlock")
 BOT_LIMIT_S = 20.0
@@ -46,29 +46,23 @@ def bot_episode(level: str, seed: int, limit_s: float = BOT_LIMIT_S) -> tuple[bo
     with contextlib.redirect_stdout(io.StringIO()):
         env.reset(seed=seed)
 
-    def alarm(*_: Any) -> None:
-        raise _Hang
-
-    old = signal.signal(signal.SIGALRM, alarm)
     t0 = time.perf_counter()
-    signal.setitimer(signal.ITIMER_REAL, limit_s)
     steps, won = 0, False
     try:
-        bot = BabyAIBot(env)
-        while True:
-            action = bot.replan()
-            _obs, reward, terminated, truncated, _info = env.step(action)
-            steps += 1
-            if terminated or truncated:
-                won = bool(terminated and float(reward) > 0)
-                break
+        with alarm(limit_s, _Hang):
+            bot = BabyAIBot(env)
+            while True:
+                action = bot.replan()
+                _obs, reward, terminated, truncated, _info = env.step(action)
+                steps += 1
+                if terminated or truncated:
+                    won = bool(terminated and float(reward) > 0)
+                    break
     except _Hang:
         won = False
     except Exception:  # noqa: BLE001 - the bot's own crash (an assertion in its planner) is its failure
         won = False
     finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
         env.close()
     return won, steps, time.perf_counter() - t0
 

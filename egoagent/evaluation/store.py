@@ -20,6 +20,7 @@ from typing import Any
 from egoagent.config import REPO_ROOT
 from egoagent.errors import UserError
 from egoagent.evaluation.episodes import EpisodeSpec, read_jsonl, safe_name, write_jsonl
+from egoagent.processes import pid_alive
 
 
 def write_json_atomic(path: Path, doc: Any) -> None:
@@ -39,16 +40,6 @@ def write_json_atomic(path: Path, doc: Any) -> None:
         with contextlib.suppress(OSError):
             tmp.unlink()
         raise
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:  # another user's process
-        return True
-    return True
 
 
 def git_commit() -> str | None:
@@ -127,7 +118,7 @@ class RunDir:
         for folder in (self.path, self.path / "records", self.path / "traces"):
             for p in folder.glob(".*.tmp") if folder.is_dir() else []:
                 pid = p.name.rsplit(".", 2)[-2]
-                if pid.isdigit() and not _alive(int(pid)):
+                if pid.isdigit() and not pid_alive(int(pid)):
                     p.unlink(missing_ok=True)
                     gone.append(p)
         return gone

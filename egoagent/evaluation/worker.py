@@ -7,10 +7,9 @@ from __future__ import annotations
 
 import contextlib
 import os
-import signal
 import time
 import traceback
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from typing import Any
@@ -21,6 +20,7 @@ from egoagent.domains.alfred.goals import alfred_goal
 from egoagent.errors import UserError
 from egoagent.evaluation.episodes import EpisodeSpec
 from egoagent.evaluation.store import RunDir
+from egoagent.processes import alarm
 from egoagent.sim.api import TaskSpec, TaskSpecParams
 
 EpisodeFn = Callable[..., dict[str, Any]]  # (task, config, *, goal_text=None) -> trace
@@ -54,18 +54,8 @@ class WorkerState:
     attempts: dict[str, int] = field(default_factory=dict)  # episode id -> deaths of a worker running it
 
 
-@contextlib.contextmanager
-def _deadline(seconds: float) -> Iterator[None]:
-    def fire(signum: int, frame: object) -> None:
-        raise EpisodeTimeout(f"episode exceeded its wall-clock guard of {seconds:.0f} s")
-
-    old = signal.signal(signal.SIGALRM, fire)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
+def _deadline(seconds: float) -> contextlib.AbstractContextManager[None]:
+    return alarm(seconds, lambda: EpisodeTimeout(f"episode exceeded its wall-clock guard of {seconds:.0f} s"))
 
 
 def resolve_goal(spec: EpisodeSpec, state: WorkerState) -> tuple[str | None, dict[str, Any]]:

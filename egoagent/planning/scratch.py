@@ -16,6 +16,8 @@ import tempfile
 import threading
 from pathlib import Path
 
+from egoagent.processes import pid_alive
+
 _local = threading.local()
 _made: list[tuple[int, Path]] = []
 _cleanup_for: list[int] = []  # the process that registered the clean-up (a forked child registers its own)
@@ -23,16 +25,6 @@ _cleanup_for: list[int] = []  # the process that registered the clean-up (a fork
 
 PREFIX = "egoplan-"
 _swept: set[tuple[int, str]] = set()  # (process, prefix) swept already
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:  # another user's process
-        return True
-    return True
 
 
 def sweep_stale(prefix: str) -> None:
@@ -43,7 +35,7 @@ def sweep_stale(prefix: str) -> None:
             if not e.name.startswith(prefix) or not e.is_dir(follow_symlinks=False):
                 continue
             pid = e.name[len(prefix) :].split("-", 1)[0]
-            if pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
+            if pid.isdigit() and int(pid) != os.getpid() and not pid_alive(int(pid)):
                 shutil.rmtree(e.path, ignore_errors=True)
 
 

@@ -13,7 +13,6 @@ import json
 import os
 import resource
 import shutil
-import signal
 import time
 from collections import Counter
 from collections.abc import Callable, Iterator
@@ -25,6 +24,7 @@ import pytest
 from hypothesis import HealthCheck, Phase, seed, settings
 
 from egoagent.cli import main
+from egoagent.processes import alarm
 
 EXAMPLES = int(os.environ.get("EGOAGENT_FUZZ_EXAMPLES", "25"))
 SEED = int(os.environ.get("EGOAGENT_FUZZ_SEED", "17"))
@@ -58,20 +58,9 @@ class Hang(BaseException):
     (the planner's dispatch turns any ``Exception`` into an error status, which hid a 32 s call)."""
 
 
-@contextlib.contextmanager
-def bounded(seconds: float = HANG_S) -> Iterator[None]:
+def bounded(seconds: float = HANG_S) -> contextlib.AbstractContextManager[None]:
     """Raise ``Hang`` in the main thread if the block takes longer than ``seconds``."""
-
-    def fire(signum: int, frame: Any) -> None:
-        raise Hang(f"no answer within {seconds:g} s")
-
-    old = signal.signal(signal.SIGALRM, fire)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
+    return alarm(seconds, lambda: Hang(f"no answer within {seconds:g} s"))
 
 
 @dataclass
