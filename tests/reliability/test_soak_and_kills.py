@@ -7,6 +7,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 import uuid
 from pathlib import Path
 
@@ -26,6 +27,10 @@ def test_processes_of_a_run_are_found_by_their_tag() -> None:
         [sys.executable, "-c", "import time; time.sleep(30)"], env={**os.environ, procs.TAG_VAR: tag}
     )
     try:
+        # Until the child has exec'd, /proc shows the parent's environment: wait up to 5 s for it to show.
+        deadline = time.monotonic() + 5
+        while child.pid not in procs.tagged(tag) and time.monotonic() < deadline:
+            time.sleep(0.02)
         assert child.pid in procs.tagged(tag)
         assert child.pid in procs.children()
         assert procs.status_kb(child.pid, "VmHWM") > 0
