@@ -103,20 +103,16 @@ def main(argv: list[str] | None = None) -> None:
         figures[planner] = run(planner, tasks, args.set)
         f = figures[planner]
         print(f"{planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s")
-    gt: dict[str, Any] = {}
-    for planner in [p for p in args.gt_frames_planners.split(",") if p]:
-        gt[planner] = run(planner, tasks, [*args.set, "agent.perception=gt-frames"])
-        f = gt[planner]
-        print(f"gt-frames {planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s")
-    if gt:
-        figures["gt-frames"] = gt
-    learned: dict[str, Any] = {}
-    for planner in [p for p in args.learned_planners.split(",") if p]:
-        learned[planner] = run(planner, tasks, [*args.set, "agent.perception=learned"])
-        f = learned[planner]
-        print(f"learned {planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s")
-    if learned:
-        figures["learned"] = learned
+    for mode, planners in (("gt-frames", args.gt_frames_planners), ("learned", args.learned_planners)):
+        column: dict[str, Any] = {}
+        for planner in [p for p in planners.split(",") if p]:
+            column[planner] = run(planner, tasks, [*args.set, f"agent.perception={mode}"])
+            f = column[planner]
+            print(
+                f"{mode} {planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s"
+            )
+        if column:
+            figures[mode] = column
     emit(args.name, figures)
 
 
