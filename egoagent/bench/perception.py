@@ -10,6 +10,8 @@ Scored at the frame's 300x300 against the renderer's ground truth:
 - for the classes each episode's task names, objects within 1.5 m: detection recall (a ground-truth object of at
   least 10 pixels is found when a detection of its class resolves to it as ALFRED's mask rule would, by IoU) and
   precision (a detection within 1.5 m is right when it resolves to a thing of its class);
+- the free floor against the floor plan's reachable grid: the share of cells seen free (and of cells assumed free
+  under the view's lower edge) that are not reachable, beside the same share for free floor from predicted depth;
 - milliseconds per frame on one core (``torch.set_num_threads(1)``): the whole ``perceive`` (network, components,
   detections, free floor) and the network alone, wall clock and CPU time, beside the ``gt-frames`` perception on the
   same frames as the baseline measured in the same run.
@@ -17,6 +19,7 @@ Scored at the frame's 300x300 against the renderer's ground truth:
 
 from __future__ import annotations
 
+import functools
 import os
 import time
 from pathlib import Path
@@ -24,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from egoagent.bench.common import emit, percentile
+from egoagent.perception.gt_frames import floor_cells
 from egoagent.perception.learned.classes import NUM_CLASSES, class_map
 from egoagent.perception.learned.data import EVAL_FLOOR_PLANS, Sample, floor_plan_samples
 from egoagent.sim import vocab
@@ -46,6 +50,13 @@ def small_classes() -> frozenset[str]:
     from egoagent.sim.render import object_box
 
     return frozenset(c for c in vocab.PICKUPABLE if max(object_box(c)) <= SMALL_SIDE)
+
+
+@functools.lru_cache(maxsize=8)
+def reachable_cells(floor_plan: str) -> frozenset[tuple[int, int]]:
+    from egoagent.sim.scenes import load_scene
+
+    return frozenset((round(x / 0.25), round(z / 0.25)) for x, z in load_scene(floor_plan).reachable)
 
 
 def bench_samples(episodes: int = EPISODES, seed: int = SEED) -> list[Sample]:
@@ -72,6 +83,20 @@ class Scores:
         self.good = 0
         self.pixels = 0
         self.gt_objects = self.found = self.dets = self.right = 0
+        self.free_seen = self.free_wrong = self.free_blind = self.blind_wrong = 0
+        self.depth_seen = self.depth_wrong = 0  # the free floor from the predicted depth, for comparison
+
+    def add_free(self, percept, fr, floor_plan: str) -> None:  # noqa: ANN001 - a Percept and its Frames
+        """The free cells against the floor plan's reachable grid: those seen, and those assumed under the view."""
+        reach = reachable_cells(floor_plan)
+        seen = percept.free_cells - percept.blind_cells
+        self.free_seen += len(seen)
+        self.free_wrong += len(seen - reach)
+        self.free_blind += len(percept.blind_cells)
+        self.blind_wrong += len(percept.blind_cells - reach)
+        free, blind, _ = floor_cells(fr.pose, percept.depth)
+        self.depth_seen += len(free - blind)
+        self.depth_wrong += len(free - blind - reach)
 
     def add_segmentation(self, true: np.ndarray, pred: np.ndarray) -> None:
         self.conf += np.bincount(
@@ -133,10 +158,8 @@ def evaluate(samples: list[Sample], perception, timing: bool = True) -> dict:  #
     """Every score of the module docstring for ``samples``."""
     import torch
 
-    from egoagent.perception.api import Percept
-    from egoagent.perception.gt_frames import GtFramesPerception, detections_from_segments, floor_cells
+    from egoagent.perception.gt_frames import GtFramesPerception
     from egoagent.sim.api import Observation
-    from egoagent.sim.camera import world_coordinates
 
     gt = GtFramesPerception()
     scores = Scores()
@@ -147,11 +170,7 @@ def evaluate(samples: list[Sample], perception, timing: bool = True) -> dict:  #
         t0, c0 = time.perf_counter(), time.process_time()
         pred = perception.predict(fr.rgb, fr.pose)
         t1 = time.perf_counter()
-        labels, inst, classes, depth = perception.full_size(pred)
-        xyz = world_coordinates(fr.pose, depth)
-        dets = detections_from_segments(fr.pose, inst, depth, classes, coords=xyz)
-        free, blind, obstacles = floor_cells(fr.pose, depth, xyz)
-        Percept(fr.pose, dets, free, depth, blind, obstacles)
+        percept = perception.percept(fr.pose, pred, fr)
         wall.append(time.perf_counter() - t0)
         cpu.append(time.process_time() - c0)
         net_wall.append(t1 - t0)
@@ -159,9 +178,12 @@ def evaluate(samples: list[Sample], perception, timing: bool = True) -> dict:  #
             g0 = time.perf_counter()
             gt.perceive(obs)
             gt_wall.append(time.perf_counter() - g0)
+        k = fr.rgb.shape[0] // pred.labels.shape[0]
+        labels = np.repeat(np.repeat(pred.labels, k, 0), k, 1)
         scores.add_segmentation(class_map(fr.instance, fr.classes), labels)
-        scores.add_depth(fr.depth, depth)
-        score_detections(s, dets, scores)
+        scores.add_depth(fr.depth, percept.depth)
+        score_detections(s, percept.detections, scores)
+        scores.add_free(percept, fr, s.floor_plan)
     ious = scores.ious()
     small = small_classes()
     small_ious = [v for c, v in ious.items() if c in small]
@@ -178,6 +200,12 @@ def evaluate(samples: list[Sample], perception, timing: bool = True) -> dict:  #
         "det_precision": scores.right / max(scores.dets, 1),
         "det_objects": scores.gt_objects,
         "det_detections": scores.dets,
+        "free_cells": scores.free_seen,
+        "free_not_reachable": scores.free_wrong / max(scores.free_seen, 1),
+        "blind_cells": scores.free_blind,
+        "blind_not_reachable": scores.blind_wrong / max(scores.free_blind, 1),
+        "depth_free_cells": scores.depth_seen,
+        "depth_free_not_reachable": scores.depth_wrong / max(scores.depth_seen, 1),
         "ms_p50": percentile(wall, 50) * 1000,
         "ms_p95": percentile(wall, 95) * 1000,
         "cpu_ms_p50": percentile(cpu, 50) * 1000,
@@ -229,6 +257,12 @@ def main(argv: list[str] | None = None) -> int:
         f"  task objects within {NEAR} m: recall {r['det_recall']:.3f} of {r['det_objects']}, "
         f"precision {r['det_precision']:.3f} of {r['det_detections']} detections"
     )
+    print(
+        f"  free floor (class map and floor plane): {r['free_cells']} cells seen free, "
+        f"{r['free_not_reachable']:.1%} not reachable; {r['blind_cells']} assumed under the view, "
+        f"{r['blind_not_reachable']:.1%} not reachable; from the predicted depth instead: {r['depth_free_cells']} "
+        f"seen free, {r['depth_free_not_reachable']:.1%} not reachable"
+    )
     ratio = r["ms_p50"] / r["gt_frames_ms_p50"] if r["gt_frames_ms_p50"] else None
     print(
         f"  one core: {r['ms_p50']:.1f} ms/frame p50 wall (p95 {r['ms_p95']:.1f}; CPU {r['cpu_ms_p50']:.1f}; "
@@ -251,6 +285,9 @@ def main(argv: list[str] | None = None) -> int:
             "depth_delta1": round(r["depth_delta1"], 4),
             "detection_recall": round(r["det_recall"], 4),
             "detection_precision": round(r["det_precision"], 4),
+            "free_not_reachable": round(r["free_not_reachable"], 4),
+            "blind_not_reachable": round(r["blind_not_reachable"], 4),
+            "depth_free_not_reachable": round(r["depth_free_not_reachable"], 4),
             "gt_frames_ms_per_frame": round(r["gt_frames_ms_p50"], 2),
             "learned_vs_gt_frames_time": round(ratio, 2) if ratio else None,
             "frames": r["frames"],

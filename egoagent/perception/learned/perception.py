@@ -4,10 +4,13 @@ the same detection code as ``gt-frames``.
 The RGB frame is downscaled to the network's input size and run with the elevation channel of the pose's horizon.
 The class map's connected components (opencv, 8-connected) per non-structure class become the instance map, both
 are brought back to 300x300 (nearest for the map, bilinear for depth), and ``gt_frames.detections_from_segments``
-and ``gt_frames.floor_cells`` make the percept. Nothing of the simulator's instance or depth frames is read, unless
+makes the detections. The free floor comes from the class map and the floor plane (``floor_plane``), with depth
+used only where it agrees with the plane, not from depth (predicted depth showed cells free that are not).
+Nothing of the simulator's instance or depth frames is read, unless
 ``gt`` names outputs to take from them instead (``agent.perception_gt``, the paper's w/ gt segmentation and w/ gt
 depth ablations): ``segmentation`` replaces the class map's instances by the rendered instance frame and its
-classes, ``depth`` replaces the predicted depth by the rendered one. With both, the network is not run at all.
+classes, ``depth`` replaces the predicted depth by the rendered one. With both, the network is not run at all and
+the percept is the ``gt-frames`` one.
 """
 
 from __future__ import annotations
@@ -22,10 +25,12 @@ import numpy as np
 from egoagent.errors import UserError
 from egoagent.perception.api import Percept
 from egoagent.perception.gt_frames import detections_from_segments, floor_cells
-from egoagent.perception.learned.classes import CLASSES, STRUCTURE_INDICES
+from egoagent.perception.learned.classes import CLASSES, STRUCTURE_INDICES, class_map
+from egoagent.perception.learned.floor_plane import plane_floor_cells
 from egoagent.perception.learned.weights import WEIGHTS_FILE, load_model
 from egoagent.sim.api import VIEW_SIZE, Observation, Pose
 from egoagent.sim.camera import world_coordinates
+from egoagent.sim.render import Frames
 
 GT_OUTPUTS: tuple[str, ...] = ("segmentation", "depth")  # what ``gt`` may take from the rendered frames
 
@@ -116,14 +121,24 @@ class LearnedPerception:
                 "run the simulator with rendering on (render=True)",
             )
         if self.model is None:
-            inst, classes, depth = fr.instance, fr.classes, fr.depth
-        else:
-            _, inst, classes, depth = self.full_size(self.predict(fr.rgb, obs.pose))
-            if "segmentation" in self.gt:
-                inst, classes = fr.instance, fr.classes
-            if "depth" in self.gt:
-                depth = fr.depth
-        xyz = world_coordinates(obs.pose, depth)
-        dets = detections_from_segments(obs.pose, inst, depth, classes, coords=xyz)
-        free, blind, obstacles = floor_cells(obs.pose, depth, xyz)
-        return Percept(obs.pose, dets, free, depth, blind, obstacles)
+            xyz = world_coordinates(obs.pose, fr.depth)
+            dets = detections_from_segments(obs.pose, fr.instance, fr.depth, fr.classes, coords=xyz)
+            free, blind, obstacles = floor_cells(obs.pose, fr.depth, xyz)
+            return Percept(obs.pose, dets, free, fr.depth, blind, obstacles)
+        return self.percept(obs.pose, self.predict(fr.rgb, obs.pose), fr)
+
+    def percept(self, pose: Pose, pred: Prediction, fr: Frames) -> Percept:
+        """The percept of a prediction (with the outputs ``gt`` names taken from the rendered frames ``fr``)."""
+        labels, depth_small = pred.labels, pred.depth
+        _, inst, classes, depth = self.full_size(pred)
+        step = VIEW_SIZE // labels.shape[0]
+        if "segmentation" in self.gt:
+            inst, classes = fr.instance, fr.classes
+            labels = class_map(fr.instance, fr.classes)[::step, ::step]
+        if "depth" in self.gt:
+            depth = fr.depth
+            depth_small = fr.depth[::step, ::step]
+        xyz = world_coordinates(pose, depth)
+        dets = detections_from_segments(pose, inst, depth, classes, coords=xyz)
+        free, blind, obstacles = plane_floor_cells(pose, labels, depth_small)
+        return Percept(pose, dets, free, depth, blind, obstacles)
