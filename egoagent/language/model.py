@@ -26,9 +26,9 @@ DIM = 384
 # words are whole verb forms so that names built on them ("refrigerator", "washcloth", "cleaner", "toaster",
 # "cooktop", "scrubber") do not count.
 CUES: dict[str, str] = {
-    "heat": r"\b(heat(s|ed|ing|up)?|hot|warm(s|ed|ing|er)?|microwaved|microwaving|cook(s|ed|ing)?|zap\w*|nuk\w*|toast(s|ed|ing)?)\b",
-    "cool": r"\b(cool(s|ed|ing|er)?|cold\w*|chill\w*|refrigerat(e|es|ed|ing)|freez(e|es|ing)|frozen|icy|ice(?! cream))\b",
-    "clean": r"\b(clean(s|ed|ing)?|wash(es|ed|ing)?|rins\w*|scrub(s|bed|bing)?|wet|sanitiz\w*|soak\w*)\b",
+    "heat": r"\b((re)?heat(s|ed|ing|up)?|hot|warm(s|ed|ing|er)?|microwaved|microwaving|cook(s|ed|ing)?|zap\w*|nuk\w*|toast(s|ed|ing|y)?|steaming|bak(e|es|ed|ing)|roast(s|ed|ing)?)\b",
+    "cool": r"\b(cool(s|ed|ing|er)?|cold\w*|chill\w*|refrigerat(e|es|ed|ing)|freez(e|es|ing)|frozen|icy|iced|frosty|ice(?! cream))\b",
+    "clean": r"\b(clean(s|ed|ing|se|sed|sing)?|wash(es|ed|ing)?|rins\w*|scrub(s|bed|bing)?|wet|sanitiz\w*|soak\w*|spotless|(?<!nail )polish(es|ed|ing)?|disinfect\w*)\b",
     "microwave": r"\b(microwave|oven|stove)\b",
     "fridge": r"\b(fridge|refrigerator|freezer|icebox)\b",
     "sink": r"\b(sink|faucet|tap|water|basin)\b",
@@ -38,7 +38,7 @@ CUES: dict[str, str] = {
     r"each)\b",
     "look": r"\b(look\w*|examin\w*|inspect\w*|check\w*|observ\w*|view\w*|stud\w*|see|read\w*)\b",
     "light": r"\b(light\w*|lamp\w*|turn\w*|switch\w*|illuminat\w*)\b",
-    "slice": r"\b(slic\w*|piece\w*|cut\w*|chop\w*|wedge\w*|chunk\w*|half|halves)\b",
+    "slice": r"\b(slic\w*|piece\w*|cut\w*|chop\w*|wedge\w*|chunk\w*|half|halves|sections?|segments?|portions?)\b",
     "knife": r"\b(knife|knives)\b",
     "with": r"\b(with|containing|holding|inside|contains|of)\b",
     "then": r"\b(then|and|after|before|first)\b",
@@ -50,7 +50,7 @@ CUES: dict[str, str] = {
 _SAID_BY_USE = {
     "heat": r"|\bmicrowave (it|the|a|an|them|your|this|that|some|one)\b|\bmicrowave and (turn|switch|start)",
     "cool": r"|\b(fridge|refrigerator|freezer) (to|for a|for some)\b",
-    "clean": r"|\b(turn|switch) on the (water|faucet|tap)\b|\bunder the (water|faucet|tap)\b",
+    "clean": r"|\b(turn|switch) on the (water|faucet|tap)\b|\bunder (the |some |a )?(running |cold |hot |warm )?(water|faucet|tap)\b",
 }
 STATE_WORDS = {k: re.compile(CUES[k] + _SAID_BY_USE[k]) for k in ("heat", "cool", "clean")}
 # the change said by the use of its appliance, read with the names in place ("microwave it", "fridge to chill")

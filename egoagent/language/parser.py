@@ -128,6 +128,13 @@ _OWN_APPLIANCE = 0.2  # how much less a reading counts whose final place is the 
 _OWN = {"heat": "Microwave", "cool": "Fridge"}  # (a cleaned thing may well end in a sink or a tub)
 _KNIFE_AS_TOOL = 0.1
 _PRIOR_OVERRULES = False  # whether the rooms' class frequencies alone may overrule a name's usual reading
+# "put a pan in the fridge and take it out": the appliance is left again, so it is a stop on the way (the change is
+# made there) and not the final place, which the text leaves unsaid
+_LEFT_AGAIN = re.compile(
+    r"^[\s,]*(and\s+|then\s+|and then\s+)?(take|get|pull|remove|bring|lift)\s+(it|them|the\s+[a-z]+)\s+"
+    r"(back\s+)?out\b"
+)
+_CHANGE_OF = {"Fridge": "cool", "Microwave": "heat"}
 _LEFT_OUT = 0.2  # how much less a reading counts that moves one of two things the text joins by "and"  # how much less a knife counts as the object when the text cuts a named sliceable thing
 
 
@@ -399,6 +406,14 @@ class Parser:
         low = text.lower()
         unnamed = without_names(low, ms)
         said = changes_said(unnamed, low)
+        left = [
+            i for i, m in enumerate(ms) if m.cls in _CHANGE_OF and _LEFT_AGAIN.match(low[m.end : m.end + 40])
+        ]
+        if left:
+            p_role = p_role.copy()
+            for i in left:
+                said[_CHANGE_OF[ms[i].cls]] = True
+                p_role[i] = np.eye(len(ROLES))[ROLES.index("other")]
         looks = bool(_LOOK_OR_LIGHT.search(low)) or any(m.cls in LAMPS for m in ms)
         carrier = _carrier(text, ms)
         cut = bool(_CUT.search(unnamed))
@@ -436,7 +451,7 @@ class Parser:
                 continue
             if task in _COMBINED and not all(said[k] for k in _COMBINED[task]):
                 continue
-            assigned = self._assign(task, ms, p_role, cut, pairs)
+            assigned = self._assign(task, ms, p_role, cut, pairs, frozenset(left))
             if assigned is None:
                 continue
             picks, score = assigned
@@ -510,8 +525,10 @@ class Parser:
         p_role: np.ndarray,
         cut: bool = False,
         pairs: frozenset[tuple[int, int]] = frozenset(),
+        stops: frozenset[int] = frozenset(),
     ) -> tuple[dict[str, int], float] | None:
-        """The names that best fill the task type's roles (one name per role, classes fitting): picks and score."""
+        """The names that best fill the task type's roles (one name per role, classes fitting): picks and score.
+        Names in ``stops`` (an appliance the text leaves again) fill no role."""
         roles = _type_roles(task)
         best: tuple[dict[str, int], float] | None = None
         idx = range(len(ms))
@@ -520,7 +537,7 @@ class Parser:
         # each role from the few names of a fitting class the role head likes best for it
         pools = [
             sorted(
-                (i for i in idx if ms[i].cls in _FITS[r]),
+                (i for i in idx if ms[i].cls in _FITS[r] and i not in stops),
                 key=lambda i, r=r: -float(p_role[i, ROLES.index(r)]),
             )[:_ROLE_CANDIDATES]
             for r in roles

@@ -183,3 +183,54 @@ def test_the_way_told_as_stops_implies_the_change(parser: Parser) -> None:
     # the appliance is a stop on the way ("to the fridge, then to the table"): its change is the task
     got_type, p = _read(parser, "Take the mug to the fridge, then to the coffee table.")
     assert got_type == "pick_cool_then_place_in_recep" and p["parent_target"] == "CoffeeTable"
+
+
+@pytest.mark.parametrize(
+    ("text", "task_type", "obj"),
+    [
+        # the end state of a change said by an adjective the cue words lacked
+        ("Set a polished bowl down on the shelf.", "pick_clean_then_place_in_recep", "Bowl"),
+        ("Leave a spotless cup in the cabinet.", "pick_clean_then_place_in_recep", "Cup"),
+        ("Put a reheated mug on the desk.", "pick_heat_then_place_in_recep", "Mug"),
+        # the change said by the use of the appliance: the thing held under running water
+        (
+            "Hold the fork under running water, then drop it in a drawer.",
+            "pick_clean_then_place_in_recep",
+            "Fork",
+        ),
+    ],
+)
+def test_a_change_said_by_its_end_state_or_the_appliance(
+    parser: Parser, text: str, task_type: str, obj: str
+) -> None:
+    got_type, p = _read(parser, text)
+    assert (got_type, p["object_target"]) == (task_type, obj)
+
+
+def test_a_name_built_on_a_state_word_says_no_change(parser: Parser) -> None:
+    # "nail polish" is a thing, not a polishing
+    got_type, _ = _read(parser, "Put the nail polish bottle on the dresser.")
+    assert got_type == _S
+
+
+@pytest.mark.parametrize(
+    ("text", "task_type", "obj"),
+    [
+        # the appliance left again ("... and take it out") is a stop where the change is made, not the place
+        ("Set a cup in the fridge and take it out again.", "pick_cool_then_place_in_recep", "Cup"),
+        ("Put a potato in the microwave, then take it back out.", "pick_heat_then_place_in_recep", "Potato"),
+    ],
+)
+def test_an_appliance_left_again_is_a_stop(parser: Parser, text: str, task_type: str, obj: str) -> None:
+    got_type, p = _read(parser, text)
+    assert (got_type, p["object_target"]) == (task_type, obj)
+    own = "Fridge" if task_type == "pick_cool_then_place_in_recep" else "Microwave"
+    assert p["parent_target"] not in (own, None)
+
+
+@pytest.mark.parametrize(
+    "text", ["Move a section of apple to the counter.", "Put a portion of lettuce in the garbage can."]
+)
+def test_words_for_a_piece_say_sliced(parser: Parser, text: str) -> None:
+    _, p = _read(parser, text)
+    assert p["object_sliced"] is True
