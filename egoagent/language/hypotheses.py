@@ -16,9 +16,18 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from egoagent.language.parser import ParseResult, Reading
+from egoagent.language.vocab import fits
 
 # The parameters that name a class the agent must find in the world.
 _ARGUMENTS = ("object_target", "object2_target", "mrecep_target", "parent_target", "toggle_target")
+# Receptacles that close: what they may hold can be out of sight until they are opened.
+_CLOSING = ("Cabinet", "Drawer", "Fridge", "Microwave", "Safe", "Box")
+
+
+def may_be_hidden(cls: str) -> bool:
+    """Whether a thing of ``cls`` may lie out of sight in a closed receptacle (ALFRED's receptacle table): a cup
+    may be in a cabinet, a floor lamp or a table never is."""
+    return any(fits(cls, r) and cls != r for r in _CLOSING)
 
 
 def needed_classes(reading: Reading) -> tuple[str, ...]:
@@ -81,12 +90,15 @@ class GoalHypotheses:
     def current(self) -> Reading:
         return self.readings[self.index]
 
-    def revise(self, perceived: Collection[str]) -> Revision | None:
+    def revise(self, perceived: Collection[str], exhausted: bool = True) -> Revision | None:
         """Move to the best-scored reading whose every class has been perceived, if the current one needs a class
-        that has not been; None (no change) if the current one is backed, or no other reading is."""
+        that has not been; None (no change) if the current one is backed, or no other reading is. Before the
+        agent has run out of places to explore (``exhausted`` false), a class not seen counts as absent only if
+        nothing closed may hide it (``may_be_hidden``): a lamp not seen after a look around is not there, a cup
+        may still be in a cabinet."""
         seen = set(perceived)
         missing = tuple(c for c in needed_classes(self.current) if c not in seen)
-        if not missing:
+        if not missing or (not exhausted and any(may_be_hidden(c) for c in missing)):
             return None
         for i, r in enumerate(self.readings):
             same_task = r.task_type == self.current.task_type

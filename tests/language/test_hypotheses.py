@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from egoagent.domains.alfred.goals import TaskParams
-from egoagent.language.hypotheses import GoalHypotheses, needed_classes
+from egoagent.language.hypotheses import GoalHypotheses, may_be_hidden, needed_classes
 from egoagent.language.parser import Reading
 
 _L = "look_at_obj_in_light"
@@ -43,3 +43,13 @@ def test_needed_classes_and_empty_hypotheses() -> None:
     assert needed_classes(FLOOR) == ("Book", "FloorLamp")
     with pytest.raises(ValueError):
         GoalHypotheses.of([])
+
+
+def test_what_a_closed_receptacle_may_hide_is_not_missing_before_exploring_is_done() -> None:
+    assert not may_be_hidden("FloorLamp") and not may_be_hidden("SideTable")  # never inside anything closed
+    assert may_be_hidden("Cup") and may_be_hidden("Spoon")  # may be in a cabinet or drawer
+    h = GoalHypotheses.of([SPOON, LADLE])
+    assert h.revise({"CounterTop", "Ladle"}, exhausted=False) is None and h.current == SPOON
+    assert h.revise({"CounterTop", "Ladle"}, exhausted=True) is not None and h.current == LADLE
+    lamps = GoalHypotheses.of([FLOOR, DESK])
+    assert lamps.revise({"Book", "DeskLamp"}, exhausted=False) is not None and lamps.current == DESK
