@@ -50,6 +50,14 @@ REACH_MARGIN = 0.25
 SMALL_MARGIN = 0.08  # metres: a small thing's (not a receptacle's) margin is this plus half its seen width
 EMPTY_MASK = np.zeros((VIEW_SIZE, VIEW_SIZE), dtype=bool)
 EMPTY_MASK.flags.writeable = False
+# refusals that say the thing under the mask cannot do what the action needs: the track is not what it seemed
+REFUTING = (
+    "is not pickupable",
+    "is not openable",
+    "is not toggleable",
+    "is not sliceable",
+    "is not a receptacle",
+)
 
 
 @dataclasses.dataclass
@@ -90,6 +98,10 @@ class PerceivedEnv:
         self.just_put: str | None = None  # the track the last action put down (see ``_convert``)
         # (track, cell) pairs where an interaction sent with the track's mask named nothing within reach
         self.out_of_reach: set[tuple[str, tuple[int, int]]] = set()
+        # tracks whose mask named a thing that cannot do what was asked ("X is not pickupable"): not what they
+        # seemed (a class map's blob on a safe taken for a pillow), never offered again; they keep absorbing
+        # their own re-detections, so the same blob does not come back as a new track
+        self.refuted: set[str] = set()
 
     def __getattr__(self, name: str) -> Any:  # goal_progress, hidden_classes, world, ... of the simulator
         if name == "env":
@@ -106,6 +118,7 @@ class PerceivedEnv:
         self.missed = 0
         self.just_put = None
         self.out_of_reach = set()
+        self.refuted = set()
         return self._convert(self.env.reset(task))
 
     def step(self, action: Action) -> tuple[Observation, float, StepInfo]:
@@ -169,6 +182,8 @@ class PerceivedEnv:
             t = self.tracker.tracks[tid]
             if pose is not None and t.mask is not None and t.mask.any():
                 self.out_of_reach.add((tid, (round(pose.x / GRID), round(pose.z / GRID))))
+        elif any(k in error for k in REFUTING):
+            self.refuted.add(tid)
         elif action.name in ("OpenObject", "CloseObject") and "already" in error:
             self.tracker.set_open(tid, "already open" in error)
         elif action.name == "PutObject" and "is closed" in error:
@@ -231,6 +246,8 @@ class PerceivedEnv:
         held = self.tracker.held
         views, sighted = [], []
         for t in self.tracker.in_view():
+            if t.track_id in self.refuted:
+                continue
             if self._within_reach(t, obs):
                 views.append(self._view(t, obs, 0.3 if t.track_id == held else None))
             elif t.position is not None:

@@ -1,0 +1,28 @@
+"""A refusal that says the thing under a track's mask cannot do what was asked ("... is not pickupable") refutes
+the track: it is not offered again (the learned mode's blobs of a wrong class made the same plan three times)."""
+
+from __future__ import annotations
+
+from egoagent.perception.perceived_env import PerceivedEnv
+from egoagent.sim.api import Action
+from egoagent.sim.env import HouseholdEnv
+from tests.sim.conftest import kitchen_task
+
+
+def test_a_track_refused_as_not_pickupable_is_not_offered_again() -> None:
+    sim = HouseholdEnv(render=True)
+    env = PerceivedEnv(sim)
+    obs = env.reset(kitchen_task())
+    assert obs.visible("CounterTop_1") is not None and obs.visible("Apple_1") is not None
+    failures = sim.failures
+    obs, _, info = env.step(Action("PickupObject", "CounterTop_1"))  # the counter's mask names the counter
+    assert not info.success and "is not pickupable" in info.error and sim.failures == failures + 1
+    assert obs.visible("CounterTop_1") is None and obs.visible("Apple_1") is not None
+    for name in ("RotateLeft", "RotateRight", "LookDown"):  # seen again, it joins its track and stays hidden
+        obs, _, _ = env.step(Action(name))
+        assert obs.visible("CounterTop_1") is None
+        assert all(v.object_type != "CounterTop" or v.object_id != "CounterTop_1" for v in obs.objects)
+    assert "CounterTop_1" not in {s[0] for s in obs.sighted}
+    # the other tracks are offered and acted on as before
+    obs, _, info = env.step(Action("PickupObject", "Apple_1"))
+    assert info.success and obs.held_object == "Apple_1"
