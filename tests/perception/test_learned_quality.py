@@ -16,10 +16,12 @@ def test_components_of_the_class_map_are_instances() -> None:
     labels = np.full((20, 20), INDEX["Floor"], np.uint8)
     labels[2:6, 2:6] = INDEX["Mug"]
     labels[10:14, 10:14] = INDEX["Mug"]
-    labels[15:18, 1:4] = INDEX["Apple"]
+    labels[15:19, 1:5] = INDEX["Apple"]
+    labels[16:19, 15:18] = INDEX["Apple"]  # 9 pixels: under MIN_COMPONENT_PIXELS, no detection
     inst, classes = instances_from_labels(labels)
     assert sorted(classes.values()) == ["Apple", "Mug", "Mug"]
     assert inst[0, 0] == 0 and inst[3, 3] != inst[11, 11] and len(np.unique(inst)) == 4
+    assert inst[17, 16] == 0 and inst[17, 2] != 0
 
 
 @pytest.fixture(scope="module")

@@ -2,11 +2,11 @@
 the same detection code as ``gt-frames``.
 
 The RGB frame is downscaled to the network's input size and run with the elevation channel of the pose's horizon.
-The class map's connected components (opencv, 8-connected) per non-structure class become the instance map, both
-are brought back to 300x300 (nearest for the map, bilinear for depth), and ``gt_frames.detections_from_segments``
-makes the detections. The free floor comes from the class map and the floor plane (``floor_plane``), with depth
-used only where it agrees with the plane, not from depth (predicted depth showed cells free that are not).
-Nothing of the simulator's instance or depth frames is read, unless
+The class map's connected components (opencv, 8-connected) per non-structure class, of at least
+``MIN_COMPONENT_PIXELS``, become the instance map, both are brought back to 300x300 (nearest for the map, bilinear
+for depth), and ``gt_frames.detections_from_segments`` makes the detections. The free floor comes from the class
+map and the floor plane (``floor_plane``), with depth used only where it agrees with the plane, not from depth
+(predicted depth showed cells free that are not). Nothing of the simulator's instance or depth frames is read, unless
 ``gt`` names outputs to take from them instead (``agent.perception_gt``, the paper's w/ gt segmentation and w/ gt
 depth ablations): ``segmentation`` replaces the class map's instances by the rendered instance frame and its
 classes, ``depth`` replaces the predicted depth by the rendered one. With both, the network is not run at all and
@@ -33,6 +33,9 @@ from egoagent.sim.camera import world_coordinates
 from egoagent.sim.render import Frames
 
 GT_OUTPUTS: tuple[str, ...] = ("segmentation", "depth")  # what ``gt`` may take from the rendered frames
+# at the network's 150x150 (40 of the frame's pixels): smaller blobs of a class are mostly wrong. On frames of the
+# four held-out training floor plans, task objects within 1.5 m: recall 0.788 -> 0.765, precision 0.724 -> 0.840
+MIN_COMPONENT_PIXELS = 10
 
 
 @dataclass
@@ -43,23 +46,29 @@ class Prediction:
     depth: np.ndarray
 
 
-def instances_from_labels(labels: np.ndarray) -> tuple[np.ndarray, dict[int, str]]:
-    """(instance map int32, id -> class) from a class map: one id per connected component of each thing class;
-    structure and background get 0 (no detection)."""
+def instances_from_labels(
+    labels: np.ndarray, min_pixels: int = MIN_COMPONENT_PIXELS
+) -> tuple[np.ndarray, dict[int, str]]:
+    """(instance map int32, id -> class) from a class map: one id per connected component of each thing class of
+    at least ``min_pixels``; structure, background and smaller components get 0 (no detection)."""
     inst = np.zeros(labels.shape, dtype=np.int32)
     classes: dict[int, str] = {}
     nxt = 1
     for c in np.unique(labels).tolist():
         if c in STRUCTURE_INDICES:
             continue
-        n, comp = cv2.connectedComponents((labels == c).astype(np.uint8), connectivity=8, ltype=cv2.CV_32S)
-        if n <= 1:
-            continue
-        sel = comp > 0
-        inst[sel] = comp[sel] + (nxt - 1)
-        for k in range(n - 1):
-            classes[nxt + k] = CLASSES[c]
-        nxt += n - 1
+        n, comp, stats, _ = cv2.connectedComponentsWithStats(
+            (labels == c).astype(np.uint8), connectivity=8, ltype=cv2.CV_32S
+        )
+        keep = np.zeros(n, dtype=np.int32)
+        for k in range(1, n):
+            if stats[k, cv2.CC_STAT_AREA] >= min_pixels:
+                keep[k] = nxt
+                classes[nxt] = CLASSES[c]
+                nxt += 1
+        if keep.any():
+            sel = keep[comp]
+            inst[sel > 0] = sel[sel > 0]
     return inst, classes
 
 
