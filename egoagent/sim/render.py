@@ -9,8 +9,8 @@ depth as not free floor without hiding what stands behind it. Receptacles are bo
 positions, their front facing the nearest reachable floor, then made to sit with each other (``settle``: a microwave
 on its counter top, a basin's top above its counter's, a wall cabinet under the ceiling with its floor below the eye,
 drawers and shelves reaching the front of the furniture they are in). Objects are boxes sized by ``OBJECT_BOXES``, on
-top of their receptacle, or inside it for openable ones, at a stable per-object spot; a closed openable box hides
-what it holds, an open one loses its front face (a drawer slides out and loses its top) and shows a door. Fixtures (faucets,
+top of their receptacle, or inside it for openable ones, each at a spot of its own that it keeps while others come and go
+(see ``_object_place``); a closed openable box hides what it holds, an open one loses its front face (a drawer slides out and loses its top) and shows a door. Fixtures (faucets,
 lamps) stand at their host. The held object is drawn in front of the camera, low in the view.
 
 Rasterisation. Every face is a convex quad. Per frame, faces are moved to camera coordinates at once, culled
@@ -628,10 +628,15 @@ def instance_ids(world: World) -> dict[str, int]:
     return {tid: FIRST_THING + i for i, tid in enumerate(sorted(world.things))}
 
 
-def build_model(world: World, ids: dict[str, int]) -> SceneModel:
-    """Faces of the world as it is now (receptacles open or closed, objects where they are, the held one left out)."""
+def build_model(
+    world: World, ids: dict[str, int], slots: dict[str, tuple[str, float, float, float]] | None = None
+) -> SceneModel:
+    """Faces of the world as it is now (receptacles open or closed, objects where they are, the held one left out).
+    ``slots``: where each object sits on its parent (parent id, x, z, bottom), kept from earlier calls of one
+    episode so a thing stays where it was put while others come and go; updated in place."""
     from egoagent.sim.world import HAND
 
+    slots = {} if slots is None else slots
     st = static_scene(world.scene.name)
     name = world.scene.name
     parts = [st.structure]
@@ -675,8 +680,26 @@ def build_model(world: World, ids: dict[str, int]) -> SceneModel:
         hi = np.array([c[0] + w / 2, y0 + h, c[2] + d / 2])
         boxes[t.id] = (lo, hi)
         parts.append(box_faces(lo, hi, instance_colour(t.cls, name, t.id), ids[t.id]))
-    # objects, parents before children (movable receptacles carry what is on them)
-    pending = [t for t in world.things.values() if t.kind == "object"]
+    # objects, parents before children (movable receptacles carry what is on them); on one parent, those with a
+    # slot kept from before first, so a newcomer takes a free spot instead of pushing them
+    pending = sorted(
+        (t for t in world.things.values() if t.kind == "object"),
+        key=lambda t: (slots.get(t.id, ("",))[0] != t.parent, t.id),
+    )
+    for tid in [k for k, v in slots.items() if k not in world.things or world.things[k].parent != v[0]]:
+        del slots[tid]
+    taken: dict[str, list[tuple[float, float, float, float, float, float]]] = {}
+    for rb in st.boxes.values():  # nothing is put where a receptacle stands on a surface, or before its door
+        if rb.on is not None:
+            lo, hi = rb.lo.copy(), rb.hi.copy()
+            if rb.cls in vocab.OPENABLE:
+                side = 2 if rb.front_axis == 0 else 0
+                reach = hi[side] - lo[side]
+                if rb.front_sign > 0:
+                    hi[rb.front_axis] += reach
+                else:
+                    lo[rb.front_axis] -= reach
+            taken.setdefault(rb.on, []).append((lo[0], hi[0], lo[2], hi[2], lo[1] - 0.01, hi[1]))
     placed = True
     while pending and placed:
         placed = False
@@ -684,10 +707,10 @@ def build_model(world: World, ids: dict[str, int]) -> SceneModel:
         for t in pending:
             if world.anchor(t.id) == HAND:
                 continue
-            if t.parent not in boxes:
+            if t.parent is None or t.parent not in boxes:
                 rest.append(t)
                 continue
-            lo, hi = _object_place(world, t.id, t.cls, t.parent, boxes[t.parent], st)
+            lo, hi = _object_place(world, t.id, t.cls, t.parent, boxes[t.parent], st, slots, taken)
             boxes[t.id] = (lo, hi)
             parts.append(box_faces(lo, hi, instance_colour(t.cls, name, t.id), ids[t.id]))
             placed = True
@@ -728,6 +751,13 @@ def _door(lo: np.ndarray, hi: np.ndarray, axis: int, sign: int, col: np.ndarray,
     return _quad(corners, (normal[0], normal[1], normal[2]), col, inst)
 
 
+SLOT_STEPS = 5  # candidate spots per axis over a parent's top
+FRONT_STEPS = 9  # candidate spots along the front inside an openable or on a covered top
+FRONT_GAP = 0.03  # metres between an enclosed object's front and its parent's front
+SHELF_GAP = 0.4  # metres between the levels a tall openable (a fridge) holds things at, from its floor up
+LEVEL_PREFERRED = 0.9  # metres: of those levels, the ones nearest this height (a counter's) are filled first
+
+
 def _object_place(
     world: World,
     tid: str,
@@ -735,25 +765,74 @@ def _object_place(
     parent: str,
     pbox: tuple[np.ndarray, np.ndarray],
     st: StaticScene,
+    slots: dict[str, tuple[str, float, float, float]],
+    taken: dict[str, list[tuple[float, float, float, float, float, float]]],
 ) -> tuple[np.ndarray, np.ndarray]:
-    """An object's box: on top of its parent, or inside it toward the front when the parent is openable."""
+    """An object's box: on top of its parent, or inside it when the parent is openable (on its floor, or on one of
+    the levels ``SHELF_GAP`` apart of a tall one). Its spot is the one it had (``slots``), else the first free one
+    among candidates over the parent (``taken``: boxes already there) in a stable order of its own: inside an
+    openable or on a covered top, along the front (the camera sees in from the front), centre first, the level
+    nearest ``LEVEL_PREFERRED`` first; otherwise spread over the top. Where nothing is free, the spot overlapping
+    least."""
     w, h, d = object_box(cls)
     plo, phi = pbox
-    c = (plo + phi) / 2
-    half = (phi - plo) / 2
-    jx, jz = _hash01(tid, "x") * 2 - 1, _hash01(tid, "z") * 2 - 1
     p = world.things[parent]
     rb = st.boxes.get(parent)
-    if p.kind == "receptacle" and p.cls in vocab.OPENABLE and rb is not None:
-        spread = np.array([jx, 0.0, jz]) * np.maximum(half - np.array([w, 0, d]) / 2, 0.0) * 0.5
-        spread[rb.front_axis] = rb.front_sign * max(half[rb.front_axis] - max(w, d) / 2 - 0.02, 0.0) * 0.5
-        x, z = c[0] + spread[0], c[2] + spread[2]
-        y0 = plo[1] + 0.02
+    inside = p.kind == "receptacle" and p.cls in vocab.OPENABLE and rb is not None
+    to_front = rb is not None and (inside or rb.covered)
+    if inside:
         h = min(h, max(phi[1] - plo[1] - 0.04, 0.01))
+        levels = [plo[1] + 0.02]
+        while levels[-1] + SHELF_GAP + h <= phi[1] - 0.04:
+            levels.append(levels[-1] + SHELF_GAP)
     else:
-        room = np.maximum(half - np.array([w, 0.0, d]) / 2, 0.0) * 0.7
-        x, z = c[0] + jx * room[0], c[2] + jz * room[2]
-        y0 = phi[1] + 0.001
+        levels = [phi[1] + 0.001]
+    mine = taken.setdefault(parent, [])
+    kept = slots.get(tid)
+    if kept is not None and kept[0] == parent:
+        x, z, y0 = kept[1], kept[2], kept[3]
+    else:
+        margin = 0.02
+        steps = FRONT_STEPS if to_front else SLOT_STEPS
+        xs = np.linspace(plo[0] + w / 2 + margin, phi[0] - w / 2 - margin, steps)
+        zs = np.linspace(plo[2] + d / 2 + margin, phi[2] - d / 2 - margin, steps)
+        if plo[0] + w / 2 + margin > phi[0] - w / 2 - margin:
+            xs = np.array([(plo[0] + phi[0]) / 2])
+        if plo[2] + d / 2 + margin > phi[2] - d / 2 - margin:
+            zs = np.array([(plo[2] + phi[2]) / 2])
+        spots = [(float(cx), float(cz)) for cx in xs for cz in zs]
+        if to_front and rb is not None:
+            ax, sg = rb.front_axis, rb.front_sign
+            ext = (w if ax == 0 else d) / 2
+            front = (phi if sg > 0 else plo)[ax] - sg * (ext + FRONT_GAP)
+            spots = sorted({(front, cz) if ax == 0 else (cx, front) for cx, cz in spots})
+            mid = (plo + phi) / 2
+            side = 2 if ax == 0 else 0
+
+            def along(q: tuple[float, float]) -> tuple[float, float]:
+                # centre first, then outward, the side away from a door's hinge (its low end) before that one
+                off = (q[1] if side == 2 else q[0]) - mid[side]
+                return round(off if off >= 0 else -1.5 * off, 3), _hash01(tid, f"{q}")
+
+            spots.sort(key=along)
+        else:
+            spots.sort(key=lambda q: _hash01(tid, f"{q[0]:.3f},{q[1]:.3f}"))
+        levels.sort(key=lambda y: abs(y - LEVEL_PREFERRED))
+        cands = [(q[0], q[1], y) for y in levels for q in spots]
+
+        def overlap(q: tuple[float, float, float]) -> float:
+            tot = 0.0
+            for a0, a1, b0, b1, c0, c1 in mine:
+                ox = min(q[0] + w / 2, a1) - max(q[0] - w / 2, a0)
+                oz = min(q[1] + d / 2, b1) - max(q[1] - d / 2, b0)
+                oy = min(q[2] + h, c1) - max(q[2], c0)
+                if ox > 0 and oz > 0 and oy > 0:
+                    tot += ox * oz
+            return tot
+
+        x, z, y0 = min(cands, key=lambda q: (overlap(q) > 1e-9, overlap(q)))
+        slots[tid] = (parent, x, z, y0)
+    mine.append((x - w / 2, x + w / 2, z - d / 2, z + d / 2, y0, y0 + h))
     return np.array([x - w / 2, y0, z - d / 2]), np.array([x + w / 2, y0 + h, z + d / 2])
 
 
@@ -800,6 +879,7 @@ class Renderer:
         self._key: tuple[int, int, str | None] | None = None
         self._model: SceneModel | None = None
         self._ids: dict[str, int] = {}
+        self._slots: dict[str, tuple[str, float, float, float]] = {}
         self._frame = 0
         f, cx, cy = cam.focal, cam.cx, cam.cy
         self._ru = ((np.arange(cam.width) + 0.5 - cx) / f).astype(np.float32)
@@ -810,12 +890,13 @@ class Renderer:
         if world is not self._world:
             self._world, self._key = world, None
             self._ids = instance_ids(world)
+            self._slots = {}
         for tid in world.things:  # things born in the episode (sliced pieces) get the next ids
             if tid not in self._ids:
                 self._ids[tid] = max(self._ids.values(), default=FIRST_THING - 1) + 1
         key = (id(world), world.version, world.held)
         if self._key != key or self._model is None:
-            self._model = build_model(world, self._ids)
+            self._model = build_model(world, self._ids, self._slots)
             self._key = key  # type: ignore[assignment]
         return self._model
 
