@@ -62,6 +62,11 @@ bench-babyai: setup
 bench-render: setup
 	OMP_NUM_THREADS=1 $(BIN)/python -m egoagent.bench.render
 
+# the renderer's reachability audit: can every thing each bench-episodes task needs show 10 pixels within reach?
+.PHONY: render-reach
+render-reach: setup
+	OMP_NUM_THREADS=1 $(BIN)/python -m egoagent.bench.render_reach $(ARGS)
+
 # the learned perception on frames of the unseen floor plans, one core
 bench-perception: setup
 	OMP_NUM_THREADS=1 $(BIN)/python -m egoagent.bench.perception
