@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from typing import Any
 
 import numpy as np
@@ -50,6 +51,7 @@ REACH_MARGIN = 0.25
 SMALL_MARGIN = 0.08  # metres: a small thing's (not a receptacle's) margin is this plus half its seen width
 EMPTY_MASK = np.zeros((VIEW_SIZE, VIEW_SIZE), dtype=bool)
 EMPTY_MASK.flags.writeable = False
+REFUTED_MARGIN = 0.15  # metres around a refuted track's box where a new track of its class is that blob again
 # refusals that say the thing under the mask cannot do what the action needs: the track is not what it seemed
 REFUTING = (
     "is not pickupable",
@@ -102,6 +104,8 @@ class PerceivedEnv:
         # seemed (a class map's blob on a safe taken for a pillow), never offered again; they keep absorbing
         # their own re-detections, so the same blob does not come back as a new track
         self.refuted: set[str] = set()
+        # (class, box) of each refuted track: a later track of its class there is the same wrong blob
+        self.refuted_places: list[tuple[str, tuple[float, ...], tuple[float, ...]]] = []
 
     def __getattr__(self, name: str) -> Any:  # goal_progress, hidden_classes, world, ... of the simulator
         if name == "env":
@@ -119,6 +123,7 @@ class PerceivedEnv:
         self.just_put = None
         self.out_of_reach = set()
         self.refuted = set()
+        self.refuted_places = []
         return self._convert(self.env.reset(task))
 
     def step(self, action: Action) -> tuple[Observation, float, StepInfo]:
@@ -182,14 +187,44 @@ class PerceivedEnv:
             t = self.tracker.tracks[tid]
             if pose is not None and t.mask is not None and t.mask.any():
                 self.out_of_reach.add((tid, (round(pose.x / GRID), round(pose.z / GRID))))
-        elif any(k in error for k in REFUTING):
-            self.refuted.add(tid)
+        elif any(k in error for k in REFUTING) or self._placed_in_other(error, self.tracker.tracks[tid].cls):
+            self._refute(self.tracker.tracks[tid])
         elif action.name in ("OpenObject", "CloseObject") and "already" in error:
             self.tracker.set_open(tid, "already open" in error)
         elif action.name == "PutObject" and "is closed" in error:
             self.tracker.set_open(tid, False)
         elif action.name in ("ToggleObjectOn", "ToggleObjectOff") and "already" in error:
             self.believed.setdefault(tid, Believed()).is_toggled = "already on" in error
+
+    @staticmethod
+    def _placed_in_other(error: str, cls: str) -> bool:
+        """A put refused as "X cannot be placed in Y (...)" with Y not the receptacle track's class: the mask named
+        another thing."""
+        m = re.search(r"cannot be placed in (\w+) \(", error)
+        return m is not None and m.group(1) != cls
+
+    def _refute(self, t: Track) -> None:
+        self.refuted.add(t.track_id)
+        if t.position is not None:
+            lo = t.lo if t.lo is not None else t.position
+            hi = t.hi if t.hi is not None else t.position
+            self.refuted_places.append((t.cls, lo, hi))
+
+    def _refute_at_refuted_places(self) -> None:
+        """A track of a refuted track's class whose place is in that track's box (with ``REFUTED_MARGIN``) is
+        refuted too: the same wrong blob, taken for a new thing."""
+        if not self.refuted_places:
+            return
+        m = REFUTED_MARGIN
+        for t in self.tracker.tracks.values():
+            if t.track_id in self.refuted or t.position is None or t.track_id == self.tracker.held:
+                continue
+            p = t.position
+            if any(
+                c == t.cls and all(lo[k] - m <= p[k] <= hi[k] + m for k in range(3))
+                for c, lo, hi in self.refuted_places
+            ):
+                self.refuted.add(t.track_id)
 
     def _effects(self) -> None:
         """ALFRED's appliance rules over the tracks: a running microwave heats, the fridge cools, a running faucet
@@ -242,6 +277,7 @@ class PerceivedEnv:
         percept = self._missed(self.perception.perceive(obs), obs)
         self.last_percept = percept
         self.tracker.update(percept)
+        self._refute_at_refuted_places()
         self._effects()
         held = self.tracker.held
         views, sighted = [], []

@@ -26,3 +26,28 @@ def test_a_track_refused_as_not_pickupable_is_not_offered_again() -> None:
     # the other tracks are offered and acted on as before
     obs, _, info = env.step(Action("PickupObject", "Apple_1"))
     assert info.success and obs.held_object == "Apple_1"
+
+
+def test_a_new_track_of_the_class_at_a_refuted_place_is_refuted_and_a_put_into_another_class_refutes() -> (
+    None
+):
+    from egoagent.perception.tracking import Track
+
+    sim = HouseholdEnv(render=True)
+    env = PerceivedEnv(sim)
+    env.reset(kitchen_task())
+    env.step(Action("PickupObject", "CounterTop_1"))
+    counter = env.tracker.tracks["CounterTop_1"]
+    assert counter.position is not None
+    # the same blob taken for a new thing later: it is refuted at its place; elsewhere a counter is not
+    env.tracker.tracks["CounterTop_9"] = Track(
+        "CounterTop_9", "CounterTop", counter.position, None, None, 0, 0
+    )
+    far = (counter.position[0] + 5.0, counter.position[1], counter.position[2])
+    env.tracker.tracks["CounterTop_8"] = Track("CounterTop_8", "CounterTop", far, None, None, 0, 0)
+    env.step(Action("RotateLeft"))
+    assert "CounterTop_9" in env.refuted and "CounterTop_8" not in env.refuted
+    assert env._placed_in_other("Apple cannot be placed in Cup (Cup|-01.70|+00.92|+02.89)", "Plate")
+    assert not env._placed_in_other(
+        "Vase cannot be placed in SinkBasin (Sink|-00.70|+00.93|-00.65)", "SinkBasin"
+    )
