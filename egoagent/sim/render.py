@@ -783,7 +783,7 @@ def _object_place(
     if inside:
         h = min(h, max(phi[1] - plo[1] - 0.04, 0.01))
         levels = [plo[1] + 0.02]
-        while levels[-1] + SHELF_GAP + h <= phi[1] - 0.04:
+        while levels[-1] + 1.75 * SHELF_GAP <= phi[1]:  # a level with room above it for most things
             levels.append(levels[-1] + SHELF_GAP)
     else:
         levels = [phi[1] + 0.001]
