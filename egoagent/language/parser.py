@@ -103,6 +103,9 @@ _CARRIES_WEIGHT = 0.1  # how much less another task type counts when a container
 # How much a reading counts for each role no name fills (the lamp is often left unsaid: "in the light").
 _UNNAMED = {"toggle": 0.5}
 _UNNAMED_ROLE = 0.1
+# A name the role head all but rules out of a role does not fill it (the role is left unnamed instead): forced in,
+# every reading would score next to nothing and the choice among them would be arbitrary.
+_RULED_OUT = 1e-4
 _UNNAMED_ORDER = ("object", "object2", "mrecep", "parent", "toggle")
 _ART = r"(\s+(a|an|the|your|one|some))?(\s+(?!(and|then|to|in|on|into|onto|from|at|by|near|next|with)\b)[a-z'-]+)?"
 # "<thing> (slice) in a <container> in/on the <place>": the container is a stop on the way, so it carries the thing.
@@ -135,6 +138,11 @@ _LEFT_AGAIN = re.compile(
     r"(back\s+)?out\b"
 )
 _CHANGE_OF = {"Fridge": "cool", "Microwave": "heat"}
+# "... from the tub, then put it back": with no other place said, back where it came from
+_PUT_BACK = re.compile(r"\b(put|place|set|bring|return|take)\s+(it|them)\s+back\s*([.!;,]|$)")
+_FROM = re.compile(r"\b(from|off|out of)\s+(the\s+|a\s+|an\s+|your\s+)?$")
+# you set a mug "under the coffee maker": that is putting it in the machine
+_UNDER_MACHINE = {"CoffeeMachine"}
 _LEFT_OUT = 0.2  # how much less a reading counts that moves one of two things the text joins by "and"  # how much less a knife counts as the object when the text cuts a named sliceable thing
 
 
@@ -436,6 +444,20 @@ class Parser:
             two = PARSED_TYPES.index("pick_two_diff_obj_and_place")
             p_type = np.where(np.arange(len(p_type)) == two, max(p_type[two], 0.5), p_type * _CARRIES_WEIGHT)
             p_type = p_type / p_type.sum()
+        # a place said by where the thing came from ("put it back") or by "under the coffee maker"
+        places = [
+            i
+            for i, m in enumerate(ms)
+            if m.cls in _UNDER_MACHINE and _UNDER.search(low[max(0, m.start - 24) : m.start])
+        ]
+        if _PUT_BACK.search(low):
+            sources = [
+                i for i, m in enumerate(ms) if m.cls in RECEPTACLES and _FROM.search(low[: m.start][-24:])
+            ]
+            places += sources[:1]
+        if places:
+            p_role = p_role.copy()
+            p_role[places] = np.eye(len(ROLES))[ROLES.index("parent")]
         marks = _landmarks(text, ms)
         if marks:
             p_role = p_role.copy()
@@ -537,7 +559,11 @@ class Parser:
         # each role from the few names of a fitting class the role head likes best for it
         pools = [
             sorted(
-                (i for i in idx if ms[i].cls in _FITS[r] and i not in stops),
+                (
+                    i
+                    for i in idx
+                    if ms[i].cls in _FITS[r] and i not in stops and p_role[i, ROLES.index(r)] >= _RULED_OUT
+                ),
                 key=lambda i, r=r: -float(p_role[i, ROLES.index(r)]),
             )[:_ROLE_CANDIDATES]
             for r in roles

@@ -234,3 +234,43 @@ def test_an_appliance_left_again_is_a_stop(parser: Parser, text: str, task_type:
 def test_words_for_a_piece_say_sliced(parser: Parser, text: str) -> None:
     _, p = _read(parser, text)
     assert p["object_sliced"] is True
+
+
+def test_a_name_the_role_head_rules_out_leaves_the_role_unnamed(parser: Parser) -> None:
+    # a task type's only fitting name all but ruled out of its role is left out, not forced in: the reading is not
+    # one of many that score next to nothing (a clean mug once came out as a container task in a fridge)
+    r = parser.parse("Put a washed mug under the sink faucet's handle.")
+    assert r.task_type == "pick_clean_then_place_in_recep" and r.params.object_target == "Mug"
+    assert r.confidence > 1e-4
+
+
+@pytest.mark.parametrize(
+    ("text", "task_type", "obj", "parent"),
+    [
+        # where the thing came from is where it goes back to
+        (
+            "Grab a plate from the shelf, rinse it and put it back.",
+            "pick_clean_then_place_in_recep",
+            "Plate",
+            "Shelf",
+        ),
+        (
+            "Take the egg out of the fridge, warm it and place it back.",
+            "pick_heat_then_place_in_recep",
+            "Egg",
+            "Fridge",
+        ),
+        # a mug set under the coffee maker is put in the machine
+        (
+            "Set a rinsed mug beneath the coffee maker.",
+            "pick_clean_then_place_in_recep",
+            "Mug",
+            "CoffeeMachine",
+        ),
+    ],
+)
+def test_a_place_said_by_its_source_or_by_under_the_machine(
+    parser: Parser, text: str, task_type: str, obj: str, parent: str
+) -> None:
+    got_type, p = _read(parser, text)
+    assert (got_type, p["object_target"], p["parent_target"]) == (task_type, obj, parent)
