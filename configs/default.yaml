@@ -48,7 +48,7 @@ language:
   min_confidence: 0.5
   top_k: 3
   threads: 1
-  revise_goal: false
+  revise_goal: true
   revise_after_steps: 200
 eval:
   workers: 1

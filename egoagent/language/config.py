@@ -12,7 +12,7 @@ class LanguageConfig(BaseModel):
     top_k: int = Field(3, ge=1, le=10, description="how many alternative readings the parser reports")
     threads: int = Field(1, ge=1, le=8, description="CPU threads the language model may use")
     revise_goal: bool = Field(
-        False,
+        True,
         description="keep the parser's readings as goal hypotheses and, once nothing is left to explore, revise "
         "the goal to a reading whose every class the agent has perceived (ALFRED)",
     )
