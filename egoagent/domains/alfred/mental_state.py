@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from egoagent.domains.alfred.spatial_graph import PoseKey, SpatialGraph
 from egoagent.goals import Goal
 from egoagent.sim import vocab
-from egoagent.sim.api import ObjectState, ObjectView, Observation, Pose
+from egoagent.sim.api import VIEW_SIZE, ObjectState, ObjectView, Observation, Pose
 
 
 @dataclass
@@ -36,6 +36,21 @@ class Belief:
     @property
     def is_movable_receptacle(self) -> bool:
         return self.cls in vocab.MOVABLE_RECEPTACLES
+
+
+OFF_AXIS = (
+    1.0  # metres a receptacle that opens counts as farther when seen at the frame's side edge, not ahead
+)
+
+
+def _view_cost(view: ObjectView) -> float:
+    """How good a pose is to act on a thing from: its distance; for a receptacle that opens, plus ``OFF_AXIS``
+    times how far off the view's centre line it was seen, so the agent faces it (its door, swung open from a
+    pose that saw only its side, would fill the view and hide what is inside)."""
+    x0, _, x1, _ = view.bbox
+    if not (view.is_receptacle and "openable" in view.properties) or x1 <= x0:
+        return view.distance
+    return view.distance + OFF_AXIS * abs((x0 + x1) / 2 - VIEW_SIZE / 2) / (VIEW_SIZE / 2)
 
 
 @dataclass
@@ -90,14 +105,15 @@ class MentalState:
                 state=view.state,
                 parent=view.parent_id,
                 pose=here,
-                distance=view.distance,
+                distance=_view_cost(view),
             )
             self.objects[view.object_id] = b
         else:
             moved = b.parent != view.parent_id or b.pose is None
             b.state, b.parent = view.state, view.parent_id
-            if moved or view.distance < b.distance - 1e-6:
-                b.pose, b.distance = here, view.distance
+            cost = _view_cost(view)
+            if moved or cost < b.distance - 1e-6:
+                b.pose, b.distance = here, cost
         b.last_seen = self.step
         if view.state.is_open or "openable" not in view.properties:
             b.inspected = True
