@@ -5,13 +5,14 @@ bathrooms in turn), placement seeds fixed, ground-truth goals. Both planners run
 perception; then the gt-frames column: the same 70 seen through rendered frames and tracked detections
 (``agent.perception=gt-frames``), with Fast Downward (``--gt-frames-planners`` to change); then the learned column:
 the same 70 seen through the trained network's class map and depth from RGB alone (``agent.perception=learned``),
-with Fast Downward (``--learned-planners``). Each column gives success, p50 and p90 episode wall time, and the
-failures by failure mode.
+with Fast Downward (``--learned-planners``). Each column gives success, p50 and p90 episode wall time, p50 and p90
+CPU time (this process and its ended children: not the resident planner process), and the failures by failure mode.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import time
 from collections import Counter
 from typing import Any
@@ -50,16 +51,25 @@ def bench_tasks(per_type: int = PER_TYPE) -> list[TaskSpec]:
     return out
 
 
+def _cpu() -> float:
+    """CPU seconds of this process (simulator, rendering, perception, agent) and of its children that have
+    ended; the resident planner process runs on and is not counted. On a shared machine the episode's wall time
+    also counts other jobs' turns."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
+
+
 def run(planner: str, tasks: list[TaskSpec], overrides: list[str]) -> dict[str, Any]:
     from egoagent.agent.episode import run_episode
 
     cfg = load_config(None, [f"planner.name={planner}", *overrides])
-    walls, ok, failed = [], 0, []
+    walls, cpus, ok, failed = [], [], 0, []
     modes: Counter[str] = Counter()
     for i, task in enumerate(tasks):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), _cpu()
         doc = run_episode(task, cfg)
         walls.append(time.perf_counter() - t)
+        cpus.append(_cpu() - c)
         r = doc["result"]
         ok += bool(r["success"])
         if not r["success"]:
@@ -67,7 +77,8 @@ def run(planner: str, tasks: list[TaskSpec], overrides: list[str]) -> dict[str, 
             modes[str(r["failure_mode"])] += 1
         print(
             f"  {planner:<14} {i + 1:>2}/{len(tasks)} {task.task_id:<55} "
-            f"{'ok ' if r['success'] else 'FAIL'} {walls[-1]:6.2f} s  {r['path_length']:>4} steps",
+            f"{'ok ' if r['success'] else 'FAIL'} {walls[-1]:6.2f} s ({cpus[-1]:5.2f} s CPU)  "
+            f"{r['path_length']:>4} steps",
             flush=True,
         )
     for f in failed:
@@ -76,6 +87,9 @@ def run(planner: str, tasks: list[TaskSpec], overrides: list[str]) -> dict[str, 
         "success_rate": round(ok / len(tasks), 4),
         "p50_s": round(percentile(walls, 50), 3),
         "p90_s": round(percentile(walls, 90), 3),
+        "cpu_p50_s": round(percentile(cpus, 50), 3),
+        "cpu_p90_s": round(percentile(cpus, 90), 3),
+        "load_average_1min": round(os.getloadavg()[0], 2),
         "episodes": len(tasks),
         "failure_modes": dict(modes.most_common()),
     }
@@ -102,14 +116,18 @@ def main(argv: list[str] | None = None) -> None:
     for planner in [p for p in args.planners.split(",") if p]:
         figures[planner] = run(planner, tasks, args.set)
         f = figures[planner]
-        print(f"{planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s")
+        print(
+            f"{planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s "
+            f"(CPU p50 {f['cpu_p50_s']} s)"
+        )
     for mode, planners in (("gt-frames", args.gt_frames_planners), ("learned", args.learned_planners)):
         column: dict[str, Any] = {}
         for planner in [p for p in planners.split(",") if p]:
             column[planner] = run(planner, tasks, [*args.set, f"agent.perception={mode}"])
             f = column[planner]
             print(
-                f"{mode} {planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s"
+                f"{mode} {planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s "
+                f"(CPU p50 {f['cpu_p50_s']} s)"
             )
         if column:
             figures[mode] = column
