@@ -44,9 +44,10 @@ OFF_AXIS = (
 
 
 def _view_cost(view: ObjectView) -> float:
-    """How good a pose is to act on a thing from: its distance; for a receptacle that opens, plus ``OFF_AXIS``
-    times how far off the view's centre line it was seen, so the agent faces it (its door, swung open from a
-    pose that saw only its side, would fill the view and hide what is inside)."""
+    """How good a pose is to act on a thing from, seen through frames: its distance; for a receptacle that opens,
+    plus ``OFF_AXIS`` times how far off the view's centre line it was seen, so the agent faces it (its door, swung
+    open from a pose that saw only its side, would fill the view and hide what is inside). The oracle's rule keeps
+    the distance alone."""
     x0, _, x1, _ = view.bbox
     if not (view.is_receptacle and "openable" in view.properties) or x1 <= x0:
         return view.distance
@@ -76,8 +77,9 @@ class MentalState:
         self.held = obs.held_object
         here = PoseKey.of(obs.pose)
         self.visible_now = {v.object_id for v in obs.objects}
+        frames = obs.frames is not None  # seen through frames (the oracle's rule has no doors to swing)
         for view in obs.objects:
-            self._see(view, here)
+            self._see(view, here, frames)
         # What was recorded as seen from exactly this pose, but is not in view now, has moved or been hidden.
         for b in self.objects.values():
             if b.pose == here and b.object_id not in self.visible_now:
@@ -91,7 +93,7 @@ class MentalState:
             del self.sighted[oid]
         self.graph.observe(obs.pose, obs.navigable, self.visible_now, obs.blocked)
 
-    def _see(self, view: ObjectView, here: PoseKey) -> None:
+    def _see(self, view: ObjectView, here: PoseKey, frames: bool = False) -> None:
         b = self.objects.get(view.object_id)
         if b is None:
             n = self._counts.get(view.object_type, 0) + 1
@@ -105,13 +107,13 @@ class MentalState:
                 state=view.state,
                 parent=view.parent_id,
                 pose=here,
-                distance=_view_cost(view),
+                distance=(_view_cost(view) if frames else view.distance),
             )
             self.objects[view.object_id] = b
         else:
             moved = b.parent != view.parent_id or b.pose is None
             b.state, b.parent = view.state, view.parent_id
-            cost = _view_cost(view)
+            cost = _view_cost(view) if frames else view.distance
             if moved or cost < b.distance - 1e-6:
                 b.pose, b.distance = here, cost
         b.last_seen = self.step
