@@ -782,11 +782,11 @@ def _object_place(
     to_front = rb is not None and (inside or rb.covered)
     if inside:
         h = min(h, max(phi[1] - plo[1] - 0.04, 0.01))
-        levels = [plo[1] + 0.02]
+        levels = [max(plo[1] + 0.02, PLINTH_HEIGHT + 0.01)]  # above the plinth drawn under furniture
         while levels[-1] + 1.75 * SHELF_GAP <= phi[1]:  # a level with room above it for most things
             levels.append(levels[-1] + SHELF_GAP)
     else:
-        levels = [phi[1] + 0.001]
+        levels = [max(phi[1] + 0.001, PLINTH_HEIGHT + 0.005)]
     mine = taken.setdefault(parent, [])
     kept = slots.get(tid)
     if kept is not None and kept[0] == parent:
