@@ -2,5 +2,6 @@
 ALFRED's training floor plans, whose outputs go through the same detection code as the ground-truth frames.
 
 ``classes`` (the label set), ``data`` (frames for training and benchmarking), ``model`` (the network), ``train``
-(the training run), ``weights`` (loading the shipped file), ``perception`` (the ``learned`` Perception mode).
+(the training run), ``weights`` (loading the shipped file), ``floor_plane`` (free floor from the class map and
+the floor plane), ``perception`` (the ``learned`` Perception mode).
 """
