@@ -278,7 +278,19 @@ def test_episode_with_a_machinery_fault_replans_and_the_next_is_normal(
     if fault == "kill":
         _during_calls(monkeypatch, lambda pid: os.kill(pid, signal.SIGKILL))
     elif fault == "hang":
-        _during_calls(monkeypatch, lambda pid: os.kill(pid, signal.SIGSTOP))
+        # stopped before the request is written, so it cannot answer first (stopped after, a loaded machine let a
+        # fast server answer 'unsolvable' before the stop landed)
+        start = client.PlannerServer._start
+        stopped: list[int] = []
+
+        def start_stopped(self: Any) -> Any:
+            proc = start(self)
+            if not stopped:
+                stopped.append(proc.pid)
+                os.kill(proc.pid, signal.SIGSTOP)
+            return proc
+
+        monkeypatch.setattr(client.PlannerServer, "_start", start_stopped)
     else:
         up_plan = engines.PddlText.up_plan
         left = [1]
