@@ -73,6 +73,23 @@ def _during_calls(monkeypatch: pytest.MonkeyPatch, fault: Any, calls: int = 1) -
     return hit
 
 
+def _stopped_before_call(monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    """SIGSTOP the planner server of the next call before its request is written: stopped once the request is
+    out, a fast server can answer first on a loaded machine, and the test then sees no hang at all."""
+    start = client.PlannerServer._start
+    stopped: list[int] = []
+
+    def start_stopped(self: Any) -> Any:
+        proc = start(self)
+        if not stopped:
+            stopped.append(proc.pid)
+            os.kill(proc.pid, signal.SIGSTOP)
+        return proc
+
+    monkeypatch.setattr(client.PlannerServer, "_start", start_stopped)
+    return stopped
+
+
 def _warm() -> int:
     assert plan(skill_problem("move")[0], PlannerConfig(name="fast-downward")).status == "solved"
     pid = client.SERVER.pid
@@ -127,7 +144,7 @@ def test_planner_hanging_past_its_timeout(monkeypatch: pytest.MonkeyPatch) -> No
     searches = _children(first)
     plans = client.SERVER._plan_dir
     assert plans is not None and Path(plans).is_dir()
-    _during_calls(monkeypatch, lambda pid: os.kill(pid, signal.SIGSTOP))
+    _stopped_before_call(monkeypatch)
     t0 = time.perf_counter()
     call = plan(skill_problem("putObject")[0], PlannerConfig(name="fast-downward", timeout_s=1.0))
     took = time.perf_counter() - t0
@@ -278,19 +295,7 @@ def test_episode_with_a_machinery_fault_replans_and_the_next_is_normal(
     if fault == "kill":
         _during_calls(monkeypatch, lambda pid: os.kill(pid, signal.SIGKILL))
     elif fault == "hang":
-        # stopped before the request is written, so it cannot answer first (stopped after, a loaded machine let a
-        # fast server answer 'unsolvable' before the stop landed)
-        start = client.PlannerServer._start
-        stopped: list[int] = []
-
-        def start_stopped(self: Any) -> Any:
-            proc = start(self)
-            if not stopped:
-                stopped.append(proc.pid)
-                os.kill(proc.pid, signal.SIGSTOP)
-            return proc
-
-        monkeypatch.setattr(client.PlannerServer, "_start", start_stopped)
+        _stopped_before_call(monkeypatch)
     else:
         up_plan = engines.PddlText.up_plan
         left = [1]
