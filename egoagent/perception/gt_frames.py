@@ -10,6 +10,7 @@ frame is found again only by association (``egoagent.perception.tracking``). Fre
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -17,6 +18,9 @@ from egoagent.errors import UserError
 from egoagent.perception.api import Detection, Percept
 from egoagent.sim.api import Observation, Pose
 from egoagent.sim.camera import CAMERA, CAMERA_HEIGHT, world_coordinates
+
+if TYPE_CHECKING:
+    from egoagent.sim.render import Frames
 
 MIN_PIXELS = 10  # ALFRED's visibility threshold
 STRUCTURE_CLASSES = frozenset({"Floor", "Wall", "Ceiling", "Furniture"})
@@ -116,9 +120,21 @@ def floor_cells(
         for c, n in floor_n.items()
         if n >= MIN_FLOOR_POINTS and block_n.get(c, 0) <= MAX_OBSTACLE_SHARE * (n + block_n.get(c, 0))
     }
+    seen = set(floor_n) | set(block_n)
+    gap = blind_gap(pose, out, seen, math.atan(depth.shape[0] / 2 / CAMERA.focal))
+    obstacles = frozenset(c for c, n in block_n.items() if n >= MIN_FLOOR_POINTS and c not in out)
+    return frozenset(out | gap), frozenset(gap), obstacles
+
+
+def blind_gap(
+    pose: Pose, free: set[tuple[int, int]], seen: set[tuple[int, int]], half_view: float
+) -> set[tuple[int, int]]:
+    """The cells under the view's lower edge (``half_view``: the view's vertical half angle, radians) on the line
+    from the agent to a free cell, that no ray reached and that are not already free: the rays above them passed
+    over nothing, so they count as free too. ``seen``: the cells some ray reached."""
     here = (round(pose.x / GRID), round(pose.z / GRID))
     # the floor the view's lower edge cuts off: up to this far ahead nothing on the floor can be seen
-    below = math.radians(pose.horizon) + math.atan(depth.shape[0] / 2 / CAMERA.focal)
+    below = math.radians(pose.horizon) + half_view
     if below >= math.pi / 2 - 1e-6:
         blind = 0.0
     elif below <= 1e-6:
@@ -127,20 +143,27 @@ def floor_cells(
         blind = min(FREE_RANGE, CAMERA_HEIGHT / math.tan(below))
     th = math.radians(pose.rotation)
     fx, fz = math.sin(th), math.cos(th)
-    gap = set()
-    for c in out:
+    gap: set[tuple[int, int]] = set()
+    for c in free:
         n = max(abs(c[0] - here[0]), abs(c[1] - here[1]))
         line = [
             (round(here[0] + (c[0] - here[0]) * i / n), round(here[1] + (c[1] - here[1]) * i / n))
             for i in range(1, n)
         ]
-        if all(q in out or (q not in block_n and q not in floor_n) for q in line):
+        if all(q in free or q not in seen for q in line):
             for q in line:
                 ahead = ((q[0] - here[0]) * fx + (q[1] - here[1]) * fz) * GRID
-                if q not in out and ahead <= blind + GRID / 2:
+                if q not in free and ahead <= blind + GRID / 2:
                     gap.add(q)
-    obstacles = frozenset(c for c, n in block_n.items() if n >= MIN_FLOOR_POINTS and c not in out)
-    return frozenset(out | gap), frozenset(gap), obstacles
+    return gap
+
+
+def frames_percept(pose: Pose, fr: Frames) -> Percept:
+    """The percept of the rendered instance and depth frames: detections and the free floor from depth."""
+    xyz = world_coordinates(pose, fr.depth)
+    dets = detections_from_segments(pose, fr.instance, fr.depth, fr.classes, coords=xyz)
+    free, blind, obstacles = floor_cells(pose, fr.depth, xyz)
+    return Percept(pose, dets, free, fr.depth, blind, obstacles)
 
 
 class GtFramesPerception:
@@ -155,7 +178,4 @@ class GtFramesPerception:
                 "gt-frames perception needs rendered frames",
                 "run the simulator with rendering on (render=True)",
             )
-        xyz = world_coordinates(obs.pose, fr.depth)
-        dets = detections_from_segments(obs.pose, fr.instance, fr.depth, fr.classes, coords=xyz)
-        free, blind, obstacles = floor_cells(obs.pose, fr.depth, xyz)
-        return Percept(obs.pose, dets, free, fr.depth, blind, obstacles)
+        return frames_percept(obs.pose, fr)

@@ -25,6 +25,7 @@ import math
 
 import numpy as np
 
+from egoagent.perception.gt_frames import blind_gap
 from egoagent.perception.learned.classes import INDEX
 from egoagent.sim.api import Pose
 from egoagent.sim.camera import CAMERA_HEIGHT, Intrinsics, pixel_rays, rotation
@@ -97,36 +98,6 @@ def plane_floor_cells(
         obstacles |= {k for k, m in _counts(keys[at]).items() if m >= MIN_OBSTACLE_PIXELS}
     obstacles -= free
     free_cells = {_cell(k) for k in free}
-    gap = _blind_gap(pose, free_cells, {_cell(k) for k in pix_n}, n)
+    half_view = math.atan(n / 2 / Intrinsics(width=n, height=n).focal)
+    gap = blind_gap(pose, free_cells, {_cell(k) for k in pix_n}, half_view)
     return frozenset(free_cells | gap), frozenset(gap), frozenset(_cell(k) for k in obstacles)
-
-
-def _blind_gap(
-    pose: Pose, free: set[tuple[int, int]], seen: set[tuple[int, int]], size: int
-) -> set[tuple[int, int]]:
-    """Cells under the view's lower edge on the line from the agent to a free cell that no ray reached: the rays
-    above them passed over nothing."""
-    cam = Intrinsics(width=size, height=size)
-    below = math.radians(pose.horizon) + math.atan(size / 2 / cam.focal)
-    if below >= math.pi / 2 - 1e-6:
-        blind = 0.0
-    elif below <= 1e-6:
-        blind = FREE_RANGE
-    else:
-        blind = min(FREE_RANGE, CAMERA_HEIGHT / math.tan(below))
-    here = (round(pose.x / GRID), round(pose.z / GRID))
-    th = math.radians(pose.rotation)
-    fx, fz = math.sin(th), math.cos(th)
-    gap: set[tuple[int, int]] = set()
-    for c in free:
-        m = max(abs(c[0] - here[0]), abs(c[1] - here[1]))
-        line = [
-            (round(here[0] + (c[0] - here[0]) * i / m), round(here[1] + (c[1] - here[1]) * i / m))
-            for i in range(1, m)
-        ]
-        if all(q in free or q not in seen for q in line):
-            for q in line:
-                ahead = ((q[0] - here[0]) * fx + (q[1] - here[1]) * fz) * GRID
-                if q not in free and ahead <= blind + GRID / 2:
-                    gap.add(q)
-    return gap

@@ -24,7 +24,7 @@ import numpy as np
 
 from egoagent.errors import UserError
 from egoagent.perception.api import Percept
-from egoagent.perception.gt_frames import detections_from_segments, floor_cells
+from egoagent.perception.gt_frames import detections_from_segments, frames_percept
 from egoagent.perception.learned.classes import CLASSES, STRUCTURE_INDICES, class_map
 from egoagent.perception.learned.floor_plane import plane_floor_cells
 from egoagent.perception.learned.weights import WEIGHTS_FILE, load_model
@@ -130,10 +130,7 @@ class LearnedPerception:
                 "run the simulator with rendering on (render=True)",
             )
         if self.model is None:
-            xyz = world_coordinates(obs.pose, fr.depth)
-            dets = detections_from_segments(obs.pose, fr.instance, fr.depth, fr.classes, coords=xyz)
-            free, blind, obstacles = floor_cells(obs.pose, fr.depth, xyz)
-            return Percept(obs.pose, dets, free, fr.depth, blind, obstacles)
+            return frames_percept(obs.pose, fr)
         return self.percept(obs.pose, self.predict(fr.rgb, obs.pose), fr)
 
     def percept(self, pose: Pose, pred: Prediction, fr: Frames) -> Percept:
