@@ -95,6 +95,7 @@ class MentalState:
 
     def _see(self, view: ObjectView, here: PoseKey, frames: bool = False) -> None:
         b = self.objects.get(view.object_id)
+        cost = _view_cost(view) if frames else view.distance
         if b is None:
             n = self._counts.get(view.object_type, 0) + 1
             self._counts[view.object_type] = n
@@ -107,13 +108,12 @@ class MentalState:
                 state=view.state,
                 parent=view.parent_id,
                 pose=here,
-                distance=(_view_cost(view) if frames else view.distance),
+                distance=cost,
             )
             self.objects[view.object_id] = b
         else:
             moved = b.parent != view.parent_id or b.pose is None
             b.state, b.parent = view.state, view.parent_id
-            cost = _view_cost(view) if frames else view.distance
             if moved or cost < b.distance - 1e-6:
                 b.pose, b.distance = here, cost
         b.last_seen = self.step
