@@ -129,7 +129,7 @@ _CUT = re.compile(CUES["slice"])
 _CHANGE_UNDONE = 0.3  # how much less the plain placing counts when the text says a state change
 _OWN_APPLIANCE = 0.2  # how much less a reading counts whose final place is the appliance of its own change
 _OWN = {"heat": "Microwave", "cool": "Fridge"}  # (a cleaned thing may well end in a sink or a tub)
-_KNIFE_AS_TOOL = 0.1
+_KNIFE_AS_TOOL = 0.1  # how much less a knife counts as the object when the text cuts a named sliceable thing
 _PRIOR_OVERRULES = False  # whether the rooms' class frequencies alone may overrule a name's usual reading
 # "put a pan in the fridge and take it out": the appliance is left again, so it is a stop on the way (the change is
 # made there) and not the final place, which the text leaves unsaid
@@ -143,7 +143,7 @@ _PUT_BACK = re.compile(r"\b(put|place|set|bring|return|take)\s+(it|them)\s+back\
 _FROM = re.compile(r"\b(from|off|out of)\s+(the\s+|a\s+|an\s+|your\s+)?$")
 # you set a mug "under the coffee maker": that is putting it in the machine
 _UNDER_MACHINE = {"CoffeeMachine"}
-_LEFT_OUT = 0.2  # how much less a reading counts that moves one of two things the text joins by "and"  # how much less a knife counts as the object when the text cuts a named sliceable thing
+_LEFT_OUT = 0.2  # how much less a reading counts that moves one of two things the text joins by "and"
 
 
 @dataclass(frozen=True)
