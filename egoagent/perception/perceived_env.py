@@ -230,11 +230,16 @@ class PerceivedEnv:
         """ALFRED's appliance rules over the tracks: a running microwave heats, the fridge cools, a running faucet
         cleans what is in its basin."""
         tr = self.tracker
-        for r in tr.tracks.values():
-            if r.cls not in ("Microwave", "Fridge", "Faucet"):
-                continue
+        appliances = [r for r in tr.tracks.values() if r.cls in ("Microwave", "Fridge", "Faucet")]
+        if not appliances:
+            return
+        contents: dict[str, list[Track]] = {}
+        for t in tr.tracks.values():
+            if t.parent is not None:
+                contents.setdefault(t.parent, []).append(t)
+        for r in appliances:
             rb = self.believed.get(r.track_id, Believed())
-            inside = [t for t in tr.tracks.values() if t.parent == r.track_id]
+            inside = contents.get(r.track_id, [])
             if r.cls == "Microwave" and rb.is_toggled:
                 for t in inside:
                     if t.cls in vocab.HEATABLE or t.cls in vocab.HEATABLE_PIECES:

@@ -223,10 +223,13 @@ class Tracker:
                     given[i] = self.tracks[tid]
                     taken.add(tid)
         pairs = []
+        by_class: dict[str, list[Track]] = {}
+        for t in self.tracks.values():
+            by_class.setdefault(t.cls, []).append(t)
         for i, d in enumerate(free):
             if i in given:
                 continue
-            for t in self.tracks.values():
+            for t in by_class.get(d.cls, ()):  # a detection matches only a track of its class
                 if t.track_id in taken:
                     continue
                 cost = self._matches(d, t)

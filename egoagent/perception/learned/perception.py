@@ -15,6 +15,8 @@ the percept is the ``gt-frames`` one.
 
 from __future__ import annotations
 
+import hashlib
+from collections import OrderedDict
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,14 +38,20 @@ GT_OUTPUTS: tuple[str, ...] = ("segmentation", "depth")  # what ``gt`` may take 
 # at the network's 150x150 (40 of the frame's pixels): smaller blobs of a class are mostly wrong. On frames of the
 # four held-out training floor plans, task objects within 1.5 m: recall 0.788 -> 0.765, precision 0.724 -> 0.840
 MIN_COMPONENT_PIXELS = 10
+# predictions kept, by the frame's bytes and horizon: the frame of a pose seen again is the same frame (the
+# renderer's noise is seeded by what it draws), and the network gives it the same output; 750 frames of a 500-step
+# initial walk were 283 different ones. About 0.2 MB each (the 150x150 class, instance and depth maps)
+CACHE_SIZE = 512
 
 
 @dataclass
 class Prediction:
-    """The network's output for one frame, at the frame's size: class indices (H, W) uint8, depth (H, W) metres."""
+    """The network's output for one frame, at the network's size: class indices (h, w) uint8, depth (h, w) metres;
+    and, made once for it, the class map's components (``instances_from_labels``)."""
 
     labels: np.ndarray
     depth: np.ndarray
+    instances: tuple[np.ndarray, dict[int, str]] | None = None
 
 
 def instances_from_labels(
@@ -54,8 +62,9 @@ def instances_from_labels(
     inst = np.zeros(labels.shape, dtype=np.int32)
     classes: dict[int, str] = {}
     nxt = 1
-    for c in np.unique(labels).tolist():
-        if c in STRUCTURE_INDICES:
+    counts = np.bincount(labels.ravel())
+    for c in np.flatnonzero(counts).tolist():
+        if c in STRUCTURE_INDICES or counts[c] < min_pixels:  # no component of a class can be bigger than it
             continue
         n, comp, stats, _ = cv2.connectedComponentsWithStats(
             (labels == c).astype(np.uint8), connectivity=8, ltype=cv2.CV_32S
@@ -96,9 +105,25 @@ class LearnedPerception:
             torch.set_num_threads(1)
             path = weights or Path(os.environ.get("EGOAGENT_PERCEPTION_WEIGHTS", WEIGHTS_FILE))
             self.model, self.size = load_model(Path(path))
+        self._cache: OrderedDict[tuple[bytes, int], Prediction] = OrderedDict()
+        self.cache_hits = 0  # frames seen again, whose prediction was reused
 
     def predict(self, rgb: np.ndarray, pose: Pose) -> Prediction:
-        """Class map and depth for a 300x300 RGB frame seen from ``pose`` (only its horizon is used)."""
+        """Class map and depth for a 300x300 RGB frame seen from ``pose`` (only its horizon is used); a frame seen
+        before (the same bytes at the same horizon) gets its kept prediction."""
+        key = (hashlib.blake2b(rgb.tobytes(), digest_size=16).digest(), int(pose.horizon))
+        pred = self._cache.get(key)
+        if pred is not None:
+            self._cache.move_to_end(key)
+            self.cache_hits += 1
+            return pred
+        pred = self._predict(rgb, pose)
+        self._cache[key] = pred
+        if len(self._cache) > CACHE_SIZE:
+            self._cache.popitem(last=False)
+        return pred
+
+    def _predict(self, rgb: np.ndarray, pose: Pose) -> Prediction:
         import torch
 
         from egoagent.perception.learned.model import elevation, to_input
@@ -109,17 +134,22 @@ class LearnedPerception:
         )
         with torch.inference_mode():
             seg, logd = self.model(x.contiguous(memory_format=torch.channels_last))
-        labels = seg[0].argmax(0).to(torch.uint8).numpy()
+        # the class scores come channels-last: numpy's argmax over the contiguous last axis is ~5x faster than
+        # torch's over dim 0 of the same memory (1.0 against 5.3 ms a frame), with the same first-maximum rule
+        labels = seg[0].permute(1, 2, 0).float().numpy().argmax(-1).astype(np.uint8)
         depth = torch.exp(logd[0]).numpy()
         return Prediction(labels, depth)
 
     def full_size(self, pred: Prediction) -> tuple[np.ndarray, np.ndarray, dict[int, str], np.ndarray]:
         """(labels, instance map, id -> class, depth) at the frame's 300x300."""
-        inst, classes = instances_from_labels(pred.labels)
-        k = VIEW_SIZE // pred.labels.shape[0]
-        labels = np.repeat(np.repeat(pred.labels, k, 0), k, 1)
-        inst = np.repeat(np.repeat(inst, k, 0), k, 1)
-        depth = cv2.resize(pred.depth, (VIEW_SIZE, VIEW_SIZE), interpolation=cv2.INTER_LINEAR)
+        if pred.instances is None:
+            pred.instances = instances_from_labels(pred.labels)
+        inst, classes = pred.instances
+        up = (VIEW_SIZE, VIEW_SIZE)
+        # nearest at an exact factor repeats each pixel, as np.repeat does, in a third of the time
+        labels = cv2.resize(pred.labels, up, interpolation=cv2.INTER_NEAREST)
+        inst = cv2.resize(inst, up, interpolation=cv2.INTER_NEAREST)
+        depth = cv2.resize(pred.depth, up, interpolation=cv2.INTER_LINEAR)
         return labels, inst, classes, depth
 
     def perceive(self, obs: Observation) -> Percept:
