@@ -9,12 +9,14 @@ Nothing here reads the simulator's world: only ``Observation``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from egoagent.domains.alfred.spatial_graph import PoseKey, SpatialGraph
 from egoagent.goals import Goal
 from egoagent.sim import vocab
 from egoagent.sim.api import VIEW_SIZE, ObjectState, ObjectView, Observation, Pose
+from egoagent.sim.camera import CAMERA
 
 
 @dataclass
@@ -32,6 +34,7 @@ class Belief:
     distance: float
     inspected: bool = False  # openable receptacle: has been seen open (its contents are known)
     last_seen: int = 0
+    seen_at: tuple[float, float] | None = None  # where on the floor plan (x, z) it was last seen, roughly
 
     @property
     def is_movable_receptacle(self) -> bool:
@@ -43,13 +46,18 @@ OFF_AXIS = (
 )
 
 
+# Basins are used with the faucet at their back edge, which a pose that sees the basin from the side misses.
+FACED_BASINS = frozenset({"SinkBasin", "BathtubBasin"})
+
+
 def _view_cost(view: ObjectView) -> float:
-    """How good a pose is to act on a thing from, seen through frames: its distance; for a receptacle that opens,
-    plus ``OFF_AXIS`` times how far off the view's centre line it was seen, so the agent faces it (its door, swung
-    open from a pose that saw only its side, would fill the view and hide what is inside). The oracle's rule keeps
-    the distance alone."""
+    """How good a pose is to act on a thing from, seen through frames: its distance; for a receptacle that opens or
+    a basin, plus ``OFF_AXIS`` times how far off the view's centre line it was seen, so the agent faces it (a door,
+    swung open from a pose that saw only its side, would fill the view and hide what is inside; a basin seen at the
+    frame's edge leaves its faucet out of view). The oracle's rule keeps the distance alone."""
     x0, _, x1, _ = view.bbox
-    if not (view.is_receptacle and "openable" in view.properties) or x1 <= x0:
+    faced = view.is_receptacle and ("openable" in view.properties or view.object_type in FACED_BASINS)
+    if not faced or x1 <= x0:
         return view.distance
     return view.distance + OFF_AXIS * abs((x0 + x1) / 2 - VIEW_SIZE / 2) / (VIEW_SIZE / 2)
 
@@ -117,8 +125,19 @@ class MentalState:
             if moved or cost < b.distance - 1e-6:
                 b.pose, b.distance = here, cost
         b.last_seen = self.step
+        b.seen_at = self._whereabouts(view)
         if view.state.is_open or "openable" not in view.properties:
             b.inspected = True
+
+    def _whereabouts(self, view: ObjectView) -> tuple[float, float]:
+        """The floor-plan point (x, z) ``view`` shows its thing at: along the bearing of its box's centre column,
+        at its distance."""
+        x0, _, x1, _ = view.bbox
+        bearing = math.radians(self.pose.rotation) + math.atan(((x0 + x1) / 2 - CAMERA.cx) / CAMERA.focal)
+        return (
+            self.pose.x + view.distance * math.sin(bearing),
+            self.pose.z + view.distance * math.cos(bearing),
+        )
 
     # -- queries ------------------------------------------------------------------------------------------------
     def by_name(self) -> dict[str, Belief]:

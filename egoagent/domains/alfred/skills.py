@@ -8,13 +8,14 @@ really is.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 
 from egoagent.agent.domain import SkillError
 from egoagent.domains.alfred.mental_state import MentalState
 from egoagent.domains.alfred.problem import BuiltProblem
-from egoagent.domains.alfred.spatial_graph import PoseKey
+from egoagent.domains.alfred.spatial_graph import GRID, PoseKey
 from egoagent.planning.api import Atom
 from egoagent.sim.api import Action
 
@@ -118,6 +119,9 @@ def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> 
         faucet = _faucet(ms, sink, ms.visible_now)
         if faucet is None and scan.find_target:  # one seen before: looked for when it is its turn
             faucet = _faucet(ms, sink, set(ms.objects))
+        if faucet is None and scan.find_target:  # never seen: looked for from poses that face the basin
+            yield from _look_facing(sink, "Faucet", ms)
+            faucet = _faucet(ms, sink, ms.visible_now)
         if faucet is None:
             raise SkillError("no faucet in view at the sink")
         yield Action("PutObject", sink)
@@ -142,6 +146,55 @@ def _to_see(oid: str, ms: MentalState, scan: ScanPolicy) -> Iterator[Action]:
     path = ms.graph.path(ms.pose, b.pose)
     if path is not None:
         yield from (Action(a) for a in path)
+
+
+FACING_REACH = 1.25  # metres from a thing's seen whereabouts within which poses facing it are tried
+FACING_TOLERANCE = 20.0  # degrees off a heading within which a pose counts as facing
+FACING_TRIES = 3
+
+
+def _look_facing(host: str, cls: str, ms: MentalState) -> Iterator[Action]:
+    """Seen through frames, a thing of ``cls`` that belongs to ``host`` (a faucet at the back of a basin seen only
+    from its side) may be out of every view taken so far: go to the known free cells near ``host``'s whereabouts
+    from which it lies straight ahead (nearest heading first, then the shortest path; at most ``FACING_TRIES``)
+    and look at it there until one of ``cls`` is in view."""
+    b = ms.objects.get(host)
+    if b is None or b.seen_at is None:
+        return
+    hx, hz = b.seen_at
+    here = PoseKey.of(ms.pose)
+    tried: list[tuple[float, int, PoseKey]] = []
+    for cx, cz in ms.graph.free:
+        dx, dz = hx - cx * GRID, hz - cz * GRID
+        dist = math.hypot(dx, dz)
+        if not 0.25 <= dist <= FACING_REACH:
+            continue
+        bearing = math.degrees(math.atan2(dx, dz)) % 360
+        rot = int(round(bearing / 90.0)) * 90 % 360
+        off = abs((bearing - rot + 180) % 360 - 180)
+        if off > FACING_TOLERANCE or ((cx, cz), rot) == (here.cell, here.rotation):
+            continue
+        horizon = min(60, max(0, int(round(math.degrees(math.atan2(0.5, dist)) / 15.0)) * 15))
+        path = ms.graph.path(ms.pose, PoseKey(cx, cz, rot, horizon))
+        if path is not None:
+            tried.append((off // 5, len(path), PoseKey(cx, cz, rot, horizon)))
+    for _, _, goal in sorted(tried, key=lambda t: t[:2])[:FACING_TRIES]:
+        path = ms.graph.path(ms.pose, goal)
+        if path is None:
+            continue
+        for a in path:
+            yield Action(a)
+            if _class_in_view(ms, cls):
+                return
+        for want in (goal.horizon + 15, goal.horizon - 15):
+            if HORIZON_RANGE[0] <= want <= HORIZON_RANGE[1]:
+                yield from (Action(x) for x in ms.graph.horizon_actions(int(ms.pose.horizon), want))
+                if _class_in_view(ms, cls):
+                    return
+
+
+def _class_in_view(ms: MentalState, cls: str) -> bool:
+    return any(ms.objects[i].cls == cls for i in ms.visible_now if i in ms.objects)
 
 
 def _faucet(ms: MentalState, sink: str, among: set[str]) -> str | None:
