@@ -38,7 +38,10 @@ EVAL_FLOOR_PLANS: tuple[str, ...] = UNSEEN_FLOOR_PLANS
 NOISE_LEVELS = (0.0, 0.0, 0.01, 0.02, 0.04)  # per-episode RGB noise (fraction of 255), drawn uniformly
 HORIZONS = tuple(range(HORIZON_MIN, HORIZON_MAX + 1, HORIZON_STEP))
 HORIZON_WEIGHTS = (1, 1, 4, 3, 4, 3, 2)  # -30 .. 60: the agent looks level and down far more often than up
-EPISODES_PER_PLAN = 3
+# 5 sampled episodes a floor plan: 17,136 frames in 400 s (3 gave 10,316). A training step is ~3x cheaper than it
+# was (bfloat16, the loss on a pixel list), so the same hour passes over the frames ~5 times: more placements
+# and poses, not the same frames again
+EPISODES_PER_PLAN = 5
 EXPLORE_FRAMES = 12
 RECEPTACLE_FRAMES = 6
 EXPERT_FRAMES = 14

@@ -22,7 +22,7 @@ from torch.nn import functional as F
 from egoagent.sim.api import Pose
 from egoagent.sim.camera import Intrinsics, pixel_rays, rotation
 
-WIDTHS = (12, 24, 48, 64, 96)
+WIDTHS = (16, 32, 64, 96, 128)
 IN_CHANNELS = 4  # RGB + ray elevation
 
 
@@ -49,7 +49,8 @@ class UNet(nn.Module):
         self.seg = nn.Conv2d(w[0], num_classes, 1)
         self.depth = nn.Sequential(_conv(w[0], w[0]), nn.Conv2d(w[0], 1, 1))
 
-    def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def features(self, x: torch.Tensor) -> torch.Tensor:
+        """The decoder's full-resolution features (N, widths[0], H, W), which both heads read."""
         skips = []
         for k, stage in enumerate(self.enc):
             if k:
@@ -60,7 +61,16 @@ class UNet(nn.Module):
             s = skips[k]
             x = F.interpolate(x, size=s.shape[-2:], mode="bilinear", align_corners=False)
             x = self.refine[k](x + self.lateral[k](s))
+        return x
+
+    def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        x = self.features(x)
         return self.seg(x), self.depth(x)[:, 0]
+
+    def pixel_logits(self, feats: torch.Tensor) -> torch.Tensor:
+        """The class head on a list of pixels' features (P, widths[0]) -> (P, C): the same 1x1 convolution as
+        ``seg``, for a loss that reads only some of the pixels."""
+        return F.linear(feats, self.seg.weight.view(self.num_classes, -1), self.seg.bias)
 
 
 MEAN = torch.tensor([0.5, 0.5, 0.5]).view(1, 3, 1, 1)

@@ -6,9 +6,12 @@ over the classes the training frames contain (``BALANCED``), the rest anywhere: 
 the pixels, and a crop drawn anywhere would show most of them a handful of times in a short run. The loss is
 class-weighted cross-entropy plus the L1 error of log-depth; the class weights are ``freq ** -0.5`` of the class
 frequencies in crops drawn that way (measured on a few hundred drawn batches), so the rare classes are not counted
-twice over, once by the sampling and again by the weights. AdamW with a short warm-up and a cosine
-decay driven by whichever runs out first, the step budget or the wall-clock budget, so a slow shared machine ends
-with a decayed learning rate instead of being cut off mid-schedule. Every frame of a few held-out training floor
+twice over, once by the sampling and again by the weights. The cross-entropy reads a list of pixels, not the whole
+logit map: every pixel of a thing class and a share ``STRUCTURE_KEEP`` of the floor, wall, ceiling and furniture
+pixels, weighted by its inverse so the loss is the whole map's in expectation. AdamW with a short warm-up and a
+cosine decay driven by whichever runs out first, the step budget or the wall-clock budget, so a slow shared machine
+ends with a decayed learning rate instead of being cut off mid-schedule. Where the CPU has bfloat16 units the
+forward pass runs under bfloat16 autocast (the weights and the optimiser stay float32). Every frame of a few held-out training floor
 plans is scored at the end (mean IoU, depth AbsRel) and written to the weights' metadata; the unseen floor plans are
 never read here.
 """
@@ -40,6 +43,10 @@ DEPTH_WEIGHT = 2.0
 VAL_EVERY = 23  # every 23rd training floor plan is held out for the end-of-training scores
 BALANCED = 0.6  # share of the crops centred near a pixel of a class drawn uniformly over the thing classes
 CENTRE_STRIDE = 3  # candidate crop centres: every 3rd pixel of the class map, each way
+# share of the structure pixels (floor, wall, ceiling, furniture: 61% of a balanced crop's pixels) the loss reads.
+# Measured on one core, a 12-crop step: 544 ms CPU in float32 with the loss on the whole logit map, 359 ms under
+# bfloat16 autocast, 270 ms with the loss on a pixel list, 167 ms with a quarter of the structure pixels in it
+STRUCTURE_KEEP = 0.25
 CHECKPOINT_EVERY = 600.0  # seconds between checkpoints of the weights during the run
 PRINT_EVERY = float(os.environ.get("EGOAGENT_TRAIN_PRINT_EVERY", "30"))
 
@@ -119,15 +126,30 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     ap = argparse.ArgumentParser(description="train the learned perception's U-Net")
     ap.add_argument("--data", type=Path, default=DATA_DIR)
     ap.add_argument("--out", type=Path, default=None, help="weights file (default: the shipped one)")
-    ap.add_argument("--steps", type=int, default=20000)
-    ap.add_argument("--minutes", type=float, default=52.0, help="wall-clock budget of the optimisation loop")
+    ap.add_argument("--steps", type=int, default=40000)
+    ap.add_argument("--minutes", type=float, default=55.0, help="wall-clock budget of the optimisation loop")
     ap.add_argument("--batch", type=int, default=12)
     ap.add_argument("--lr", type=float, default=3e-3)
-    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument(
+        "--precision",
+        choices=("auto", "bf16", "fp32"),
+        default="auto",
+        help="forward pass under bfloat16 autocast (auto: where the CPU has bfloat16 units)",
+    )
+    ap.add_argument(
+        "--structure-keep",
+        type=float,
+        default=STRUCTURE_KEEP,
+        help="share of floor/wall/ceiling/furniture pixels the class loss reads",
+    )
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--balanced", type=float, default=BALANCED, help="share of crops centred on a rare class")
     ap.add_argument(
-        "--checkpoint", type=Path, default=None, help="weights written every 10 min during the run"
+        "--checkpoint",
+        type=Path,
+        default=REPO_ROOT / "results" / "perception" / "checkpoint.pt",
+        help="weights written every 10 min during the run",
     )
     args = ap.parse_args(argv)
 
@@ -138,6 +160,11 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     from egoagent.perception.learned.weights import WEIGHTS_FILE, save_weights
 
     torch.set_num_threads(args.threads)
+    bf16 = args.precision == "bf16" or (
+        args.precision == "auto" and bool(torch.ops.mkldnn._is_mkldnn_bf16_supported())
+    )
+    if not 0.0 < args.structure_keep <= 1.0:
+        raise UserError(f"--structure-keep {args.structure_keep} is not a share", "give a value in (0, 1]")
     torch.manual_seed(args.seed)
     rng = np.random.default_rng(args.seed)
     t_start = time.perf_counter()
@@ -147,17 +174,24 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     val_plans = {i for i in range(len(plans)) if i % VAL_EVERY == VAL_EVERY // 2}
     is_val = np.isin(ds["plan"], list(val_plans))
     tr_idx, va_idx = np.nonzero(~is_val)[0], np.nonzero(is_val)[0]
+    # kept compact (uint8 labels, float16 log-depth, one elevation map per horizon), widened per batch
     rgb = torch.from_numpy(ds["rgb"])
-    labels = torch.from_numpy(ds["label"].astype(np.int64))
-    logd = torch.from_numpy(np.log(np.clip(ds["depth"].astype(np.float32), MIN_DEPTH, MAX_DEPTH)))
+    labels = torch.from_numpy(ds["label"])
+    logd = torch.from_numpy(
+        np.log(np.clip(ds["depth"].astype(np.float32), MIN_DEPTH, MAX_DEPTH)).astype(np.float16)
+    )
     size = rgb.shape[1]
     horizons = ds["pose"][:, 3].astype(int)
-    elev = torch.from_numpy(np.stack([elevation(int(h), size) for h in horizons]))
+    levels = sorted(set(horizons.tolist()))
+    elev_maps = torch.from_numpy(np.stack([elevation(h, size) for h in levels]))
+    level_of = torch.from_numpy(np.searchsorted(levels, horizons))
     sampler = CropSampler(ds["label"], tr_idx, rng, args.balanced)
     weights = torch.from_numpy(sampled_class_weights(ds["label"], sampler))
     print(
         f"{len(tr_idx)} training frames on {len(plans) - len(val_plans)} floor plans, {len(va_idx)} held out on "
-        f"{', '.join(plans[i] for i in sorted(val_plans))}; {NUM_CLASSES} classes; load average {load0:.1f}",
+        f"{', '.join(plans[i] for i in sorted(val_plans))}; {NUM_CLASSES} classes; "
+        f"{'bfloat16 autocast' if bf16 else 'float32'}; ready after {time.perf_counter() - t_start:.0f} s; "
+        f"load average {load0:.1f}",
         flush=True,
     )
 
@@ -181,9 +215,9 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
         pick, ys, xs = sampler.draw(args.batch)
         sl = [(slice(y, y + CROP), slice(x, x + CROP)) for y, x in zip(ys, xs, strict=True)]
         xb = torch.stack([rgb[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
-        eb = torch.stack([elev[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
-        yb = torch.stack([labels[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
-        db = torch.stack([logd[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
+        eb = torch.stack([elev_maps[level_of[i]][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
+        yb = torch.stack([labels[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)]).long()
+        db = torch.stack([logd[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)]).float()
         flip = torch.from_numpy(rng.random(args.batch) < 0.5)
         xb[flip], eb[flip], yb[flip], db[flip] = (
             xb[flip].flip(2),
@@ -195,8 +229,16 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
         gain = torch.from_numpy(rng.uniform(0.85, 1.15, (args.batch, 1, 1, 1)).astype(np.float32))
         shift = torch.from_numpy(rng.uniform(-0.15, 0.15, (args.batch, 1, 1, 1)).astype(np.float32))
         x[:, :3] = x[:, :3] * gain + shift
-        seg, dep = model(x.contiguous(memory_format=torch.channels_last))
-        l_seg = F.cross_entropy(seg, yb, weight=weights)
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+            feats = model.features(x.contiguous(memory_format=torch.channels_last))
+            dep = model.depth(feats)[:, 0].float()
+            # channels-last features are (N, H, W, C) in memory: the pixel list is a view, then a selection
+            pix = feats.permute(0, 2, 3, 1).reshape(-1, feats.shape[1])
+            y = yb.reshape(-1)
+            keep, pix_w = pixel_sample(y, args.structure_keep)
+            logits = model.pixel_logits(pix[keep]).float()
+        w_pix = weights[y[keep]] * pix_w
+        l_seg = (F.cross_entropy(logits, y[keep], reduction="none") * w_pix).sum() / w_pix.sum()
         l_dep = (dep - db).abs().mean()
         loss = l_seg + DEPTH_WEIGHT * l_dep
         opt.zero_grad(set_to_none=True)
@@ -229,10 +271,12 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     )
 
     model.eval()
-    val = score(model, rgb[va_idx], elev[va_idx], labels[va_idx], logd[va_idx])
+    t_val = time.perf_counter()
+    va = torch.from_numpy(va_idx)
+    val = score(model, rgb[va], elev_maps[level_of[va]], labels[va].long(), logd[va].float())
     print(
         f"held-out training floor plans: mIoU {val['miou']:.3f}, depth AbsRel {val['absrel']:.3f}, "
-        f"delta1 {val['delta1']:.3f}",
+        f"delta1 {val['delta1']:.3f} ({len(va_idx)} frames, {time.perf_counter() - t_val:.0f} s)",
         flush=True,
     )
     wall = time.perf_counter() - t_start
@@ -252,6 +296,9 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
         "lr": args.lr,
         "seed": args.seed,
         "threads": args.threads,
+        "precision": "bf16 autocast" if bf16 else "fp32",
+        "structure_keep": args.structure_keep,
+        "widths": list(model.widths),
         "optimisation_minutes": round(train_s / 60, 1),
         "wall_minutes": round(wall / 60, 1),
         "load_average_start": round(load0, 1),
@@ -263,6 +310,21 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     print(f"weights -> {out} ({out.stat().st_size / 1e6:.2f} MB); wall time {wall / 60:.1f} min")
     print(json.dumps({"train": "perception", **{k: v for k, v in info.items() if "floor_plans" not in k}}))
     return 0
+
+
+def pixel_sample(y, keep_share: float):  # noqa: ANN001, ANN201 - torch tensors
+    """(indices into the flat labels ``y`` the class loss reads, each one's weight): every thing-class pixel with
+    weight 1, and each structure pixel with probability ``keep_share`` and weight ``1 / keep_share``."""
+    import torch
+
+    from egoagent.perception.learned.classes import STRUCTURE_INDICES
+
+    structure = y < len(STRUCTURE_INDICES)  # the structure classes come first in CLASSES
+    if keep_share >= 1.0:
+        return torch.arange(len(y)), torch.ones(len(y))
+    keep = torch.nonzero(~structure | (torch.rand(len(y)) < keep_share))[:, 0]
+    pix_w = torch.where(structure[keep], 1.0 / keep_share, 1.0)
+    return keep, pix_w
 
 
 def score(model, rgb, elev, labels, logd, batch: int = 16) -> dict[str, float]:  # noqa: ANN001 - torch types
