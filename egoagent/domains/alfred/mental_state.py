@@ -71,6 +71,9 @@ class MentalState:
     held: str | None = None
     pose: Pose = field(default_factory=lambda: Pose(0.0, 0.0, 0, 0))
     visible_now: set[str] = field(default_factory=set)
+    # of those, the ones drawn in the current view (a box of pixels): seen through frames, a thing believed where
+    # the agent just put it but not found again in this frame is visible without a mask to act on it by
+    in_frame: set[str] = field(default_factory=set)
     # things seen beyond reach and not known within it (perception from frames): id -> (class, (x, z))
     sighted: dict[str, tuple[str, tuple[float, float]]] = field(default_factory=dict)
     step: int = 0
@@ -85,6 +88,7 @@ class MentalState:
         self.held = obs.held_object
         here = PoseKey.of(obs.pose)
         self.visible_now = {v.object_id for v in obs.objects}
+        self.in_frame = {v.object_id for v in obs.objects if v.bbox[2] > v.bbox[0] and v.bbox[3] > v.bbox[1]}
         frames = obs.frames is not None  # seen through frames (the oracle's rule has no doors to swing)
         for view in obs.objects:
             self._see(view, here, frames)

@@ -47,8 +47,12 @@ def expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> I
 
 
 def _find(oid: str, ms: MentalState) -> Iterator[Action]:
-    """Look up and down until ``oid`` is in view (nearest horizons first); a SkillError if it never is."""
-    if oid in ms.visible_now or oid == ms.held:
+    """Look up and down until ``oid`` is in the frame (nearest horizons first); a SkillError if it never is.
+
+    In the frame, not only believed visible: a thing the agent just put down is believed where it put it, but
+    when perception did not find it again in this frame it has no mask to act on it by, and an interaction sent
+    so would be refused ("Bad interact mask") and count as a failure: it is looked for instead."""
+    if oid in ms.in_frame or oid == ms.held:
         return
     h0 = int(ms.pose.horizon)
     for d in (15, -15, 30, -30, 45):
@@ -56,7 +60,7 @@ def _find(oid: str, ms: MentalState) -> Iterator[Action]:
         if not HORIZON_RANGE[0] <= want <= HORIZON_RANGE[1]:
             continue
         yield from (Action(x) for x in ms.graph.horizon_actions(int(ms.pose.horizon), want))
-        if oid in ms.visible_now:
+        if oid in ms.in_frame:
             return
     # not in view at any horizon: it moved or was hidden, or was never where it was believed seen from; it and
     # what is believed in it here are not planned with again until seen (else the same plan fails the same way)
@@ -118,7 +122,8 @@ def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> 
         o, sink = target(1), target(2)
         faucet = _faucet(ms, sink, ms.visible_now)
         if faucet is None and scan.find_target:  # one seen before: looked for when it is its turn
-            faucet = _faucet(ms, sink, set(ms.objects))
+            # (not one already looked for and not found where it was seen: the same plan would fail the same way)
+            faucet = _faucet(ms, sink, {i for i, b in ms.objects.items() if b.pose is not None})
         if faucet is None and scan.find_target:  # never seen: looked for from poses that face the basin
             yield from _look_facing(sink, "Faucet", ms)
             faucet = _faucet(ms, sink, ms.visible_now)
