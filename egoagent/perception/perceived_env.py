@@ -52,6 +52,9 @@ SMALL_MARGIN = 0.08  # metres: a small thing's (not a receptacle's) margin is th
 EMPTY_MASK = np.zeros((VIEW_SIZE, VIEW_SIZE), dtype=bool)
 EMPTY_MASK.flags.writeable = False
 REFUTED_MARGIN = 0.15  # metres around a refuted track's box where a new track of its class is that blob again
+HAND_FRAMES = 3  # frames after a pick-up whose in-hand pixels are summed to judge the held thing's class
+HAND_EVIDENCE = 150  # in-hand pixels, summed, before the held thing's class is judged
+HAND_MAJORITY = 2.0  # times the held class's in-hand pixels another class must show to refute the held track
 # refusals that say the thing under the mask cannot do what the action needs: the track is not what it seemed
 REFUTING = (
     "is not pickupable",
@@ -87,6 +90,12 @@ class PerceivedEnv:
     def __init__(self, env: Environment, perception: Perception | None = None) -> None:
         self.env = env
         self.perception = perception or GtFramesPerception()
+        # how far the perception's outputs are trusted to act on (ground-truth frames: fully): its depth's relative
+        # error, widening the reach margin; the pixels a track must have shown before it is acted on (static
+        # receptacles, other things); whether what shows in the hand says what the agent holds (``_check_held``)
+        self.depth_error = float(getattr(self.perception, "depth_error", 0.0))
+        self.act_pixels: tuple[int, int] = tuple(getattr(self.perception, "act_pixels", (0, 0)))  # type: ignore[assignment]
+        self.reads_hand = bool(getattr(self.perception, "reads_hand", True))
         self.tracker = Tracker()
         self.believed: dict[str, Believed] = {}
         self.visibility = float(getattr(getattr(env, "config", None), "visibility_distance", 1.5))
@@ -106,6 +115,10 @@ class PerceivedEnv:
         self.refuted: set[str] = set()
         # (class, box) of each refuted track: a later track of its class there is the same wrong blob
         self.refuted_places: list[tuple[str, tuple[float, ...], tuple[float, ...]]] = []
+        # since the last pick-up: frames judged, and pixels per class seen in the hand (``_check_held``)
+        self.hand_frames = 0
+        self.hand_votes: dict[str, int] = {}
+        self.relabelled: list[tuple[str, str]] = []  # (refuted held track, the track it turned out to be)
 
     def __getattr__(self, name: str) -> Any:  # goal_progress, hidden_classes, world, ... of the simulator
         if name == "env":
@@ -124,6 +137,7 @@ class PerceivedEnv:
         self.out_of_reach = set()
         self.refuted = set()
         self.refuted_places = []
+        self.hand_frames, self.hand_votes, self.relabelled = 0, {}, []
         return self._convert(self.env.reset(task))
 
     def step(self, action: Action) -> tuple[Observation, float, StepInfo]:
@@ -161,6 +175,7 @@ class PerceivedEnv:
         b = self.believed.setdefault(tid, Believed())
         if action.name == "PickupObject":
             tr.set_held(tid)
+            self.hand_frames, self.hand_votes = 0, {}  # what is in the hand is judged afresh
         elif action.name == "PutObject":
             held = tr.held
             if held is not None:
@@ -180,6 +195,8 @@ class PerceivedEnv:
         tid = action.object_id
         if tid is None or tid not in self.tracker.tracks:
             return
+        if action.name == "PutObject":
+            self._held_named(error)
         if "Bad interact mask" in error:
             # the simulator dropped everything under the track's mask as out of reach: its place was
             # underestimated (a mug deep in a fridge): not offered from this cell again
@@ -196,6 +213,16 @@ class PerceivedEnv:
         elif action.name in ("ToggleObjectOn", "ToggleObjectOff") and "already" in error:
             self.believed.setdefault(tid, Believed()).is_toggled = "already on" in error
 
+    def _held_named(self, error: str) -> None:
+        """A put refused as "X cannot be placed in Y (...)" names what the agent holds: when X is not the held
+        track's class, the thing picked up was not what its blob seemed (a pot taken for a cup, and every plan to
+        heat it refused the same way). The held track is refuted and a new one of class X is the held thing."""
+        tr = self.tracker
+        held = tr.tracks.get(tr.held or "")
+        m = re.match(r"(\w+) cannot be placed in \w+ \(", error)
+        if held is not None and m is not None and m.group(1) != held.cls:
+            self._relabel_held(m.group(1))
+
     @staticmethod
     def _placed_in_other(error: str, cls: str) -> bool:
         """A put refused as "X cannot be placed in Y (...)" with Y not the receptacle track's class: the mask named
@@ -209,6 +236,41 @@ class PerceivedEnv:
             lo = t.lo if t.lo is not None else t.position
             hi = t.hi if t.hi is not None else t.position
             self.refuted_places.append((t.cls, lo, hi))
+
+    def _check_held(self, given: list[tuple[Detection, Track]]) -> None:
+        """After a pick-up, what shows in the hand says what was picked up. Over the first ``HAND_FRAMES`` frames,
+        the pixels of the pickupable detections the tracker gave to the held track (``tracking.in_hand``) are summed
+        per class. When another class shows ``HAND_MAJORITY`` times the held track's (a wrong blob of the class map
+        was taken for the target, and the thing under its mask was picked up), the held track is refuted and a new
+        track of that class is the held thing: the agent knows it holds something else, and replans."""
+        tr = self.tracker
+        held = tr.tracks.get(tr.held or "")
+        if held is None or self.hand_frames >= HAND_FRAMES or not self.reads_hand:
+            return
+        self.hand_frames += 1
+        for d, t in given:
+            if t is held and (d.cls in vocab.PICKUPABLE or d.cls in vocab.PIECES):
+                self.hand_votes[d.cls] = self.hand_votes.get(d.cls, 0) + d.pixels
+        votes = self.hand_votes
+        if sum(votes.values()) < HAND_EVIDENCE:
+            return
+        best = max(votes, key=lambda c: (votes[c], c))
+        if best == held.cls or votes[best] < HAND_MAJORITY * votes.get(held.cls, 0):
+            return
+        self._relabel_held(best)
+        self.hand_frames = HAND_FRAMES  # judged
+
+    def _relabel_held(self, cls: str) -> None:
+        """The held thing is of ``cls``, not the held track's class: the track is refuted (it was a wrong blob) and
+        a new track of ``cls`` is held, with what the agent did to it."""
+        tr = self.tracker
+        old = tr.tracks[tr.held or ""]
+        self.refuted.add(old.track_id)
+        new = tr.hold_new(cls)
+        b = self.believed.pop(old.track_id, None)
+        if b is not None:
+            self.believed[new.track_id] = b
+        self.relabelled.append((old.track_id, new.track_id))
 
     def _refute_at_refuted_places(self) -> None:
         """A track of a refuted track's class whose place is in that track's box (with ``REFUTED_MARGIN``) is
@@ -281,7 +343,8 @@ class PerceivedEnv:
     def _convert(self, obs: Observation) -> Observation:
         percept = self._missed(self.perception.perceive(obs), obs)
         self.last_percept = percept
-        self.tracker.update(percept)
+        given = self.tracker.update(percept)
+        self._check_held(given)
         self._refute_at_refuted_places()
         self._effects()
         held = self.tracker.held
@@ -289,9 +352,10 @@ class PerceivedEnv:
         for t in self.tracker.in_view():
             if t.track_id in self.refuted:
                 continue
-            if self._within_reach(t, obs):
+            if self._within_reach(t, obs) and self._trusted(t):
                 views.append(self._view(t, obs, 0.3 if t.track_id == held else None))
             elif t.position is not None:
+                # beyond reach, or too small a blob to act on yet: a sighting, to be seen closer
                 sighted.append((t.track_id, t.cls, round(t.position[0], 3), round(t.position[2], 3)))
         if held is not None and all(v.object_id != held for v in views):
             views.append(self._view(self.tracker.tracks[held], obs, distance=0.3))
@@ -333,7 +397,18 @@ class PerceivedEnv:
         if t.cls not in vocab.STATIC_RECEPTACLES and t.lo is not None and t.hi is not None:
             # a small thing's place is off by at most about half its size (depth sees its near side)
             margin = min(REACH_MARGIN, SMALL_MARGIN + max(t.hi[0] - t.lo[0], t.hi[2] - t.lo[2]) / 2)
-        return d <= self.visibility - margin
+        # and a predicted depth is off by its relative error: a thing believed at 1.2 m may be drawn at 1.6 m, and
+        # an interaction sent to it is refused ("Bad interact mask") and counts as a failure
+        return d * (1.0 + self.depth_error) <= self.visibility - margin
+
+    def _trusted(self, t: Track) -> bool:
+        """Whether a track has shown enough of itself to be acted on: a blob of the class map that never showed
+        ``act_pixels`` is mostly of the wrong class (see ``egoagent.perception.learned.perception.ACT_PIXELS``), and
+        acting on it is a refusal that counts."""
+        if t.track_id == self.tracker.held:
+            return True
+        receptacle, thing = self.act_pixels
+        return t.peak_pixels >= (receptacle if t.cls in vocab.STATIC_RECEPTACLES else thing)
 
     def _view(self, t: Track, obs: Observation, distance: float | None = None) -> ObjectView:
         b = self.believed.get(t.track_id, Believed())

@@ -26,6 +26,10 @@ BOX_MARGIN = 0.03  # metres: a centre this far outside a box still counts as in 
 CHECK_RANGE = 1.5  # metres: a track farther than this is not expected to be detected
 OCCLUSION_MARGIN = 0.05  # metres: depth nearer than the track by more than this hides it
 HELD_RANGE = 0.8  # metres: a detection of the held class this close to the camera is the held object
+# where a held thing shows in the view, low and central (x0, y0, x1, y1 in pixels of the 300x300 frame), and the
+# share of a detection's pixels inside it for the detection to be of the held thing, whatever class it was given
+HAND_BOX = (90, 210, 210, 300)
+HAND_SHARE = 0.8
 BOX_SHARE = 0.5  # a receptacle's view is of a track when this share of the smaller box is inside the other
 MIN_SIDE = 0.05  # metres: a box seen face-on is given this thickness
 INSIDE_MARGIN = 0.05  # metres: a thing seen this deep inside an openable's box shows it open
@@ -62,6 +66,7 @@ class Track:
     is_open: bool | None = None  # openables: None until seen open or acted on
     best_pose: Pose | None = None  # where it was seen from closest
     best_distance: float = math.inf
+    peak_pixels: int = 0  # the most pixels it showed in one frame
     mask: np.ndarray | None = field(
         default=None, repr=False
     )  # its mask in the latest frame, None if not in it
@@ -73,6 +78,14 @@ def _inside(
     if lo is None or hi is None:
         return False
     return all(lo[k] - BOX_MARGIN <= p[k] <= hi[k] + BOX_MARGIN for k in range(3))
+
+
+def in_hand(d: Detection) -> bool:
+    """Whether a detection is of what the agent holds: near, and (almost) wholly inside ``HAND_BOX``."""
+    if d.distance > HELD_RANGE or not d.pixels:
+        return False
+    x0, y0, x1, y1 = HAND_BOX
+    return int(d.mask[y0:y1, x0:x1].sum()) >= HAND_SHARE * d.pixels
 
 
 def _dist(a: tuple[float, float, float], b: tuple[float, float, float]) -> float:
@@ -188,6 +201,10 @@ class Tracker:
             ):
                 held.mask, held.last_seen = d.mask, self.step
                 taken.add(held.track_id)
+                out.append((d, held))
+            elif held is not None and in_hand(d):
+                # what shows in the hand is the held thing, whatever class the frame gave it: not a new thing
+                # there to act on (a class map's shelf on a held laptop was put into, and the mask named nothing)
                 out.append((d, held))
             else:
                 free.append(d)
@@ -332,6 +349,7 @@ class Tracker:
                 t.position, t.lo, t.hi = d.position, d.lo, d.hi
         t.last_seen = self.step
         t.mask = d.mask
+        t.peak_pixels = max(t.peak_pixels, d.pixels)
         if d.distance < t.best_distance:
             t.best_distance, t.best_pose = d.distance, pose
 
@@ -445,6 +463,16 @@ class Tracker:
             t = self.tracks[track_id]
             t.position, t.parent, t.put_by_agent = None, None, False
         self.held = track_id
+
+    def hold_new(self, cls: str) -> Track:
+        """A new track of ``cls`` for what the agent holds (found to be another thing than the held track): it has
+        no place until it is put down."""
+        n = self._counts.get(cls, 0) + 1
+        self._counts[cls] = n
+        t = Track(f"{cls}_{n}", cls, None, None, None, self.step, self.step)
+        self.tracks[t.track_id] = t
+        self.set_held(t.track_id)
+        return t
 
     def set_put(self, track_id: str, receptacle: str) -> None:
         """The agent put ``track_id`` in or on ``receptacle``: that is its container until it is picked up."""

@@ -21,7 +21,17 @@ EFFECTS: dict[str, tuple[str, str | None]] = {
 }
 
 
+PICKUPS = frozenset({"pickupobject", "pickupobjectfrom", "pickupobjectfromobject"})
+
+
 def check_effect(step: Atom, bp: BuiltProblem, ms: MentalState) -> MissedEffect | None:
+    if step[0].lower() in PICKUPS:
+        # seen through frames, what shows in the hand may say the thing picked up is not the one planned with (a
+        # blob of the wrong class was taken for it): the rest of the plan would carry the wrong thing
+        picked = bp.objects.get(step[2])
+        if picked is not None and ms.held is not None and ms.held != picked.object_id:
+            return MissedEffect(f"{' '.join(step)} ran but the agent holds {ms.held}", frozenset())
+        return None
     flag = EFFECTS.get(step[0].lower())
     if flag is None:
         return None

@@ -42,6 +42,13 @@ MIN_COMPONENT_PIXELS = 10
 # renderer's noise is seeded by what it draws), and the network gives it the same output; 750 frames of a 500-step
 # initial walk were 283 different ones. About 0.2 MB each (the 150x150 class, instance and depth maps)
 CACHE_SIZE = 512
+# how far the network's outputs are trusted to act on (``PerceivedEnv`` reads them): predicted depth's relative
+# error (the bench's AbsRel was 0.185), allowed for before a thing counts as within reach; the pixels at 300x300 a
+# track must have shown before it is acted on, static receptacles and other things (on 3,400 detections within 1.5 m
+# of 660 random-walk frames of the bench tasks, a static receptacle's blob under 400 pixels was of its class and
+# within reach 20% of the time, one of 1,600 or more 56%; a thing's under 100 pixels 8%, of 400 or more 29-39%)
+DEPTH_ERROR = 0.2
+ACT_PIXELS = (400, 100)
 
 
 @dataclass
@@ -97,6 +104,11 @@ class LearnedPerception:
                 f"use any of {', '.join(GT_OUTPUTS)} (agent.perception_gt)",
             )
         self.model, self.size = None, 0
+        self.depth_error = 0.0 if "depth" in self.gt else DEPTH_ERROR
+        self.act_pixels = (0, 0) if "segmentation" in self.gt else ACT_PIXELS
+        # what shows in the hand is read to check the held thing's class with ground-truth segmentation only: the
+        # class map read it right in 92 of 125 in-hand views of bench worlds (a loaf of bread as a tissue box)
+        self.reads_hand = "segmentation" in self.gt
         if self.gt != set(GT_OUTPUTS):  # with every output from the frames, no network is needed
             import torch
 
