@@ -48,6 +48,7 @@ language:
   min_confidence: 0.5
   top_k: 3
   threads: 1
+  rerank: false
   revise_goal: true
   revise_after_steps: 200
 eval:

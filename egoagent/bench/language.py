@@ -175,6 +175,11 @@ def main(argv: list[str] | None = None) -> int:
         default=REPO_ROOT / "results" / "bench" / "language_errors.jsonl",
         help="where to list the human descriptions parsed wrong (JSONL)",
     )
+    ap.add_argument(
+        "--rerank",
+        action="store_true",
+        help="parse with the reranker (language.rerank=true; off by default), to measure it",
+    )
     a = ap.parse_args(argv)
     try:
         records = load_records(a.data)
@@ -183,10 +188,11 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     import torch
 
+    from egoagent.language.config import LanguageConfig
     from egoagent.language.parser import load_parser
 
     t0 = time.perf_counter()
-    parser = load_parser()
+    parser = load_parser(LanguageConfig(rerank=a.rerank))
     load_s = time.perf_counter() - t0
     parser.parse("put a mug in the sink")  # warm-up
 
@@ -336,8 +342,9 @@ def main(argv: list[str] | None = None) -> int:
                     + "\n"
                 )
     emit(
-        "language",
+        "language-rerank" if a.rerank else "language",
         {
+            "rerank": a.rerank,
             "human": h,
             "human_screened": consistent,
             "refined": rf,

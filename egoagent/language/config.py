@@ -11,6 +11,11 @@ class LanguageConfig(BaseModel):
     min_confidence: float = Field(0.5, ge=0, le=1, description="below this the parser reports alternatives")
     top_k: int = Field(3, ge=1, le=10, description="how many alternative readings the parser reports")
     threads: int = Field(1, ge=1, le=8, description="CPU threads the language model may use")
+    rerank: bool = Field(
+        False,
+        description="reorder the parser's likeliest readings with the reranker trained on generated descriptions "
+        "(egoagent/data/language/rerank.pt; off: it measured worse on human descriptions, see its model card)",
+    )
     revise_goal: bool = Field(
         True,
         description="keep the parser's readings as goal hypotheses and, once nothing is left to explore, revise "

@@ -28,7 +28,19 @@ from egoagent.goals import Goal
 from egoagent.language.config import LanguageConfig
 from egoagent.language.context import best_reading
 from egoagent.language.generate import PARSED_TYPES, ROLES
-from egoagent.language.model import CUES, SAID_BY_USE, STATE_WORDS, Encoder, HeadEnsemble, Heads, featurize
+from egoagent.language.model import (
+    CUES,
+    DIM,
+    SAID_BY_USE,
+    STATE_WORDS,
+    Encoder,
+    Featurized,
+    HeadEnsemble,
+    Heads,
+    featurize,
+)
+from egoagent.language.rerank import WEIGHTS as RERANK_WEIGHTS
+from egoagent.language.rerank import Reranker
 from egoagent.language.vocab import (
     CLEANABLE,
     COMMON_WORDS,
@@ -381,10 +393,17 @@ def _compatible(role: str, cls: str, picks: dict[str, int], ms: list[Mention]) -
 class Parser:
     """Description -> ParseResult with the loaded encoder and heads."""
 
-    def __init__(self, encoder: Encoder, heads: Heads | HeadEnsemble, config: LanguageConfig) -> None:
+    def __init__(
+        self,
+        encoder: Encoder,
+        heads: Heads | HeadEnsemble,
+        config: LanguageConfig,
+        reranker: Reranker | None = None,
+    ) -> None:
         self.encoder = encoder
         self.heads = (heads if isinstance(heads, HeadEnsemble) else HeadEnsemble([heads])).eval()
         self.config = config
+        self.reranker = reranker
 
     def parse(self, text: str) -> ParseResult:
         """The best reading of ``text``; ``UserError`` if it is empty or names nothing the vocabulary knows."""
@@ -404,12 +423,37 @@ class Parser:
         out = []
         for t, ms, f in zip(texts, mentions, feats, strict=True):
             p_type, p_sliced, p_role = self.heads.predict(f.sent, ms, f.mentions)
-            out.append(self._decide(t, ms, p_type, p_sliced, p_role))
+            out.append(self._decide(t, ms, p_type, p_sliced, p_role, f))
         return out
 
     def _decide(
-        self, text: str, ms: list[Mention], p_type: np.ndarray, p_sliced: float, p_role: np.ndarray
+        self,
+        text: str,
+        ms: list[Mention],
+        p_type: np.ndarray,
+        p_sliced: float,
+        p_role: np.ndarray,
+        feats: Featurized | None = None,
     ) -> ParseResult:
+        readings = self._readings(text, ms, p_type, p_sliced, p_role)
+        if self.reranker is not None and feats is not None:
+            # the reranker reorders the likeliest readings by how well each goal fits the description
+            readings = self.reranker.rerank(feats.sent[:DIM], feats.mentions[:, :DIM], ms, readings)
+        best = readings[0]
+        return ParseResult(
+            text,
+            best.task_type,
+            best.params,
+            alfred_goal(best.task_type, best.params),
+            best.confidence,
+            tuple(readings[1 : 1 + self.config.top_k]),
+        )
+
+    def _readings(
+        self, text: str, ms: list[Mention], p_type: np.ndarray, p_sliced: float, p_role: np.ndarray
+    ) -> list[Reading]:
+        """Every consistent reading of ``text``, best first (each distinct goal once, at its best score);
+        ``UserError`` if there is none."""
         readings: list[Reading] = []
         low = text.lower()
         unnamed = without_names(low, ms)
@@ -530,15 +574,13 @@ class Parser:
                 'say what to pick up and where it goes, e.g. "put a mug in the sink"',
             )
         readings.sort(key=lambda r: -r.confidence)
-        best = readings[0]
-        return ParseResult(
-            text,
-            best.task_type,
-            best.params,
-            alfred_goal(best.task_type, best.params),
-            best.confidence,
-            tuple(readings[1 : 1 + self.config.top_k]),
-        )
+        seen: set[tuple[str, TaskParams]] = set()
+        distinct = []
+        for r in readings:
+            if (r.task_type, r.params) not in seen:
+                seen.add((r.task_type, r.params))
+                distinct.append(r)
+        return distinct
 
     @staticmethod
     def _assign(
@@ -632,7 +674,15 @@ def _load(config_json: str) -> Parser:
         raise UserError(f"the language heads {WEIGHTS} are missing", "run make train-language")
     state = torch.load(WEIGHTS, map_location="cpu", weights_only=True)
     heads = HeadEnsemble.from_state(state, len(PARSED_TYPES), len(ROLES))
-    return Parser(Encoder(), heads, config)
+    reranker = None
+    if config.rerank:
+        if not RERANK_WEIGHTS.exists():
+            raise UserError(
+                f"the reranker {RERANK_WEIGHTS} is missing",
+                "run python -m egoagent.language.train_rerank, or set language.rerank=false",
+            )
+        reranker = Reranker.load(RERANK_WEIGHTS)
+    return Parser(Encoder(), heads, config, reranker)
 
 
 def load_parser(config: LanguageConfig | None = None) -> Parser:

@@ -99,3 +99,18 @@ def test_how_common_a_class_is_does_not_overrule_a_name() -> None:
     r = _decide("Heat a cup.", {"pick_heat_then_place_in_recep": 1.0}, ["object"])
     assert r.params.object_target == "Cup"
     assert any(a.params.object_target == "Mug" for a in r.alternatives)
+
+
+def test_each_goal_is_read_once_best_first() -> None:
+    # "the light of the lamp" names the lamp twice, and each name may be a desk or a floor lamp: the same goal is
+    # read by several paths; each distinct goal comes once, at its best score, so the alternatives (the agent's
+    # goal hypotheses) are all different goals
+    r = _decide(
+        "Look at the book on the table by the light of the lamp.",
+        {"look_at_obj_in_light": 0.9, "pick_and_place_simple": 0.1},
+        ["object", "other", "toggle", "toggle"],
+    )
+    goals = [(r.task_type, r.params), *((a.task_type, a.params) for a in r.alternatives)]
+    assert len(goals) == len(set(goals)) >= 2
+    confs = [r.confidence, *(a.confidence for a in r.alternatives)]
+    assert confs == sorted(confs, reverse=True)
