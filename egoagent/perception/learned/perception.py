@@ -106,9 +106,10 @@ class LearnedPerception:
         self.model, self.size = None, 0
         self.depth_error = 0.0 if "depth" in self.gt else DEPTH_ERROR
         self.act_pixels = (0, 0) if "segmentation" in self.gt else ACT_PIXELS
-        # what shows in the hand is read to check the held thing's class with ground-truth segmentation only: the
-        # class map read it right in 92 of 125 in-hand views of bench worlds (a loaf of bread as a tissue box)
-        self.reads_hand = "segmentation" in self.gt
+        # what shows in the hand is read to check the held thing's class (``PerceivedEnv._check_held``): the class
+        # map reads it wrong in 33 of 125 in-hand views of bench worlds with evidence (a loaf of bread as a tissue
+        # box), but 19 of 24 pick-ups on 18 bench tasks lifted another class than the track's
+        self.reads_hand = True
         if self.gt != set(GT_OUTPUTS):  # with every output from the frames, no network is needed
             import torch
 
