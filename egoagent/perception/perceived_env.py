@@ -115,8 +115,6 @@ class PerceivedEnv:
         self.refuted: set[str] = set()
         # (class, box) of each refuted track: a later track of its class there is the same wrong blob
         self.refuted_places: list[tuple[str, tuple[float, ...], tuple[float, ...]]] = []
-        # (track, box) of each openable the agent opened (and has not closed since): see ``_open_at_opened_places``
-        self.opened_places: list[tuple[str, tuple[float, ...], tuple[float, ...]]] = []
         # since the last pick-up: frames judged, and pixels per class seen in the hand (``_check_held``)
         self.hand_frames = 0
         self.hand_votes: dict[str, int] = {}
@@ -139,7 +137,6 @@ class PerceivedEnv:
         self.out_of_reach = set()
         self.refuted = set()
         self.refuted_places = []
-        self.opened_places = []
         self.hand_frames, self.hand_votes, self.relabelled = 0, {}, []
         return self._convert(self.env.reset(task))
 
@@ -187,13 +184,6 @@ class PerceivedEnv:
             tr.set_held(None)
         elif action.name in ("OpenObject", "CloseObject"):
             tr.set_open(tid, action.name == "OpenObject", acted=True)
-            t = tr.tracks.get(tid)
-            if t is not None and t.position is not None:
-                lo = t.lo if t.lo is not None else t.position
-                hi = t.hi if t.hi is not None else t.position
-                self.opened_places = [q for q in self.opened_places if q[0] != tid]
-                if action.name == "OpenObject":
-                    self.opened_places.append((tid, lo, hi))
         elif action.name in ("ToggleObjectOn", "ToggleObjectOff"):
             b.is_toggled = action.name == "ToggleObjectOn"
         elif action.name == "SliceObject":
@@ -282,29 +272,6 @@ class PerceivedEnv:
             self.believed[new.track_id] = b
         self.relabelled.append((old.track_id, new.track_id))
 
-    def _open_at_opened_places(self) -> None:
-        """An openable track believed closed whose place is in the box of one the agent opened (with
-        ``REFUTED_MARGIN``) is that one, seen again as another track (an open door looks different, and a class map
-        may give it another openable class): it is believed open, and not opened again (a refusal, "... is already
-        open", that counts as a failure: 20 of 87 failed interactions on 18 bench tasks)."""
-        if not self.opened_places:
-            return
-        m = REFUTED_MARGIN
-        for t in self.tracker.tracks.values():
-            if (
-                t.is_open
-                or t.position is None
-                or t.cls not in vocab.OPENABLE
-                or t.cls not in vocab.STATIC_RECEPTACLES
-            ):
-                continue
-            p = t.position
-            if any(
-                tid != t.track_id and all(lo[k] - m <= p[k] <= hi[k] + m for k in range(3))
-                for tid, lo, hi in self.opened_places
-            ):
-                t.is_open = True
-
     def _refute_at_refuted_places(self) -> None:
         """A track of a refuted track's class whose place is in that track's box (with ``REFUTED_MARGIN``) is
         refuted too: the same wrong blob, taken for a new thing."""
@@ -379,7 +346,6 @@ class PerceivedEnv:
         given = self.tracker.update(percept)
         self._check_held(given)
         self._refute_at_refuted_places()
-        self._open_at_opened_places()
         self._effects()
         held = self.tracker.held
         views, sighted = [], []

@@ -127,21 +127,3 @@ def test_what_shows_in_the_hand_is_the_held_thing_whatever_its_class() -> None:
         "Laptop_1",
         "Shelf_1",
     }
-
-
-def test_a_track_at_the_place_of_one_the_agent_opened_is_believed_open() -> None:
-    env = PerceivedEnv(HouseholdEnv(render=True))
-    env.reset(kitchen_task())
-    cabinets = [t for t in env.tracker.tracks.values() if t.cls == "Cabinet" and t.position is not None]
-    assert cabinets
-    c = cabinets[0]
-    env._did(Action("OpenObject", c.track_id))
-    assert c.is_open and env.opened_places and env.opened_places[0][0] == c.track_id
-    # the opened cabinet seen again as another openable track (another class, even) at its place
-    twin = Track("Fridge_9", "Fridge", c.position, c.lo, c.hi, 0, 0)
-    far = Track("Drawer_9", "Drawer", (c.position[0] + 3.0, c.position[1], c.position[2]), None, None, 0, 0)
-    env.tracker.tracks.update({"Fridge_9": twin, "Drawer_9": far})
-    env._open_at_opened_places()
-    assert twin.is_open and not far.is_open
-    env._did(Action("CloseObject", c.track_id))
-    assert env.opened_places == []
