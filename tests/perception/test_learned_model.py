@@ -38,12 +38,15 @@ def test_the_pixel_sample_keeps_every_thing_pixel_and_weighs_structure_back() ->
     y[: n // 10] = INDEX["Pen"]
     y[n // 10 : n // 5] = INDEX["Floor"]
     keep, w = train.pixel_sample(y, 0.25)
+    assert len(keep) % train.PIXEL_QUANTUM == 0 and len(keep) == len(w)  # padded, so few distinct lengths
+    keep, w = keep[w > 0], w[w > 0]
     kept = y[keep]
+    assert len(set(keep.tolist())) == len(keep)
     assert (kept == INDEX["Pen"]).sum() == n // 10  # every thing pixel
     assert torch.all(w[kept == INDEX["Pen"]] == 1.0) and torch.all(w[kept < len(STRUCTURE_INDICES)] == 4.0)
     walls = float(w[kept == INDEX["Wall"]].sum())  # the weighted count is the whole count in expectation
     assert abs(walls - 0.8 * n) < 0.02 * n
-    everything, ones = train.pixel_sample(y, 1.0)
+    everything, ones = train.pixel_sample(y, 1.0)  # the whole map: one length for a batch size
     assert len(everything) == n and torch.all(ones == 1.0)
 
 

@@ -47,6 +47,7 @@ CENTRE_STRIDE = 3  # candidate crop centres: every 3rd pixel of the class map, e
 # Measured on one core, a 12-crop step: 544 ms CPU in float32 with the loss on the whole logit map, 359 ms under
 # bfloat16 autocast, 270 ms with the loss on a pixel list, 167 ms with a quarter of the structure pixels in it
 STRUCTURE_KEEP = 0.25
+PIXEL_QUANTUM = 4096  # the class loss's pixel list is padded to a multiple of this (see pixel_sample)
 CHECKPOINT_EVERY = 600.0  # seconds between checkpoints of the weights during the run
 PRINT_EVERY = float(os.environ.get("EGOAGENT_TRAIN_PRINT_EVERY", "30"))
 
@@ -312,9 +313,12 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     return 0
 
 
-def pixel_sample(y, keep_share: float):  # noqa: ANN001, ANN201 - torch tensors
+def pixel_sample(y, keep_share: float, quantum: int = PIXEL_QUANTUM):  # noqa: ANN001, ANN201 - torch tensors
     """(indices into the flat labels ``y`` the class loss reads, each one's weight): every thing-class pixel with
-    weight 1, and each structure pixel with probability ``keep_share`` and weight ``1 / keep_share``."""
+    weight 1, and each structure pixel with probability ``keep_share`` and weight ``1 / keep_share``. The list is
+    padded with weight-0 entries to a multiple of ``quantum``: a new length every step made oneDNN build (and keep)
+    new bfloat16 kernels every step (measured: 1.5 GB after 100 steps of one linear layer, against 0.7 GB padded;
+    the first run grew by 300 MB a minute and was stopped)."""
     import torch
 
     from egoagent.perception.learned.classes import STRUCTURE_INDICES
@@ -324,6 +328,10 @@ def pixel_sample(y, keep_share: float):  # noqa: ANN001, ANN201 - torch tensors
         return torch.arange(len(y)), torch.ones(len(y))
     keep = torch.nonzero(~structure | (torch.rand(len(y)) < keep_share))[:, 0]
     pix_w = torch.where(structure[keep], 1.0 / keep_share, 1.0)
+    pad = -len(keep) % quantum
+    if pad:
+        keep = torch.cat([keep, torch.zeros(pad, dtype=keep.dtype)])
+        pix_w = torch.cat([pix_w, torch.zeros(pad)])
     return keep, pix_w
 
 
