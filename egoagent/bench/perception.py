@@ -35,9 +35,9 @@ from egoagent.sim import vocab
 TARGET_MS = 40.0
 TARGET_MIOU = 0.6
 # The shipped weights' floor (tests/perception/test_learned_quality.py): under it they are broken, not merely short
-# of the target. The weights of 2026-12-15 04:15 (3,059 steps) measure 0.272 here and 0.305 on the test's 32 frames,
-# below TARGET_MIOU (see their model card).
-MIOU_FLOOR = 0.2
+# of the target. The weights of 2026-12-15 09:56 (14,668 steps, renderer 783b610a960c) measure 0.445 here and 0.495
+# on the test's 32 frames; the weights before them 0.267 and 0.330 on the same frames, so they would fail it.
+MIOU_FLOOR = 0.4
 TARGET_ABSREL = 0.15
 EPISODES = 2  # per unseen floor plan
 SEED = 1  # the training frames use seed 0

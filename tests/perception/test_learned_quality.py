@@ -47,7 +47,7 @@ def test_shipped_weights_reach_the_miou_floor_on_unseen_frames(samples, scores) 
 
 @pytest.mark.slow
 @pytest.mark.xfail(
-    strict=True, reason="the shipped weights (3,059 steps, 52 min on 2 shared cores) reach 0.27-0.31, not 0.6"
+    strict=True, reason="the shipped weights (14,668 steps, 55 min on one core) reach 0.45-0.50, not 0.6"
 )
 def test_shipped_weights_reach_the_issue_target_on_unseen_frames(scores) -> None:
     assert scores["miou"] >= TARGET_MIOU
