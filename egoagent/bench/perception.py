@@ -12,6 +12,7 @@ Scored at the frame's 300x300 against the renderer's ground truth:
   precision (a detection within 1.5 m is right when it resolves to a thing of its class);
 - the free floor against the floor plan's reachable grid: the share of cells seen free (and of cells assumed free
   under the view's lower edge) that are not reachable, beside the same share for free floor from predicted depth;
+- for each class, the other class most of its pixels are predicted as (the lowest-IoU classes are printed);
 - milliseconds per frame on one core (``torch.set_num_threads(1)``): the whole ``perceive`` (network, components,
   detections, free floor) and the network alone, wall clock and CPU time, beside the ``gt-frames`` perception on the
   same frames as the baseline measured in the same run.
@@ -109,6 +110,18 @@ class Scores:
         self.rel += float((np.abs(p - t) / t).sum())
         self.good += int((np.maximum(p / t, t / p) < 1.25).sum())
         self.pixels += t.size
+
+    def confusions(self) -> dict[str, tuple[str, float]]:
+        """For each class in the ground truth, the other class most of its pixels are predicted as, and the share
+        of its pixels that goes there."""
+        from egoagent.perception.learned.classes import CLASSES
+
+        m = self.conf.reshape(NUM_CLASSES, NUM_CLASSES).copy()
+        gt = m.sum(1)
+        np.fill_diagonal(m, 0)
+        return {
+            CLASSES[i]: (CLASSES[int(m[i].argmax())], float(m[i].max() / gt[i])) for i in np.nonzero(gt)[0]
+        }
 
     def ious(self) -> dict[str, float]:
         m = self.conf.reshape(NUM_CLASSES, NUM_CLASSES)
@@ -212,6 +225,7 @@ def evaluate(samples: list[Sample], perception, timing: bool = True) -> dict:  #
         "net_ms_p50": percentile(net_wall, 50) * 1000,
         "gt_frames_ms_p50": percentile(gt_wall, 50) * 1000 if gt_wall else None,
         "ious": ious,
+        "confusions": scores.confusions(),
     }
 
 
@@ -271,7 +285,11 @@ def main(argv: list[str] | None = None) -> int:
         f"{os.cpu_count()} cores (shared)"
     )
     worst = sorted(r["ious"].items(), key=lambda kv: kv[1])[:8]
-    print("  lowest IoU: " + ", ".join(f"{c} {v:.2f}" for c, v in worst))
+    conf = r["confusions"]
+    print(
+        "  lowest IoU (and the class most of its pixels are taken for): "
+        + ", ".join(f"{c} {v:.2f} ({conf[c][0]} {conf[c][1]:.0%})" for c, v in worst)
+    )
     emit(
         "perception",
         {
@@ -300,6 +318,7 @@ def main(argv: list[str] | None = None) -> int:
             and r["miou"] >= TARGET_MIOU
             and r["depth_absrel"] <= TARGET_ABSREL,
             "class_iou": {c: round(v, 3) for c, v in sorted(r["ious"].items())},
+            "class_confused_with": {c: [o, round(f, 3)] for c, (o, f) in sorted(r["confusions"].items())},
         },
     )
     return 0
