@@ -92,11 +92,13 @@ class PerceivedEnv:
         self.perception = perception or GtFramesPerception()
         # how far the perception's outputs are trusted to act on (ground-truth frames: fully): its depth's relative
         # error, widening the reach margin; the pixels a track must have shown before it is acted on (static
-        # receptacles, other things); whether what shows in the hand says what the agent holds (``_check_held``)
+        # receptacles, other things); whether what shows in the hand says what the agent holds (``_check_held``);
+        # whether its classes come from a class map (what shows in the hand is then the held thing, any class)
         self.depth_error = float(getattr(self.perception, "depth_error", 0.0))
         self.act_pixels: tuple[int, int] = tuple(getattr(self.perception, "act_pixels", (0, 0)))  # type: ignore[assignment]
         self.reads_hand = bool(getattr(self.perception, "reads_hand", True))
-        self.tracker = Tracker()
+        self.learned_classes = bool(getattr(self.perception, "learned_classes", False))
+        self.tracker = Tracker(self.learned_classes)
         self.believed: dict[str, Believed] = {}
         self.visibility = float(getattr(getattr(env, "config", None), "visibility_distance", 1.5))
         self.last_percept: Percept | None = None
@@ -127,7 +129,7 @@ class PerceivedEnv:
 
     # -- protocol ------------------------------------------------------------------------------------------------
     def reset(self, task: TaskSpec) -> Observation:
-        self.tracker = Tracker()
+        self.tracker = Tracker(self.learned_classes)
         self.believed = {}
         self.blocked = set()
         self.obstacles = set()

@@ -142,7 +142,10 @@ def _overlap_share(
 class Tracker:
     """The tracked instances of one episode."""
 
-    def __init__(self) -> None:
+    def __init__(self, hand_any_class: bool = False) -> None:
+        # whether what shows in the hand is the held thing whatever class it was given (a class map's classes; with
+        # ground-truth classes a detection of another class there is another thing, a second soap bar in the basin)
+        self.hand_any_class = hand_any_class
         self.tracks: dict[str, Track] = {}
         self._counts: dict[str, int] = {}
         self.step = 0
@@ -202,7 +205,7 @@ class Tracker:
                 held.mask, held.last_seen = d.mask, self.step
                 taken.add(held.track_id)
                 out.append((d, held))
-            elif held is not None and in_hand(d):
+            elif held is not None and self.hand_any_class and in_hand(d):
                 # what shows in the hand is the held thing, whatever class the frame gave it: not a new thing
                 # there to act on (a class map's shelf on a held laptop was put into, and the mask named nothing)
                 out.append((d, held))

@@ -58,6 +58,7 @@ def test_a_held_thing_whose_hand_shows_another_class_is_refuted_and_relabelled()
     sim = HouseholdEnv(render=True)
     env = PerceivedEnv(sim)
     env.reset(kitchen_task())
+    env.tracker.hand_any_class = True  # as with the class map's classes (ground-truth ones say another thing)
     # the class map took the apple for a potato: the pick-up goes through the blob's mask and lifts the apple
     env.tracker.tracks["Apple_1"].cls = "Potato"
     obs, _, info = env.step(Action("PickupObject", "Apple_1"))
@@ -109,7 +110,7 @@ def test_what_shows_in_the_hand_is_the_held_thing_whatever_its_class() -> None:
     from egoagent.perception.tracking import HAND_BOX, Tracker
     from egoagent.sim.api import Pose
 
-    tr = Tracker()
+    tr = Tracker(hand_any_class=True)  # classes from a class map
     tr.tracks["Laptop_1"] = Track("Laptop_1", "Laptop", None, None, None, 0, 0)
     tr.set_held("Laptop_1")
 
@@ -127,3 +128,11 @@ def test_what_shows_in_the_hand_is_the_held_thing_whatever_its_class() -> None:
         "Laptop_1",
         "Shelf_1",
     }
+    # with ground-truth classes, a thing of another class in the hand box is another thing (a second soap bar in
+    # the basin below the held one)
+    gt = Tracker()
+    gt.tracks["Laptop_1"] = Track("Laptop_1", "Laptop", None, None, None, 0, 0)
+    gt.set_held("Laptop_1")
+    given = gt.update(Percept(Pose(0.0, 0.0, 0, 30), [in_hand]))
+    assert [t.track_id for _, t in given] == ["Shelf_1"]
+    assert not LearnedPerception(gt=("segmentation", "depth")).learned_classes

@@ -110,6 +110,7 @@ class LearnedPerception:
         # map reads it wrong in 33 of 125 in-hand views of bench worlds with evidence (a loaf of bread as a tissue
         # box), but 19 of 24 pick-ups on 18 bench tasks lifted another class than the track's
         self.reads_hand = True
+        self.learned_classes = "segmentation" not in self.gt  # classes from the class map (``Tracker``)
         if self.gt != set(GT_OUTPUTS):  # with every output from the frames, no network is needed
             import torch
 
