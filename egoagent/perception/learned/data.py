@@ -39,7 +39,7 @@ NOISE_LEVELS = (0.0, 0.0, 0.01, 0.02, 0.04)  # per-episode RGB noise (fraction o
 HORIZONS = tuple(range(HORIZON_MIN, HORIZON_MAX + 1, HORIZON_STEP))
 HORIZON_WEIGHTS = (1, 1, 4, 3, 4, 3, 2)  # -30 .. 60: the agent looks level and down far more often than up
 # 5 sampled episodes a floor plan: 17,136 frames in 400 s (3 gave 10,316). A training step is ~3x cheaper than it
-# was (bfloat16, the loss on a pixel list), so the same hour passes over the frames ~5 times: more placements
+# was (bfloat16, the loss on a pixel list), so the same hour passes over these frames 4.4 times: more placements
 # and poses, not the same frames again
 EPISODES_PER_PLAN = 5
 EXPLORE_FRAMES = 12
