@@ -575,11 +575,11 @@ class Parser:
             )
         readings.sort(key=lambda r: -r.confidence)
         seen: set[tuple[str, TaskParams]] = set()
-        distinct = []
-        for r in readings:
-            if (r.task_type, r.params) not in seen:
-                seen.add((r.task_type, r.params))
-                distinct.append(r)
+        distinct: list[Reading] = []
+        for reading in readings:
+            if (reading.task_type, reading.params) not in seen:
+                seen.add((reading.task_type, reading.params))
+                distinct.append(reading)
         return distinct
 
     @staticmethod

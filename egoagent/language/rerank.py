@@ -17,6 +17,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import torch
@@ -26,6 +27,9 @@ from egoagent.domains.alfred.goals import TaskParams
 from egoagent.language.generate import PARSED_TYPES
 from egoagent.language.model import DIM
 from egoagent.language.vocab import LAMPS, NAMES, PICKUPABLE, RECEPTACLES, Mention
+
+if TYPE_CHECKING:
+    from egoagent.language.parser import Reading
 
 WEIGHTS = Path(__file__).resolve().parent.parent / "data" / "language" / "rerank.pt"
 ARGS = ("object_target", "object2_target", "parent_target", "mrecep_target", "toggle_target")
@@ -190,8 +194,12 @@ class Reranker:
 
     @torch.no_grad()
     def scores(
-        self, sent: np.ndarray, mention_emb: np.ndarray, mentions: Sequence[Mention], readings
-    ) -> np.ndarray:  # type: ignore[no-untyped-def]
+        self,
+        sent: np.ndarray,
+        mention_emb: np.ndarray,
+        mentions: Sequence[Mention],
+        readings: Sequence[Reading],
+    ) -> np.ndarray:
         """The combined score of each of ``readings`` (best first by the parser)."""
         feats = [
             pair_features(self.tables, sent, mention_emb, mentions, r.task_type, r.params) for r in readings
@@ -201,7 +209,9 @@ class Reranker:
         ).numpy()
         return final_features([r.confidence for r in readings], g) @ self.combine
 
-    def rerank(self, sent: np.ndarray, mention_emb: np.ndarray, mentions: Sequence[Mention], readings: list):  # type: ignore[no-untyped-def]
+    def rerank(
+        self, sent: np.ndarray, mention_emb: np.ndarray, mentions: Sequence[Mention], readings: list[Reading]
+    ) -> list[Reading]:
         """``readings`` with the first ``top`` reordered by the combined score (the rest keep their order)."""
         if len(readings) < 2:
             return readings

@@ -143,3 +143,12 @@ def test_shipped_reranker_loads_and_reads_plain_descriptions() -> None:
         assert (r.task_type, r.params.object_target, r.params.parent_target) == (task, obj, parent)
         confs = [r.confidence, *(a.confidence for a in r.alternatives)]
         assert confs == sorted(confs, reverse=True)
+
+
+@pytest.mark.parametrize("args", [[], ["--set", "language.rerank=true"]])
+def test_parse_of_empty_text_exits_2_with_one_line(args: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    from egoagent.cli import main
+
+    assert main(["parse", *args, ""]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "empty" in err and len(err.splitlines()) == 1
