@@ -146,7 +146,9 @@ def test_shipped_reranker_loads_and_reads_plain_descriptions() -> None:
 
 
 @pytest.mark.parametrize("args", [[], ["--set", "language.rerank=true"]])
-def test_parse_of_empty_text_exits_2_with_one_line(args: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+def test_parse_of_empty_text_exits_2_with_one_line(
+    args: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
     from egoagent.cli import main
 
     assert main(["parse", *args, ""]) == 2
