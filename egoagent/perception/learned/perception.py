@@ -43,10 +43,11 @@ MIN_COMPONENT_PIXELS = 10
 # initial walk were 283 different ones. About 0.2 MB each (the 150x150 class, instance and depth maps)
 CACHE_SIZE = 512
 # how far the network's outputs are trusted to act on (``PerceivedEnv`` reads them): predicted depth's relative
-# error (the bench's AbsRel was 0.185), allowed for before a thing counts as within reach; the pixels at 300x300 a
-# track must have shown before it is acted on, static receptacles and other things (on 3,400 detections within 1.5 m
-# of 660 random-walk frames of the bench tasks, a static receptacle's blob under 400 pixels was of its class and
-# within reach 20% of the time, one of 1,600 or more 56%; a thing's under 100 pixels 8%, of 400 or more 29-39%)
+# error (the bench's AbsRel was 0.185 for the weights before 02a008b, 0.166 after), allowed for before a thing counts
+# as within reach; the pixels at 300x300 a track must have shown before it is acted on, static receptacles and other
+# things (on 4,443 detections within 1.5 m on 690 random-walk frames of 23 bench tasks, weights before 02a008b, a
+# static receptacle's blob under 400 pixels was of its class and within reach 18-22% of the time, one of 1,600 or
+# more 56%; a thing's under 100 pixels 8%, of 400 or more 29-39%)
 DEPTH_ERROR = 0.2
 ACT_PIXELS = (400, 100)
 
