@@ -13,18 +13,14 @@ from __future__ import annotations
 
 import functools
 import itertools
-import json
 import math
 import re
-from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 import torch
 
 from egoagent.domains.alfred.goals import TaskParams, alfred_goal
 from egoagent.errors import UserError
-from egoagent.goals import Goal
 from egoagent.language.config import LanguageConfig
 from egoagent.language.context import best_reading
 from egoagent.language.generate import PARSED_TYPES, ROLES
@@ -39,6 +35,7 @@ from egoagent.language.model import (
     Heads,
     featurize,
 )
+from egoagent.language.readings import ParseResult, Reading
 from egoagent.language.rerank import WEIGHTS as RERANK_WEIGHTS
 from egoagent.language.rerank import Reranker
 from egoagent.language.vocab import (
@@ -156,55 +153,6 @@ _FROM = re.compile(r"\b(from|off|out of)\s+(the\s+|a\s+|an\s+|your\s+)?$")
 # you set a mug "under the coffee maker": that is putting it in the machine
 _UNDER_MACHINE = {"CoffeeMachine"}
 _LEFT_OUT = 0.2  # how much less a reading counts that moves one of two things the text joins by "and"
-
-
-@dataclass(frozen=True)
-class Reading:
-    """One interpretation: task type, parameters, and how likely it is."""
-
-    task_type: str
-    params: TaskParams
-    confidence: float
-
-    def to_json(self) -> dict[str, Any]:
-        p = self.params
-        d: dict[str, Any] = {
-            "task_type": self.task_type,
-            "pddl_params": {
-                "object_target": p.object_target,
-                "parent_target": p.parent_target,
-                "mrecep_target": p.mrecep_target,
-                "toggle_target": p.toggle_target,
-                "object_sliced": p.object_sliced,
-            },
-        }
-        if p.object2_target:
-            d["pddl_params"]["object2_target"] = p.object2_target
-        d["confidence"] = round(self.confidence, 4)
-        return d
-
-
-@dataclass(frozen=True)
-class ParseResult:
-    """The best reading of a description, its goal, and the next best readings."""
-
-    text: str
-    task_type: str
-    params: TaskParams
-    goal: Goal
-    confidence: float
-    alternatives: tuple[Reading, ...] = field(default=())
-
-    def to_json(self) -> dict[str, Any]:
-        """``{"task_type", "pddl_params": {...}, "goal": "<PDDL>", "confidence"}`` as in the shared data file."""
-        d = Reading(self.task_type, self.params, self.confidence).to_json()
-        conf = d.pop("confidence")
-        d["goal"] = self.goal.to_pddl()
-        d["confidence"] = conf
-        return d
-
-    def dumps(self) -> str:
-        return json.dumps(self.to_json())
 
 
 def _unnamed_candidates(task: str, role: str, vals: dict[str, str], named: list[str]) -> list[str]:

@@ -29,7 +29,7 @@ from egoagent.language.model import DIM
 from egoagent.language.vocab import LAMPS, NAMES, PICKUPABLE, RECEPTACLES, Mention
 
 if TYPE_CHECKING:
-    from egoagent.language.parser import Reading
+    from egoagent.language.readings import Reading
 
 WEIGHTS = Path(__file__).resolve().parent.parent / "data" / "language" / "rerank.pt"
 ARGS = ("object_target", "object2_target", "parent_target", "mrecep_target", "toggle_target")
