@@ -90,6 +90,12 @@ def register(app: typer.Typer) -> None:
         limit: Annotated[
             int | None, typer.Option("--limit", min=1, help="run only the first N episodes")
         ] = None,
+        every: Annotated[
+            int | None,
+            typer.Option(
+                "--every", min=1, help="run every Nth episode (the 1st, the N+1th, ...), before --limit"
+            ),
+        ] = None,
         workers: Annotated[
             int | None, typer.Option("--workers", min=1, help="worker processes (eval.workers)")
         ] = None,
@@ -161,6 +167,8 @@ def register(app: typer.Typer) -> None:
                     f"{source} holds {', '.join(other)} episodes, not {cfg.env.name} ones",
                     f"run it with --env {other[0]}, or give --levels and --seeds",
                 )
+        if every and every > 1:
+            eps, source = eps[::every], f"{source}, one episode in {every}"
         if limit:
             eps = eps[:limit]
         run_dir = out or Path(cfg.eval.out_dir) / name

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -10,6 +11,7 @@ from eval_fakes import episodes, fake_episode, fake_task
 from egoagent.cli import main
 from egoagent.config import Config
 from egoagent.evaluation.runner import run_batch
+from egoagent.evaluation.suites import load_suite
 
 
 def test_eval_needs_exactly_one_source(capsys: pytest.CaptureFixture[str]) -> None:
@@ -44,3 +46,25 @@ def test_eval_smoke_end_to_end_with_the_agent(tmp_path: Path) -> None:
     assert (out / "metrics.json").exists() and len(list((out / "traces").glob("*.json"))) == 3
     assert main(args) == 2  # the run exists: --resume or a new --out
     assert main([*args, "--resume"]) == 0
+
+
+@pytest.mark.slow
+def test_eval_every_nth_episode_before_the_limit(tmp_path: Path) -> None:
+    out = tmp_path / "spread"
+    args = [
+        "eval",
+        "--suite",
+        "smoke",
+        "--every",
+        "2",
+        "--limit",
+        "2",
+        "--gt-goal",
+        "--workers",
+        "1",
+        "--out",
+    ]
+    assert main([*args, str(out)]) == 0
+    ran = {json.loads(f.read_text())["episode_id"] for f in (out / "records").glob("*.json")}
+    assert ran == {e.episode_id for e in load_suite("smoke")[::2][:2]}
+    assert "one episode in 2" in (out / "run.json").read_text()
