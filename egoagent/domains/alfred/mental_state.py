@@ -34,7 +34,7 @@ class Belief:
     distance: float
     inspected: bool = False  # openable receptacle: has been seen open (its contents are known)
     last_seen: int = 0
-    seen_at: tuple[float, float] | None = None  # where on the floor plan (x, z) it was last seen, roughly
+    seen_at: tuple[float, float] | None = None  # seen through frames: where on the floor plan (x, z), roughly
 
     @property
     def is_movable_receptacle(self) -> bool:
@@ -129,7 +129,8 @@ class MentalState:
             if moved or cost < b.distance - 1e-6:
                 b.pose, b.distance = here, cost
         b.last_seen = self.step
-        b.seen_at = self._whereabouts(view)
+        if frames:  # only the frames' skills look for a thing from where it lies (skills._look_facing)
+            b.seen_at = self._whereabouts(view)
         if view.state.is_open or "openable" not in view.properties:
             b.inspected = True
 

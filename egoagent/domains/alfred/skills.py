@@ -168,7 +168,7 @@ def _look_facing(host: str, cls: str, ms: MentalState) -> Iterator[Action]:
         return
     hx, hz = b.seen_at
     here = PoseKey.of(ms.pose)
-    tried: list[tuple[float, int, PoseKey]] = []
+    tried: list[tuple[float, int, PoseKey, list[str]]] = []
     for cx, cz in ms.graph.free:
         dx, dz = hx - cx * GRID, hz - cz * GRID
         dist = math.hypot(dx, dz)
@@ -182,9 +182,11 @@ def _look_facing(host: str, cls: str, ms: MentalState) -> Iterator[Action]:
         horizon = min(60, max(0, int(round(math.degrees(math.atan2(0.5, dist)) / 15.0)) * 15))
         path = ms.graph.path(ms.pose, PoseKey(cx, cz, rot, horizon))
         if path is not None:
-            tried.append((off // 5, len(path), PoseKey(cx, cz, rot, horizon)))
-    for _, _, goal in sorted(tried, key=lambda t: t[:2])[:FACING_TRIES]:
-        path = ms.graph.path(ms.pose, goal)
+            tried.append((off // 5, len(path), PoseKey(cx, cz, rot, horizon), path))
+    for k, (_, _, goal, first) in enumerate(sorted(tried, key=lambda t: t[:2])[:FACING_TRIES]):
+        path = (
+            first if k == 0 else ms.graph.path(ms.pose, goal)
+        )  # after the first try the agent stands elsewhere
         if path is None:
             continue
         for a in path:
