@@ -100,6 +100,7 @@ def kill_test(
 
     log: list[dict[str, Any]] = []
     leftovers = 0
+    left_commands: list[str] = []  # what outlived a kill or the final run, for the report
     t1 = time.perf_counter()
     for i, target in enumerate(targets):
         p = _spawn(eval_command(suite, limit, workers, killed, overrides), env, out / "killed.log")
@@ -120,6 +121,7 @@ def kill_test(
             p.wait()
         left = procs.wait_gone(tag, timeout=15.0)
         leftovers += len(left)
+        left_commands += [cmd[:200] for cmd in left.values()]
         for pid in left:  # do not let a leak spoil the next round; it is counted above
             try:
                 os.kill(pid, signal.SIGKILL)
@@ -143,13 +145,16 @@ def kill_test(
     p.wait(timeout=timeout)
     if p.returncode != 0:
         raise RuntimeError(f"the final resume failed (exit {p.returncode}); see {out / 'final.log'}")
-    leftovers += len(procs.wait_gone(tag, timeout=15.0))
+    left = procs.wait_gone(tag, timeout=15.0)
+    leftovers += len(left)
+    left_commands += [cmd[:200] for cmd in left.values()]
 
     episodes = read_jsonl(killed / "episodes.jsonl")[1]
     check = check_run(killed, episodes)
     ref_metrics, ref_eps = _results(ref)
     got_metrics, got_eps = _results(killed)
-    temp = len(procs.temp_files(ref, killed)) + len(procs.private_tmp_left(ref_tmp))
+    temp_paths = [str(p) for p in procs.temp_files(ref, killed) + procs.private_tmp_left(ref_tmp)]
+    temp = len(temp_paths)
     # A worker killed with its driver cannot remove its planner scratch directory (egoagent.planning.scratch):
     # counted apart, as what SIGKILL leaves, not what a run leaves.
     scratch = [p for p in procs.private_tmp_left(killed_tmp) if p.parent == killed_tmp]
@@ -171,6 +176,8 @@ def kill_test(
         "temp_files_left": temp,
         "scratch_dirs_left_by_killed_workers": len(scratch),
         "processes_left": leftovers,
+        "processes_left_commands": left_commands,
+        "temp_files_left_paths": temp_paths,
         "metrics_equal": got_metrics == ref_metrics,
         "episodes_equal": got_eps == ref_eps,
         "episodes_differing": sorted(k for k in ref_eps if got_eps.get(k) != ref_eps[k])[:10],

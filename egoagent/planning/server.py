@@ -12,6 +12,10 @@ not depend on what ran before). The process retires itself after a call that lea
 ``RECYCLE_RSS_MB``. ``python -m egoagent.planning.server --once KIND FIELD...`` runs one call in a fresh process
 (the fallback when the server is off or fails): the same code. ``--plan-dir DIR`` names the server's directory for
 the plans of its searches, which its caller removes if it has to kill it.
+
+A planner process ends with its caller: its caller's ``SIGKILL`` (a worker killed with its driver) closes no
+search, so a thread watches the parent and, once it is gone, removes the plan directory and kills the process with
+its searches (``die_with_parent``). Without it a search went on for as long as it ran, past the caller's timeout.
 """
 
 from __future__ import annotations
@@ -21,8 +25,11 @@ import json
 import os
 import select
 import shutil
+import signal
 import sys
 import tempfile
+import threading
+import time
 from collections.abc import Iterator
 from typing import Any
 
@@ -114,6 +121,37 @@ def _call(msg: dict[str, Any], stderr: int) -> tuple[Call | None, int]:
         os.dup2(stderr, 2)
 
 
+PARENT_POLL_S = 0.2  # how often a planner process checks that its caller is alive
+
+
+def _end_orphan() -> None:
+    """The caller is gone: the plans' directory removed, then this process and its searches killed."""
+    for d in searches.PLAN_DIR:
+        shutil.rmtree(d, ignore_errors=True)
+    if os.getpgid(0) == os.getpid():  # started in a session of its own (client.py): its group is its searches
+        os.killpg(os.getpid(), signal.SIGKILL)
+    for proc in searches.AHEAD + searches.RUNNING:
+        try:
+            os.kill(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    os._exit(1)
+
+
+def die_with_parent(poll_s: float = PARENT_POLL_S) -> threading.Thread:
+    """Watch the parent process from a daemon thread and end this one once it has gone (it is reparented)."""
+    parent = os.getppid()
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(poll_s)
+        _end_orphan()
+
+    thread = threading.Thread(target=watch, name="die-with-parent", daemon=True)
+    thread.start()
+    return thread
+
+
 def _lines(fd: int, exiting: list[searches.Search]) -> Iterator[bytes]:
     """The lines read from ``fd`` until its end; meanwhile the output of ``exiting`` searches goes to their logs.
 
@@ -148,6 +186,7 @@ def serve(plan_dir: str | None = None) -> None:
     ``plan_dir``: where the searches started ahead write their plans (made by the caller, which removes it if the
     server is killed); a temporary directory of its own if None. It is removed when the server ends.
     """
+    die_with_parent()
     import fast_downward.translate.main as translator
     import pyperplan.planner  # noqa: F401 - imported once, used by every call
 
@@ -190,6 +229,7 @@ def main(argv: list[str]) -> int:
         except ValueError as e:
             print(f"error: {e}", file=sys.stderr)
             return UNKNOWN_KIND
+        die_with_parent()
         try:
             return _run_worker(call)
         finally:

@@ -395,3 +395,66 @@ def test_fallback_search_log_is_complete_when_the_call_returns(
     assert call.status == "solved" and call.pddl_dir is not None
     text = (Path(call.pddl_dir) / "search.log").read_text()
     assert "Solution found." in text and "Peak memory" in text
+
+
+CLI = "import sys; from egoagent.cli import main; sys.argv[0] = 'egoagent'; main()"
+
+
+def _long_unsolvable(folder: Path, n: int = 20) -> tuple[Path, Path]:
+    """A problem the translator cannot prove unsolvable and a search takes long to exhaust (2**n states): ``n``
+    switches to turn on, but the goal also needs ``finished``, reached only with all off, after which none turns."""
+    acts = [
+        f"(:action on{i} :precondition (and (off{i}) (ready)) :effect (and (on{i}) (not (off{i}))))\n"
+        f"(:action off{i} :precondition (and (on{i}) (ready)) :effect (and (off{i}) (not (on{i}))))"
+        for i in range(n)
+    ]
+    offs = " ".join(f"(off{i})" for i in range(n))
+    acts.append(f"(:action finish :precondition (and {offs} (ready)) :effect (and (finished) (not (ready))))")
+    preds = " ".join(f"(on{i}) (off{i})" for i in range(n))
+    domain, problem = folder / "switches.pddl", folder / "switches-problem.pddl"
+    domain.write_text(
+        f"(define (domain switches) (:predicates {preds} (ready) (finished))\n" + "\n".join(acts) + ")"
+    )
+    ons = " ".join(f"(on{i})" for i in range(n))
+    problem.write_text(
+        f"(define (problem p) (:domain switches) (:init (ready) {offs}) (:goal (and (finished) {ons})))"
+    )
+    return domain, problem
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_a_planner_process_ends_with_a_caller_killed_mid_search(tmp_path: Path, mode: str) -> None:
+    """SIGKILL of the caller (a worker killed with its driver) leaves no planner process, search or plan directory:
+    before, the search went on until it ended by itself."""
+    import signal
+    import subprocess
+    import sys
+
+    from egoagent.bench.procs import children
+
+    domain, problem = _long_unsolvable(tmp_path)
+    env = {**os.environ, "TMPDIR": str(tmp_path)}
+    if mode == "fallback":
+        env["EGOAGENT_NO_PLANNER_SERVER"] = "1"
+    else:
+        env.pop("EGOAGENT_NO_PLANNER_SERVER", None)
+    caller = subprocess.Popen(
+        [sys.executable, "-c", CLI, "plan", str(domain), str(problem), "--timeout", "600"],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    planner: list[int] = []
+    search: list[int] = []
+    for _ in range(600):  # until the caller's planner process has a search running (60 s at most)
+        planner = children(caller.pid)
+        search = [p for pid in planner for p in children(pid)]
+        if search and any(b"downward" in Path(f"/proc/{p}/cmdline").read_bytes() for p in search):
+            break
+        time.sleep(0.1)
+    assert planner and search, "the caller's planner process never started its search"
+    time.sleep(0.5)  # the search is under way
+    caller.send_signal(signal.SIGKILL)
+    caller.wait()
+    assert all(_gone(p) for p in planner + search)
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith("egoplanner-")]

@@ -110,7 +110,8 @@ def test_random_kills_of_the_driver_then_resume_give_the_uninterrupted_runs_metr
     assert all(done >= t for done, t in zip(k["done_at_kills"], k["kill_targets"], strict=False)), k["log"]
     assert k["kills_while_running"] == k["kills"], k["log"]
     assert k["records"] == 14 and k["lost"] == 0 and k["duplicated"] == 0 and k["strays"] == 0
-    assert k["temp_files_left"] == 0 and k["processes_left"] == 0
+    assert k["temp_files_left"] == 0, k["temp_files_left_paths"]
+    assert k["processes_left"] == 0, k["processes_left_commands"]
     assert k["metrics_equal"] and k["episodes_equal"], k["episodes_differing"]
 
 
