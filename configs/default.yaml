@@ -47,8 +47,10 @@ agent:
 language:
   min_confidence: 0.5
   top_k: 3
+  hypotheses: 8
   threads: 1
   rerank: false
+  unknown_names: true
   revise_goal: true
   revise_after_steps: 200
 eval:

@@ -180,6 +180,11 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="parse with the reranker (language.rerank=true; off by default), to measure it",
     )
+    ap.add_argument(
+        "--no-unknown-names",
+        action="store_true",
+        help="parse without matching names the lexicon lacks to classes by their glosses (language.unknown_names)",
+    )
     a = ap.parse_args(argv)
     try:
         records = load_records(a.data)
@@ -192,7 +197,7 @@ def main(argv: list[str] | None = None) -> int:
     from egoagent.language.parser import load_parser
 
     t0 = time.perf_counter()
-    parser = load_parser(LanguageConfig(rerank=a.rerank))
+    parser = load_parser(LanguageConfig(rerank=a.rerank, unknown_names=not a.no_unknown_names))
     load_s = time.perf_counter() - t0
     parser.parse("put a mug in the sink")  # warm-up
 

@@ -10,11 +10,22 @@ class LanguageConfig(BaseModel):
 
     min_confidence: float = Field(0.5, ge=0, le=1, description="below this the parser reports alternatives")
     top_k: int = Field(3, ge=1, le=10, description="how many alternative readings the parser reports")
+    hypotheses: int = Field(
+        8,
+        ge=1,
+        le=32,
+        description="how many of the parser's next readings an agent keeps as goal hypotheses to revise to",
+    )
     threads: int = Field(1, ge=1, le=8, description="CPU threads the language model may use")
     rerank: bool = Field(
         False,
         description="reorder the parser's likeliest readings with the reranker trained on generated descriptions "
         "(egoagent/data/language/rerank.pt; off: it measured worse on human descriptions, see its model card)",
+    )
+    unknown_names: bool = Field(
+        True,
+        description="match a noun phrase the lexicon lacks to classes by their glosses with the frozen encoder "
+        "(egoagent/language/glosses.py), as a name with alternative classes",
     )
     revise_goal: bool = Field(
         True,

@@ -32,10 +32,17 @@ def best_reading(
 ) -> list[tuple[str, float]]:
     """``candidates`` ranked by P(c) * prod P(o | c) over the other named classes, with normalised scores; without
     ``prior``, by the other classes' evidence alone (prod P(o | c))."""
+    return list(_best_reading(tuple(candidates), tuple(others), prior))
+
+
+@functools.lru_cache(maxsize=8192)
+def _best_reading(
+    candidates: tuple[str, ...], others: tuple[str, ...], prior: bool
+) -> tuple[tuple[str, float], ...]:
     rooms = room_contents()
     others = [o for o in others if o not in candidates]
     if not rooms or len(candidates) < 2:
-        return [(c, 1.0 / len(candidates)) for c in candidates]
+        return tuple((c, 1.0 / len(candidates)) for c in candidates)
     logs = []
     for c in candidates:
         with_c = [r for r in rooms if c in r]
@@ -46,5 +53,4 @@ def best_reading(
     top = max(logs)
     ws = [math.exp(v - top) for v in logs]
     z = sum(ws)
-    ranked = sorted(zip(candidates, (w / z for w in ws), strict=True), key=lambda x: -x[1])
-    return ranked
+    return tuple(sorted(zip(candidates, (w / z for w in ws), strict=True), key=lambda x: -x[1]))

@@ -78,7 +78,7 @@ class GoalHypotheses:
     @classmethod
     def from_parse(cls, parsed: ParseResult) -> GoalHypotheses:
         best = Reading(parsed.task_type, parsed.params, parsed.confidence)
-        return cls((best, *parsed.alternatives))
+        return cls((best, *(parsed.hypotheses or parsed.alternatives)))
 
     @classmethod
     def of(cls, readings: Sequence[Reading]) -> GoalHypotheses:

@@ -38,6 +38,7 @@ from egoagent.language.model import (
 from egoagent.language.readings import ParseResult, Reading
 from egoagent.language.rerank import WEIGHTS as RERANK_WEIGHTS
 from egoagent.language.rerank import Reranker
+from egoagent.language.unknown_names import UnknownNames
 from egoagent.language.vocab import (
     CLEANABLE,
     COMMON_WORDS,
@@ -152,6 +153,14 @@ _PUT_BACK = re.compile(r"\b(put|place|set|bring|return|take)\s+(it|them)\s+back\
 _FROM = re.compile(r"\b(from|off|out of)\s+(the\s+|a\s+|an\s+|your\s+)?$")
 # you set a mug "under the coffee maker": that is putting it in the machine
 _UNDER_MACHINE = {"CoffeeMachine"}
+# Classes like a named one (glosses' cosine at least this), at most this many, each counting this much less, are
+# alternative readings of the name for perception to settle
+_ALIKE_SIMILARITY = 0.6
+_ALIKE_CLASSES = 2
+_ALIKE_WEIGHT = 0.02
+# How many ways of filling each task type's roles with names are read: the best one, and the next ones as
+# alternative readings ("the knife on the plate": which is moved) for the scene to settle.
+_ASSIGNMENTS = 3
 _LEFT_OUT = 0.2  # how much less a reading counts that moves one of two things the text joins by "and"
 
 
@@ -353,6 +362,13 @@ class Parser:
         self.config = config
         self.reranker = reranker
 
+    @functools.cached_property
+    def unknown(self) -> UnknownNames | None:
+        """Names the lexicon lacks, matched to classes by their glosses, built on first use (None: off)."""
+        if not self.config.unknown_names or getattr(self.encoder, "tokenizer", None) is None:
+            return None  # off, or no encoder to match with (a parser built around given head outputs)
+        return UnknownNames(self.encoder.tokenizer, self.encoder.model)
+
     def parse(self, text: str) -> ParseResult:
         """The best reading of ``text``; ``UserError`` if it is empty or names nothing the vocabulary knows."""
         return self.parse_many([text])[0]
@@ -367,6 +383,9 @@ class Parser:
                     f"the description {t.strip()!r} names no object the vocabulary knows",
                     "name ALFRED objects, e.g. apple, mug, counter, fridge, desk lamp (see egoagent parse --help)",
                 )
+        if self.unknown is not None:
+            # beside a name the lexicon knows, a phrase it lacks may name another thing ("the fruit in the fridge")
+            mentions = [self.unknown.find(t, ms) for t, ms in zip(texts, mentions, strict=True)]
         feats = featurize(self.encoder, texts, mentions)
         out = []
         for t, ms, f in zip(texts, mentions, feats, strict=True):
@@ -395,6 +414,7 @@ class Parser:
             alfred_goal(best.task_type, best.params),
             best.confidence,
             tuple(readings[1 : 1 + self.config.top_k]),
+            tuple(readings[1 : 1 + max(self.config.hypotheses, self.config.top_k)]),
         )
 
     def _readings(
@@ -465,56 +485,17 @@ class Parser:
                 continue
             if task in _COMBINED and not all(said[k] for k in _COMBINED[task]):
                 continue
-            assigned = self._assign(task, ms, p_role, cut, pairs, frozenset(left))
-            if assigned is None:
+            assigned = self._assignments(task, ms, p_role, cut, pairs, frozenset(left), _ASSIGNMENTS)
+            if not assigned:
                 continue
-            picks, score = assigned
+            picks, score = assigned[0]
             if task in _SINGLE and not said[_SINGLE[task]] and not _passes_through(task, ms, picks):
                 continue
             read_types += 1
-            vals: dict[str, str] = {}
-            alts: dict[str, list[tuple[str, float]]] = {}
-            named = [m.cls for m in ms]
-            # the named roles first, then the unnamed ones, whose classes must fit what was named
-            for r, i in sorted(picks.items(), key=lambda x: (x[1] < 0, _UNNAMED_ORDER.index(x[0]))):
-                if i < 0:
-                    ranked = best_reading(_unnamed_candidates(task, r, vals, named), named)
-                    vals[_ROLE_PARAM[r]] = ranked[0][0]
-                    alts[r] = ranked[1:3]
+            for picks, score in assigned:
+                if task in _SINGLE and not said[_SINGLE[task]] and not _passes_through(task, ms, picks):
                     continue
-                cands = [c for c in ms[i].classes if c in _FITS[r]]
-                fitting = [c for c in cands if _compatible(r, c, picks, ms)]
-                cands = fitting or cands
-                others = [c for j, c in enumerate(named) if j != i]
-                ranked = best_reading(cands, others)
-                # the usual reading of the name stands unless the other things named favour another one enough
-                # (how common each class is in the rooms ranks the alternatives but does not overrule the name)
-                evidence = dict(best_reading(cands, others, prior=_PRIOR_OVERRULES))
-                top = max(cands, key=lambda c: evidence[c])
-                choice = top if evidence[top] >= _CONTEXT_MARGIN * evidence[cands[0]] else cands[0]
-                if r == "parent" and _under_fixture(text, ms[i]) and "Cabinet" not in named:
-                    ranked = [("Cabinet", 1.0), *ranked]
-                    choice = "Cabinet"
-                vals[_ROLE_PARAM[r]] = choice
-                alts[r] = [(c, p) for c, p in ranked if c != choice]
-            obj = vals.get("object_target")
-            sliced = task != "look_at_obj_in_light" and obj in SLICEABLE and p_sliced > 0.5
-            conf = (
-                float(p_type[ti])
-                * score
-                * (p_sliced if sliced else 1 - p_sliced if obj in SLICEABLE else 1.0)
-            )
-            changes = _COMBINED.get(task, (_SINGLE[task],) if task in _SINGLE else ())
-            if any(vals.get("parent_target") == _OWN.get(k) for k in changes):
-                # ALFRED's tasks never end in the appliance of their own change: the thing goes there and on;
-                # "... put it in the fridge, then back in the microwave" is cooled, not heated
-                conf *= _OWN_APPLIANCE
-            readings.append(Reading(task, TaskParams(object_sliced=sliced, **vals), conf))
-            # The other classes an ambiguous name may mean ("lamp": DeskLamp or FloorLamp).
-            for r, others in alts.items():
-                for alt, p_alt in others:
-                    vals2 = dict(vals, **{_ROLE_PARAM[r]: alt})
-                    readings.append(Reading(task, TaskParams(object_sliced=sliced, **vals2), conf * p_alt))
+                readings += self._fill(text, task, ms, picks, score * float(p_type[ti]), p_sliced)
         if not readings:
             names = ", ".join(m.text for m in ms)
             raise UserError(
@@ -530,6 +511,65 @@ class Parser:
                 distinct.append(reading)
         return distinct
 
+    def _fill(
+        self, text: str, task: str, ms: list[Mention], picks: dict[str, int], score: float, p_sliced: float
+    ) -> list[Reading]:
+        """The readings of one way of filling ``task``'s roles (``picks``: role -> name index, -1 unnamed): the
+        classes each name is read as (and the other classes it may mean, as alternatives), sliced or not."""
+        vals: dict[str, str] = {}
+        alts: dict[str, list[tuple[str, float]]] = {}
+        named = [m.cls for m in ms]
+        # the named roles first, then the unnamed ones, whose classes must fit what was named
+        for r, i in sorted(picks.items(), key=lambda x: (x[1] < 0, _UNNAMED_ORDER.index(x[0]))):
+            if i < 0:
+                ranked = best_reading(_unnamed_candidates(task, r, vals, named), named)
+                vals[_ROLE_PARAM[r]] = ranked[0][0]
+                alts[r] = ranked[1:3]
+                continue
+            cands = [c for c in ms[i].classes if c in _FITS[r]]
+            fitting = [c for c in cands if _compatible(r, c, picks, ms)]
+            cands = fitting or cands
+            others = [c for j, c in enumerate(named) if j != i]
+            ranked = best_reading(cands, others)
+            # the usual reading of the name stands unless the other things named favour another one enough
+            # (how common each class is in the rooms ranks the alternatives but does not overrule the name)
+            evidence = dict(best_reading(cands, others, prior=_PRIOR_OVERRULES))
+            top = max(cands, key=lambda c: evidence[c])
+            choice = top if evidence[top] >= _CONTEXT_MARGIN * evidence[cands[0]] else cands[0]
+            if r == "parent" and _under_fixture(text, ms[i]) and "Cabinet" not in named:
+                ranked = [("Cabinet", 1.0), *ranked]
+                choice = "Cabinet"
+            vals[_ROLE_PARAM[r]] = choice
+            alts[r] = [(c, p) for c, p in ranked if c != choice]
+            if self.unknown is not None:
+                # classes like the one named, that fit the role: a person may name one by the other's name
+                # ("the pan" for a pot); far less likely, kept for what the agent perceives to settle
+                like = [
+                    (c, _ALIKE_WEIGHT * sim)
+                    for c, sim in self.unknown.alike(choice, _ALIKE_SIMILARITY)
+                    if c in _FITS[r] and c not in named and _compatible(r, c, picks, ms)
+                ]
+                alts[r] += like[:_ALIKE_CLASSES]
+        obj = vals.get("object_target")
+        sliced = task != "look_at_obj_in_light" and obj in SLICEABLE and p_sliced > 0.5
+        p_said = p_sliced if sliced else 1 - p_sliced if obj in SLICEABLE else 1.0
+        changes = _COMBINED.get(task, (_SINGLE[task],) if task in _SINGLE else ())
+        if any(vals.get("parent_target") == _OWN.get(k) for k in changes):
+            # ALFRED's tasks never end in the appliance of their own change: the thing goes there and on;
+            # "... put it in the fridge, then back in the microwave" is cooled, not heated
+            score *= _OWN_APPLIANCE
+        conf = score * p_said
+        readings = [Reading(task, TaskParams(object_sliced=sliced, **vals), conf)]
+        if obj in SLICEABLE and task != "look_at_obj_in_light":
+            # the other reading of sliced, for what the text leaves unsaid ("bring a tomato": whole or a slice)
+            readings.append(Reading(task, TaskParams(object_sliced=not sliced, **vals), score * (1 - p_said)))
+        # The other classes an ambiguous name may mean ("lamp": DeskLamp or FloorLamp).
+        for r, others in alts.items():
+            for alt, p_alt in others:
+                vals2 = dict(vals, **{_ROLE_PARAM[r]: alt})
+                readings.append(Reading(task, TaskParams(object_sliced=sliced, **vals2), conf * p_alt))
+        return readings
+
     @staticmethod
     def _assign(
         task: str,
@@ -541,8 +581,22 @@ class Parser:
     ) -> tuple[dict[str, int], float] | None:
         """The names that best fill the task type's roles (one name per role, classes fitting): picks and score.
         Names in ``stops`` (an appliance the text leaves again) fill no role."""
+        found = Parser._assignments(task, ms, p_role, cut, pairs, stops, 1)
+        return found[0] if found else None
+
+    @staticmethod
+    def _assignments(
+        task: str,
+        ms: list[Mention],
+        p_role: np.ndarray,
+        cut: bool = False,
+        pairs: frozenset[tuple[int, int]] = frozenset(),
+        stops: frozenset[int] = frozenset(),
+        k: int = 1,
+    ) -> list[tuple[dict[str, int], float]]:
+        """The ``k`` best ways of filling the task type's roles with names (``_assign``), best first."""
         roles = _type_roles(task)
-        best: tuple[dict[str, int], float] | None = None
+        found: list[tuple[dict[str, int], float]] = []
         idx = range(len(ms))
         # a knife named beside a sliceable thing the text cuts is the tool, not the thing moved
         cuts = cut and any(m.cls in SLICEABLE for m in ms)
@@ -583,9 +637,8 @@ class Parser:
                 if any((picks["object"], j) in pairs for j in idx if j not in used):
                     score *= _LEFT_OUT
             # pick_two: both object names ("a pencil ... another pencil") count as the object
-            if best is None or score > best[1]:
-                best = (picks, score)
-        if best is None:
+            found.append((picks, score))
+        if not found:
             # A role no name fills: people leave out what the task type implies ("wash the fork", "turn on the
             # lamp", "examine the book in the light"). The role stays unnamed (-1) and is filled later with the
             # likeliest class that fits; such a reading counts for less than one whose every role is named.
@@ -607,9 +660,9 @@ class Parser:
                     if i >= 0
                 ):
                     score *= _MISFIT
-                if best is None or score > best[1]:
-                    best = (picks, score)
-        return best
+                found.append((picks, score))
+        found.sort(key=lambda x: -x[1])  # stable: of equal scores, the first found stays first, as before
+        return found[:k]
 
 
 @functools.lru_cache(maxsize=4)

@@ -48,6 +48,8 @@ class ParseResult:
     goal: Goal
     confidence: float
     alternatives: tuple[Reading, ...] = field(default=())
+    # the next readings kept as goal hypotheses (``language.hypotheses`` of them; the alternatives come first)
+    hypotheses: tuple[Reading, ...] = field(default=())
 
     def to_json(self) -> dict[str, Any]:
         """``{"task_type", "pddl_params": {...}, "goal": "<PDDL>", "confidence"}`` as in the shared data file."""
