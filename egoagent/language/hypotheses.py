@@ -5,7 +5,9 @@ ButterKnife). The parser ranks its readings by score; an agent keeps them as hyp
 around, asks ``revise(perceived)`` with the classes it has *seen* (never the scene's object list). The belief
 changes only when a class it needs has not been seen and another reading, every class of which has been seen, is
 left, of the same task type (perception settles which thing a name means, not what is to be done with it): a
-revision never moves to a reading that is no better backed by what was seen than the belief. Each
+revision never moves to a reading that is no better backed by what was seen than the belief, and moves to one
+whose class the text names only by another class's name (``Reading.said`` false: "the sofa" read as the armchair)
+only once nothing is left to explore or after ``UNSAID_AFTER_STEPS`` steps. Each
 revision is returned as an event (what was believed, what was seen, what changed) for the trace.
 """
 
@@ -20,6 +22,10 @@ from egoagent.language.vocab import fits
 
 # The parameters that name a class the agent must find in the world.
 _ARGUMENTS = ("object_target", "object2_target", "mrecep_target", "parent_target", "toggle_target")
+# A reading whose class the text names only by another class's name ("the sofa" for the armchair) is believed
+# only once nothing is left to explore or after this many steps, twice the default language.revise_after_steps:
+# the thing named may just not have come into view yet.
+UNSAID_AFTER_STEPS = 400
 # Receptacles that close: what they may hold can be out of sight until they are opened.
 _CLOSING = ("Cabinet", "Drawer", "Fridge", "Microwave", "Safe", "Box")
 
@@ -90,7 +96,9 @@ class GoalHypotheses:
     def current(self) -> Reading:
         return self.readings[self.index]
 
-    def revise(self, perceived: Collection[str], exhausted: bool = True) -> Revision | None:
+    def revise(
+        self, perceived: Collection[str], exhausted: bool = True, steps: int | None = None
+    ) -> Revision | None:
         """Move to the best-scored reading whose every class has been perceived, if the current one needs a class
         that has not been; None (no change) if the current one is backed, or no other reading is. Before the
         agent has run out of places to explore (``exhausted`` false), a class not seen counts as absent only if
@@ -102,6 +110,8 @@ class GoalHypotheses:
             return None
         for i, r in enumerate(self.readings):
             same_task = r.task_type == self.current.task_type
+            if not r.said and not exhausted and (steps is None or steps < UNSAID_AFTER_STEPS):
+                continue  # a class the text names only by another's name needs twice the looking
             if i != self.index and same_task and all(c in seen for c in needed_classes(r)):
                 rev = Revision(self.current, r, missing, tuple(c for c in needed_classes(r)))
                 self.index = i

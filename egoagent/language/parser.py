@@ -503,13 +503,14 @@ class Parser:
                 'say what to pick up and where it goes, e.g. "put a mug in the sink"',
             )
         readings.sort(key=lambda r: -r.confidence)
-        seen: set[tuple[str, TaskParams]] = set()
-        distinct: list[Reading] = []
+        first: dict[tuple[str, TaskParams], Reading] = {}
         for reading in readings:
-            if (reading.task_type, reading.params) not in seen:
-                seen.add((reading.task_type, reading.params))
-                distinct.append(reading)
-        return distinct
+            key = (reading.task_type, reading.params)
+            if key not in first:
+                first[key] = reading
+            elif reading.said and not first[key].said:  # a goal the text also says another way is said
+                first[key] = Reading(*key, first[key].confidence)
+        return list(first.values())
 
     def _fill(
         self, text: str, task: str, ms: list[Mention], picks: dict[str, int], score: float, p_sliced: float
@@ -518,6 +519,9 @@ class Parser:
         classes each name is read as (and the other classes it may mean, as alternatives), sliced or not."""
         vals: dict[str, str] = {}
         alts: dict[str, list[tuple[str, float]]] = {}
+        alike: set[tuple[str, str]] = (
+            set()
+        )  # (role, class): a class alike the one named, not said by the text
         named = [m.cls for m in ms]
         # the named roles first, then the unnamed ones, whose classes must fit what was named
         for r, i in sorted(picks.items(), key=lambda x: (x[1] < 0, _UNNAMED_ORDER.index(x[0]))):
@@ -545,11 +549,13 @@ class Parser:
                 # classes like the one named, that fit the role: a person may name one by the other's name
                 # ("the pan" for a pot); far less likely, kept for what the agent perceives to settle
                 like = [
-                    (c, _ALIKE_WEIGHT * sim)
-                    for c, sim in self.unknown.alike(choice, _ALIKE_SIMILARITY)
+                    c
+                    for c, _ in self.unknown.alike(choice, _ALIKE_SIMILARITY)
                     if c in _FITS[r] and c not in named and _compatible(r, c, picks, ms)
-                ]
-                alts[r] += like[:_ALIKE_CLASSES]
+                ][:_ALIKE_CLASSES]
+                alike |= {(r, c) for c in like}
+                sims = dict(self.unknown.alike(choice, _ALIKE_SIMILARITY))
+                alts[r] += [(c, _ALIKE_WEIGHT * sims[c]) for c in like]
         obj = vals.get("object_target")
         sliced = task != "look_at_obj_in_light" and obj in SLICEABLE and p_sliced > 0.5
         p_said = p_sliced if sliced else 1 - p_sliced if obj in SLICEABLE else 1.0
@@ -567,7 +573,8 @@ class Parser:
         for r, others in alts.items():
             for alt, p_alt in others:
                 vals2 = dict(vals, **{_ROLE_PARAM[r]: alt})
-                readings.append(Reading(task, TaskParams(object_sliced=sliced, **vals2), conf * p_alt))
+                said = (r, alt) not in alike
+                readings.append(Reading(task, TaskParams(object_sliced=sliced, **vals2), conf * p_alt, said))
         return readings
 
     @staticmethod

@@ -19,6 +19,9 @@ class Reading:
     task_type: str
     params: TaskParams
     confidence: float
+    # False if a class of it is one the text names by another class's name only (a class alike the one named):
+    # an agent believes such a reading only once it has nothing left to explore
+    said: bool = True
 
     def to_json(self) -> dict[str, Any]:
         p = self.params

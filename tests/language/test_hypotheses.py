@@ -53,3 +53,25 @@ def test_what_a_closed_receptacle_may_hide_is_not_missing_before_exploring_is_do
     assert h.revise({"CounterTop", "Ladle"}, exhausted=True) is not None and h.current == LADLE
     lamps = GoalHypotheses.of([FLOOR, DESK])
     assert lamps.revise({"Book", "DeskLamp"}, exhausted=False) is not None and lamps.current == DESK
+
+
+def test_a_class_the_text_does_not_say_waits_until_all_is_explored() -> None:
+    # "the sofa" where the room has an armchair: the armchair reading is one the text does not say, so a sofa not
+    # seen after a while is not enough (it may be round a corner); with nothing left to explore it is
+    sofa = Reading(_S, TaskParams("Pillow", "Sofa"), 0.9)
+    armchair = Reading(_S, TaskParams("Pillow", "ArmChair"), 0.01, said=False)
+    h = GoalHypotheses.of([sofa, armchair])
+    assert h.revise({"Pillow", "ArmChair"}, exhausted=False, steps=250) is None and h.current == sofa
+    assert h.revise({"Pillow", "ArmChair"}, exhausted=False) is None and h.current == sofa
+    assert h.revise({"Pillow", "ArmChair"}, exhausted=True) is not None and h.current == armchair
+
+
+def test_a_class_the_text_does_not_say_is_believed_after_twice_the_looking() -> None:
+    from egoagent.language.hypotheses import UNSAID_AFTER_STEPS
+
+    sofa = Reading(_S, TaskParams("Pillow", "Sofa"), 0.9)
+    armchair = Reading(_S, TaskParams("Pillow", "ArmChair"), 0.01, said=False)
+    h = GoalHypotheses.of([sofa, armchair])
+    assert h.revise({"Pillow", "ArmChair"}, exhausted=False, steps=UNSAID_AFTER_STEPS - 1) is None
+    assert h.revise({"Pillow", "ArmChair"}, exhausted=False, steps=UNSAID_AFTER_STEPS) is not None
+    assert h.current == armchair

@@ -55,7 +55,7 @@ class GoalRevision:
         if not exhausted and ms.step < self.after_steps:
             return None
         seen = {b.cls for b in ms.objects.values()}
-        rev = self.hypotheses.revise(seen, exhausted)
+        rev = self.hypotheses.revise(seen, exhausted, ms.step)
         if rev is None:
             return None
         text = alfred_goal(rev.revised.task_type, rev.revised.params).to_pddl()
