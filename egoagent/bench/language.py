@@ -116,6 +116,26 @@ def score_film_fields(items: list[tuple[str, dict[str, Any]]], parse: Parse) -> 
     }
 
 
+def goal_recall(
+    items: list[tuple[str, dict[str, Any]]], hypotheses: dict[str, list[tuple[str, TaskParams]]]
+) -> dict[str, Any]:
+    """Candidate recall on FILM's fields: for how many (text, record) pairs the record's goal is among the text's
+    goal hypotheses (best first), first among them, and where it is missing, which fields no hypothesis gets right
+    (what was never proposed; "combination" if each field is right in some hypothesis)."""
+    out: dict[str, Any] = {"among_hypotheses": 0, "first": 0}
+    never: dict[str, int] = defaultdict(int)
+    for text, rec in items:
+        hs = [film_fields(h, rec) for h in hypotheses.get(text, ())]
+        oks = [all(h.values()) for h in hs]
+        out["first"] += bool(oks) and oks[0]
+        out["among_hypotheses"] += any(oks)
+        if not any(oks):
+            for k in [k for k in FILM_FIELDS if not any(h[k] for h in hs)] or ["combination"]:
+                never[k] += 1
+    out["never_proposed"] = dict(sorted(never.items()))
+    return out
+
+
 def matches(got: tuple[str, TaskParams], rec: dict[str, Any]) -> bool:
     """Whether a parse is the record's exact goal (task type and every parameter)."""
     return score([("", rec)], lambda _: got)[0]["full_goal_exact"] == 1.0
@@ -202,6 +222,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.parse("put a mug in the sink")  # warm-up
 
     alternatives: dict[str, list[tuple[str, TaskParams]]] = {}
+    # the best reading and the next ones an agent keeps as goal hypotheses (language.hypotheses)
+    hypotheses: dict[str, list[tuple[str, TaskParams]]] = {}
 
     parsed: dict[str, tuple[str, TaskParams] | None] = {}
 
@@ -212,6 +234,7 @@ def main(argv: list[str] | None = None) -> int:
             parsed[text] = None
             return None
         alternatives[text] = [(a.task_type, a.params) for a in r.alternatives]
+        hypotheses[text] = [(r.task_type, r.params), *((a.task_type, a.params) for a in r.hypotheses)]
         parsed[text] = (r.task_type, r.params)
         return parsed[text]
 
@@ -253,6 +276,7 @@ def main(argv: list[str] | None = None) -> int:
                 by_field[k][why or "passes_screen"] += 1
         if not all(oks.values()):
             by_field["exact"][why or "passes_screen"] += 1
+    recall = goal_recall(human, hypotheses)
     ff = {
         "ours": score_film_fields(human, ours),
         "ours_screened": score_film_fields(kept, ours),
@@ -314,6 +338,12 @@ def main(argv: list[str] | None = None) -> int:
             for k, v in by_field.items()
         )
     )
+    print(
+        f"  the record's goal among egoagent's goal hypotheses (the best and the next "
+        f"{parser.config.hypotheses}): {recall['among_hypotheses']} of {len(human)}, first {recall['first']}; "
+        "fields no hypothesis gets right where it is missing: "
+        + ", ".join(f"{k} {v}" for k, v in sorted(recall["never_proposed"].items()))
+    )
     if "film" in ff:
         print(
             f"  egoagent - FILM: task type {ff['ours']['task_type'] - ff['film']['task_type']:+.3f}, "
@@ -373,6 +403,7 @@ def main(argv: list[str] | None = None) -> int:
                 "task_type": ff["ours"]["task_type"],
                 "exact": ff["ours"]["exact"],
                 "wrong_by_screen_reason": {k: dict(sorted(v.items())) for k, v in by_field.items()},
+                "goal_among_hypotheses": recall,
                 "all": ff["ours"],
                 "screened": ff["ours_screened"],
             },

@@ -73,3 +73,23 @@ def test_score_film_fields_counts_exact_on_films_fields() -> None:
 
     s = score_film_fields([("a", REC), ("b", REC)], parse)
     assert s["exact"] == 1.0 and s["task_type"] == 1.0 and s["n"] == 2
+
+
+def test_goal_recall_counts_the_goal_among_the_hypotheses_and_what_was_never_proposed() -> None:
+    from egoagent.bench.language import goal_recall
+
+    right = ("pick_heat_then_place_in_recep", TaskParams("Apple", "GarbageCan"))
+    wrong_parent = ("pick_heat_then_place_in_recep", TaskParams("Apple", "Fridge"))
+    wrong_type = ("pick_cool_then_place_in_recep", TaskParams("Apple", "GarbageCan"))
+    hyps = {"a": [right], "b": [wrong_parent, right], "c": [wrong_parent], "d": [wrong_parent, wrong_type]}
+    r = goal_recall([(t, REC) for t in "abcde"], hyps)
+    assert (r["first"], r["among_hypotheses"]) == (1, 2)
+    # c never proposes the parent; d proposes each field somewhere but not together; e has no reading at all
+    assert r["never_proposed"] == {
+        "combination": 1,
+        "mrecep": 1,
+        "object": 1,
+        "parent": 2,
+        "sliced": 1,
+        "task_type": 1,
+    }
