@@ -21,7 +21,9 @@ from egoagent.sim import vocab
 
 NEAR_CELLS = 6  # 1.5 m in grid cells: "near" a frontier cell for object preference
 SIGHT_REACH = 1.0  # metres: a known free cell this close to a thing seen beyond reach brings it within reach
-SIGHT_TRIES = 2  # cells given up near a sighting before it is no longer a reason to go there
+SIGHT_TRIES = (
+    2  # cells given up (learned perception: or stood on) near a sighting: no reason to go there then
+)
 SCAN_COST = 8  # primitive steps of a look-around on arriving at a frontier cell
 CELL, RECEPTACLE = "location", "receptacle"  # ALFRED's anchor types (agent.anchor_types)
 
@@ -71,7 +73,10 @@ def rank_anchors(
         return dist[b.pose.cell] + 1.0 - (3.0 if a.object_preference and b.cls in holders else 0.0)
 
     promising = [b for b in closed if b.cls in holders or not missing]
-    sight = _sighting_cells(ms, goal, dist, given_up) if use_cells else []
+    # a learned class map's sightings are often false (a blob of the wrong class): there a cell stood on counts
+    # as a try; through ground-truth frames a sighting is a real thing, looked for until cells are given up
+    learned = a.perception == "learned"
+    sight = _sighting_cells(ms, goal, dist, given_up, learned) if use_cells else []
     tiers: list[list[tuple[float, Any]]] = [
         [(cell_cost(c), c) for c in cells_at(a.frontier_spacing_m)]
         + [(cell_cost(c) - 3.0, c) for c in sight]
@@ -91,12 +96,13 @@ def rank_anchors(
 
 
 def _sighting_cells(
-    ms: MentalState, goal: Goal, dist: dict[Cell, int], given_up: frozenset[str]
+    ms: MentalState, goal: Goal, dist: dict[Cell, int], given_up: frozenset[str], visits_count: bool = False
 ) -> list[Cell]:
     """Known free cells within reach of a relevant thing seen only from beyond reach (a basin across the room):
     going there and looking around brings it into the mental state. A sighting near which ``SIGHT_TRIES`` cells
-    were given up is not pursued further."""
+    were given up (or, with ``visits_count``, given up or stood on) is not pursued further."""
     need = relevant_classes(goal)
+    visited = ms.graph.visited if visits_count else set()
     r = SIGHT_REACH / GRID
     out: set[Cell] = set()
     for oid, (cls, (x, z)) in ms.sighted.items():
@@ -105,9 +111,12 @@ def _sighting_cells(
             continue
         gx, gz = x / GRID, z / GRID
         near = [c for c in dist if (c[0] - gx) ** 2 + (c[1] - gz) ** 2 <= r * r]
-        if sum(1 for c in near if cell_name(c) in given_up) >= SIGHT_TRIES:
+        # a cell near it the agent has stood on or given up is a try: a thing still seen only from afar after
+        # those is a false sighting (a class map's blob) or out of reach, and going to the next cell near it and
+        # the next, one look-around each, walked learned episodes into the step limit
+        if sum(1 for c in near if cell_name(c) in given_up or c in visited) >= SIGHT_TRIES:
             continue
-        out.update(c for c in near if cell_name(c) not in given_up)
+        out.update(c for c in near if cell_name(c) not in given_up and c not in visited)
     return sorted(out)
 
 
