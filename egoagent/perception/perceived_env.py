@@ -98,7 +98,7 @@ class PerceivedEnv:
         self.act_pixels: tuple[int, int] = tuple(getattr(self.perception, "act_pixels", (0, 0)))  # type: ignore[assignment]
         self.reads_hand = bool(getattr(self.perception, "reads_hand", True))
         self.learned_classes = bool(getattr(self.perception, "learned_classes", False))
-        self.tracker = Tracker(self.learned_classes)
+        self.tracker = Tracker(self.learned_classes, self.depth_error)
         self.believed: dict[str, Believed] = {}
         self.visibility = float(getattr(getattr(env, "config", None), "visibility_distance", 1.5))
         self.last_percept: Percept | None = None
@@ -129,7 +129,7 @@ class PerceivedEnv:
 
     # -- protocol ------------------------------------------------------------------------------------------------
     def reset(self, task: TaskSpec) -> Observation:
-        self.tracker = Tracker(self.learned_classes)
+        self.tracker = Tracker(self.learned_classes, self.depth_error)
         self.believed = {}
         self.blocked = set()
         self.obstacles = set()
@@ -209,7 +209,13 @@ class PerceivedEnv:
         elif any(k in error for k in REFUTING) or self._placed_in_other(error, self.tracker.tracks[tid].cls):
             self._refute(self.tracker.tracks[tid])
         elif action.name in ("OpenObject", "CloseObject") and "already" in error:
-            self.tracker.set_open(tid, "already open" in error)
+            named = re.match(r"(\w+)\|", error)  # "Cabinet|+00.20|+02.02|-02.00 is already open"
+            if named is not None and named.group(1) != self.tracker.tracks[tid].cls:
+                # the mask named a thing of another class (an open cabinet's door read as a fridge): the track is
+                # a wrong blob, not an open one
+                self._refute(self.tracker.tracks[tid])
+            else:
+                self.tracker.set_open(tid, "already open" in error)
         elif action.name == "PutObject" and "is closed" in error:
             self.tracker.set_open(tid, False)
         elif action.name in ("ToggleObjectOn", "ToggleObjectOff") and "already" in error:
@@ -352,7 +358,7 @@ class PerceivedEnv:
         held = self.tracker.held
         views, sighted = [], []
         for t in self.tracker.in_view():
-            if t.track_id in self.refuted:
+            if t.track_id in self.refuted or t.fused_into is not None:
                 continue
             if self._within_reach(t, obs) and self._trusted(t):
                 views.append(self._view(t, obs, 0.3 if t.track_id == held else None))

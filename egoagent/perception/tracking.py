@@ -7,6 +7,12 @@ be in view now (it projects into the frame, in range, and the depth there does n
 matched has moved or been hidden: it loses its place until a detection of its class with no track to join is seen. Containment is inferred from geometry
 (an object's place on or in a receptacle track's box); an openable is believed open once something is seen inside it,
 or from what the agent did (``set_open``). The held object is the agent's own belief (``held``), not a detection's.
+
+With a class map's classes and predicted depth (learned perception) three rules allow for the network's errors: the
+association gates widen by depth's relative error times the distance (a thing seen from another distance is no
+copy of itself); picking a thing up takes the place of a copy of its class beside it; and tracks of different classes
+at one place never seen in one frame together are one thing, whose class is the one shown in the most pixels over
+the frames (``_fuse_classes``). With ground-truth frames none of them applies: their places and classes are true.
 """
 
 from __future__ import annotations
@@ -47,6 +53,9 @@ FAUCET_REACH = 0.3  # metres across the floor from a basin's box: a faucet this 
 CANONICAL_SHARE = 0.8
 SAME_POSE_IOU = 0.3  # from an unchanged pose, a receptacle's segment overlaps its last mask at least this much  # a receptacle track this much inside an older one's box of its class is a part of it
 OPENED_HEIGHT_SHARE = 0.5
+FUSE_MARGIN = (
+    1.5  # times the pixels of the class standing for a thing another class must show to take its place
+)
 
 
 @dataclass
@@ -67,17 +76,26 @@ class Track:
     best_pose: Pose | None = None  # where it was seen from closest
     best_distance: float = math.inf
     peak_pixels: int = 0  # the most pixels it showed in one frame
+    # the pixels it showed, summed over the frames it was seen in: the evidence for its class
+    votes: int = 0
+    # the tracks seen in one frame with it: other things, never one thing read as two classes
+    together: set[str] = field(default_factory=set, repr=False)
+    # a track of another class at its place with more evidence: the thing it is, read wrong (``_fuse_classes``)
+    fused_into: str | None = None
     mask: np.ndarray | None = field(
         default=None, repr=False
     )  # its mask in the latest frame, None if not in it
 
 
 def _inside(
-    p: tuple[float, float, float], lo: tuple[float, ...] | None, hi: tuple[float, ...] | None
+    p: tuple[float, float, float],
+    lo: tuple[float, ...] | None,
+    hi: tuple[float, ...] | None,
+    margin: float = BOX_MARGIN,
 ) -> bool:
     if lo is None or hi is None:
         return False
-    return all(lo[k] - BOX_MARGIN <= p[k] <= hi[k] + BOX_MARGIN for k in range(3))
+    return all(lo[k] - margin <= p[k] <= hi[k] + margin for k in range(3))
 
 
 def in_hand(d: Detection) -> bool:
@@ -142,10 +160,18 @@ def _overlap_share(
 class Tracker:
     """The tracked instances of one episode."""
 
-    def __init__(self, hand_any_class: bool = False) -> None:
+    def __init__(self, hand_any_class: bool = False, depth_error: float = 0.0) -> None:
         # whether what shows in the hand is the held thing whatever class it was given (a class map's classes; with
         # ground-truth classes a detection of another class there is another thing, a second soap bar in the basin)
         self.hand_any_class = hand_any_class
+        # the depth's relative error (0 for ground-truth depth): a place back-projected from predicted depth is off
+        # by up to this times its distance, so a view of a tracked thing may land that far from its track, and the
+        # association gates widen by it (else each view from another distance starts a copy of the thing)
+        self.depth_error = depth_error
+        # class maps only: a thing read as one class in some frames and another in others is tracked twice at one
+        # place; the class shown in more pixels over the frames wins (``_fuse_classes``), and each change of the
+        # winner is kept here (step, the track hidden, the track it was fused into)
+        self.fused: list[tuple[int, str, str]] = []
         self.tracks: dict[str, Track] = {}
         self._counts: dict[str, int] = {}
         self.step = 0
@@ -166,21 +192,24 @@ class Tracker:
         if d.cls != t.cls or d.position is None or t.position is None:
             return None
         gap = _dist(d.position, t.position)
-        if gap <= NEAR_GATE:
+        slack = self.depth_error * d.distance  # 0 with ground-truth depth
+        if gap <= NEAR_GATE + slack:
             return gap
         if t.cls in vocab.STATIC_RECEPTACLES:
             # furniture does not move: a view of it (a door opened, a drawer slid out, a part of a tall fridge)
             # is of a track near it across the floor at a height they share, or mostly inside its box
             across = math.hypot(d.position[0] - t.position[0], d.position[2] - t.position[2])
-            if across <= OPENABLE_GATE and _height_share(d.lo, d.hi, t.lo, t.hi) >= HEIGHT_SHARE:
+            if across <= OPENABLE_GATE + slack and _height_share(d.lo, d.hi, t.lo, t.hi) >= HEIGHT_SHARE:
                 return across
             # a part of it seen alone (the top edge of a cabinet under a counter, a sliver at the frame's edge)
             # lies within what was seen of it, or what was seen of it lies within the new view
-            if _inside(d.position, t.lo, t.hi) or _inside(t.position, d.lo, d.hi):
+            m = BOX_MARGIN + slack
+            if _inside(d.position, t.lo, t.hi, m) or _inside(t.position, d.lo, d.hi, m):
                 return gap
             share = _overlap_share(d.lo, d.hi, t.lo, t.hi)
             return gap if share >= BOX_SHARE else None
-        if _inside(d.position, t.lo, t.hi) or _inside(t.position, d.lo, d.hi):
+        m = BOX_MARGIN + slack
+        if _inside(d.position, t.lo, t.hi, m) or _inside(t.position, d.lo, d.hi, m):
             return gap
         return None
 
@@ -242,6 +271,8 @@ class Tracker:
                 if i not in given and tid not in taken:
                     given[i] = self.tracks[tid]
                     taken.add(tid)
+        if self.depth_error > 0:
+            self._refind_put(free, given, taken)
         pairs = []
         by_class: dict[str, list[Track]] = {}
         for t in self.tracks.values():
@@ -300,6 +331,8 @@ class Tracker:
             taken.add(t.track_id)
             out.append((d, t))
         self._forget_missing(percept, taken)
+        if self.hand_any_class:
+            self._fuse_classes([t for _, t in out], percept.pose)
         self._infer_containment()
         self._last = (
             percept.pose,
@@ -307,12 +340,45 @@ class Tracker:
         )
         return out
 
+    def _refind_put(self, free: list[Detection], given: dict[int, Track], taken: set[str]) -> None:
+        """With predicted depth: what the agent put down is the view of its class at its container (the nearest to
+        the container's centre), before any other track of its class can take that view, and a track of its class
+        that would have taken it is a copy of it (a phantom laptop tracked on the table the agent then put a laptop
+        on took the laptop's view, and the agent believed two laptops there and picked the put one again)."""
+        for t in self.tracks.values():
+            if not t.put_by_agent or t.position is not None or t.track_id in taken or t.track_id == self.held:
+                continue
+            box = self.tracks.get(t.parent or "")
+            if box is None or box.position is None:
+                continue
+            near = [
+                (_dist(d.position, box.position), i)
+                for i, d in enumerate(free)
+                if i not in given and d.cls == t.cls and d.position is not None and self._at_parent(d, t)
+            ]
+            if not near:
+                continue
+            i = min(near)[1]
+            given[i] = t
+            taken.add(t.track_id)
+            for u in self.of_class(t.cls):
+                if (
+                    u is not t
+                    and u.track_id not in taken
+                    and u.track_id != self.held
+                    and u.position is not None
+                ):
+                    if self._matches(free[i], u) is not None:
+                        u.position, u.parent = None, None
+
     def _at_parent(self, d: Detection, u: Track) -> bool:
         box = self.tracks.get(u.parent or "")
         if box is None or box.lo is None or box.hi is None or d.position is None:
             return True
         x, y, z = d.position
-        m = OPENED_GATE / 2
+        # with predicted depth both the receptacle's box and the view are off by its error: a laptop put on a
+        # table and seen again beside the box was another laptop, and the agent believed it had put two
+        m = OPENED_GATE / 2 + self.depth_error * d.distance
         return box.lo[0] - m <= x <= box.hi[0] + m and box.lo[2] - m <= z <= box.hi[2] + m
 
     def _opened_near(self, d: Detection, taken: set[str]) -> Track | None:
@@ -353,8 +419,69 @@ class Tracker:
         t.last_seen = self.step
         t.mask = d.mask
         t.peak_pixels = max(t.peak_pixels, d.pixels)
+        t.votes += d.pixels
         if d.distance < t.best_distance:
             t.best_distance, t.best_pose = d.distance, pose
+
+    def _fuse_classes(self, seen: list[Track], pose: Pose) -> None:
+        """Class evidence fused over frames (classes from a class map): tracks of different classes whose centres
+        lie within the association gate of each other and that were never seen in one frame together are one
+        thing read as another class in some frames (a credit card read as a watch). Such tracks are grouped (any
+        chain of them, from the tracks seen now), and the track of the class shown in the most pixels over the
+        frames (``votes``) stands for the group; the others are fused into it and not offered (``fused_into``)
+        until the evidence turns. Receptacles that do not move are left out: things stand on or in them."""
+        here = {t.track_id for t in seen}
+        for t in seen:
+            t.together |= here - {t.track_id}
+        cands = [t for t in self.tracks.values() if self._fusible(t)]
+        root = {t.track_id: t.track_id for t in cands}
+
+        def find(x: str) -> str:
+            while root[x] != x:
+                root[x] = root[root[x]]
+                x = root[x]
+            return x
+
+        now = [t for t in cands if t.track_id in here]
+        for t in now:
+            assert t.position is not None
+            gate = NEAR_GATE + self.depth_error * math.hypot(t.position[0] - pose.x, t.position[2] - pose.z)
+            for u in cands:
+                if u.cls == t.cls or u.track_id in t.together:
+                    continue
+                assert u.position is not None
+                if _dist(t.position, u.position) <= gate:
+                    root[find(u.track_id)] = find(t.track_id)
+        groups: dict[str, list[Track]] = {}
+        for t in cands:
+            groups.setdefault(find(t.track_id), []).append(t)
+        for t in now:
+            group = groups[find(t.track_id)]
+            if len(group) == 1:
+                if t.fused_into is not None and t.fused_into != self.held:  # what it was fused into moved
+                    t.fused_into = None
+                continue
+            lead = max(group, key=lambda u: (u.votes, -u.first_seen, u.track_id))
+            held = [
+                u for u in group if u.fused_into is None and any(v.fused_into == u.track_id for v in group)
+            ]
+            if held and held[0].votes * FUSE_MARGIN >= lead.votes:
+                lead = held[
+                    0
+                ]  # the class standing for it changes only when another's evidence is clearly more
+            for u in group:
+                into = None if u is lead else lead.track_id
+                if into is not None and u.fused_into != into:
+                    self.fused.append((self.step, u.track_id, into))
+                u.fused_into = into
+
+    def _fusible(self, t: Track) -> bool:
+        return (
+            t.position is not None
+            and t.track_id != self.held
+            and t.cls not in vocab.STATIC_RECEPTACLES
+            and (t.cls in vocab.PICKUPABLE or t.cls in vocab.PIECES)
+        )
 
     def _forget_missing(self, percept: Percept, taken: set[str]) -> None:
         """Tracks that should show in this frame but were not detected lose their place."""
@@ -464,6 +591,14 @@ class Tracker:
         """The agent picked ``track_id`` up (or put down what it held, with None)."""
         if track_id is not None and track_id in self.tracks:
             t = self.tracks[track_id]
+            if self.depth_error > 0 and t.position is not None:
+                # with predicted depth one thing is often tracked twice at its place (views from two distances):
+                # a copy of its class there is the thing just picked up, not one left behind (a laptop taken
+                # from a table, its copy still believed there, was taken again and put beside the first)
+                gate = NEAR_GATE + self.depth_error * CHECK_RANGE
+                for u in self.of_class(t.cls):
+                    if u is not t and u.position is not None and _dist(u.position, t.position) <= gate:
+                        u.position, u.parent = None, None
             t.position, t.parent, t.put_by_agent = None, None, False
         self.held = track_id
 

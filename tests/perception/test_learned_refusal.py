@@ -51,3 +51,19 @@ def test_a_new_track_of_the_class_at_a_refuted_place_is_refuted_and_a_put_into_a
     assert not env._placed_in_other(
         "Vase cannot be placed in SinkBasin (Sink|-00.70|+00.93|-00.65)", "SinkBasin"
     )
+
+
+def test_already_open_naming_another_class_refutes_the_track_and_of_its_own_class_opens_it() -> None:
+    from egoagent.perception.tracking import Track
+
+    sim = HouseholdEnv(render=True)
+    env = PerceivedEnv(sim)
+    env.reset(kitchen_task())
+    for tid, cls in (("Fridge_9", "Fridge"), ("Cabinet_3", "Cabinet")):
+        env.tracker.tracks[tid] = Track(tid, cls, (1.0, 0.5, 1.0), (0.8, 0.0, 0.8), (1.2, 1.0, 1.2), 0, 0)
+    # a fridge track's mask fell on an open cabinet's door: the fridge blob was a wrong one
+    env._told(Action("OpenObject", "Fridge_9"), "Cabinet|+00.20|+02.02|-02.00 is already open")
+    assert "Fridge_9" in env.refuted and env.tracker.tracks["Fridge_9"].is_open is None
+    # a cabinet track's mask on an open cabinet: it is open
+    env._told(Action("OpenObject", "Cabinet_3"), "Cabinet|+00.20|+02.02|-02.00 is already open")
+    assert "Cabinet_3" not in env.refuted and env.tracker.tracks["Cabinet_3"].is_open is True
