@@ -177,14 +177,14 @@ class EgocentricAgent:
         if call.status != "solved":
             # These anchors cannot be reached by any plan: set them aside and try the others next iteration.
             self.given_up.update(x.key for x in anchors)
-            mode = PLANNER_FAILURE_MODES.get(call.status)
-            if mode and not self.domain.anchors(self.ms, stage, frozenset(self.given_up)):
+            explore_mode = PLANNER_FAILURE_MODES.get(call.status)
+            if explore_mode and not self.domain.anchors(self.ms, stage, frozenset(self.given_up)):
                 what = (
                     "timed out"
                     if call.status == "timeout"
                     else f"failed: {_first_line(call.reason) or 'no reason given'}"
                 )
-                self._fail(f"the planner {what}", mode)
+                self._fail(f"the planner {what}", explore_mode)
             return
         done = self._execute(call, bp)
         # An anchor named by an exploration action of the plan is explored (or was tried): never offered again.

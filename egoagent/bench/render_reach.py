@@ -83,6 +83,11 @@ def roles(task: TaskSpec, world: World) -> list[Role]:
     return [r for r in out if r.ids]
 
 
+def _sees(pose: Pose, centre: np.ndarray, half: float) -> bool:
+    """``_in_view`` of a thing's box centre and half size."""
+    return _in_view(float(centre[0]), float(centre[1]), float(centre[2]), pose, half)
+
+
 def _in_view(cx: float, cy: float, cz: float, pose: Pose, half: float) -> bool:
     """A cheap test that a sphere of radius ``half`` at (cx, cy, cz) can be in the view from ``pose``."""
     th, hz = math.radians(pose.rotation), math.radians(pose.horizon)
@@ -120,7 +125,7 @@ def best_pixels(world: World, renderer: Renderer, tids: list[str], reach: float)
         for rot in HEADINGS:
             for hor in HORIZONS:
                 pose = Pose(x, z, rot, hor)
-                if not any(_in_view(*centres[t][0], pose, centres[t][1]) for t in near):
+                if not any(_sees(pose, *centres[t]) for t in near):
                     continue
                 fr = renderer.render(world, pose)
                 counts = np.bincount(fr.instance.ravel())

@@ -40,14 +40,14 @@ def _best_reading(
     candidates: tuple[str, ...], others: tuple[str, ...], prior: bool
 ) -> tuple[tuple[str, float], ...]:
     rooms = room_contents()
-    others = [o for o in others if o not in candidates]
+    rest = [o for o in others if o not in candidates]
     if not rooms or len(candidates) < 2:
         return tuple((c, 1.0 / len(candidates)) for c in candidates)
     logs = []
     for c in candidates:
         with_c = [r for r in rooms if c in r]
         lp = math.log((len(with_c) + 1) / (len(rooms) + 2)) if prior else 0.0
-        for o in others:
+        for o in rest:
             lp += math.log((sum(1 for r in with_c if o in r) + 0.5) / (len(with_c) + 1))
         logs.append(lp)
     top = max(logs)

@@ -13,6 +13,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import torch
@@ -257,8 +258,10 @@ class HeadEnsemble(nn.Module):
         """Task-type probabilities, P(sliced) and per-name role probabilities, averaged over the members."""
         xs = torch.tensor(sent[None])
         xm = torch.tensor(mention_x)
-        p_type = p_sliced = p_role = None
-        for h in self.members:
+        p_type: np.ndarray | None = None
+        p_role: np.ndarray | None = None
+        p_sliced: float | None = None
+        for h in cast(list[Heads], list(self.members)):
             pr = torch.softmax(h.role(xm), -1).numpy()
             xt = torch.cat([xs, torch.tensor(role_summary(mentions, pr)[None])], 1)
             pt = torch.softmax(h.task(xt), -1)[0].numpy()
@@ -266,6 +269,7 @@ class HeadEnsemble(nn.Module):
             p_type = pt if p_type is None else p_type + pt
             p_role = pr if p_role is None else p_role + pr
             p_sliced = ps if p_sliced is None else p_sliced + ps
+        assert p_type is not None and p_sliced is not None and p_role is not None, "an ensemble of no heads"
         k = len(self.members)
         return p_type / k, p_sliced / k, p_role / k
 

@@ -328,6 +328,11 @@ def _passes_through(task: str, ms: list[Mention], picks: dict[str, int]) -> bool
     return any(m.cls in _APPLIANCES[_SINGLE[task]] and i not in used for i, m in enumerate(ms))
 
 
+def _neg_role_p(p_role: np.ndarray, role: int, i: int) -> float:
+    """The sort key of a name for a role: its role probability, highest first."""
+    return -float(p_role[i, role])
+
+
 def _compatible(role: str, cls: str, picks: dict[str, int], ms: list[Mention]) -> bool:
     """Whether ``cls`` in ``role`` fits some reading of the other picked names (ALFRED's receptacle table)."""
 
@@ -570,8 +575,8 @@ class Parser:
             # the other reading of sliced, for what the text leaves unsaid ("bring a tomato": whole or a slice)
             readings.append(Reading(task, TaskParams(object_sliced=not sliced, **vals), score * (1 - p_said)))
         # The other classes an ambiguous name may mean ("lamp": DeskLamp or FloorLamp).
-        for r, others in alts.items():
-            for alt, p_alt in others:
+        for r, options in alts.items():
+            for alt, p_alt in options:
                 vals2 = dict(vals, **{_ROLE_PARAM[r]: alt})
                 said = (r, alt) not in alike
                 readings.append(Reading(task, TaskParams(object_sliced=sliced, **vals2), conf * p_alt, said))
@@ -615,7 +620,7 @@ class Parser:
                     for i in idx
                     if ms[i].cls in _FITS[r] and i not in stops and p_role[i, ROLES.index(r)] >= _RULED_OUT
                 ),
-                key=lambda i, r=r: -float(p_role[i, ROLES.index(r)]),
+                key=functools.partial(_neg_role_p, p_role, ROLES.index(r)),
             )[:_ROLE_CANDIDATES]
             for r in roles
         ]

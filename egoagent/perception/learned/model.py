@@ -13,6 +13,7 @@ adds the stage's skip features through a 1x1 projection and refines with one 3x3
 from __future__ import annotations
 
 import functools
+from typing import cast
 
 import numpy as np
 import torch
@@ -109,7 +110,10 @@ def fold_batch_norm(model: UNet) -> UNet:
                 continue
             assert bn.running_var is not None and bn.running_mean is not None
             scale = bn.weight.detach() / torch.sqrt(bn.running_var + bn.eps)
-            fused = nn.Conv2d(conv.in_channels, conv.out_channels, conv.kernel_size, padding=conv.padding)
+            kernel = cast(tuple[int, int], conv.kernel_size)
+            padding = cast("str | tuple[int, int]", conv.padding)
+            fused = nn.Conv2d(conv.in_channels, conv.out_channels, kernel, padding=padding)
+            assert fused.bias is not None
             with torch.no_grad():
                 fused.weight.copy_(conv.weight * scale.view(-1, 1, 1, 1))
                 b = conv.bias.detach() if conv.bias is not None else torch.zeros_like(bn.running_mean)

@@ -197,7 +197,7 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     )
 
     # channels-last convolutions measured ~25% faster per step than the default layout on this CPU
-    model = UNet(NUM_CLASSES).to(memory_format=torch.channels_last)
+    model = UNet(NUM_CLASSES).to(memory_format=torch.channels_last)  # type: ignore[call-overload]
     opt = torch.optim.AdamW(model.parameters(), lr=args.lr, weight_decay=1e-4)
     budget = args.minutes * 60.0
     warm = 0.03

@@ -79,5 +79,5 @@ def load_model(path: Path = WEIGHTS_FILE) -> tuple[Any, int]:
         raise UserError(
             f"learned perception weights {path} do not fit the network ({str(e).splitlines()[0][:80]})", FIX
         ) from None
-    model = fold_batch_norm(model).to(memory_format=torch.channels_last)
+    model = fold_batch_norm(model).to(memory_format=torch.channels_last)  # type: ignore[call-overload]
     return model, int(doc["input_size"])
