@@ -47,7 +47,8 @@ FAILURE_MODES: tuple[str, ...] = (
     "language_error",  # the goal could not be read from the instruction / mission
     "planner_timeout",  # the planner ran out of time and nothing else was left to try
     "planner_error",  # the planner failed (crashed, bad output, invalid plan) and nothing else was left to try
-    "step_or_failure_limit",  # the environment ended the episode (step or failure budget)
+    "step_or_failure_limit",  # the environment ended the episode (step or failure budget; ALFRED names a failure
+    # budget's end by what failed instead: interaction_failed, collision or bad_mask)
     "bad_mask",  # (env's diagnosis) interactions named by a mask that named nothing: target not in the frame
     "belief_mismatch",  # the agent believed the goal achieved, the environment does not (a perception error)
     "other",

@@ -38,12 +38,17 @@ class AlfredEnv:
 
     def __init__(self, sim: AlfredSimulator) -> None:
         self.sim = sim
-        self._failed = 0  # failed actions of the episode, and of them the masks that named nothing
+        self._failed = (
+            0  # failed actions of the episode, of them the masks that named nothing, the blocked moves
+        )
         self._bad_masks = 0
+        self._blocked = 0
+        self._limit: str | None = None  # the simulator's limit that ended the episode ("max_failures", ...)
 
     def reset(self, task: TaskSpec) -> tuple[Observation, Feedback]:
         obs = self.sim.reset(task)
-        self._failed = self._bad_masks = 0
+        self._failed = self._bad_masks = self._blocked = 0
+        self._limit = None
         met, tot = self.sim.goal_progress()
         return obs, _feedback(obs, None, int(met), int(tot))
 
@@ -52,12 +57,19 @@ class AlfredEnv:
         if not info.success:
             self._failed += 1
             self._bad_masks += "Bad interact mask" in info.error
+            self._blocked += action.name == "MoveAhead"
+        self._limit = info.done_reason
         return obs, _feedback(obs, info.done_reason, info.goal_met, info.goal_total)
 
     def diagnose(self, failure_mode: str, goal: OrderedGoal) -> str:
         if failure_mode in ("interaction_failed", "step_or_failure_limit", "other"):
             # most failed actions named a target the frame did not show (perception lost or mis-tracked it)
-            return "bad_mask" if self._bad_masks and 2 * self._bad_masks >= self._failed else failure_mode
+            if self._bad_masks and 2 * self._bad_masks >= self._failed:
+                return "bad_mask"
+            if failure_mode == "step_or_failure_limit" and self._limit == "max_failures":
+                # ALFRED's failure limit is the failed actions' doing: named by what most of them were
+                return "collision" if 2 * self._blocked > self._failed else "interaction_failed"
+            return failure_mode
         if failure_mode != "object_not_found":
             return failure_mode
         stages: tuple[Goal, ...] = goal.stages  # ALFRED's stages are goal-model goals

@@ -107,3 +107,28 @@ def test_faults_on_are_recorded_in_a_valid_trace() -> None:
     assert doc["faults"]["rate"] == 0.2 and sum(doc["faults"]["counts"].values()) > 0
     assert doc["result"]["faults"] == doc["faults"]["counts"]
     assert validation_errors(doc) == []
+
+
+@pytest.mark.parametrize(
+    ("action", "mode"),
+    [
+        (Action("PickupObject", object_id="NoSuchThing|0|0|0"), "interaction_failed"),
+        (Action("MoveAhead"), "collision"),
+    ],
+)
+def test_the_failure_limit_is_named_by_what_failed(action: Action, mode: str) -> None:
+    """ALFRED's 10-failure limit is reported as what the failed actions were (interactions refused, moves
+    blocked), so a failure table shows them under their own modes; the step limit stays the step limit."""
+    cfg = load_config(None, ["sim.max_failures=3"])
+    env = AlfredEnv(HouseholdEnv(cfg.sim))
+    env.reset(kitchen_task(MUG_IN_SINK))
+    goal = OrderedGoal((Goal.from_pddl(MUG_IN_SINK),), MUG_IN_SINK)
+    fb = None
+    for _ in range(200):  # a move succeeds until the agent faces a wall; a pick-up of nothing fails at once
+        _, fb = env.step(action)
+        if fb.done:
+            break
+    assert fb is not None and fb.done and fb.failures == 3
+    assert env.diagnose("step_or_failure_limit", goal) == mode
+    env.reset(kitchen_task(MUG_IN_SINK))  # no failure: the limit is not the failure limit
+    assert env.diagnose("step_or_failure_limit", goal) == "step_or_failure_limit"
