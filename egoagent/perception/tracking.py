@@ -462,13 +462,12 @@ class Tracker:
                     t.fused_into = None
                 continue
             lead = max(group, key=lambda u: (u.votes, -u.first_seen, u.track_id))
-            held = [
+            # the class standing for it changes only when another's evidence is clearly more
+            standing = [
                 u for u in group if u.fused_into is None and any(v.fused_into == u.track_id for v in group)
             ]
-            if held and held[0].votes * FUSE_MARGIN >= lead.votes:
-                lead = held[
-                    0
-                ]  # the class standing for it changes only when another's evidence is clearly more
+            if standing and standing[0].votes * FUSE_MARGIN >= lead.votes:
+                lead = standing[0]
             for u in group:
                 into = None if u is lead else lead.track_id
                 if into is not None and u.fused_into != into:
