@@ -53,9 +53,8 @@ FAUCET_REACH = 0.3  # metres across the floor from a basin's box: a faucet this 
 CANONICAL_SHARE = 0.8
 SAME_POSE_IOU = 0.3  # from an unchanged pose, a receptacle's segment overlaps its last mask at least this much  # a receptacle track this much inside an older one's box of its class is a part of it
 OPENED_HEIGHT_SHARE = 0.5
-FUSE_MARGIN = (
-    1.5  # times the pixels of the class standing for a thing another class must show to take its place
-)
+# times the pixels of the class standing for a thing another class must show to take its place
+FUSE_MARGIN = 1.5
 
 
 @dataclass
@@ -193,6 +192,7 @@ class Tracker:
             return None
         gap = _dist(d.position, t.position)
         slack = self.depth_error * d.distance  # 0 with ground-truth depth
+        m = BOX_MARGIN + slack
         if gap <= NEAR_GATE + slack:
             return gap
         if t.cls in vocab.STATIC_RECEPTACLES:
@@ -203,12 +203,10 @@ class Tracker:
                 return across
             # a part of it seen alone (the top edge of a cabinet under a counter, a sliver at the frame's edge)
             # lies within what was seen of it, or what was seen of it lies within the new view
-            m = BOX_MARGIN + slack
             if _inside(d.position, t.lo, t.hi, m) or _inside(t.position, d.lo, d.hi, m):
                 return gap
             share = _overlap_share(d.lo, d.hi, t.lo, t.hi)
             return gap if share >= BOX_SHARE else None
-        m = BOX_MARGIN + slack
         if _inside(d.position, t.lo, t.hi, m) or _inside(t.position, d.lo, d.hi, m):
             return gap
         return None
@@ -367,9 +365,9 @@ class Tracker:
                     and u.track_id not in taken
                     and u.track_id != self.held
                     and u.position is not None
+                    and self._matches(free[i], u) is not None
                 ):
-                    if self._matches(free[i], u) is not None:
-                        u.position, u.parent = None, None
+                    u.position, u.parent = None, None
 
     def _at_parent(self, d: Detection, u: Track) -> bool:
         box = self.tracks.get(u.parent or "")
@@ -445,7 +443,7 @@ class Tracker:
         now = [t for t in cands if t.track_id in here]
         for t in now:
             assert t.position is not None
-            gate = NEAR_GATE + self.depth_error * math.hypot(t.position[0] - pose.x, t.position[2] - pose.z)
+            gate = self._near_gate(math.hypot(t.position[0] - pose.x, t.position[2] - pose.z))
             for u in cands:
                 if u.cls == t.cls or u.track_id in t.together:
                     continue
@@ -475,12 +473,16 @@ class Tracker:
                 u.fused_into = into
 
     def _fusible(self, t: Track) -> bool:
+        """A placed thing that can be picked up (or a piece of one): never the furniture things stand on."""
         return (
             t.position is not None
             and t.track_id != self.held
-            and t.cls not in vocab.STATIC_RECEPTACLES
             and (t.cls in vocab.PICKUPABLE or t.cls in vocab.PIECES)
         )
+
+    def _near_gate(self, distance: float) -> float:
+        """How close two centres seen from ``distance`` are the same thing: predicted depth widens it."""
+        return NEAR_GATE + self.depth_error * distance
 
     def _forget_missing(self, percept: Percept, taken: set[str]) -> None:
         """Tracks that should show in this frame but were not detected lose their place."""
@@ -594,7 +596,7 @@ class Tracker:
                 # with predicted depth one thing is often tracked twice at its place (views from two distances):
                 # a copy of its class there is the thing just picked up, not one left behind (a laptop taken
                 # from a table, its copy still believed there, was taken again and put beside the first)
-                gate = NEAR_GATE + self.depth_error * CHECK_RANGE
+                gate = self._near_gate(CHECK_RANGE)
                 for u in self.of_class(t.cls):
                     if u is not t and u.position is not None and _dist(u.position, t.position) <= gate:
                         u.position, u.parent = None, None

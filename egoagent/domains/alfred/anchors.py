@@ -21,9 +21,8 @@ from egoagent.sim import vocab
 
 NEAR_CELLS = 6  # 1.5 m in grid cells: "near" a frontier cell for object preference
 SIGHT_REACH = 1.0  # metres: a known free cell this close to a thing seen beyond reach brings it within reach
-SIGHT_TRIES = (
-    2  # cells given up (learned perception: or stood on) near a sighting: no reason to go there then
-)
+# cells given up (learned perception: or stood on) near a sighting: no reason to go there then
+SIGHT_TRIES = 2
 SCAN_COST = 8  # primitive steps of a look-around on arriving at a frontier cell
 CELL, RECEPTACLE = "location", "receptacle"  # ALFRED's anchor types (agent.anchor_types)
 

@@ -38,9 +38,8 @@ class AlfredEnv:
 
     def __init__(self, sim: AlfredSimulator) -> None:
         self.sim = sim
-        self._failed = (
-            0  # failed actions of the episode, of them the masks that named nothing, the blocked moves
-        )
+        # failed actions of the episode, of them the masks that named nothing, and the blocked moves
+        self._failed = 0
         self._bad_masks = 0
         self._blocked = 0
         self._limit: str | None = None  # the simulator's limit that ended the episode ("max_failures", ...)
