@@ -99,8 +99,7 @@ def kill_test(
     targets = kill_targets(rng, n, kills)
 
     log: list[dict[str, Any]] = []
-    leftovers = 0
-    left_commands: list[str] = []  # what outlived a kill or the final run, for the report
+    left_commands: list[str] = []  # what outlived a kill or the final run (their number: processes left)
     t1 = time.perf_counter()
     for i, target in enumerate(targets):
         p = _spawn(eval_command(suite, limit, workers, killed, overrides), env, out / "killed.log")
@@ -120,7 +119,6 @@ def kill_test(
             os.kill(p.pid, signal.SIGKILL)  # the driver only: the rest must end by itself
             p.wait()
         left = procs.wait_gone(tag, timeout=15.0)
-        leftovers += len(left)
         left_commands += [cmd[:200] for cmd in left.values()]
         for pid in left:  # do not let a leak spoil the next round; it is counted above
             try:
@@ -145,9 +143,7 @@ def kill_test(
     p.wait(timeout=timeout)
     if p.returncode != 0:
         raise RuntimeError(f"the final resume failed (exit {p.returncode}); see {out / 'final.log'}")
-    left = procs.wait_gone(tag, timeout=15.0)
-    leftovers += len(left)
-    left_commands += [cmd[:200] for cmd in left.values()]
+    left_commands += [cmd[:200] for cmd in procs.wait_gone(tag, timeout=15.0).values()]
 
     episodes = read_jsonl(killed / "episodes.jsonl")[1]
     check = check_run(killed, episodes)
@@ -175,7 +171,7 @@ def kill_test(
         "strays": check["strays"],
         "temp_files_left": temp,
         "scratch_dirs_left_by_killed_workers": len(scratch),
-        "processes_left": leftovers,
+        "processes_left": len(left_commands),
         "processes_left_commands": left_commands,
         "temp_files_left_paths": temp_paths,
         "metrics_equal": got_metrics == ref_metrics,
@@ -187,7 +183,7 @@ def kill_test(
         figures["metrics_equal"]
         and figures["episodes_equal"]
         and check["records"] == len(episodes)
-        and not (check["lost"] or check["duplicated"] or check["strays"] or temp or leftovers)
+        and not (check["lost"] or check["duplicated"] or check["strays"] or temp or left_commands)
     )
     return figures
 
