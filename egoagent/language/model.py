@@ -93,6 +93,13 @@ def model_dir() -> Path:
     return path
 
 
+def mean_pooled(states: torch.Tensor, attention_mask: torch.Tensor) -> np.ndarray:
+    """Sentence embeddings: the token states averaged over the tokens the mask keeps, unit length."""
+    mask = attention_mask.unsqueeze(-1).float()
+    sent = (states * mask).sum(1) / mask.sum(1).clamp(min=1)
+    return torch.nn.functional.normalize(sent, dim=-1).numpy()
+
+
 class Encoder:
     """Frozen all-MiniLM-L6-v2: contextual token states and mean-pooled sentence embeddings."""
 
@@ -123,9 +130,7 @@ class Encoder:
         )
         offsets = enc.pop("offset_mapping").numpy()
         states = self.model(**enc).last_hidden_state
-        mask = enc["attention_mask"].unsqueeze(-1).float()
-        sent = (states * mask).sum(1) / mask.sum(1).clamp(min=1)
-        sent = torch.nn.functional.normalize(sent, dim=-1).numpy()
+        sent = mean_pooled(states, enc["attention_mask"])
         st = states.numpy()
         per: list[np.ndarray] = []
         for i, ms in enumerate(mentions):

@@ -524,9 +524,8 @@ class Parser:
         classes each name is read as (and the other classes it may mean, as alternatives), sliced or not."""
         vals: dict[str, str] = {}
         alts: dict[str, list[tuple[str, float]]] = {}
-        alike: set[tuple[str, str]] = (
-            set()
-        )  # (role, class): a class alike the one named, not said by the text
+        # (role, class): a class alike the one named, not said by the text
+        alike: set[tuple[str, str]] = set()
         named = [m.cls for m in ms]
         # the named roles first, then the unnamed ones, whose classes must fit what was named
         for r, i in sorted(picks.items(), key=lambda x: (x[1] < 0, _UNNAMED_ORDER.index(x[0]))):
@@ -554,13 +553,12 @@ class Parser:
                 # classes like the one named, that fit the role: a person may name one by the other's name
                 # ("the pan" for a pot); far less likely, kept for what the agent perceives to settle
                 like = [
-                    c
-                    for c, _ in self.unknown.alike(choice, _ALIKE_SIMILARITY)
+                    (c, sim)
+                    for c, sim in self.unknown.alike(choice, _ALIKE_SIMILARITY)
                     if c in _FITS[r] and c not in named and _compatible(r, c, picks, ms)
                 ][:_ALIKE_CLASSES]
-                alike |= {(r, c) for c in like}
-                sims = dict(self.unknown.alike(choice, _ALIKE_SIMILARITY))
-                alts[r] += [(c, _ALIKE_WEIGHT * sims[c]) for c in like]
+                alike |= {(r, c) for c, _ in like}
+                alts[r] += [(c, _ALIKE_WEIGHT * sim) for c, sim in like]
         obj = vals.get("object_target")
         sliced = task != "look_at_obj_in_light" and obj in SLICEABLE and p_sliced > 0.5
         p_said = p_sliced if sliced else 1 - p_sliced if obj in SLICEABLE else 1.0

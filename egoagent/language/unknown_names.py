@@ -22,7 +22,7 @@ import numpy as np
 import torch
 
 from egoagent.language.glosses import GLOSSES, NOT_TARGETS
-from egoagent.language.model import CUES
+from egoagent.language.model import CUES, mean_pooled
 from egoagent.language.vocab import COMMON_WORDS, NAMES, Mention, words
 
 # Words that end a noun phrase (prepositions, conjunctions, pronouns, adverbs of place) or are not part of one.
@@ -150,10 +150,7 @@ class UnknownNames:
     @torch.inference_mode()
     def _encode(self, texts: list[str]) -> np.ndarray:
         enc = self.tokenizer(texts, return_tensors="pt", padding=True, truncation=True, max_length=48)
-        states = self.model(**enc).last_hidden_state
-        mask = enc["attention_mask"].unsqueeze(-1).float()
-        v = (states * mask).sum(1) / mask.sum(1).clamp(min=1)
-        return torch.nn.functional.normalize(v, dim=-1).numpy().astype(np.float32)
+        return mean_pooled(self.model(**enc).last_hidden_state, enc["attention_mask"]).astype(np.float32)
 
     @functools.lru_cache(maxsize=4096)  # noqa: B019 (one matcher per loaded parser, kept for the process)
     def classes_of(self, phrase: str) -> tuple[tuple[str, float], ...]:
