@@ -242,24 +242,26 @@ class Tracker:
         if acted is not None and acted[0] in self.tracks:
             # the openable just opened or closed changed its look (a door out, a drawer slid out, or back): the
             # view of its class overlapping where it was in the frame, from the same pose, is of it
-            t = self.tracks[acted[0]]
-            ov = [(int((d.mask & acted[1]).sum()), i) for i, d in enumerate(free) if d.cls == t.cls]
+            opened = self.tracks[acted[0]]
+            ov = [(int((d.mask & acted[1]).sum()), i) for i, d in enumerate(free) if d.cls == opened.cls]
             if ov and max(ov)[0] > 0:
                 i = max(ov)[1]
-                given[i] = t
-                taken.add(t.track_id)
-                if not t.is_open:  # closed again: what shows now is its body, whatever was seen of it open
+                given[i] = opened
+                taken.add(opened.track_id)
+                if (
+                    not opened.is_open
+                ):  # closed again: what shows now is its body, whatever was seen of it open
                     d = free[i]
-                    t.position, t.lo, t.hi = d.position, d.lo, d.hi
+                    opened.position, opened.lo, opened.hi = d.position, d.lo, d.hi
         if self._last is not None and self._last[0] == percept.pose:
             overlaps = []
             for tid, m in self._last[1].items():
-                t = self.tracks.get(tid)
-                if t is None or tid in taken:
+                last = self.tracks.get(tid)
+                if last is None or tid in taken:
                     continue
                 area = int(m.sum())
                 for i, d in enumerate(free):
-                    if i in given or d.cls != t.cls:
+                    if i in given or d.cls != last.cls:
                         continue
                     inter = int((d.mask & m).sum())
                     iou = inter / max(1, area + d.pixels - inter)

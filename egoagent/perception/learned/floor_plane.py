@@ -51,10 +51,10 @@ def _plane_hits(size: int, rotation_deg: int, horizon: int) -> tuple[np.ndarray,
     t[down] = CAMERA_HEIGHT / -dirs[down, 1]
     dx = np.where(down, t * dirs[:, 0], 0.0)
     dz = np.where(down, t * dirs[:, 2], 0.0)
-    out = tuple(a.reshape(size, size) for a in (t, dx, dz))
-    for a in out:
+    depth, x_off, z_off = (a.reshape(size, size) for a in (t, dx, dz))
+    for a in (depth, x_off, z_off):
         a.flags.writeable = False
-    return out
+    return depth, x_off, z_off
 
 
 def _counts(keys: np.ndarray) -> dict[int, int]:

@@ -20,6 +20,7 @@ from collections import OrderedDict
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import cv2
 import numpy as np
@@ -33,6 +34,9 @@ from egoagent.perception.learned.weights import WEIGHTS_FILE, load_model
 from egoagent.sim.api import VIEW_SIZE, Observation, Pose
 from egoagent.sim.camera import world_coordinates
 from egoagent.sim.render import Frames
+
+if TYPE_CHECKING:
+    from egoagent.perception.learned.model import UNet
 
 GT_OUTPUTS: tuple[str, ...] = ("segmentation", "depth")  # what ``gt`` may take from the rendered frames
 # at the network's 150x150 (40 of the frame's pixels): smaller blobs of a class are mostly wrong. On frames of the
@@ -104,7 +108,8 @@ class LearnedPerception:
                 f"unknown ground-truth output {', '.join(unknown)} for learned perception",
                 f"use any of {', '.join(GT_OUTPUTS)} (agent.perception_gt)",
             )
-        self.model, self.size = None, 0
+        self.model: UNet | None = None
+        self.size = 0
         self.depth_error = 0.0 if "depth" in self.gt else DEPTH_ERROR
         self.act_pixels = (0, 0) if "segmentation" in self.gt else ACT_PIXELS
         # what shows in the hand is read to check the held thing's class (``PerceivedEnv._check_held``): the class
@@ -147,6 +152,7 @@ class LearnedPerception:
         x = to_input(
             torch.from_numpy(small)[None], torch.from_numpy(elevation(int(pose.horizon), self.size))[None]
         )
+        assert self.model is not None, "predict() needs the network: some output is not taken from the frames"
         with torch.inference_mode():
             seg, logd = self.model(x.contiguous(memory_format=torch.channels_last))
         # the class scores come channels-last: numpy's argmax over the contiguous last axis is ~5x faster than
