@@ -227,16 +227,16 @@ class PerceivedEnv:
         heat it refused the same way). The held track is refuted and a new one of class X is the held thing."""
         tr = self.tracker
         held = tr.tracks.get(tr.held or "")
-        m = re.match(r"(\w+) cannot be placed in \w+ \(", error)
-        if held is not None and m is not None and m.group(1) != held.cls:
-            self._relabel_held(m.group(1))
+        named = _placement(error)
+        if held is not None and named is not None and named[0] != held.cls:
+            self._relabel_held(named[0])
 
     @staticmethod
     def _placed_in_other(error: str, cls: str) -> bool:
         """A put refused as "X cannot be placed in Y (...)" with Y not the receptacle track's class: the mask named
         another thing."""
-        m = re.search(r"cannot be placed in (\w+) \(", error)
-        return m is not None and m.group(1) != cls
+        named = _placement(error)
+        return named is not None and named[1] != cls
 
     def _refute(self, t: Track) -> None:
         self.refuted.add(t.track_id)
@@ -446,3 +446,10 @@ class PerceivedEnv:
     # -- for tests and the trace ------------------------------------------------------------------------------------
     def detections(self) -> list[Detection]:
         return list(self.last_percept.detections) if self.last_percept else []
+
+
+def _placement(error: str) -> tuple[str, str] | None:
+    """(X, Y) of a put refused as "X cannot be placed in Y (Y's id)": the held thing's and the receptacle's classes
+    as the simulator names them."""
+    m = re.match(r"(\w+) cannot be placed in (\w+) \(", error)
+    return None if m is None else (m.group(1), m.group(2))
