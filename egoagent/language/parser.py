@@ -581,20 +581,6 @@ class Parser:
         return readings
 
     @staticmethod
-    def _assign(
-        task: str,
-        ms: list[Mention],
-        p_role: np.ndarray,
-        cut: bool = False,
-        pairs: frozenset[tuple[int, int]] = frozenset(),
-        stops: frozenset[int] = frozenset(),
-    ) -> tuple[dict[str, int], float] | None:
-        """The names that best fill the task type's roles (one name per role, classes fitting): picks and score.
-        Names in ``stops`` (an appliance the text leaves again) fill no role."""
-        found = Parser._assignments(task, ms, p_role, cut, pairs, stops, 1)
-        return found[0] if found else None
-
-    @staticmethod
     def _assignments(
         task: str,
         ms: list[Mention],
@@ -604,7 +590,8 @@ class Parser:
         stops: frozenset[int] = frozenset(),
         k: int = 1,
     ) -> list[tuple[dict[str, int], float]]:
-        """The ``k`` best ways of filling the task type's roles with names (``_assign``), best first."""
+        """The ``k`` best ways of filling the task type's roles with names (one name per role, classes fitting),
+        best first, with their scores. Names in ``stops`` (an appliance the text leaves again) fill no role."""
         roles = _type_roles(task)
         found: list[tuple[dict[str, int], float]] = []
         idx = range(len(ms))

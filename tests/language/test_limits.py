@@ -68,7 +68,7 @@ def _count_scored(n_names: int, monkeypatch: pytest.MonkeyPatch) -> int:
     monkeypatch.setattr(P.itertools, "product", counting_product)
     p_role = np.random.default_rng(0).random((len(ms), len(ROLES)))
     for task in ("pick_and_place_simple", "pick_and_place_with_movable_recep", "pick_two_diff_obj_and_place"):
-        assert P.Parser._assign(task, ms, p_role) is not None
+        assert P.Parser._assignments(task, ms, p_role)
     monkeypatch.undo()
     return calls
 
