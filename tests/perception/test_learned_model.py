@@ -71,9 +71,15 @@ def test_a_tiny_training_run_writes_weights_the_perception_loads(tmp_path: Path)
     data = _tiny_dataset(tmp_path)
     out = tmp_path / "unet.pt"
     args = ["--data", str(data), "--out", str(out), "--checkpoint", str(tmp_path / "ck.pt"), "--steps", "2"]
-    assert train.main([*args, "--batch", "2"]) == 0
-    info = read_weights(out)["train"]
-    assert info["steps"] == 2 and info["threads"] == 1 and info["structure_keep"] == train.STRUCTURE_KEEP
+    assert train.main([*args, "--batch", "2", "--widths", "8,16,24"]) == 0
+    doc = read_weights(out)
+    assert doc["widths"] == [8, 16, 24]
+    info = doc["train"]
+    assert (
+        info["steps"] == 2
+        and info["threads"] == train.THREADS
+        and info["structure_keep"] == train.STRUCTURE_KEEP
+    )
     p = LearnedPerception(out)
     from egoagent.sim.api import Pose
 
@@ -86,3 +92,6 @@ def test_training_without_frames_or_with_a_bad_share_is_a_user_error(tmp_path: P
         train.main(["--data", str(tmp_path / "none"), "--out", str(tmp_path / "x.pt")])
     with pytest.raises(UserError, match="structure-keep"):
         train.main(["--data", str(_tiny_dataset(tmp_path)), "--structure-keep", "0"])
+    for bad in ("16,x", "16", "16,0"):
+        with pytest.raises(UserError, match="--widths"):
+            train.main(["--data", str(tmp_path / "none"), "--widths", bad])

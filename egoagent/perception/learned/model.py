@@ -23,6 +23,8 @@ from torch.nn import functional as F
 from egoagent.sim.api import Pose
 from egoagent.sim.camera import Intrinsics, pixel_rays, rotation
 
+# the shipped weights' widths. 16/32/64/128/192 (train.py --widths) scored better on the unseen frames (mean IoU
+# 0.490 against 0.445) but took the agent from 47.1% to 27.1% on the bench tasks: see the model card
 WIDTHS = (16, 32, 64, 96, 128)
 IN_CHANNELS = 4  # RGB + ray elevation
 

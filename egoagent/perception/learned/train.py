@@ -47,6 +47,11 @@ CENTRE_STRIDE = 3  # candidate crop centres: every 3rd pixel of the class map, e
 # Measured on one core, a 12-crop step: 544 ms CPU in float32 with the loss on the whole logit map, 359 ms under
 # bfloat16 autocast, 270 ms with the loss on a pixel list, 167 ms with a quarter of the structure pixels in it
 STRUCTURE_KEEP = 0.25
+# the shipped weights' recipe: 12 crops a step on one thread. On both cores 24 crops a step pass over 1.45x the
+# crops (231 ms a step against 164 ms for 12 on one, idle machine; 12 on 2 threads take 139 ms: small tensors split
+# badly); that run (--threads 2 --batch 24 --widths 16,32,64,128,192) is the model card's "A wider network"
+BATCH = 12
+THREADS = 1
 PIXEL_QUANTUM = 4096  # the class loss's pixel list is padded to a multiple of this (see pixel_sample)
 CHECKPOINT_EVERY = 600.0  # seconds between checkpoints of the weights during the run
 PRINT_EVERY = float(os.environ.get("EGOAGENT_TRAIN_PRINT_EVERY", "30"))
@@ -123,15 +128,36 @@ def class_weights_from_counts(counts: np.ndarray) -> np.ndarray:
     return np.minimum(w, 10.0 * np.median(w[counts > 0])).astype(np.float32)
 
 
+def _widths(text: str | None) -> tuple[int, ...] | None:
+    """--widths as a tuple (None: the model's default), or a one-line UserError."""
+    if text is None:
+        return None
+    try:
+        widths = tuple(int(w) for w in text.split(","))
+    except ValueError:
+        widths = ()
+    if len(widths) < 2 or min(widths) < 1:
+        raise UserError(
+            f"--widths {text!r} is not a list of stage widths",
+            "give positive integers, e.g. 16,32,64,128,192",
+        )
+    return widths
+
+
 def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training run, read top to bottom
     ap = argparse.ArgumentParser(description="train the learned perception's U-Net")
     ap.add_argument("--data", type=Path, default=DATA_DIR)
     ap.add_argument("--out", type=Path, default=None, help="weights file (default: the shipped one)")
     ap.add_argument("--steps", type=int, default=40000)
     ap.add_argument("--minutes", type=float, default=55.0, help="wall-clock budget of the optimisation loop")
-    ap.add_argument("--batch", type=int, default=12)
+    ap.add_argument("--batch", type=int, default=BATCH)
     ap.add_argument("--lr", type=float, default=3e-3)
-    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--threads", type=int, default=THREADS)
+    ap.add_argument(
+        "--widths",
+        default=None,
+        help="the U-Net's channel widths per stage, comma-separated (default: model.WIDTHS)",
+    )
     ap.add_argument(
         "--precision",
         choices=("auto", "bf16", "fp32"),
@@ -153,11 +179,12 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
         help="weights written every 10 min during the run",
     )
     args = ap.parse_args(argv)
+    widths = _widths(args.widths)
 
     import torch
     from torch.nn import functional as F
 
-    from egoagent.perception.learned.model import UNet, elevation, to_input
+    from egoagent.perception.learned.model import WIDTHS, UNet, elevation, to_input
     from egoagent.perception.learned.weights import WEIGHTS_FILE, save_weights
 
     torch.set_num_threads(args.threads)
@@ -197,7 +224,7 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     )
 
     # channels-last convolutions measured ~25% faster per step than the default layout on this CPU
-    model = UNet(NUM_CLASSES).to(memory_format=torch.channels_last)  # type: ignore[call-overload]
+    model = UNet(NUM_CLASSES, widths or WIDTHS).to(memory_format=torch.channels_last)  # type: ignore[call-overload]
     opt = torch.optim.AdamW(model.parameters(), lr=args.lr, weight_decay=1e-4)
     budget = args.minutes * 60.0
     warm = 0.03
