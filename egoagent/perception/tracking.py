@@ -193,7 +193,7 @@ class Tracker:
         gap = _dist(d.position, t.position)
         slack = self.depth_error * d.distance  # 0 with ground-truth depth
         m = BOX_MARGIN + slack
-        if gap <= NEAR_GATE + slack:
+        if gap <= self._near_gate(d.distance):
             return gap
         if t.cls in vocab.STATIC_RECEPTACLES:
             # furniture does not move: a view of it (a door opened, a drawer slid out, a part of a tall fridge)
@@ -248,9 +248,8 @@ class Tracker:
                 i = max(ov)[1]
                 given[i] = opened
                 taken.add(opened.track_id)
-                if (
-                    not opened.is_open
-                ):  # closed again: what shows now is its body, whatever was seen of it open
+                # closed again: what shows now is its body, whatever was seen of it open
+                if not opened.is_open:
                     d = free[i]
                     opened.position, opened.lo, opened.hi = d.position, d.lo, d.hi
         if self._last is not None and self._last[0] == percept.pose:
