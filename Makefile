@@ -8,7 +8,7 @@ PYTEST  := $(BIN)/python -m pytest
 export HF_HUB_OFFLINE := 1
 export TRANSFORMERS_OFFLINE := 1
 
-.PHONY: setup demo test test-fast lint data config-defaults \
+.PHONY: setup demo test test-fast lint docs data config-defaults \
         bench-sim bench-planning bench-episodes bench-eval bench-language bench-render bench-perception \
         eval-smoke eval-seen eval-unseen eval-new-tasks ablations faults soak kill-test train-language \
         perception-data train-perception clean
@@ -31,6 +31,10 @@ test: setup
 
 test-fast: setup
 	$(PYTEST) -n 2 -q -m "not slow"
+
+# The docs site (mkdocs.yml, docs/) into site/, warnings as errors: a broken link, anchor or API reference fails.
+docs: setup
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --quiet
 
 lint: setup
 	$(BIN)/ruff check egoagent tests
@@ -149,4 +153,4 @@ config-defaults: setup
 	$(BIN)/python -c "from egoagent.config import dump_defaults; print(dump_defaults(), end='')" > configs/default.yaml
 
 clean:
-	rm -rf $(VENV) results .pytest_cache .mypy_cache .ruff_cache
+	rm -rf $(VENV) results site .pytest_cache .mypy_cache .ruff_cache
