@@ -76,11 +76,9 @@ class Sample:
 
 def renderer_digest() -> str:
     """A digest of the renderer's source: frames from another renderer are another distribution."""
-    import hashlib
+    from egoagent.sim.render import source_digest
 
-    from egoagent.sim import render
-
-    return hashlib.sha1(Path(render.__file__).read_bytes()).hexdigest()[:12]
+    return source_digest()
 
 
 def downscale_rgb(rgb: np.ndarray) -> np.ndarray:

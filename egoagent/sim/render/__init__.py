@@ -1,0 +1,60 @@
+"""The renderer: a floor plan and an episode's world as egocentric RGB, depth and instance frames (numpy + opencv).
+
+One concern a module, from the bottom up: ``colours`` (appearance), ``boxes`` (the size tables), ``faces`` (the
+quads drawn, and the frame and instance ids they live in), ``floor_plan`` (what of a floor plan never changes),
+``scene_model`` (the world as it is now), ``raster`` (faces to frames) and ``renderer`` (an episode's world to
+frames, with sensor noise). This face hands on what the rest of egoagent uses.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+from egoagent.sim.render.boxes import OBJECT_BOXES, RECEPTACLE_BOXES, object_box, receptacle_box
+from egoagent.sim.render.colours import base_colour, instance_colour
+from egoagent.sim.render.faces import CEILING, FIRST_THING, FLOOR, STRUCTURE, FaceSet, box_faces
+from egoagent.sim.render.floor_plan import GRID, WALL_CABINET_BOTTOM, StaticScene, static_scene
+from egoagent.sim.render.renderer import Frames, Renderer, side_by_side
+from egoagent.sim.render.scene_model import SceneModel, build_model
+
+__all__ = [
+    "CEILING",
+    "FIRST_THING",
+    "FLOOR",
+    "GRID",
+    "OBJECT_BOXES",
+    "RECEPTACLE_BOXES",
+    "STRUCTURE",
+    "WALL_CABINET_BOTTOM",
+    "FaceSet",
+    "Frames",
+    "Renderer",
+    "SceneModel",
+    "StaticScene",
+    "base_colour",
+    "box_faces",
+    "build_model",
+    "instance_colour",
+    "object_box",
+    "receptacle_box",
+    "side_by_side",
+    "source_digest",
+    "static_scene",
+]
+
+# Source digests that draw exactly the frames of an earlier one, mapped to it. 783b610a960c is the one-file renderer
+# (egoagent/sim/render.py at 3f93f76) that the shipped perception weights were trained on; its split into this
+# package rendered byte-identical frames (RGB, depth, instances, boxes) over expert episodes on seven floor plans.
+SAME_FRAMES_AS: dict[str, str] = {"434d86acd0a7": "783b610a960c"}
+
+
+def source_digest() -> str:
+    """A digest of the renderer's modules (this face excluded: it draws nothing), or the earlier digest whose frames
+    they draw exactly: frames from another renderer are another distribution."""
+    h = hashlib.sha1()
+    for path in sorted(Path(__file__).resolve().parent.glob("*.py")):
+        if path.name != "__init__.py":
+            h.update(path.name.encode() + b"\0" + path.read_bytes())
+    digest = h.hexdigest()[:12]
+    return SAME_FRAMES_AS.get(digest, digest)
