@@ -6,7 +6,7 @@ fraction), the planning layer writes it as a PDDL goal, and the language module 
 A goal is a list of typed variables (``?o`` is some ``Potato``) and conditions over them, in the vocabulary of
 ``pddl/alfred.pddl`` (``PREDICATES`` are its goal predicates, with their signatures there; a test keeps the two
 in step). ``Goal.from_pddl`` reads a goal written by hand. Which goals a task asks for is a domain's catalogue,
-not this model's: ALFRED's task types and ``alfred_goal`` are in ``egoagent.domains.alfred.goals``.
+not this model's: ALFRED's task types and ``alfred_goal`` are in ``egoagent.catalogue``.
 """
 
 from __future__ import annotations

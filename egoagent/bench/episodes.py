@@ -18,8 +18,8 @@ from collections import Counter
 from typing import Any
 
 from egoagent.bench.common import emit, percentile
+from egoagent.catalogue import ALFRED_TASK_TYPES
 from egoagent.config import load_config
-from egoagent.domains.alfred.goals import ALFRED_TASK_TYPES
 from egoagent.sim import vocab
 from egoagent.sim.api import TaskSpec
 from egoagent.sim.scenes import list_scenes

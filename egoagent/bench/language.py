@@ -23,8 +23,8 @@ from typing import Any
 
 from egoagent.bench.common import emit
 from egoagent.bench.language_screen import REASONS, screen
+from egoagent.catalogue import TaskParams
 from egoagent.config import REPO_ROOT
-from egoagent.domains.alfred.goals import TaskParams
 from egoagent.errors import UserError
 from egoagent.language.baseline import keyword_parse
 

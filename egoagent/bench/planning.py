@@ -19,7 +19,7 @@ import time
 from typing import Any
 
 from egoagent.bench.common import emit, percentile
-from egoagent.domains.alfred.goals import TaskParams, alfred_goal
+from egoagent.catalogue import TaskParams, alfred_goal
 from egoagent.domains.alfred.problem import object_predicates
 from egoagent.goals import type_constant
 from egoagent.planning.api import ExploreSpec, ProblemSpec

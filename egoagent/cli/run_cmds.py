@@ -23,7 +23,7 @@ def resolve_task(text: str, scene: str | None, seed: int, config: Any) -> tuple[
     Accepted: a task JSON file; a suite id (``smoke/3``); a structured goal (``type:Object:Receptacle``); a PDDL goal
     (``(exists ...)``, on ``--scene``); or an English description, parsed by the language module.
     """
-    from egoagent.domains.alfred.goals import REQUIRED_PARAMS, parse_structured_goal
+    from egoagent.catalogue import REQUIRED_PARAMS, parse_structured_goal
     from egoagent.sim import tasks
     from egoagent.sim.api import TaskSpec
 
@@ -88,7 +88,7 @@ def resolve_task(text: str, scene: str | None, seed: int, config: Any) -> tuple[
 
 def default_floor_plan(task_type: str, params: Any) -> str:
     """The first floor plan (in ALFRED's order) whose room allows the task type and that holds its classes."""
-    from egoagent.domains.alfred.goals import alfred_goal
+    from egoagent.catalogue import alfred_goal
     from egoagent.sim import vocab
     from egoagent.sim.scenes import list_scenes, load_scene
 

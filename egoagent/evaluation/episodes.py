@@ -9,7 +9,7 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
-from egoagent.domains.alfred.goals import TaskParams, alfred_goal
+from egoagent.catalogue import TaskParams, alfred_goal
 from egoagent.errors import UserError
 from egoagent.sim.api import TaskSpecParams
 

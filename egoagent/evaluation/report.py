@@ -13,7 +13,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from egoagent.domains.alfred.goals import TASK_TYPES
+from egoagent.catalogue import TASK_TYPES
 from egoagent.errors import UserError
 from egoagent.evaluation.metrics import FAILURE_MODES, FAULT_LABELS, aggregate
 from egoagent.evaluation.store import RunDir, write_json_atomic

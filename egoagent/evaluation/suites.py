@@ -20,7 +20,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from egoagent.domains.alfred.goals import (
+from egoagent.catalogue import (
     ALFRED_TASK_TYPES,
     APPLIANCE,
     NEW_TASK_TYPES,

@@ -9,7 +9,7 @@ from __future__ import annotations
 import random
 import re
 
-from egoagent.domains.alfred.goals import TaskParams
+from egoagent.catalogue import TaskParams
 
 # Class names as people say them (the rest: CamelCase split into lower-case words).
 SPOKEN = {

@@ -15,8 +15,8 @@ from datetime import UTC, datetime
 from typing import Any
 
 from egoagent import envs
+from egoagent.catalogue import alfred_goal
 from egoagent.config import Config
-from egoagent.domains.alfred.goals import alfred_goal
 from egoagent.errors import UserError
 from egoagent.evaluation.episodes import EpisodeSpec
 from egoagent.evaluation.store import RunDir

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 
-from egoagent.domains.alfred.goals import TaskParams
+from egoagent.catalogue import TaskParams
 from egoagent.language.vocab import LAMPS, MOVABLE_RECEPTACLES, PICKUPABLE, RECEPTACLES, find_mentions
 
 

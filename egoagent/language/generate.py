@@ -11,7 +11,7 @@ import random
 import re
 from dataclasses import dataclass
 
-from egoagent.domains.alfred.goals import TASK_TYPES, TaskParams
+from egoagent.catalogue import TASK_TYPES, TaskParams
 from egoagent.language.vocab import (
     CLEANABLE,
     COOLABLE,

@@ -19,7 +19,7 @@ import re
 import numpy as np
 import torch
 
-from egoagent.domains.alfred.goals import TaskParams, alfred_goal
+from egoagent.catalogue import TaskParams, alfred_goal
 from egoagent.errors import UserError
 from egoagent.language.config import LanguageConfig
 from egoagent.language.context import best_reading

@@ -8,7 +8,7 @@ import json
 from dataclasses import dataclass, field
 from typing import Any
 
-from egoagent.domains.alfred.goals import TaskParams
+from egoagent.catalogue import TaskParams
 from egoagent.goals import Goal
 
 

@@ -23,7 +23,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from egoagent.domains.alfred.goals import TaskParams
+from egoagent.catalogue import TaskParams
 from egoagent.language.generate import PARSED_TYPES
 from egoagent.language.model import DIM
 from egoagent.language.vocab import LAMPS, NAMES, PICKUPABLE, RECEPTACLES, Mention

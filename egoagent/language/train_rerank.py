@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from egoagent.domains.alfred.goals import TaskParams
+from egoagent.catalogue import TaskParams
 from egoagent.errors import UserError
 from egoagent.language.config import LanguageConfig
 from egoagent.language.generate import PARSED_TYPES, Example, generate

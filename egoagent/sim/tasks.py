@@ -11,7 +11,7 @@ from __future__ import annotations
 import random
 from typing import Any
 
-from egoagent.domains.alfred.goals import APPLIANCE, STATE_CONDITIONS, TASK_TYPES, TaskParams, alfred_goal
+from egoagent.catalogue import APPLIANCE, STATE_CONDITIONS, TASK_TYPES, TaskParams, alfred_goal
 from egoagent.errors import UserError
 from egoagent.goals import Goal
 from egoagent.sim import vocab

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from egoagent.domains.alfred.goals import (
+from egoagent.catalogue import (
     REQUIRED_PARAMS,
     TASK_TYPES,
     TaskParams,

@@ -67,7 +67,7 @@ class _Parsed:
 
 
 def test_wrong_parse_that_fails_is_a_language_error(tmp_path: Path) -> None:
-    from egoagent.domains.alfred.goals import TaskParams
+    from egoagent.catalogue import TaskParams
 
     class Parser:
         def parse(self, text: str) -> _Parsed:

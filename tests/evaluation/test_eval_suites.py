@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from egoagent.domains.alfred.goals import ALFRED_TASK_TYPES, NEW_TASK_TYPES
+from egoagent.catalogue import ALFRED_TASK_TYPES, NEW_TASK_TYPES
 from egoagent.errors import UserError
 from egoagent.evaluation.suites import (
     UNSEEN_FLOOR_PLANS,

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from egoagent.bench.language import film_fields, film_key, main, score, score_film_fields
-from egoagent.domains.alfred.goals import TaskParams
+from egoagent.catalogue import TaskParams
 
 REC = {
     "task_type": "pick_heat_then_place_in_recep",

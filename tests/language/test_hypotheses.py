@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from egoagent.domains.alfred.goals import TaskParams
+from egoagent.catalogue import TaskParams
 from egoagent.language.hypotheses import GoalHypotheses, may_be_hidden, needed_classes
 from egoagent.language.parser import Reading
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import torch
 
-from egoagent.domains.alfred.goals import REQUIRED_PARAMS, TaskParams, alfred_goal
+from egoagent.catalogue import REQUIRED_PARAMS, TaskParams, alfred_goal
 from egoagent.language.config import LanguageConfig
 from egoagent.language.generate import PARSED_TYPES
 from egoagent.language.model import DIM

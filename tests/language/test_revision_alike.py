@@ -9,8 +9,8 @@ import json
 import pytest
 
 from egoagent.agent.episode import run_episode
+from egoagent.catalogue import TaskParams
 from egoagent.config import REPO_ROOT, load_config
-from egoagent.domains.alfred.goals import TaskParams
 from egoagent.language.parser import load_parser
 from egoagent.sim import tasks
 

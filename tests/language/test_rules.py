@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from egoagent.domains.alfred.goals import REQUIRED_PARAMS, alfred_goal
+from egoagent.catalogue import REQUIRED_PARAMS, alfred_goal
 from egoagent.language import generate as gen_mod
 from egoagent.language.baseline import keyword_parse
 from egoagent.language.generate import PARSED_TYPES, ROLES, generate

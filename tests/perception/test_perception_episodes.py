@@ -7,8 +7,8 @@ import pytest
 
 from egoagent.agent.episode import run_episode
 from egoagent.bench.episodes import bench_tasks
+from egoagent.catalogue import parse_structured_goal
 from egoagent.config import load_config
-from egoagent.domains.alfred.goals import parse_structured_goal
 from egoagent.sim import tasks
 from egoagent.sim.api import TaskSpec
 

@@ -5,8 +5,8 @@ near it to the next, one look-around each, into the step limit. Through ground-t
 
 from __future__ import annotations
 
+from egoagent.catalogue import TaskParams, alfred_goal
 from egoagent.domains.alfred.anchors import _sighting_cells
-from egoagent.domains.alfred.goals import TaskParams, alfred_goal
 from egoagent.domains.alfred.mental_state import MentalState
 from egoagent.sim.api import Observation, Pose
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from egoagent.domains.alfred.goals import TaskParams, alfred_goal
+from egoagent.catalogue import TaskParams, alfred_goal
 from egoagent.errors import UserError
 from egoagent.planning.api import ExploreSpec, ProblemSpec
 from egoagent.planning.dispatch import DEFAULT_DOMAIN, resolve

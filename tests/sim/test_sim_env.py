@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from egoagent.domains.alfred.goals import TaskParams, alfred_goal
+from egoagent.catalogue import TaskParams, alfred_goal
 from egoagent.errors import UserError
 from egoagent.sim.api import VIEW_SIZE, Action, Environment
 from egoagent.sim.config import SimConfig

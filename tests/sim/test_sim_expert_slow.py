@@ -7,7 +7,7 @@ import random
 
 import pytest
 
-from egoagent.domains.alfred.goals import TASK_TYPES
+from egoagent.catalogue import TASK_TYPES
 from egoagent.sim.env import HouseholdEnv
 from egoagent.sim.expert import solve
 from egoagent.sim.scenes import list_scenes

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from egoagent.domains.alfred.goals import TASK_TYPES, TaskParams, alfred_goal
+from egoagent.catalogue import TASK_TYPES, TaskParams, alfred_goal
 from egoagent.errors import UserError
 from egoagent.sim import vocab
 from egoagent.sim.env import HouseholdEnv

@@ -1,7 +1,7 @@
 """The ALFRED domain package: egoagent's household world (``pddl/alfred.pddl``) for the generic IER loop.
 
-``goals`` is ALFRED's task catalogue; ``mental_state`` and ``spatial_graph`` the agent's memory of objects and
-poses; ``problem`` turns it into planning problems; ``anchors`` ranks what to explore; ``skills`` and ``effects``
+ALFRED's task catalogue is ``egoagent.catalogue``, below the simulator and language that use it too;
+``mental_state`` and ``spatial_graph`` are the agent's memory of objects and poses; ``problem`` turns it into planning problems; ``anchors`` ranks what to explore; ``skills`` and ``effects``
 carry plan steps out and check them; ``env`` adapts the household simulator to the neutral ``Environment``;
 ``domain`` puts them together as the ``Domain`` the loop takes. Importing this package loads none of them.
 """

@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from egoagent.agent.domain import OrderedGoal
-from egoagent.domains.alfred.goals import alfred_goal
+from egoagent.catalogue import alfred_goal
 from egoagent.errors import UserError
 from egoagent.goals import Goal
 from egoagent.language.hypotheses import GoalHypotheses

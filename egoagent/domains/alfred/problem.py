@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from egoagent.domains.alfred.goals import APPLIANCE
+from egoagent.catalogue import APPLIANCE
 from egoagent.domains.alfred.mental_state import Belief, MentalState
 from egoagent.domains.alfred.spatial_graph import Cell, PoseKey
 from egoagent.goals import Goal, type_constant

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from egoagent.domains.alfred.goals import TaskParams, alfred_goal
+from egoagent.catalogue import TaskParams, alfred_goal
 from egoagent.domains.alfred.mental_state import MentalState
 from egoagent.domains.alfred.problem import build_problem
 from egoagent.planning.api import ExploreSpec

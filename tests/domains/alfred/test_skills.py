@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from egoagent.domains.alfred.goals import TaskParams, alfred_goal
+from egoagent.catalogue import TaskParams, alfred_goal
 from egoagent.domains.alfred.mental_state import MentalState
 from egoagent.domains.alfred.problem import BuiltProblem, build_problem
 from egoagent.domains.alfred.skills import ScanPolicy, SkillError, expand

@@ -3,7 +3,8 @@
 The goal model itself (typed existential variables and conditions, PDDL reading and writing, evaluation) is
 ``egoagent.goals``; this module knows which goals ALFRED's tasks ask for. ``alfred_goal`` builds the goal of a task
 type from ALFRED-style parameters (``pddl_params``); ``parse_structured_goal`` reads the command line's
-``task_type:Object[:Receptacle...]``.
+``task_type:Object[:Receptacle...]``. It stands below everything that talks about ALFRED's tasks (the simulator,
+language, the ALFRED domain, evaluation) and imports only the goal model.
 """
 
 from __future__ import annotations
