@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -139,6 +139,23 @@ def write_render(name: str, pose_text: str, out: Path, task_file: Path | None, s
     )
 
 
+def trace_env(config_doc: Any) -> Any:
+    """The environment a trace's config document makes (the one its episode ran in, perception mode included)."""
+    from pydantic import ValidationError
+
+    from egoagent.config import Config
+    from egoagent.envs import make_env
+
+    try:
+        config = Config.model_validate(config_doc)
+    except ValidationError as e:
+        first = str(e).splitlines()[0]
+        raise UserError(
+            f"the trace cannot be replayed: {first}", "give a trace written by `egoagent run`"
+        ) from None
+    return make_env("alfred", config)
+
+
 def trace_video(trace: Path, out: Path, strip: int) -> None:
     import json
 
@@ -152,7 +169,7 @@ def trace_video(trace: Path, out: Path, strip: int) -> None:
         raise UserError(
             f"{trace} is not a JSON trace", "give a trace written by `egoagent run --trace`"
         ) from None
-    n, differ = write_video(doc, out, strip)
+    n, differ = write_video(doc, out, trace_env, strip)
     typer.echo(
         f"wrote {out} ({n} frames)" + (f"; {differ} steps replayed with another outcome" if differ else "")
     )

@@ -1,14 +1,15 @@
 """An episode replayed through the camera: its trace's task and actions run again, each step drawn as the egocentric
 RGB frame beside a top-down map (the agent's path, its pose, what it detects), written as mp4, GIF or a PNG strip.
 
-The replay rebuilds the environment from the trace's own config (perception mode included) and sends the recorded
-actions in order; the simulator is deterministic, so the episode is the same one. A step whose outcome differs from
-the record is counted and reported (a trace from another version of egoagent, say).
+The replay takes the environment the trace's own config makes (perception mode included: the caller builds it, since
+the simulator does not know the layers above it) and sends the recorded actions in order; the simulator is
+deterministic, so the episode is the same one. A step whose outcome differs from the record is counted and reported
+(a trace from another version of egoagent, say).
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -54,11 +55,10 @@ def _simulator(env: Any) -> Any:
 
 
 def _perceived(env: Any) -> Any:
-    from egoagent.perception.perceived_env import PerceivedEnv
-
+    """The wrapper that reports what perception detects (a ``detections()`` method), or None (ground truth)."""
     cur = env
     for _ in range(8):
-        if isinstance(cur, PerceivedEnv):
+        if callable(getattr(type(cur), "detections", None)):
             return cur
         nxt = vars(cur).get("sim") or vars(cur).get("env")
         if nxt is None:
@@ -67,15 +67,17 @@ def _perceived(env: Any) -> Any:
     return None
 
 
-def replay(trace: dict[str, Any]) -> Iterator[ReplayStep]:
-    """Run the trace's episode again, step by step."""
+# The environment a trace's config document makes (the caller's: the config and the perception wrappers stand above
+# the simulator); it raises UserError on a config that does not validate.
+EnvFactory = Callable[[Any], Any]
+
+
+def replay(trace: dict[str, Any], make_env: EnvFactory) -> Iterator[ReplayStep]:
+    """Run the trace's episode again, step by step, in the environment ``make_env`` makes of its config."""
     from pydantic import ValidationError
 
-    from egoagent.config import Config
-    from egoagent.envs import make_env
-
     try:
-        config = Config.model_validate(trace["config"])
+        config = trace["config"]
         task = TaskSpec.model_validate(trace["task"])
         steps = list(trace["steps"])
     except (KeyError, TypeError, ValidationError) as e:
@@ -83,7 +85,7 @@ def replay(trace: dict[str, Any]) -> Iterator[ReplayStep]:
         raise UserError(
             f"the trace cannot be replayed: {first}", "give a trace written by `egoagent run`"
         ) from None
-    env = make_env("alfred", config)
+    env = make_env(config)
     env.reset(task)
     sim = _simulator(env)
     sim.render = True
@@ -189,9 +191,12 @@ def compose(step: ReplayStep, top: TopDown, path: list[Pose], total: int) -> np.
     return frame
 
 
-def write_video(trace: dict[str, Any], out: Path, strip_frames: int = 6) -> tuple[int, int]:
-    """Write the episode to ``out`` (.mp4, .gif, or .png for a strip of ``strip_frames`` steps); returns (frames
-    drawn, steps whose outcome differed from the record)."""
+def write_video(
+    trace: dict[str, Any], out: Path, make_env: EnvFactory, strip_frames: int = 6
+) -> tuple[int, int]:
+    """Write the episode to ``out`` (.mp4, .gif, or .png for a strip of ``strip_frames`` steps), replayed in the
+    environment ``make_env`` makes of the trace's config; returns (frames drawn, steps whose outcome differed from
+    the record)."""
     suffix = out.suffix.lower()
     if suffix not in (".mp4", ".gif", ".png"):
         raise UserError(f"--out {out} is not .mp4, .gif or .png", "name the output episode.mp4, .gif or .png")
@@ -207,7 +212,7 @@ def write_video(trace: dict[str, Any], out: Path, strip_frames: int = 6) -> tupl
     path: list[Pose] = []
     frames: list[np.ndarray] = []
     differ = 0
-    for st in replay(trace):
+    for st in replay(trace, make_env):
         path.append(st.pose)
         differ += not st.matches
         frames.append(compose(st, top, path, total))

@@ -9,6 +9,7 @@ import cv2
 import pytest
 
 from egoagent.cli import main
+from egoagent.cli.sim_cmds import trace_env
 from egoagent.sim.camera_video import replay
 
 pytestmark = pytest.mark.slow  # runs an episode and replays it three times
@@ -36,7 +37,7 @@ def trace_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def test_the_replay_is_the_recorded_episode(trace_file: Path) -> None:
     doc = json.loads(trace_file.read_text())
-    steps = list(replay(doc))
+    steps = list(replay(doc, trace_env))
     assert len(steps) == len(doc["steps"]) + 1
     assert all(s.matches for s in steps)
     assert steps[-1].rgb.shape == (300, 300, 3)
