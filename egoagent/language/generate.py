@@ -2,14 +2,19 @@
 
 Each sentence comes with its task type, parameters and the role of every object name in it (``object``,
 ``object2``, ``parent``, ``mrecep``, ``toggle`` or ``other`` for sources, appliances and tools). Seeded: the same
-seed gives the same sentences. Nothing here reads evaluation data.
+seed gives the same sentences. Nothing here reads evaluation data. The phrase lists are data, in
+``egoagent/data/language/phrases.json`` (read once, by ``phrase_data``); this module composes sentences of them.
 """
 
 from __future__ import annotations
 
+import functools
+import json
 import random
 import re
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
 
 from egoagent.catalogue import TASK_TYPES, TaskParams
 from egoagent.language.vocab import (
@@ -43,275 +48,46 @@ class Example:
     roles: tuple[str, ...]
 
 
-PUT = [
-    "put",
-    "place",
-    "set",
-    "move",
-    "put",
-    "place",
-    "leave",
-    "drop",
-    "bring",
-    "take",
-    "carry",
-    "deposit",
-    "stick",
-    "lay",
-    "store",
-    "position",
-    "return",
-    "transfer",
-    "relocate",
-    "put down",
-    "set down",
-    "insert",
-]
-IN = [
-    "in",
-    "on",
-    "into",
-    "onto",
-    "inside",
-    "on top of",
-    "in",
-    "on",
-    "inside of",
-    "within",
-    "in to",
-    "to",
-    "at",
-]
-PICK = [
-    "pick up",
-    "grab",
-    "take",
-    "get",
-    "retrieve",
-    "collect",
-    "pick",
-    "lift",
-    "remove",
-    "find",
-    "fetch",
-    "pick up",
-    "take out",
-]
-MOVE = ["move", "bring", "take", "carry", "transfer", "relocate", "transport", "shift"]
-STATE = {
-    "heat": (
-        ["heat", "warm", "heat up", "warm up", "microwave", "cook", "zap", "nuke", "heat up"],
-        ["heated", "hot", "warm", "warmed", "microwaved", "cooked", "heated up", "warmed up", "heated"],
-        ["heating", "warming", "microwaving", "cooking", "warming up"],
-        "Microwave",
-    ),
-    "cool": (
-        ["cool", "chill", "cool down", "refrigerate", "freeze", "cool off", "chill"],
-        ["cooled", "cold", "chilled", "cool", "refrigerated", "frozen", "cooled down", "chilled"],
-        ["cooling", "chilling", "refrigerating", "freezing", "cooling down"],
-        "Fridge",
-    ),
-    "clean": (
-        ["clean", "wash", "rinse", "rinse off", "wash off", "clean off", "scrub", "rinse out", "wash up"],
-        ["cleaned", "clean", "washed", "rinsed", "rinsed off", "wet", "washed off", "sanitized"],
-        ["cleaning", "washing", "rinsing", "rinsing off", "scrubbing"],
-        "SinkBasin",
-    ),
-}
-INSTR_PREP = {
-    "heat": ["in", "using", "with"],
-    "cool": ["in", "using", "with"],
-    "clean": ["in", "at", "using", "under"],
-}
-LOOK = [
-    "examine",
-    "look at",
-    "inspect",
-    "check",
-    "observe",
-    "view",
-    "study",
-    "see",
-    "check out",
-    "look over",
-    "read",
-    "analyze",
-    "scrutinize",
-    "look closely at",
-    "investigate",
-]
-UNDER = [
-    "under",
-    "by",
-    "in the light of",
-    "using",
-    "with",
-    "beneath",
-    "next to",
-    "near",
-    "by the light of",
-    "underneath",
-    "in",
-    "with the light of",
-    "below",
-    "under the light of",
-]
-TURNON = ["turn on", "switch on", "light", "turn", "activate", "power on", "use", "flip on", "click on"]
-HOLD = ["hold", "holding", "carry", "grab", "take", "pick up", "hold up", "while holding"]
-COUNT2 = [
-    "two",
-    "2",
-    "both",
-    "a pair of",
-    "a couple of",
-    "two of the",
-    "both of the",
-    "2 of the",
-    "two separate",
-]
-ADJ = [
-    "",
-    "",
-    "",
-    "",
-    "",
-    "red",
-    "small",
-    "white",
-    "black",
-    "blue",
-    "yellow",
-    "green",
-    "large",
-    "big",
-    "little",
-    "round",
-    "gray",
-    "brown",
-    "dirty",
-    "empty",
-    "old",
-    "closest",
-    "nearest",
-    "first",
-    "tall",
-    "silver",
-    "wooden",
-]
-PREFIX = [
-    "",
-    "",
-    "",
-    "",
-    "",
-    "",
-    "please ",
-    "you need to ",
-    "go and ",
-    "i want you to ",
-    "the goal is to ",
-    "your task is to ",
-    "try to ",
-    "to ",
-    "can you ",
-    "we need to ",
-    "go ",
-    "now ",
-    "you must ",
-]
-SUFFIX = ["", ".", ".", ".", "!", " please.", " now.", " .", " for me."]
-SRC_PREP = [
-    "from",
-    "off",
-    "off of",
-    "out of",
-    "from",
-    "from the top of",
-    "that is on",
-    "that is in",
-    "sitting on",
-    "lying on",
-]
+PHRASES_FILE = Path(__file__).resolve().parent.parent / "data" / "language" / "phrases.json"
 
 
+@functools.cache
+def phrase_data() -> dict[str, Any]:
+    """The phrase lists' data file, read once (a list's repeats weigh its draws)."""
+    data: dict[str, Any] = json.loads(PHRASES_FILE.read_text())
+    return data
+
+
+_P = phrase_data()
+PUT: list[str] = _P["put"]
+IN: list[str] = _P["in"]
+PICK: list[str] = _P["pick"]
+MOVE: list[str] = _P["move"]
+# state change -> (verbs, adjectives, gerunds, the appliance that makes it)
+STATE: dict[str, tuple[list[str], list[str], list[str], str]] = {
+    k: (v["verbs"], v["adjectives"], v["gerunds"], v["appliance"]) for k, v in _P["state"].items()
+}
+INSTR_PREP: dict[str, list[str]] = _P["instrument_prepositions"]
+LOOK: list[str] = _P["look"]
+UNDER: list[str] = _P["under"]
+TURNON: list[str] = _P["turn_on"]
+HOLD: list[str] = _P["hold"]
+COUNT2: list[str] = _P["count2"]
+ADJ: list[str] = _P["adjectives"]
+PREFIX: list[str] = _P["prefixes"]
+SUFFIX: list[str] = _P["suffixes"]
+SRC_PREP: list[str] = _P["source_prepositions"]
 # Landmarks people use to say which receptacle they mean ("the cabinet under the sink"), with the prepositions that
 # fit: fixed furniture and appliances of kitchens, bathrooms, bedrooms and living rooms.
-LANDMARKS = (
-    "SinkBasin",
-    "StoveBurner",
-    "Fridge",
-    "Microwave",
-    "Toilet",
-    "CounterTop",
-    "Bed",
-    "Sofa",
-    "Desk",
-    "Dresser",
-    "TVStand",
-    "CoffeeMachine",
-    "Toaster",
-    "BathtubBasin",
-    "DiningTable",
-    "SideTable",
-    "Cabinet",
-    "Drawer",
-    "Shelf",
-    "GarbageCan",
-    "ArmChair",
-)
-NEAR = [
-    "next to",
-    "beside",
-    "by",
-    "near",
-    "left of",
-    "right of",
-    "to the left of",
-    "to the right of",
-    "closest to",
-    "nearest to",
-    "nearest the",
-    "across from",
-    "in front of",
-    "opposite",
-    "close to",
-    "that is next to",
-    "that is by",
-    "which is beside",
-    "on the left of",
-    "on the right side of",
-    "just left of",
-]
-BELOW = ["under", "below", "beneath", "underneath", "that is under", "right under", "directly below", "under"]
-ABOVE = ["above", "over", "that is above", "right above", "directly above"]
+LANDMARKS: tuple[str, ...] = tuple(_P["landmarks"])
+NEAR: list[str] = _P["near"]
+BELOW: list[str] = _P["below"]
+ABOVE: list[str] = _P["above"]
 # Receptacles found under or above fixed things; the others only beside them.
-_VERTICAL = {
-    "Cabinet",
-    "Drawer",
-    "Shelf",
-    "GarbageCan",
-    "TowelHolder",
-    "HandTowelHolder",
-    "ToiletPaperHanger",
-}
-
-
+_VERTICAL: set[str] = set(_P["vertical"])
 # Ordinals and positions that say which shelf, drawer or cabinet is meant.
-ORDINALS = [
-    "second",
-    "third",
-    "top",
-    "bottom",
-    "middle",
-    "lowest",
-    "highest",
-    "upper",
-    "lower",
-    "first",
-    "left",
-]
-_ORDERED = {"Shelf", "Drawer", "Cabinet"}
-
+ORDINALS: list[str] = _P["ordinals"]
+_ORDERED: set[str] = set(_P["ordered"])
 
 # The verbs a description may open with, and the ways an order is told of someone else or passed on.
 _VERBS = frozenset(
@@ -319,21 +95,10 @@ _VERBS = frozenset(
     for phrase in PUT + PICK + MOVE + LOOK + TURNON + HOLD + [v for k in STATE.values() for v in k[0]]
     for w in phrase.split()[:1]
 )
-_SUBJECTS = ["a person", "someone", "the robot", "the agent", "he", "she", "the person", "it"]
-_RELAYS = [
-    "have the robot",
-    "have someone",
-    "let the agent",
-    "tell the robot to",
-    "ask someone to",
-    "the robot should",
-    "someone needs to",
-    "the person must",
-    "robot,",
-    "agent, please",
-]
+_SUBJECTS: list[str] = _P["subjects"]
+_RELAYS: list[str] = _P["relays"]
 _TYPO_RATE = 0.1
-_DOUBLED = {"put", "set", "get", "grab", "drop", "cut", "chop", "zap", "scrub", "stop", "sit", "dip"}
+_DOUBLED: set[str] = set(_P["doubled"])
 
 
 def _gerund(verb: str) -> str:

@@ -1,7 +1,8 @@
 """ALFRED's object classes and the English names people use for them: the lexicon the parser finds mentions with.
 
 Class names are exactly ALFRED's (``alfworld/gen/constants.py``, MIT licence). The surface names are general
-knowledge of how people name household things, written here by hand; plurals are generated.
+knowledge of how people name household things, written by hand; plurals are generated. The tables are data, in
+``egoagent/data/language/lexicon.json`` (read once, by ``lexicon_data``); this module is the name finder.
 """
 
 from __future__ import annotations
@@ -11,448 +12,47 @@ import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
+
+LEXICON_FILE = Path(__file__).resolve().parent.parent / "data" / "language" / "lexicon.json"
+
+
+@functools.cache
+def lexicon_data() -> dict[str, Any]:
+    """The lexicon's data file, read once: class sets, names, ambiguous names, plural rules and word lists."""
+    data: dict[str, Any] = json.loads(LEXICON_FILE.read_text())
+    return data
+
+
+def _words(key: str) -> frozenset[str]:
+    return frozenset(lexicon_data()[key])
+
+
+def _classes(key: str) -> frozenset[str]:
+    return frozenset(lexicon_data()["class_sets"][key])
+
 
 # Objects an ALFRED task can ask to pick up (object_target), movable receptacles (mrecep_target), receptacles a
 # task can end in (parent_target) and the lamps of the look-at task (toggle_target); facts from ALFRED.
-PICKUPABLE: frozenset[str] = frozenset(
-    "AlarmClock Apple BaseballBat BasketBall Book Bowl Box Bread ButterKnife Candle CD CellPhone Cloth CreditCard "
-    "Cup DishSponge Egg Fork Glassbottle HandTowel Kettle KeyChain Knife Ladle Laptop Lettuce Mug Newspaper Pan "
-    "PaperTowelRoll Pen Pencil PepperShaker Pillow Plate Plunger Pot Potato RemoteControl SaltShaker ScrubBrush "
-    "SoapBar SoapBottle Spatula Spoon SprayBottle Statue TeddyBear TennisRacket TissueBox ToiletPaper Tomato Towel "
-    "Vase Watch WateringCan WineBottle".split()
-)
-MOVABLE_RECEPTACLES: frozenset[str] = frozenset("Bowl Box Cup Mug Plate Pan Pot".split())
-RECEPTACLES: frozenset[str] = frozenset(
-    "ArmChair BathtubBasin Bed Bowl Box Cabinet Cart CoffeeMachine CoffeeTable CounterTop Cup Desk DiningTable Drawer "
-    "Dresser Fridge GarbageCan HandTowelHolder LaundryHamper Microwave Mug Ottoman Pan Plate Pot Safe Shelf SideTable "
-    "SinkBasin Sofa StoveBurner TVStand Toaster Toilet ToiletPaperHanger TowelHolder".split()
-)
-LAMPS: frozenset[str] = frozenset({"DeskLamp", "FloorLamp"})
-SLICEABLE: frozenset[str] = frozenset("Apple Bread Lettuce Potato Tomato".split())
-HEATABLE: frozenset[str] = frozenset("Apple Bread Cup Egg Mug Plate Potato Tomato".split())
-COOLABLE: frozenset[str] = frozenset(
-    "Apple Bowl Bread Cup Egg Lettuce Mug Pan Plate Pot Potato Tomato WineBottle".split()
-)
-CLEANABLE: frozenset[str] = frozenset(
-    "Apple Bowl ButterKnife Cloth Cup DishSponge Egg Fork Kettle Knife Ladle Lettuce Mug Pan Plate Pot Potato SoapBar "
-    "Spatula Spoon Tomato".split()
-)
+PICKUPABLE: frozenset[str] = _classes("pickupable")
+MOVABLE_RECEPTACLES: frozenset[str] = _classes("movable_receptacles")
+RECEPTACLES: frozenset[str] = _classes("receptacles")
+LAMPS: frozenset[str] = _classes("lamps")
+SLICEABLE: frozenset[str] = _classes("sliceable")
+HEATABLE: frozenset[str] = _classes("heatable")
+COOLABLE: frozenset[str] = _classes("coolable")
+CLEANABLE: frozenset[str] = _classes("cleanable")
 # Appliances used on the way (not goal arguments of their task type): where heating, cooling, cleaning happen.
-INSTRUMENTS: frozenset[str] = frozenset(
-    {"Microwave", "Fridge", "SinkBasin", "StoveBurner", "Knife", "ButterKnife"}
-)
+INSTRUMENTS: frozenset[str] = _classes("instruments")
 
 # Class -> names, the first ones most usual. A name listed under two classes is ambiguous: the first class listed
 # with it (in AMBIGUOUS) is the default reading, the others are alternatives.
-NAMES: dict[str, tuple[str, ...]] = {
-    "AlarmClock": ("alarm clock", "alarmclock", "clock", "alarm"),
-    "Apple": ("apple",),
-    "ArmChair": ("armchair", "arm chair", "chair", "recliner", "easy chair", "lounge chair"),
-    "BaseballBat": ("baseball bat", "bat", "baseballbat"),
-    "BasketBall": ("basketball", "basket ball", "ball"),
-    "BathtubBasin": ("bathtub", "bath tub", "tub", "bath", "bathtub basin", "bathtubbasin", "bathtub drain"),
-    "Bed": ("bed", "mattress"),
-    "Book": ("book", "novel", "textbook", "notebook"),
-    "Bowl": ("bowl", "container"),
-    "Box": ("box", "cardboard box", "carton"),
-    "Bread": ("bread", "loaf", "loaf of bread", "bread loaf"),
-    "ButterKnife": ("butter knife", "butterknife", "dinner knife", "table knife"),
-    "Cabinet": (
-        "cabinet",
-        "cupboard",
-        "cabinets",
-        "cupboards",
-        "kitchen cabinet",
-        "sink cabinet",
-        "bathroom cabinet",
-        "medicine cabinet",
-        "vanity cabinet",
-        "wall cabinet",
-        "lower cabinet",
-        "upper cabinet",
-        "cabinet door",
-        "pantry",
-    ),
-    "Candle": ("candle",),
-    "Cart": (
-        "cart",
-        "trolley",
-        "rolling cart",
-        "metal rack",
-        "wire rack",
-        "rolling rack",
-        "shelving cart",
-        "rack",
-    ),
-    "CD": ("cd", "disc", "disk", "compact disc", "cd disc", "dvd"),
-    "CellPhone": (
-        "cell phone",
-        "cellphone",
-        "phone",
-        "mobile phone",
-        "smartphone",
-        "smart phone",
-        "cellular phone",
-    ),
-    "Cloth": (
-        "cloth",
-        "rag",
-        "washcloth",
-        "wash cloth",
-        "dish cloth",
-        "dishcloth",
-        "cleaning cloth",
-        "dish rag",
-    ),
-    "CoffeeMachine": ("coffee machine", "coffee maker", "coffeemaker", "coffee pot", "espresso machine"),
-    "CoffeeTable": (
-        "coffee table",
-        "low table",
-        "living room table",
-        "coffeetable",
-        "center table",
-        "centre table",
-        "tea table",
-        "cocktail table",
-    ),
-    "CounterTop": (
-        "counter",
-        "countertop",
-        "counter top",
-        "kitchen counter",
-        "worktop",
-        "island",
-        "kitchen island",
-    ),
-    "CreditCard": ("credit card", "creditcard", "card", "debit card", "bank card"),
-    "Cup": (
-        "cup",
-        "glass",
-        "drinking glass",
-        "tumbler",
-        "wine glass",
-        "glass cup",
-        "water glass",
-        "drinking cup",
-    ),
-    "Desk": ("desk", "writing desk", "computer desk"),
-    "DeskLamp": (
-        "desk lamp",
-        "desklamp",
-        "lamp",
-        "table lamp",
-        "light",
-        "reading lamp",
-        "lamp light",
-        "lamplight",
-    ),
-    "DiningTable": (
-        "dining table",
-        "table",
-        "kitchen table",
-        "dinner table",
-        "diningtable",
-        "dining room table",
-    ),
-    "DishSponge": ("sponge", "dish sponge", "dishsponge", "scrubber", "scrub sponge"),
-    "Drawer": (
-        "drawer",
-        "desk drawer",
-        "dresser drawer",
-        "nightstand drawer",
-        "kitchen drawer",
-        "top drawer",
-        "bottom drawer",
-        "middle drawer",
-        "counter drawer",
-        "cabinet drawer",
-    ),
-    "Dresser": ("dresser", "chest of drawers", "bureau", "dresser top", "chest"),
-    "Egg": ("egg",),
-    "FloorLamp": (
-        "floor lamp",
-        "floorlamp",
-        "standing lamp",
-        "tall lamp",
-        "lamp stand",
-        "floor light",
-        "standing light",
-    ),
-    "Fork": ("fork",),
-    "Fridge": ("fridge", "refrigerator", "freezer", "icebox", "frig", "refridgerator", "fridge door"),
-    "GarbageCan": (
-        "garbage can",
-        "trash can",
-        "trash",
-        "garbage",
-        "bin",
-        "trash bin",
-        "garbage bin",
-        "waste basket",
-        "wastebasket",
-        "waste bin",
-        "rubbish bin",
-        "dustbin",
-        "trashcan",
-        "garbagecan",
-        "recycling bin",
-        "trash container",
-        "garbage pail",
-        "throw away",
-        "throw it away",
-        "throw them away",
-        "throw out",
-        "throw it out",
-        "dispose",
-        "discard",
-        "toss out",
-        "toss it out",
-    ),
-    "Glassbottle": ("glass bottle", "glassbottle", "bottle", "jar"),
-    "HandTowel": ("hand towel", "handtowel", "small towel"),
-    "HandTowelHolder": ("hand towel holder", "towel ring", "hand towel rack", "hand towel bar", "towel hook"),
-    "Kettle": ("kettle", "tea kettle", "teakettle", "tea pot", "teapot"),
-    "KeyChain": ("keys", "key chain", "keychain", "key", "key ring", "set of keys", "keyring"),
-    "Knife": ("knife", "kitchen knife", "large knife", "chef knife", "bread knife", "blade"),
-    "Ladle": (
-        "ladle",
-        "scoop",
-        "soup ladle",
-        "serving spoon",
-        "soup spoon",
-        "big spoon",
-        "large spoon",
-        "dipper",
-        "ice cream scoop",
-    ),
-    "Laptop": ("laptop", "lap top", "computer", "notebook computer", "laptop computer"),
-    "LaundryHamper": (
-        "laundry hamper",
-        "hamper",
-        "laundry basket",
-        "clothes hamper",
-        "laundry bin",
-        "basket",
-    ),
-    "Lettuce": (
-        "lettuce",
-        "head of lettuce",
-        "cabbage",
-        "lettuce head",
-        "green vegetable",
-        "leafy vegetable",
-        "leafy greens",
-        "greens",
-    ),
-    "Microwave": ("microwave", "microwave oven", "oven"),
-    "Mug": ("mug", "coffee mug", "coffee cup", "tea cup", "teacup"),
-    "Newspaper": (
-        "newspaper",
-        "news paper",
-        "paper",
-        "magazine",
-        "newsletter",
-        "pamphlet",
-        "brochure",
-        "flyer",
-    ),
-    "Ottoman": (
-        "ottoman",
-        "footstool",
-        "foot stool",
-        "pouf",
-        "footrest",
-        "foot rest",
-        "stool",
-        "hassock",
-        "bench",
-    ),
-    "Pan": ("pan", "frying pan", "skillet", "fry pan", "saute pan"),
-    "PaperTowelRoll": ("paper towel roll", "paper towels", "paper towel", "roll of paper towels"),
-    "Pen": ("pen", "ballpoint pen", "ink pen"),
-    "Pencil": ("pencil",),
-    "PepperShaker": (
-        "pepper shaker",
-        "peppershaker",
-        "pepper",
-        "pepper mill",
-        "pepper grinder",
-        "pepper container",
-    ),
-    "Pillow": ("pillow", "cushion", "throw pillow"),
-    "Plate": ("plate", "dish", "saucer", "dinner plate"),
-    "Plunger": ("plunger",),
-    "Pot": ("pot", "saucepan", "sauce pan", "cooking pot", "stock pot", "stockpot"),
-    "Potato": ("potato", "spud"),
-    "RemoteControl": ("remote", "remote control", "remotecontrol", "tv remote", "controller", "clicker"),
-    "Safe": ("safe", "lockbox", "safe box"),
-    "SaltShaker": ("salt shaker", "saltshaker", "salt", "salt container"),
-    "ScrubBrush": ("scrub brush", "scrubbrush", "brush", "toilet brush", "scrubber brush"),
-    "Shelf": (
-        "shelf",
-        "shelving",
-        "bookshelf",
-        "shelves",
-        "book shelf",
-        "bookcase",
-        "book case",
-        "wall shelf",
-        "shelving unit",
-        "shelf unit",
-        "top shelf",
-        "bottom shelf",
-        "middle shelf",
-    ),
-    "SideTable": (
-        "side table",
-        "end table",
-        "nightstand",
-        "night stand",
-        "bedside table",
-        "night table",
-        "sidetable",
-        "stand",
-        "small table",
-        "little table",
-        "accent table",
-        "lamp table",
-    ),
-    "SinkBasin": ("sink", "sink basin", "kitchen sink", "sinkbasin", "bathroom sink", "basin", "wash basin"),
-    "SoapBar": ("soap", "bar of soap", "soap bar", "soapbar", "bar soap"),
-    "SoapBottle": (
-        "soap bottle",
-        "soapbottle",
-        "soap dispenser",
-        "bottle of soap",
-        "dish soap",
-        "liquid soap",
-        "lotion",
-        "soap container",
-        "soap pump",
-        "pump bottle",
-        "hand soap",
-        "hand soap bottle",
-        "dispenser",
-    ),
-    "Sofa": ("sofa", "couch", "loveseat", "love seat", "settee"),
-    "Spatula": ("spatula", "turner", "flipper"),
-    "Spoon": ("spoon", "tablespoon", "teaspoon"),
-    "SprayBottle": (
-        "spray bottle",
-        "spraybottle",
-        "spray",
-        "spritzer",
-        "cleaner bottle",
-        "spray can",
-        "cleaner",
-        "glass cleaner",
-        "spray cleaner",
-        "cleaning spray",
-        "cleaning bottle",
-    ),
-    "Statue": ("statue", "figurine", "sculpture", "statuette", "figure", "ornament"),
-    "StoveBurner": (
-        "stove",
-        "burner",
-        "stove burner",
-        "stovetop",
-        "stove top",
-        "range",
-        "cooktop",
-        "gas stove",
-        "gas cooker",
-        "cooker",
-        "hob",
-    ),
-    "TVStand": (
-        "tv stand",
-        "tvstand",
-        "television stand",
-        "tv table",
-        "entertainment center",
-        "tv cabinet",
-        "media console",
-    ),
-    "TeddyBear": ("teddy bear", "teddybear", "teddy", "stuffed animal", "stuffed bear", "bear", "plush"),
-    "TennisRacket": ("tennis racket", "racket", "racquet", "tennis racquet"),
-    "TissueBox": ("tissue box", "tissuebox", "tissues", "box of tissues", "kleenex", "tissue"),
-    "Toaster": ("toaster",),
-    "Toilet": ("toilet", "commode", "toilet seat", "toilet tank", "toilet lid", "toilet bowl", "water tank"),
-    "ToiletPaper": (
-        "toilet paper",
-        "toiletpaper",
-        "roll of toilet paper",
-        "toilet roll",
-        "toilet paper roll",
-        "tp",
-    ),
-    "ToiletPaperHanger": (
-        "toilet paper holder",
-        "toilet paper hanger",
-        "toilet roll holder",
-        "paper holder",
-        "toilet paper dispenser",
-        "holder",
-    ),
-    "Tomato": ("tomato",),
-    "Towel": ("towel", "bath towel", "large towel"),
-    "TowelHolder": ("towel holder", "towel rack", "towel bar", "towel rail", "towel hanger"),
-    "Vase": ("vase", "flower vase", "pitcher", "urn", "jug"),
-    "Watch": ("watch", "wristwatch", "wrist watch"),
-    "WateringCan": ("watering can", "wateringcan", "watering pot", "water can"),
-    "WineBottle": ("wine bottle", "winebottle", "bottle of wine", "wine"),
-}
-
+NAMES: dict[str, tuple[str, ...]] = {c: tuple(n) for c, n in lexicon_data()["names"].items()}
 # Names several classes answer to: default reading first, then the alternatives.
-AMBIGUOUS: dict[str, tuple[str, ...]] = {
-    "lamp": ("DeskLamp", "FloorLamp"),
-    "light": ("DeskLamp", "FloorLamp"),
-    "lamp light": ("DeskLamp", "FloorLamp"),
-    "lamplight": ("DeskLamp", "FloorLamp"),
-    "table": ("DiningTable", "SideTable", "CoffeeTable"),
-    "knife": ("Knife", "ButterKnife"),
-    "towel": ("Towel", "HandTowel"),
-    "bottle": ("Glassbottle", "WineBottle", "SoapBottle", "SprayBottle"),
-    "glass": ("Cup", "Glassbottle"),
-    "chair": ("ArmChair",),
-    "box": ("Box", "TissueBox"),
-    "cup": ("Cup", "Mug"),
-    "paper": ("Newspaper", "ToiletPaper", "PaperTowelRoll"),
-    "basket": ("LaundryHamper", "GarbageCan"),
-    "brush": ("ScrubBrush",),
-    "pot": ("Pot", "Kettle"),
-    "dish": ("Plate", "Bowl"),
-    "basin": ("SinkBasin", "BathtubBasin"),
-    "oven": ("Microwave",),
-    "notebook": ("Book", "Laptop"),
-    "container": ("Bowl", "Box", "Pot", "Pan", "Cup", "Mug", "Plate"),
-    "stand": ("SideTable", "TVStand"),
-    "holder": ("ToiletPaperHanger", "TowelHolder", "HandTowelHolder"),
-    # a ladle is a large spoon; a TV often stands on a dresser: alternatives a scene can settle
-    "spoon": ("Spoon", "Ladle"),
-    "tv stand": ("TVStand", "Dresser"),
-    "television stand": ("TVStand", "Dresser"),
-}
+AMBIGUOUS: dict[str, tuple[str, ...]] = {n: tuple(c) for n, c in lexicon_data()["ambiguous"].items()}
 
-_IRREGULAR = {
-    "knife": "knives",
-    "loaf": "loaves",
-    "shelf": "shelves",
-    "potato": "potatoes",
-    "tomato": "tomatoes",
-    "leaf": "leaves",
-    "keys": "keys",
-    "tissues": "tissues",
-    "paper towels": "paper towels",
-    "shelves": "shelves",
-    "pantry": "pantries",
-    "cabinets": "cabinets",
-    "cupboards": "cupboards",
-    "lettuce": "lettuces",
-    "bread": "breads",
-    "greens": "greens",
-}
-_UNCOUNTABLE_PREFIX = ("chest of", "bar of", "box of", "roll of", "set of", "head of", "loaf of", "bottle of")
+_IRREGULAR: dict[str, str] = dict(lexicon_data()["irregular_plurals"])
+_UNCOUNTABLE_PREFIX: tuple[str, ...] = tuple(lexicon_data()["uncountable_prefixes"])
 
 
 def plural(name: str) -> str:
@@ -522,30 +122,7 @@ def words(text: str) -> list[tuple[str, int, int]]:
 
 _KNOWN_WORDS = frozenset(w for key in LEXICON for w in key)
 # Everyday words a typo corrector must leave alone (they are one letter away from a name: place/plate, pick/sink).
-COMMON_WORDS = frozenset(
-    """a an the and then than them they this that these those there their it its it's is are was were be been being
-    to too two of off on onto in into inside out over under from with without by at for near next before after
-    put puts place places placed placing set sets move moves moved take takes took get gets got bring brings
-    carry carries drop leave lay store hold holds holding pick picks picked grab grabs turn turns turned switch
-    look looks looked see sees view check examine inspect read study find found walk walks go goes going make
-    makes made use used using open opens close closes shut back front top bottom left right side middle center
-    room rooms kitchen bathroom bedroom living floor wall corner edge first second third last other another one
-    some any each both all few many more most little small large big tall short long high low round white black
-    red blue green yellow brown gray grey pink purple orange gold silver clear empty full dirty wooden metal
-    plastic glass paper tissue light lights lamp lamps heat heats heated warm warms cool cools cooled cold chill
-    chilled clean cleans cleaned wash washes washed rinse rinsed wet slice slices sliced piece pieces cut cuts
-    chop chopped half halves sure please need needs want wants while when where which what who how here now just
-    then also again away down up near nearby beside besides between behind across toward towards around through
-    like cake face lace pace race rice nice mice dice hand band land sand fork work word cork pork park dark mark
-    cane lane line fine mine nine wine pine dine shine spine pound round sound found mound wound ground turn burn
-    sink link pink rink think drink wink stink pick tick sick lick kick trick brick thick stick quick slick
-    bowl howl fowl soul foul boil coil foil soil toil cook took book look hook nook rook shook brook crook
-    plant plank plane plans plate plates late later mate rate gate date hate fate skate state states crate grate
-    shelf self pelf cape tape nape shape drape grape grapes ape apes apex sofa soda coda boda
-    cart card care core cure dart part mart tart wart cars bars jars tars wars pan pen pin pun pot put pit pat
-    bed bad bid bud bag beg big bog bug box fox cox lox mop top hop pop cop shop stop drop crop prop
-    cup pup sup cap tap map lap nap rap sap gap egg eggs keg leg peg remove removes removed freeze freezes""".split()
-)
+COMMON_WORDS: frozenset[str] = _words("common_words")
 
 
 def _edit1(a: str, b: str, limit: int) -> int:
@@ -588,12 +165,9 @@ def correct(word: str) -> str:
 
 # Words that may stand between the words of a name without changing what it names: colours, materials, shapes
 # ("the small black table" is a small table, "a large metal spoon" a large spoon). At most two are passed over.
-INNER_MODIFIERS = frozenset(
-    """black white red blue green yellow brown gray grey pink purple orange silver gold golden dark beige tan
-    metal metallic steel stainless wooden wood plastic ceramic porcelain round square rectangular""".split()
-)
+INNER_MODIFIERS: frozenset[str] = _words("inner_modifiers")
 _MAX_INNER = 2
-MATERIAL_NAMES = frozenset({"glass", "paper"})
+MATERIAL_NAMES: frozenset[str] = _words("material_names")
 
 
 def _match_at(toks: list[tuple[str, int, int]], i: int) -> tuple[int, tuple[tuple[str, ...], bool]] | None:
@@ -649,9 +223,7 @@ def find_mentions(text: str) -> list[Mention]:
 
 # Words for a generic container that people name by what it holds ("a bottle of lotion", "a can of spray"): the
 # content names the class. A bowl, box, cup or plate "of" something is a movable receptacle carrying it instead.
-_CONTAINER_HEADS = frozenset(
-    {"bottle", "bottles", "can", "cans", "jar", "jars", "container", "containers", "tube"}
-)
+_CONTAINER_HEADS: frozenset[str] = _words("container_heads")
 _OF = re.compile(r"^\s+of\s+(the\s+|some\s+)?$")
 
 
