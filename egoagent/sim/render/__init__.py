@@ -46,7 +46,7 @@ __all__ = [
 # Source digests that draw exactly the frames of an earlier one, mapped to it. 783b610a960c is the one-file renderer
 # (egoagent/sim/render.py at 3f93f76) that the shipped perception weights were trained on; its split into this
 # package rendered byte-identical frames (RGB, depth, instances, boxes) over expert episodes on seven floor plans.
-SAME_FRAMES_AS: dict[str, str] = {"434d86acd0a7": "783b610a960c"}
+SAME_FRAMES_AS: dict[str, str] = {"38d2abee02d2": "783b610a960c"}
 
 
 def source_digest() -> str:

@@ -87,6 +87,7 @@ def quad(
     colour: np.ndarray,
     inst: int,
 ) -> FaceSet:
+    """One quad, drawn from both sides (a door swung open)."""
     n = np.array([normal], dtype=np.float64)
     return FaceSet(
         np.array([corners], dtype=np.float64),
