@@ -9,9 +9,9 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
-from egoagent.domains.alfred.goals import TaskParams, alfred_goal
+from egoagent.domains.alfred.goals import alfred_goal
 from egoagent.errors import UserError
-from egoagent.sim.api import TaskSpecParams
+from egoagent.task_params import TaskParams
 
 
 class EpisodeSpec(BaseModel):
@@ -29,12 +29,12 @@ class EpisodeSpec(BaseModel):
     task_type: str
     floor_plan: str = ""
     seed: int
-    params: TaskSpecParams = TaskSpecParams()
+    params: TaskParams = TaskParams()
     description: str = ""
     start_pose: tuple[float, float, int, int] | None = None
 
     def task_params(self) -> TaskParams:
-        return TaskParams(**self.params.model_dump())
+        return self.params
 
     def goal_pddl(self) -> str:
         """The ground-truth goal of the episode as PDDL."""

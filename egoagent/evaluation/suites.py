@@ -31,7 +31,7 @@ from egoagent.domains.alfred.goals import (
 from egoagent.errors import UserError
 from egoagent.evaluation.episodes import EpisodeSpec, read_jsonl, write_jsonl
 from egoagent.evaluation.templates import describe
-from egoagent.sim.api import TaskSpec, TaskSpecParams
+from egoagent.sim.api import TaskSpec
 
 SUITE_DIR = Path(__file__).resolve().parent.parent / "data" / "suites"
 SUITE_VERSION = 1
@@ -153,7 +153,7 @@ def _sampled(suite: str, plan: Iterable[tuple[str, list[str], int]]) -> list[Epi
 
 
 def _params(task: TaskSpec) -> TaskParams:
-    return TaskParams(**task.params.model_dump())
+    return task.params
 
 
 def _shuffled(suite: str, task_type: str, plans: list[str]) -> list[str]:
@@ -279,8 +279,7 @@ def load_task_list(
     for row in _read_tasks(path):
         tid, task_type = str(row["task_id"]), str(row["task_type"])
         try:
-            params = TaskSpecParams.model_validate({k: v for k, v in row["pddl_params"].items() if v != ""})
-            p = TaskParams(**params.model_dump())
+            p = TaskParams(**{k: v for k, v in row["pddl_params"].items() if v != ""})
             alfred_goal(task_type, p)
         except (UserError, ValueError) as e:
             raise UserError(f"{path}: task {tid} has bad parameters: {str(e).splitlines()[0]}") from None
@@ -294,7 +293,7 @@ def load_task_list(
         why = "no floor plan holds the classes it needs"
         for fp in candidates[:5]:
             try:
-                task = task_from_params(fp, task_type, params, _digest(tid) % (1 << 30), task_id=tid)
+                task = task_from_params(fp, task_type, p, _digest(tid) % (1 << 30), task_id=tid)
                 break
             except UserError as e:
                 why = str(e)

@@ -21,7 +21,8 @@ from egoagent.errors import UserError
 from egoagent.evaluation.episodes import EpisodeSpec
 from egoagent.evaluation.store import RunDir
 from egoagent.processes import alarm
-from egoagent.sim.api import TaskSpec, TaskSpecParams
+from egoagent.sim.api import TaskSpec
+from egoagent.task_params import TaskParams
 
 EpisodeFn = Callable[..., dict[str, Any]]  # (task, config, *, goal_text=None) -> trace
 MakeTask = Callable[[EpisodeSpec], TaskSpec]
@@ -227,7 +228,7 @@ def preflight(state: WorkerState) -> str | None:
         return None
     probe = EpisodeSpec(
         episode_id="preflight", task_id="preflight", task_type="pick_and_place_simple", floor_plan="FloorPlan1",
-        seed=0, params=TaskSpecParams(object_target="Apple", parent_target="CounterTop"), description="put an apple on the counter",
+        seed=0, params=TaskParams(object_target="Apple", parent_target="CounterTop"), description="put an apple on the counter",
     )  # fmt: skip
     try:
         resolve_goal(probe, state)

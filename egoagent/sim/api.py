@@ -12,6 +12,8 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from egoagent.task_params import TaskParams
+
 NAV_ACTIONS: tuple[str, ...] = ("MoveAhead", "RotateLeft", "RotateRight", "LookUp", "LookDown")
 INTERACT_ACTIONS: tuple[str, ...] = (
     "PickupObject",
@@ -128,19 +130,6 @@ class StepInfo:
     done_reason: str | None = None  # "max_steps" | "max_failures" | None
 
 
-class TaskSpecParams(BaseModel):
-    """ALFRED's ``pddl_params`` (class names, null where a parameter does not apply), plus ``object2_target``."""
-
-    model_config = ConfigDict(extra="forbid")
-
-    object_target: str | None = None
-    parent_target: str | None = None
-    mrecep_target: str | None = None
-    toggle_target: str | None = None
-    object_sliced: bool = False
-    object2_target: str | None = None
-
-
 class TaskSpec(BaseModel):
     """A fully specified episode: where, what the world looks like, where the agent starts, and the goal.
 
@@ -154,7 +143,7 @@ class TaskSpec(BaseModel):
     task_type: str
     floor_plan: str
     seed: int
-    params: TaskSpecParams
+    params: TaskParams
     goal: str  # PDDL goal formula (see egoagent.goals.Goal.to_pddl)
     start_pose: tuple[float, float, int, int]  # x, z, rotation, horizon
     world: dict[str, Any] = Field(default_factory=dict)

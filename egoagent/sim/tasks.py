@@ -15,7 +15,7 @@ from egoagent.domains.alfred.goals import APPLIANCE, STATE_CONDITIONS, TASK_TYPE
 from egoagent.errors import UserError
 from egoagent.goals import Goal
 from egoagent.sim import vocab
-from egoagent.sim.api import TaskSpec, TaskSpecParams
+from egoagent.sim.api import TaskSpec
 from egoagent.sim.geometry import geometry
 from egoagent.sim.scenes import Scene, load_scene
 from egoagent.sim.world import fixture_hosts, thing_id
@@ -121,7 +121,7 @@ def sample_task(floor_plan: str, task_type: str, seed: int) -> TaskSpec:
 def task_from_params(
     floor_plan: str,
     task_type: str,
-    params: TaskParams | TaskSpecParams | dict[str, Any],
+    params: TaskParams | dict[str, Any],
     seed: int,
     task_id: str | None = None,
 ) -> TaskSpec:
@@ -144,15 +144,14 @@ def task_from_params(
                 f"{scene.name} has no {v.type}",
                 f"choose a receptacle it has: {', '.join(sorted(scene.receptacle_classes()))}",
             )
-    spec = TaskSpecParams(**p.__dict__)
-    return _build(scene, task_type, spec, goal, seed, task_id)
+    return _build(scene, task_type, p, goal, seed, task_id)
 
 
 def task_from_goal(floor_plan: str, goal_pddl: str, seed: int, task_id: str | None = None) -> TaskSpec:
     """A "custom" task: any conjunction of goal conditions written as a PDDL goal (see ``Goal.to_pddl``)."""
     scene = load_scene(floor_plan)
     goal = Goal.from_pddl(goal_pddl)
-    return _build(scene, "custom", TaskSpecParams(), goal, seed, task_id)
+    return _build(scene, "custom", TaskParams(), goal, seed, task_id)
 
 
 def goal_of(task: TaskSpec) -> Goal:
@@ -177,10 +176,10 @@ def _check_classes(p: TaskParams) -> None:
             )
 
 
-def _as_params(params: TaskParams | TaskSpecParams | dict[str, Any]) -> TaskParams:
+def _as_params(params: TaskParams | dict[str, Any]) -> TaskParams:
     if isinstance(params, TaskParams):
         return params
-    raw = params.model_dump() if isinstance(params, TaskSpecParams) else dict(params)
+    raw = dict(params)
     fields = set(TaskParams.__dataclass_fields__)
     unknown = set(raw) - fields
     if unknown:
@@ -189,7 +188,7 @@ def _as_params(params: TaskParams | TaskSpecParams | dict[str, Any]) -> TaskPara
 
 
 def _build(
-    scene: Scene, task_type: str, params: TaskSpecParams, goal: Goal, seed: int, task_id: str | None
+    scene: Scene, task_type: str, params: TaskParams, goal: Goal, seed: int, task_id: str | None
 ) -> TaskSpec:
     from egoagent.sim.expert import solve  # the expert runs the simulator, which imports this module's users
 
@@ -218,7 +217,7 @@ def _build(
     )
 
 
-def place(scene: Scene, goal: Goal, params: TaskSpecParams, rng: random.Random) -> dict[str, Any]:
+def place(scene: Scene, goal: Goal, params: TaskParams, rng: random.Random) -> dict[str, Any]:
     """The initial world: fixtures, 1-3 instances of each pickupable class in compatible receptacles."""
     fixtures = [{"class": c, "host": h} for c, h in fixture_hosts(scene)]
     fixture_classes = {f["class"] for f in fixtures}

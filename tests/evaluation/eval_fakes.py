@@ -7,7 +7,8 @@ import time
 from pathlib import Path
 
 from egoagent.evaluation.episodes import EpisodeSpec
-from egoagent.sim.api import TaskSpec, TaskSpecParams
+from egoagent.sim.api import TaskSpec
+from egoagent.task_params import TaskParams
 
 
 def fake_task(spec: EpisodeSpec) -> TaskSpec:
@@ -64,7 +65,7 @@ def episodes(n: int) -> list[EpisodeSpec]:
             task_type=types[i % 2],
             floor_plan="FloorPlan1",
             seed=i + 1,
-            params=TaskSpecParams(object_target="Apple", parent_target="CounterTop"),
+            params=TaskParams(object_target="Apple", parent_target="CounterTop"),
             description="put an apple on the counter",
         )
         for i in range(n)

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from egoagent.sim.api import Action, TaskSpec, TaskSpecParams
+from egoagent.sim.api import Action, TaskSpec
 from egoagent.sim.env import HouseholdEnv
 from egoagent.sim.expert import nav_path
+from egoagent.task_params import TaskParams
 
 COUNTER = "CounterTop|+00.69|+00.95|-02.48"
 CABINET = "Cabinet|+00.68|+00.50|-02.20"
@@ -33,7 +34,7 @@ def kitchen_task(goal: str = "", start: tuple[float, float, int, int] = (0.75, -
         task_type="custom",
         floor_plan="FloorPlan1",
         seed=0,
-        params=TaskSpecParams(),
+        params=TaskParams(),
         goal=goal,
         start_pose=start,
         world=world,

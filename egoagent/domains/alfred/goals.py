@@ -8,10 +8,9 @@ type from ALFRED-style parameters (``pddl_params``); ``parse_structured_goal`` r
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from egoagent.errors import UserError
 from egoagent.goals import Condition, Goal, Var
+from egoagent.task_params import TaskParams  # the one model of a task's parameters, kept importable here
 
 ALFRED_TASK_TYPES: tuple[str, ...] = (
     "pick_and_place_simple",
@@ -58,18 +57,6 @@ STATE_CONDITIONS: dict[str, tuple[str, ...]] = {
     "pick_heat_and_cool_then_place_in_recep": ("isHeated", "isCooled"),
 }
 APPLIANCE: dict[str, str] = {"isCleaned": "SinkBasin", "isHeated": "Microwave", "isCooled": "Fridge"}
-
-
-@dataclass(frozen=True)
-class TaskParams:
-    """ALFRED's task parameters (``pddl_params`` of its task files), plus ``object2_target`` for the new types."""
-
-    object_target: str | None = None
-    parent_target: str | None = None
-    mrecep_target: str | None = None
-    toggle_target: str | None = None
-    object_sliced: bool = False
-    object2_target: str | None = None
 
 
 def alfred_goal(task_type: str, p: TaskParams) -> Goal:
