@@ -12,10 +12,11 @@ calls unsolvable is unsolvable for any agent: the environment's success check ca
 from __future__ import annotations
 
 import argparse
-import collections
 import contextlib
 import io
 from typing import Any
+
+from egoagent import graphs
 
 
 def _descs(instr: Any) -> list[tuple[Any, bool]]:
@@ -31,6 +32,12 @@ def _descs(instr: Any) -> list[tuple[Any, bool]]:
     return out
 
 
+def _in_grid(grid: Any, c: tuple[int, int]) -> list[tuple[int, int]]:
+    """The four cells next to ``c`` that lie in the grid."""
+    out = ((c[0] + 1, c[1]), (c[0] - 1, c[1]), (c[0], c[1] + 1), (c[0], c[1] - 1))
+    return [n for n in out if 0 <= n[0] < grid.width and 0 <= n[1] < grid.height]
+
+
 def reachable_objects(env: Any) -> tuple[list[Any], set[str]]:
     """The world objects reachable from the agent's start, opening locked doors only with keys reached first, and
     the colours of the keys reached."""
@@ -38,31 +45,35 @@ def reachable_objects(env: Any) -> tuple[list[Any], set[str]]:
     grid = base.grid
     start = tuple(base.agent_pos)
     keys: set[str] = set()
+
+    def walkable(c: tuple[int, int]) -> list[tuple[int, int]]:
+        """The cells next to ``c`` the agent can walk onto: no wall, no locked door whose key it has not reached."""
+        out = []
+        for n in _in_grid(grid, c):
+            cell = grid.get(*n)
+            if cell is None or not (
+                cell.type == "wall" or (cell.type == "door" and cell.is_locked and cell.color not in keys)
+            ):
+                out.append(n)
+        return out
+
     while True:
-        seen = {start}
-        queue = collections.deque([start])
+        reached = graphs.distances([start], walkable)
+        # what it comes to: every cell it walks onto and every locked door it stands before, each with its content
+        touched = {n for c in reached for n in _in_grid(grid, c)} - {start}
         found: list[Any] = []
         new_keys: set[str] = set()
-        while queue:
-            x, y = queue.popleft()
-            for nx, ny in ((x + 1, y), (x - 1, y), (x, y + 1), (x, y - 1)):
-                if not (0 <= nx < grid.width and 0 <= ny < grid.height) or (nx, ny) in seen:
-                    continue
-                cell = grid.get(nx, ny)
-                if cell is not None:
-                    if cell.type == "wall":
-                        continue
-                    found.append(cell)
-                    inner = getattr(cell, "contains", None)
-                    for thing in (cell, inner):
-                        if thing is not None and thing.type == "key":
-                            new_keys.add(thing.color)
-                    if inner is not None:
-                        found.append(inner)
-                    if cell.type == "door" and cell.is_locked and cell.color not in keys:
-                        continue
-                seen.add((nx, ny))
-                queue.append((nx, ny))
+        for x, y in sorted(touched):
+            cell = grid.get(x, y)
+            if cell is None or cell.type == "wall":
+                continue
+            found.append(cell)
+            inner = getattr(cell, "contains", None)
+            for thing in (cell, inner):
+                if thing is not None and thing.type == "key":
+                    new_keys.add(thing.color)
+            if inner is not None:
+                found.append(inner)
         if new_keys <= keys:
             return found, keys
         keys |= new_keys

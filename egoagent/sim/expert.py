@@ -7,8 +7,9 @@ ALFRED's path-weighted metrics (PLWSR, PLWGC) need. The plan is executed in the 
 from __future__ import annotations
 
 import itertools
-from collections import deque
+from collections.abc import Iterator
 
+from egoagent import graphs
 from egoagent.goals import Goal
 from egoagent.sim import vocab
 from egoagent.sim.api import Action, Pose, TaskSpec
@@ -28,10 +29,8 @@ def nav_path(geo: SceneGeometry, start: Pose, goal: Pose) -> list[str]:
     """Shortest MoveAhead/Rotate/Look sequence from ``start`` to ``goal`` (breadth-first over (cell, heading))."""
     s = (*cell(start.x, start.z), start.rotation % 360)
     g = (*cell(goal.x, goal.z), goal.rotation % 360)
-    prev: dict[tuple[int, int, int], tuple[tuple[int, int, int], str] | None] = {s: None}
-    queue = deque([s])
-    while queue and g not in prev:
-        cur = queue.popleft()
+
+    def moves(cur: tuple[int, int, int]) -> Iterator[tuple[str, tuple[int, int, int]]]:
         cx, cz, rot = cur
         fx, fz = HEADINGS[rot]
         for nxt, act in (
@@ -39,17 +38,12 @@ def nav_path(geo: SceneGeometry, start: Pose, goal: Pose) -> list[str]:
             ((cx, cz, (rot - 90) % 360), "RotateLeft"),
             ((cx, cz, (rot + 90) % 360), "RotateRight"),
         ):
-            if nxt not in prev and (nxt[0], nxt[1]) in geo.cells:
-                prev[nxt] = (cur, act)
-                queue.append(nxt)
-    if g not in prev:
+            if (nxt[0], nxt[1]) in geo.cells:
+                yield act, nxt
+
+    acts = graphs.path(s, moves, lambda n: n == g)
+    if acts is None:
         raise _Failed(f"no path to {goal}")
-    acts: list[str] = []
-    node = g
-    while prev[node] is not None:
-        node, act = prev[node]  # type: ignore[misc]
-        acts.append(act)
-    acts.reverse()
     dh = goal.horizon - start.horizon
     acts += ["LookDown" if dh > 0 else "LookUp"] * (abs(dh) // HORIZON_STEP)
     return acts

@@ -34,6 +34,7 @@ from typing import TYPE_CHECKING
 import cv2
 import numpy as np
 
+from egoagent import graphs
 from egoagent.sim import vocab
 from egoagent.sim.api import Pose
 from egoagent.sim.camera import CAMERA, CAMERA_HEIGHT, Intrinsics, pixel_rays, rotation
@@ -373,20 +374,13 @@ def _classify_cells(
     zs = [c[1] for c in reach]
     pad = 6
     x0, x1, z0, z1 = min(xs) - pad, max(xs) + pad, min(zs) - pad, max(zs) + pad
+
+    def around(c: tuple[int, int]) -> list[tuple[int, int]]:
+        out = [(c[0] + dx, c[1] + dz) for dx in (-1, 0, 1) for dz in (-1, 0, 1)]
+        return [n for n in out if x0 <= n[0] <= x1 and z0 <= n[1] <= z1]
+
     # distance (Chebyshev, in cells) to the reachable floor, by a multi-source BFS
-    dist = {c: 0 for c in reach}
-    frontier = list(reach)
-    while frontier:
-        nxt = []
-        for cx, cz in frontier:
-            d = dist[(cx, cz)] + 1
-            for dx in (-1, 0, 1):
-                for dz in (-1, 0, 1):
-                    c = (cx + dx, cz + dz)
-                    if x0 <= c[0] <= x1 and z0 <= c[1] <= z1 and c not in dist:
-                        dist[c] = d
-                        nxt.append(c)
-        frontier = nxt
+    dist = graphs.distances(reach, around)
     outside: set[tuple[int, int]] = set()
     stack = [(x, z) for x in range(x0, x1 + 1) for z in (z0, z1)] + [
         (x, z) for z in range(z0, z1 + 1) for x in (x0, x1)

@@ -9,10 +9,10 @@ abstract ``move`` into MoveAhead/Rotate/Look primitives.
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
+from egoagent import graphs
 from egoagent.sim.api import Pose
 
 Cell = tuple[int, int]  # grid indices: round(x / 0.25), round(z / 0.25)
@@ -101,18 +101,12 @@ class SpatialGraph:
     def distances_from(self, start: Pose) -> dict[Cell, int]:
         """Primitive-step distance (moves and turns) from ``start`` to every reachable known cell."""
         s0: NavState = (*pose_cell(start), int(start.rotation) % 360)
-        dist: dict[NavState, int] = {s0: 0}
-        q = deque([s0])
-        best: dict[Cell, int] = {(s0[0], s0[1]): 0}
-        while q:
-            s = q.popleft()
-            for _, n in self.neighbours(s):
-                if n not in dist:
-                    dist[n] = dist[s] + 1
-                    c = (n[0], n[1])
-                    if c not in best:
-                        best[c] = dist[n]
-                    q.append(n)
+        best: dict[Cell, int] = {}
+        # found in order of distance, so a cell's first pose is its nearest
+        for (cx, cz, _rot), d in graphs.distances(
+            [s0], lambda s: (n for _a, n in self.neighbours(s))
+        ).items():
+            best.setdefault((cx, cz), d)
         return best
 
     def path(self, start: Pose, goal: PoseKey | Cell) -> list[str] | None:
@@ -126,28 +120,9 @@ class SpatialGraph:
         def is_goal(s: NavState) -> bool:
             return (s[0], s[1]) == target_cell and (target_rot is None or s[2] == target_rot)
 
-        parent: dict[NavState, tuple[NavState, str] | None] = {s0: None}
-        q = deque([s0])
-        found: NavState | None = s0 if is_goal(s0) else None
-        while q and found is None:
-            s = q.popleft()
-            for act, n in self.neighbours(s):
-                if n in parent:
-                    continue
-                parent[n] = (s, act)
-                if is_goal(n):
-                    found = n
-                    break
-                q.append(n)
-        if found is None:
+        actions = graphs.path(s0, self.neighbours, is_goal)
+        if actions is None:
             return None
-        actions: list[str] = []
-        node = found
-        while parent[node] is not None:
-            prev, act = parent[node]  # type: ignore[misc]
-            actions.append(act)
-            node = prev
-        actions.reverse()
         if isinstance(goal, PoseKey):
             actions += self.horizon_actions(int(start.horizon), goal.horizon)
         return actions

@@ -11,33 +11,31 @@ counts as a cell to reveal (it may be a door).
 from __future__ import annotations
 
 import heapq
-from collections import deque
 from collections.abc import Callable, Iterator
 
+from egoagent import graphs
 from egoagent.domains.babyai.state import DIRS, FORWARD, LEFT, RIGHT, VIEW, Cell, MentalState, add
 
 Pose = tuple[Cell, int]
 
 
-def search(ms: MentalState, limit: int = 10_000) -> Iterator[tuple[Pose, int, Pose | None, int | None]]:
-    """Every reachable pose in order of steps: (pose, steps, previous pose, action from it)."""
-    start: Pose = (ms.pos, ms.dir)
-    seen = {start}
-    todo: deque[tuple[Pose, int]] = deque([(start, 0)])
-    yield start, 0, None, None
-    while todo:
-        (c, d), n = todo.popleft()
-        if n >= limit:
-            return
-        moves: list[tuple[Pose, int]] = [((c, (d - 1) % 4), LEFT), ((c, (d + 1) % 4), RIGHT)]
+def pose_moves(ms: MentalState) -> Callable[[Pose], list[tuple[int, Pose]]]:
+    """A pose's (action, next pose) pairs on the known map: turn left, turn right, then forward if passable."""
+
+    def out(pose: Pose) -> list[tuple[int, Pose]]:
+        c, d = pose
+        nxt: list[tuple[int, Pose]] = [(LEFT, (c, (d - 1) % 4)), (RIGHT, (c, (d + 1) % 4))]
         ahead = add(c, DIRS[d])
         if ms.passable(ahead):
-            moves.append(((ahead, d), FORWARD))
-        for p, a in moves:
-            if p not in seen:
-                seen.add(p)
-                todo.append((p, n + 1))
-                yield p, n + 1, (c, d), a
+            nxt.append((FORWARD, (ahead, d)))
+        return nxt
+
+    return out
+
+
+def search(ms: MentalState, limit: int = 10_000) -> Iterator[tuple[Pose, int, Pose | None, int | None]]:
+    """Every reachable pose in order of steps: (pose, steps, previous pose, action from it)."""
+    return graphs.walk((ms.pos, ms.dir), pose_moves(ms), limit)
 
 
 def search_through(ms: MentalState, extra: Callable[[Cell], float | None]) -> Iterator[tuple[Pose, float]]:
@@ -68,18 +66,7 @@ def search_through(ms: MentalState, extra: Callable[[Cell], float | None]) -> It
 
 def path_to(ms: MentalState, goal: Callable[[Pose], bool]) -> tuple[list[int], Pose] | None:
     """The shortest action sequence to a pose satisfying ``goal`` (and that pose), or None."""
-    back: dict[Pose, tuple[Pose, int]] = {}
-    for pose, _n, prev, act in search(ms):
-        if prev is not None and act is not None:
-            back[pose] = (prev, act)
-        if goal(pose):
-            acts: list[int] = []
-            p = pose
-            while p in back:
-                p, a = back[p]
-                acts.append(a)
-            return acts[::-1], pose
-    return None
+    return graphs.path_and_end((ms.pos, ms.dir), pose_moves(ms), goal, limit=10_000)
 
 
 def facing_costs(ms: MentalState) -> dict[Cell, int]:

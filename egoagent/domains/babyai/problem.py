@@ -9,9 +9,9 @@ holds a few regions and a dozen things, whatever the size of the grid.
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass, field
 
+from egoagent import graphs
 from egoagent.agent.domain import Anchor
 from egoagent.domains.babyai.mission import Clause
 from egoagent.domains.babyai.navigate import facing_costs
@@ -28,14 +28,8 @@ def regions(ms: MentalState) -> dict[Cell, int]:
     for s in seeds:
         if s in out or not ms.passable(s):
             continue
-        out[s] = n
-        todo = deque([s])
-        while todo:
-            c = todo.popleft()
-            for m in neighbours(c):
-                if m not in out and ms.passable(m):
-                    out[m] = n
-                    todo.append(m)
+        for c in graphs.distances([s], lambda c: (m for m in neighbours(c) if ms.passable(m))):
+            out[c] = n  # a region reached from a passable seed holds no cell numbered before
         n += 1
     return out
 

@@ -9,9 +9,9 @@ once what it was to reveal is seen, or an object the stage names comes into view
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Iterator
 
+from egoagent import graphs
 from egoagent.agent.domain import MissedEffect, SkillError
 from egoagent.domains.babyai.api import Action
 from egoagent.domains.babyai.navigate import Pose, facing, path_to, view_gain
@@ -64,13 +64,9 @@ def _harmless(ms: MentalState, f: Cell) -> bool:
     if len(around) <= 1:
         return True
     box = {(f[0] + dx, f[1] + dy) for dx in range(-2, 3) for dy in range(-2, 3)} - {f}
-    seen, todo = {around[0]}, deque([around[0]])
-    while todo:
-        c = todo.popleft()
-        for n in neighbours(c):
-            if n in box and n not in seen and (ms.passable(n) or n == ms.pos):
-                seen.add(n)
-                todo.append(n)
+    seen = graphs.distances(
+        [around[0]], lambda c: (n for n in neighbours(c) if n in box and (ms.passable(n) or n == ms.pos))
+    )
     return all(n in seen for n in around)
 
 

@@ -11,9 +11,9 @@ here reads the environment's grid, its agent state or the verifier.
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass, field
 
+from egoagent import graphs
 from egoagent.domains.babyai.api import Observation
 
 Cell = tuple[int, int]
@@ -222,14 +222,11 @@ class MentalState:
     def start_room(self) -> set[Cell]:
         """The room the agent started in, as far as seen: its floor, reached from the start without crossing a door,
         plus the wall and door cells around it (minigrid counts a room's walls as inside it)."""
-        inside = {(0, 0)}
-        todo = deque([(0, 0)])
-        while todo:
-            c = todo.popleft()
-            for n in neighbours(c):
-                if n not in inside and self.cells.get(n) not in (None, "wall", "door"):
-                    inside.add(n)
-                    todo.append(n)
+
+        def floor(c: Cell) -> list[Cell]:
+            return [n for n in neighbours(c) if self.cells.get(n) not in (None, "wall", "door")]
+
+        inside = set(graphs.distances([(0, 0)], floor))
         border = {n for c in inside for n in neighbours(c) if self.cells.get(n) in ("wall", "door")}
         return inside | border
 
