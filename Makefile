@@ -15,11 +15,12 @@ export TRANSFORMERS_OFFLINE := 1
 
 setup: $(STAMP)
 
-# torch is installed first, pinned, so that nothing later pulls a CUDA build (see DEVELOPERS.md).
+# Everything: the core (ALFRED) and every extra (babyai, ray, dev), as the README's setup section says. torch is
+# installed first, pinned, so that nothing later pulls another build of it.
 $(STAMP): pyproject.toml
 	test -d $(VENV) || $(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet torch==2.13.0
-	$(BIN)/pip install --quiet -e '.[dev,ray]'
+	$(BIN)/pip install --quiet -e '.[dev,ray,babyai]'
 	touch $(STAMP)
 
 demo: setup

@@ -36,8 +36,8 @@ from egoagent.evaluation.worker import (
     preflight,
     stop_for_preflight,
 )
+from egoagent.extras import require
 
-INSTALL = "pip install 'egoagent[ray]' (`make setup` installs it)"
 QUEUED_PER_ACTOR = 1  # so that the episode of an actor that died is the one it was running
 CONNECT_TIMEOUT_S = 10.0
 # Give up when no actor has been able to run for this long (the cluster lost its nodes).
@@ -46,12 +46,7 @@ NO_ACTOR_WAIT_S = 600.0
 
 def require_ray() -> None:
     """A one-line error that says how to install Ray, if it cannot be imported."""
-    try:
-        import ray  # noqa: F401
-    except ImportError as e:
-        raise UserError(
-            f"--backend ray needs Ray, which cannot be imported ({e})", f"install it: {INSTALL}"
-        ) from None
+    require("ray", "--backend ray")
 
 
 def connect(address: str | None, cpus: int) -> bool:

@@ -14,6 +14,7 @@ from typing import Any
 from egoagent.agent.domain import Feedback, OrderedGoal
 from egoagent.domains.babyai.api import Action, BabyAITask, Observation
 from egoagent.errors import UserError
+from egoagent.extras import require
 
 # The BabyAI paper's 19 levels (its PutNext taken as PutNextS6N3), the set issue 15 evaluates.
 LEVELS: tuple[str, ...] = (
@@ -40,8 +41,10 @@ LEVELS: tuple[str, ...] = (
 
 
 def registered_levels() -> list[str]:
-    """Every BabyAI level id Gymnasium knows once minigrid is imported."""
+    """Every BabyAI level id Gymnasium knows once minigrid is imported (``UserError`` without the babyai extra)."""
     import gymnasium as gym
+
+    require("babyai", "--env babyai")
     import minigrid  # noqa: F401 - registers the BabyAI-* ids
 
     return sorted(i for i in gym.registry if i.startswith("BabyAI-"))
@@ -68,9 +71,8 @@ class BabyAIEnv:
 
     def reset(self, task: BabyAITask) -> tuple[Observation, Feedback]:
         import gymnasium as gym
-        import minigrid  # noqa: F401
 
-        lid = level_id(task.level)
+        lid = level_id(task.level)  # imports minigrid, which registers the levels
         if lid != self.level:
             if self.env is not None:
                 self.env.close()
