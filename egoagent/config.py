@@ -12,10 +12,10 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import BaseModel, ConfigDict, ValidationError, model_validator
 
 from egoagent.agent.config import AgentConfig
-from egoagent.envs import EnvConfig
+from egoagent.envs import EnvConfig, spec
 from egoagent.errors import UserError
 from egoagent.evaluation.config import EvalConfig
 from egoagent.language.config import LanguageConfig
@@ -27,6 +27,9 @@ DEFAULT_CONFIG = REPO_ROOT / "configs" / "default.yaml"
 
 
 class Config(BaseModel):
+    """The whole configuration, one section per package (``egoagent config show`` prints it); made by
+    ``load_config``, read-only by convention (``model_copy(update=...)`` for a variant)."""
+
     model_config = ConfigDict(extra="forbid")
 
     env: EnvConfig = EnvConfig()  # pydantic copies model defaults per instance
@@ -35,6 +38,17 @@ class Config(BaseModel):
     agent: AgentConfig = AgentConfig()  # pydantic copies model defaults per instance
     language: LanguageConfig = LanguageConfig()  # pydantic copies model defaults per instance
     eval: EvalConfig = EvalConfig()  # pydantic copies model defaults per instance
+
+    @model_validator(mode="after")
+    def _perception_of_the_environment(self) -> Config:
+        """``agent.perception`` is one of the modes ``env.name``'s registration supports (``egoagent.envs``)."""
+        modes = spec(self.env.name).perception_modes
+        if self.agent.perception not in modes:
+            raise ValueError(
+                f"agent.perception {_short_repr(self.agent.perception)} is no perception mode of environment "
+                f"{self.env.name!r}; its modes: {', '.join(modes)}"
+            )
+        return self
 
 
 def _model_at(path: tuple[str | int, ...]) -> type[BaseModel] | None:
@@ -50,6 +64,8 @@ def _model_at(path: tuple[str | int, ...]) -> type[BaseModel] | None:
 def _explain(err: ValidationError) -> str:
     e = err.errors()[0]
     loc = tuple(e["loc"])
+    if not loc:  # a check across sections (Config's own validator): its message says it all
+        return str(e["msg"]).removeprefix("Value error, ")
     key = ".".join(str(p) for p in loc)
     if e["type"] == "extra_forbidden":
         parent = _model_at(loc[:-1])

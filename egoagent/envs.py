@@ -1,4 +1,5 @@
-"""Environments made by name (like ``gym.make``): each registered id names a factory and the domain that solves it.
+"""Environments made by name (like ``gym.make``): each registered id names a factory, the domain that solves it
+and the perception modes it supports (the registry is ``ENVS``, an ``egoagent.registry.Registry``).
 
 ``make_env("alfred", config)`` returns an object implementing ``egoagent.agent.domain.Environment``; its domain is
 ``spec("alfred").domain``, made with ``egoagent.domains.make_domain``; ``make_task(episode)`` turns an evaluation
@@ -8,14 +9,13 @@ strings imported only when asked for, so ALFRED's simulator never loads for a Ba
 
 from __future__ import annotations
 
-import importlib
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from egoagent.errors import UserError
+from egoagent.registry import Registry, load
 
 if TYPE_CHECKING:
     from egoagent.agent.domain import Environment
@@ -24,8 +24,10 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class EnvSpec:
-    """A registered environment: its id, ``entry_point`` ("module:function" called with the config, returning an
-    ``Environment``), the domain package that solves it and a line for listings.
+    """A registered environment: its ``name`` (the id), ``entry_point`` ("module:function" called with the config,
+    returning an ``Environment``), the domain package that solves it (a name of ``egoagent.domains.DOMAINS``), a
+    line for listings, and the perception modes it supports (names of ``egoagent.perception.modes.MODES``; the
+    first is its default).
 
     Its tasks are made by ``task_entry`` ("module:function" called with a task name and a seed, e.g. a BabyAI
     level; ``UserError`` for a name it does not have) or, where an episode needs more than that (ALFRED's floor
@@ -33,37 +35,48 @@ class EnvSpec:
     ``language_goals``: episodes carry a description the language module reads the goal from (ALFRED); otherwise
     the environment gives the goal itself (BabyAI's mission)."""
 
-    id: str
+    name: str
     entry_point: str
     domain: str
     description: str = ""
     task_entry: str = ""
     episode_entry: str = ""
     language_goals: bool = False
+    perception_modes: tuple[str, ...] = ("oracle",)
+
+    @property
+    def id(self) -> str:
+        return self.name
 
 
-_REGISTRY: dict[str, EnvSpec] = {}
+ENVS: Registry[EnvSpec] = Registry("environment", where="--env or env.name")
 
 
-def register(s: EnvSpec) -> None:
+def register(s: EnvSpec) -> EnvSpec:
     """Add (or replace) an environment id."""
-    _REGISTRY[s.id] = s
+    return ENVS.register(s)
 
 
 def known() -> list[str]:
-    return sorted(_REGISTRY)
+    """The registered environment ids."""
+    return ENVS.known()
 
 
 def spec(name: str) -> EnvSpec:
     """The registration of ``name``; ``UserError`` listing the known ids for an unknown one."""
-    if name not in _REGISTRY:
-        raise UserError(f"unknown environment {name!r}", f"known environments: {', '.join(known())}")
-    return _REGISTRY[name]
+    return ENVS.spec(name)
 
 
-def _load(entry: str) -> Callable[..., Any]:
-    module, _, func = entry.partition(":")
-    return getattr(importlib.import_module(module), func)
+def check_perception(env: str, mode: str) -> str:
+    """``mode`` if environment ``env`` supports that perception mode, else a one-line ``UserError`` naming the
+    modes it has (an unknown mode name included)."""
+    s = spec(env)
+    if mode not in s.perception_modes:
+        raise UserError(
+            f"environment {env!r} has no perception mode {mode!r}",
+            f"its modes: {', '.join(s.perception_modes)} (agent.perception or --perception)",
+        )
+    return mode
 
 
 def make_env(name: str, config: BaseModel) -> Environment:
@@ -73,7 +86,7 @@ def make_env(name: str, config: BaseModel) -> Environment:
     from egoagent.agent.domain import Environment
 
     s = spec(name)
-    env = _load(s.entry_point)(config)
+    env = load(s.entry_point)(config)
     if not isinstance(env, Environment):
         need = ("reset", "step", "diagnose", "record")
         missing = [m for m in need if not callable(getattr(env, m, None))]
@@ -85,10 +98,10 @@ def make_task(episode: EpisodeSpec) -> Any:
     """The task of an evaluation episode, made by its environment (``episode_entry`` or ``task_entry``)."""
     s = spec(episode.env)
     if s.episode_entry:
-        return _load(s.episode_entry)(episode)
+        return load(s.episode_entry)(episode)
     if s.task_entry:
-        return _load(s.task_entry)(episode.task_type, episode.seed)
-    raise UserError(f"environment {s.id!r} registers no way to make its tasks")
+        return load(s.task_entry)(episode.task_type, episode.seed)
+    raise UserError(f"environment {s.name!r} registers no way to make its tasks")
 
 
 register(
@@ -99,6 +112,7 @@ register(
         "egoagent's ALFRED household simulator (floor-plan tasks)",
         episode_entry="egoagent.domains.alfred.env:make_task",
         language_goals=True,
+        perception_modes=("oracle", "gt-frames", "learned"),
     )
 )
 register(
@@ -108,6 +122,8 @@ register(
         "babyai",
         "BabyAI grid worlds (Farama minigrid's BabyAI-*-v0 levels)",
         task_entry="egoagent.domains.babyai.env:make_task",
+        # minigrid's own egocentric 7x7 symbolic view, read as it is: no frames to perceive from
+        perception_modes=("oracle",),
     )
 )
 
@@ -122,6 +138,6 @@ class EnvConfig(BaseModel):
     @field_validator("name")
     @classmethod
     def _registered(cls, v: str) -> str:
-        if v not in _REGISTRY:
+        if v not in ENVS:
             raise ValueError(f"unknown environment {v!r}; known environments: {', '.join(known())}")
         return v

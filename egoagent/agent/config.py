@@ -74,12 +74,3 @@ class AgentConfig(BaseModel):
         if bad:
             raise ValueError(f"unknown ground-truth output {', '.join(bad)}; use segmentation or depth")
         return v
-
-    @field_validator("perception")
-    @classmethod
-    def _known_perception(cls, v: str) -> str:
-        # egoagent.perception.modes.MODES (the agent does not import perception)
-        modes = ("oracle", "gt-frames", "learned")
-        if v not in modes:
-            raise ValueError(f"unknown perception mode; use one of {', '.join(modes)}")
-        return v

@@ -50,9 +50,12 @@ def run_episode(
     env: Environment | None = None,
     listener: Listener | None = None,
 ) -> dict[str, Any]:
-    """Run ``task`` with the egocentric agent; ``goal_text`` replaces the task's goal (ALFRED: a PDDL goal, e.g. one
-    parsed from language). ``env`` defaults to a new environment of ``config.env.name``. Returns the trace (see
-    ``egoagent/schemas/trace.schema.json``)."""
+    """Run ``task`` (from ``egoagent.make_task``) with the egocentric agent under ``config`` (from
+    ``egoagent.load_config``); ``goal_text`` replaces the task's goal (ALFRED: a PDDL goal). ``env`` defaults to a
+    new environment of ``config.env.name`` (``egoagent.make``); ``listener(event, data)`` hears each plan, step
+    and stage as it happens. Returns the trace, a dict of the shape ``egoagent.Trace`` (the schema
+    ``egoagent/schemas/trace.schema.json``): ``trace["result"]["success"]``, ``["path_length"]``, ... A failed
+    episode is a trace with ``success`` false; only bad input raises (``UserError``)."""
     domain = episode_domain(config)
     planner = make_planner(
         config, domain

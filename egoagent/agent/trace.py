@@ -12,12 +12,44 @@ import json
 import os
 import tempfile
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 from egoagent.errors import UserError
 
 SCHEMA_VERSION = 1
 SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "trace.schema.json"
+
+
+class TraceResult(TypedDict, total=False):
+    """A trace's ``result``: the environment's judgement of the episode (the schema has every field)."""
+
+    success: bool  # every goal condition met, by the environment's own judgement
+    goal_conditions: dict[str, int]  # {"met": m, "total": n}
+    path_length: int  # primitive steps taken
+    expert_path_length: int | None  # the reference solution's length, None when unknown
+    failures: int  # failed actions
+    failure_mode: str | None  # one of egoagent.agent.domain.FAILURE_MODES, None on success
+    reason: str  # why it ended, in words
+    error: str | None
+    reward: float | None  # BabyAI's summed reward; None where the environment has none
+    stages: dict[str, int]  # {"done": d, "total": n}: an ordered goal's stages
+    times: dict[str, float]  # seconds: simulator, planning, agent, total
+
+
+class Trace(TypedDict, total=False):
+    """One episode's trace as ``run_episode`` returns it (a plain dict of this shape) and ``egoagent run --trace``
+    writes it: the schema ``egoagent/schemas/trace.schema.json`` (version ``SCHEMA_VERSION``) in Python types."""
+
+    schema_version: int
+    egoagent_version: str
+    task: dict[str, Any]  # the task as given (``task_id`` and the task's fields)
+    goal: str  # the goal pursued (ALFRED: a PDDL goal)
+    config: dict[str, Any]  # the whole configuration
+    seed: int
+    faults: dict[str, Any]  # with sim.faults on: the settings, counts and every injected fault
+    iterations: list[dict[str, Any]]  # each planning call: mode, plan, the call's record
+    steps: list[dict[str, Any]]  # each primitive action: action, target, success, error
+    result: TraceResult
 
 
 @functools.cache

@@ -32,7 +32,7 @@ def _root() -> None:
 # Each module registers its commands on `app`.
 COMMAND_MODULES = (
     "egoagent.cli.run_cmds",  # run, trace
-    "egoagent.cli.plan_cmds",  # plan
+    "egoagent.cli.plan_cmds",  # plan, planners
     "egoagent.cli.sim_cmds",  # scenes, tasks
     "egoagent.cli.language_cmds",  # parse
     "egoagent.cli.eval_cmds",  # eval, report

@@ -1,4 +1,5 @@
-"""`egoagent plan DOMAIN PROBLEM --planner NAME`: solve a PDDL problem and print the plan and the timing split."""
+"""`egoagent plan DOMAIN PROBLEM --planner NAME`: solve a PDDL problem and print the plan and the timing split;
+`egoagent planners`: the planner names."""
 
 from __future__ import annotations
 
@@ -12,13 +13,25 @@ from egoagent.errors import UserError
 
 
 def register(app: typer.Typer) -> None:
+    @app.command("planners")
+    def planners_cmd() -> None:
+        """List the planner names --planner and planner.name accept: the project's, then unified-planning's."""
+        from egoagent.planning.planners import PLANNERS
+
+        for s in PLANNERS:
+            typer.echo(f"{s.name:<16} {s.description}")
+        for name in PLANNERS.available()[len(PLANNERS.known()) :]:
+            typer.echo(f"{name:<16} unified-planning's own path")
+
     @app.command("plan")
     def plan_cmd(
         domain: Annotated[Path, typer.Argument(help="PDDL domain file (e.g. pddl/alfred.pddl)")],
         problem: Annotated[Path, typer.Argument(help="PDDL problem file")],
         planner: Annotated[
             str,
-            typer.Option("--planner", help="engine: fast-downward, pyperplan, or any installed UP engine"),
+            typer.Option(
+                "--planner", help="fast-downward, pyperplan, or up:NAME (`egoagent planners` lists them)"
+            ),
         ] = "fast-downward",
         timeout: Annotated[float, typer.Option("--timeout", help="seconds for the call")] = 30.0,
         save_pddl: Annotated[

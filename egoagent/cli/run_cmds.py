@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import re
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -17,91 +16,13 @@ from egoagent.errors import UserError
 console = make_console()
 
 
-def resolve_task(text: str, scene: str | None, seed: int, config: Any) -> tuple[Any, str | None]:
-    """A TaskSpec from what the user typed, and the goal parsed from language (None when the task has its own).
-
-    Accepted: a task JSON file; a suite id (``smoke/3``); a structured goal (``type:Object:Receptacle``); a PDDL goal
-    (``(exists ...)``, on ``--scene``); or an English description, parsed by the language module.
-    """
-    from egoagent.domains.alfred.goals import REQUIRED_PARAMS, parse_structured_goal
-    from egoagent.sim import tasks
-    from egoagent.sim.api import TaskSpec
-
-    text = text.strip()
-    if not text:
-        raise UserError(
-            "--task is empty", "give a description, a structured goal, a suite id or a task JSON file"
-        )
-    p = Path(text)
-    if text.endswith(".json"):
-        if not p.exists():
-            raise UserError(f"task file {p} does not exist")
-        if not p.is_file():
-            raise UserError(f"task file {p} is not a file")
-        try:
-            task = TaskSpec.model_validate_json(p.read_bytes())
-        except ValueError as e:
-            first = str(e).splitlines()[:3]
-            raise UserError(f"task file {p} is not a valid task: {' '.join(first)}") from None
-        from egoagent.sim.placement import check_world
-        from egoagent.sim.scenes import load_scene as load_floor_plan
-
-        try:  # the placement too, before the simulator builds a world on it
-            check_world(
-                task.world, task.floor_plan, [r.id for r in load_floor_plan(task.floor_plan).receptacles]
-            )
-        except UserError as e:
-            raise UserError(f"task file {p}: {e.problem}", e.fix) from None
-        return task, None
-    m = re.fullmatch(r"([a-z_]+)/(\d+)", text)
-    if m and len(m.group(2)) > 9:
-        raise UserError(
-            f"suite episode number {m.group(2)[:20]}... is too large", "`egoagent suites list` counts them"
-        )
-    if m:
-        from egoagent.evaluation.suites import get_task
-
-        return get_task(m.group(1), int(m.group(2))), None
-    head = text.split(":", 1)[0]
-    if ":" in text and head in REQUIRED_PARAMS:
-        task_type, params = parse_structured_goal(text)
-        return tasks.task_from_params(
-            scene or default_floor_plan(task_type, params), task_type, params, seed
-        ), None
-    if text.startswith("("):
-        if not scene:
-            raise UserError("a PDDL goal needs --scene", "add e.g. --scene FloorPlan1")
-        return tasks.task_from_goal(scene, text, seed), None
-    from egoagent.language.parser import load_parser
-
-    parsed = load_parser(config.language).parse(text)
-    if parsed.confidence < config.language.min_confidence:
-        alts = "; ".join(f"{a.task_type} ({a.confidence:.2f})" for a in parsed.alternatives[:3])
-        console.print(
-            f"[yellow]unsure how to read the task[/] (confidence {parsed.confidence:.2f}); alternatives: {alts}"
-        )
-    floor_plan = scene or default_floor_plan(parsed.task_type, parsed.params)
-    task = tasks.task_from_params(floor_plan, parsed.task_type, parsed.params, seed)
-    task = task.model_copy(update={"description": text})
-    return task, None
-
-
-def default_floor_plan(task_type: str, params: Any) -> str:
-    """The first floor plan (in ALFRED's order) whose room allows the task type and that holds its classes."""
-    from egoagent.domains.alfred.goals import alfred_goal
-    from egoagent.sim import vocab
-    from egoagent.sim.scenes import list_scenes, load_scene
-
-    goal = alfred_goal(task_type, params)
-    rooms = vocab.ALL_GOALS_VALID.get(task_type, frozenset(vocab.ROOM_TYPES))
-    for name in list_scenes():
-        scene = load_scene(name)
-        if scene.room in rooms and goal.types <= (scene.object_classes | scene.receptacle_classes()):
-            return name
-    raise UserError(
-        f"no floor plan holds every class of {task_type} ({', '.join(sorted(goal.types))})",
-        "name a scene with --scene",
-    )
+def _unsure(message: str) -> None:
+    """How ``egoagent run`` says a description was read with low confidence (``egoagent.tasks.make_task``)."""
+    head = "unsure how to read the task"
+    if message.startswith(head):
+        console.print(Text.assemble((head, "yellow"), message[len(head) :]))
+    else:
+        console.print(Text(message, style="yellow"))
 
 
 def _progress(verbose: bool):  # noqa: ANN202
@@ -175,7 +96,8 @@ def register(app: typer.Typer) -> None:
         ] = None,
     ) -> None:
         """Solve one task by egocentric planning; exit 0 if achieved, 1 if not, 2 on bad input."""
-        from egoagent import envs
+        from egoagent.planning.planners import check_planner
+        from egoagent.tasks import make_task
 
         overrides = world_overrides(set_, env, perception)
         if planner:
@@ -184,34 +106,24 @@ def register(app: typer.Typer) -> None:
             overrides.append(f"planner.save_pddl_dir={save_pddl}")
         if max_steps is not None:
             overrides.append(f"sim.max_steps={max_steps}")
+        # The cheap checks first, before any model loads: the config (environment, perception mode and every
+        # key), the planner's name, then the task (its scene before a description is read).
         cfg = make_config(config, overrides)
-        from egoagent.agent.episode import run_episode
-        from egoagent.agent.trace import write_trace
-        from egoagent.planning.dispatch import resolve
-
-        resolve(cfg.planner.name)  # an unknown planner is bad input: exit 2 before any work
+        check_planner(cfg.planner.name)
+        spec = make_task(task, scene, seed, cfg, unsure=_unsure)
         if cfg.env.name == "alfred":
-            spec, goal_text = resolve_task(task, scene, seed, cfg)
             console.print(
                 f"[bold]{spec.task_type}[/] on {spec.floor_plan} (seed {spec.seed}), planner {cfg.planner.name}\n"
-                f"goal: {goal_text or spec.goal}"
+                f"goal: {spec.goal}"
             )
         else:  # another environment names its task (a level) and seed; its goal comes from the environment
-            from egoagent.evaluation.episodes import EpisodeSpec
-
-            name = task.strip()
-            episode = EpisodeSpec(
-                episode_id=f"{cfg.env.name}/{name}/{seed}",
-                task_id=name,
-                env=cfg.env.name,
-                task_type=name,
-                seed=seed,
-            )
-            spec, goal_text = envs.make_task(episode), None
             console.print(
                 f"[bold]{spec.task_id}[/] ({cfg.env.name}, seed {seed}), planner {cfg.planner.name}"
             )
-        doc = run_episode(spec, cfg, goal_text=goal_text, listener=_progress(verbose))
+        from egoagent.agent.episode import run_episode
+        from egoagent.agent.trace import write_trace
+
+        doc = run_episode(spec, cfg, listener=_progress(verbose))
         r = doc["result"]
         if cfg.env.name != "alfred":
             console.print(f"goal: {doc['goal']}")

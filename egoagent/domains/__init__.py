@@ -12,28 +12,38 @@ protocols of ``egoagent/agent/domain.py``:
 - a ``make_domain(config) -> Domain`` factory in the package's ``__init__``.
 
 Adding a third environment touches neither the loop nor the other domains: write ``egoagent/domains/<name>/``
-with the pieces above, then register its environment in ``egoagent/envs.py`` with one ``register(EnvSpec(...))``
-naming its factory and its domain. ``egoagent run --env <name>`` and ``egoagent eval --env <name>`` then find it.
+with the pieces above, then register the domain here (``DOMAINS.register(DomainSpec(name, "egoagent.domains.<name>:make_domain"))``)
+and its environment in ``egoagent/envs.py`` with one ``register(EnvSpec(...))`` naming its factory, its domain and
+its perception modes. ``egoagent run --env <name>`` and ``egoagent eval --env <name>`` then find it.
 """
 
 from __future__ import annotations
 
-import importlib
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from egoagent.errors import UserError
+from egoagent.registry import Registry
 
 if TYPE_CHECKING:
     from egoagent.agent.domain import Domain
     from egoagent.config import Config
 
-# Domain name -> its package (imported only when asked for, so one domain's dependencies never load for another).
-DOMAINS: dict[str, str] = {"alfred": "egoagent.domains.alfred", "babyai": "egoagent.domains.babyai"}
+
+@dataclass(frozen=True)
+class DomainSpec:
+    """A registered domain: its name and its package's ``make_domain`` ("module:function", imported when asked
+    for, so one domain's dependencies never load for another)."""
+
+    name: str
+    entry_point: str
+    description: str = ""
+
+
+DOMAINS: Registry[DomainSpec] = Registry("domain")
+DOMAINS.register(DomainSpec("alfred", "egoagent.domains.alfred:make_domain", "ALFRED's household world"))
+DOMAINS.register(DomainSpec("babyai", "egoagent.domains.babyai:make_domain", "BabyAI's grid worlds"))
 
 
 def make_domain(name: str, config: Config) -> Domain:
     """The domain object of ``name`` for this configuration; ``UserError`` listing the known ones."""
-    if name not in DOMAINS:
-        raise UserError(f"unknown domain {name!r}", f"known domains: {', '.join(sorted(DOMAINS))}")
-    module = importlib.import_module(DOMAINS[name])
-    return module.make_domain(config)
+    return DOMAINS.make(name, config)

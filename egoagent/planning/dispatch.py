@@ -15,7 +15,6 @@ import time
 from pathlib import Path
 from typing import Any, Literal
 
-import unified_planning as up
 from unified_planning.engines import PlanGenerationResultStatus as UPStatus
 from unified_planning.shortcuts import OneshotPlanner
 
@@ -25,6 +24,7 @@ from egoagent.planning.api import Atom, PlanningCall, ProblemSpec, Status
 from egoagent.planning.config import PlannerConfig
 from egoagent.planning.explore import ExploreCopy, explore_problem, explore_task, map_back
 from egoagent.planning.pddl import Domain, load_domain
+from egoagent.planning.planners import PLANNERS
 from egoagent.planning.prune import prune as prune_problem
 from egoagent.planning.strips import GOAL_ACTION, NotStrips, to_strips
 from egoagent.planning.validate import prepare as prepare_validation
@@ -34,46 +34,22 @@ from egoagent.planning.write import domain_text, write_pddl
 # The domain file of callers that name none (``egoagent plan`` tools, benches); the agent passes its domain's own
 # (``Domain.pddl_path``). Found beside the package, so the planning layer does not load the configuration.
 DEFAULT_DOMAIN = Path(__file__).resolve().parents[2] / "pddl" / "alfred.pddl"
-# Planner names and the project's text engines behind them; "strips" marks the ones that need STRIPS input.
-TEXT_ENGINES: dict[str, tuple[str, bool]] = {
-    "fast-downward": (engines.FD_ENGINE, False),
-    "pyperplan": (engines.PYPERPLAN_ENGINE, True),
-    "blind-bfs": (engines.FD_ENGINE, False),
-}
-# Search options of text-engine names that are a search configuration rather than a planner of their own.
-# blind-bfs is the paper's "w/o symbolic planning" ablation: breadth-first search with no heuristic (Fast Downward's
-# search binary with a blind A*, which on unit costs expands states in breadth-first order).
-ENGINE_PARAMS: dict[str, dict[str, str]] = {"blind-bfs": {"search": "astar(blind())"}}
+# Planner names resolve through ``planners.PLANNERS``: the project's names (fast-downward, pyperplan, blind-bfs)
+# and, behind them, UP's installed engines (``up:NAME``).
 _calls = itertools.count(1)
 
 engines.register()
 
 
 def installed_planners() -> list[str]:
-    """Every name ``plan`` accepts: the text engines' names, then UP's installed OneshotPlanner engines."""
-    factory = up.environment.get_environment().factory
-    up_names = []
-    for n in factory.engines:
-        if "egoagent-" in n:
-            continue
-        try:
-            if factory.engine(n).is_oneshot_planner():
-                up_names.append(n)
-        except Exception:  # noqa: BLE001 - an engine that fails to load is not installed
-            continue
-    return list(TEXT_ENGINES) + [n for n in up_names if n not in TEXT_ENGINES] + [f"up:{n}" for n in up_names]
+    """Every name ``plan`` accepts: the project's planners, then UP's installed OneshotPlanner engines."""
+    return PLANNERS.available()
 
 
 def resolve(name: str) -> tuple[str, str, bool]:
-    """``(path, engine, strips)``: path "text" or "up"; ``UserError`` listing the engines for an unknown name."""
-    if name in TEXT_ENGINES:
-        engine, strips = TEXT_ENGINES[name]
-        return "text", engine, strips
-    names = installed_planners()
-    real = name[3:] if name.startswith("up:") else name
-    if name in names or (name.startswith("up:") and f"up:{real}" in names):
-        return "up", real, False
-    raise UserError(f"unknown planner {name!r}", f"installed engines: {', '.join(names)}")
+    """``(path, engine, strips)``: path "text" or "up"; ``UserError`` listing the planners for an unknown name."""
+    s = PLANNERS.spec(name)
+    return s.path, s.engine if s.path == "text" else s.params["engine"], s.strips
 
 
 def _save_dir(config: PlannerConfig, name: str) -> Path | None:
@@ -158,7 +134,7 @@ def _solve(
     problem = engines.PddlText(dom_text, prob_text, out_dom, objects, task.name)
     problem.work_dir = str(work) if work else None
     problem.while_waiting = ahead.prepare
-    params = ENGINE_PARAMS.get(config.name) if path == "text" else {"engine": engine}
+    params = (PLANNERS.spec(config.name).params or None) if path == "text" else {"engine": engine}
     with OneshotPlanner(name=engine if path == "text" else engines.UP_ENGINE, params=params) as planner:
         res = planner.solve(problem, timeout=timeout)
     raw = _steps(res)

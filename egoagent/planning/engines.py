@@ -29,12 +29,10 @@ from unified_planning.plans import ActionInstance, SequentialPlan
 from egoagent.planning import fd_codes
 from egoagent.planning.client import run_call
 from egoagent.planning.pddl import Domain
+from egoagent.planning.planners import FD_ENGINE, PYPERPLAN_ENGINE, UP_ENGINE
 from egoagent.planning.protocol import FdCall, PyperplanCall, UpCall
 from egoagent.planning.scratch import scratch_dir
 
-FD_ENGINE = "egoagent-fast-downward"
-PYPERPLAN_ENGINE = "egoagent-pyperplan"
-UP_ENGINE = "egoagent-up"  # UP's own path; its ``engine`` option names the installed engine
 # Fast Downward's lama-first alias (first solution of LAMA 2011), as its driver spells it.
 LAMA_FIRST = (
     "let(hlm, eval_modify_costs(landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()),pref=false),"

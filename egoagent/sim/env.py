@@ -50,6 +50,11 @@ class HouseholdEnv:
         self._goal_cache: tuple[object, tuple[int, int]] | None = None
         self._props: dict[str, frozenset[str]] = {}
 
+    @property
+    def unwrapped(self) -> HouseholdEnv:
+        """The simulator itself (what a wrapper's ``unwrapped`` reaches, as in Gymnasium)."""
+        return self
+
     # -- protocol ------------------------------------------------------------------------------------------------
     def reset(self, task: TaskSpec) -> Observation:
         load_scene(task.floor_plan)  # UserError for an unknown scene

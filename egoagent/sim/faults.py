@@ -20,7 +20,7 @@ and calls ``FaultyEnv.miss_detections`` on them, which draws from the episode's 
 An injected failure reaches the wrapped simulator as an interaction with an id that names nothing, so the simulator
 itself counts the failed step toward its limits (ALFRED's 10 failures and 1000 steps) and returns a fresh
 observation; the wrapper only puts the real action and its fault's message on it. World changes go through the
-simulator's world state (``env.world``: a ``World``) and keep its invariants (``World.check``). Every fault is
+simulator's world state (``world``: a ``World``) and keep its invariants (``World.check``). Every fault is
 recorded as it happens in ``events`` (a ``FaultEvent`` each, with the primitive step it happened at) and counted in
 ``counts()``. The draws come from three streams (actions, world changes, detections) seeded from ``config.seed``
 and the task's seed: an episode replays exactly, and each action draws the same number whatever happens, so for
@@ -110,7 +110,10 @@ def drop_missed(
 
 
 class FaultyEnv:
-    """An Environment whose world goes wrong by chance (see the module docstring); other attributes pass through."""
+    """An Environment whose world goes wrong by chance (see the module docstring). It declares the simulator
+    protocol (``reset``, ``step``), its own record (``events``, ``counts``, ``trace_section``, ``miss_detections``),
+    ``world`` and ``unwrapped``; nothing else of the wrapped simulator passes through: ground-truth queries go
+    through ``unwrapped``."""
 
     def __init__(
         self, env: Environment, config: FaultConfig, visibility: float | None = None, drop_views: bool = True
@@ -121,7 +124,7 @@ class FaultyEnv:
         self.drop_views = drop_views
         self.config = config
         self.modes = frozenset(config.modes)
-        sim_cfg = getattr(env, "config", None)
+        sim_cfg = getattr(getattr(env, "unwrapped", env), "config", None)
         self.visibility = visibility or float(getattr(sim_cfg, "visibility_distance", 1.5))
         self.events: list[FaultEvent] = []
         self._act_rng = random.Random(0)
@@ -132,12 +135,19 @@ class FaultyEnv:
         self._step = 0
         self._over = False
 
-    def __getattr__(
-        self, name: str
-    ) -> Any:  # goal_progress, hidden_classes, world, ... of the wrapped simulator
-        if name == "env":
-            raise AttributeError(name)
-        return getattr(self.env, name)
+    # -- what it declares besides the protocol (nothing else of the wrapped simulator passes through) -----------
+    @property
+    def unwrapped(self) -> Any:
+        """The simulator under every wrapper (``HouseholdEnv``): its ground-truth queries (``goal_progress``,
+        ``hidden_classes``) are for evaluation, never for the agent's decisions."""
+        return getattr(self.env, "unwrapped", self.env)
+
+    @property
+    def world(self) -> World | None:
+        """The world state the faults change (the simulator's ``world``); a wrapper above reads the agent's pose
+        from it as odometry."""
+        world = getattr(self.unwrapped, "world", None)
+        return world if isinstance(world, World) else None
 
     # -- protocol ------------------------------------------------------------------------------------------------
     def reset(self, task: TaskSpec) -> Observation:
@@ -186,8 +196,8 @@ class FaultyEnv:
         return self._perceive(obs), cost, info
 
     def _change_world(self, pick: float) -> None:
-        world = getattr(self.env, "world", None)
-        if not isinstance(world, World):
+        world = self.world
+        if world is None:
             return
         order = ("object_moved", "contents_changed") if pick < 0.5 else ("contents_changed", "object_moved")
         for mode in order:

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import json
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -14,12 +15,19 @@ from egoagent.evaluation.store import RunDir
 
 
 @pytest.fixture
-def corridor(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setitem(domains.DOMAINS, "corridor", "tests.agent.corridor")
-    spec = envs.EnvSpec(
-        "corridor", "tests.agent.corridor:make_env", "corridor", task_entry="tests.agent.corridor:make_task"
+def corridor() -> Iterator[None]:
+    domains.DOMAINS.register(domains.DomainSpec("corridor", "tests.agent.corridor:make_domain"))
+    envs.register(
+        envs.EnvSpec(
+            "corridor",
+            "tests.agent.corridor:make_env",
+            "corridor",
+            task_entry="tests.agent.corridor:make_task",
+        )
     )
-    monkeypatch.setitem(envs._REGISTRY, "corridor", spec)
+    yield
+    envs.ENVS.unregister("corridor")
+    domains.DOMAINS.unregister("corridor")
 
 
 def test_run_by_environment_name(corridor: None, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -58,7 +58,11 @@ def test_the_agent_core_imports_no_simulator_domain_or_vocabulary() -> None:
     assert {f.name for f in files} >= {"ier.py", "domain.py", "episode.py"}
     for f in files:
         tree = ast.parse(f.read_text())
-        registry = {"egoagent.domains.make_domain", "egoagent.domains.DOMAINS"}  # by name, loads no domain
+        registry = {
+            "egoagent.domains.make_domain",
+            "egoagent.domains.DOMAINS",
+            "egoagent.domains.DomainSpec",
+        }  # by name, loads no domain
         bad = sorted(
             m
             for m in _imports(tree)

@@ -143,7 +143,7 @@ def test_faults_replay_from_the_seed_and_a_higher_rate_keeps_the_lower_rates_act
     assert {s for s, _ in low} <= {s for s, _ in high}
 
 
-def test_trace_section_and_other_attributes_pass_through() -> None:
+def test_trace_section_and_ground_truth_only_through_unwrapped() -> None:
     env = faulty(0.3)
     for a in random_actions(80, 2):
         env.step(a)
@@ -151,8 +151,11 @@ def test_trace_section_and_other_attributes_pass_through() -> None:
     assert doc["rate"] == 0.3 and set(doc["counts"]) == set(FAULT_MODES)
     assert sum(doc["counts"].values()) >= len(doc["events"]) > 0
     assert all({"step", "mode"} <= set(e) for e in doc["events"])
-    assert env.goal_progress() == env.env.goal_progress()  # the simulator's queries reach through the wrapper
-    assert env.hidden_classes() == env.env.hidden_classes()
+    # the simulator's ground-truth queries are not the wrapper's: they are reached through ``unwrapped`` only
+    assert env.unwrapped is env.env and isinstance(env.unwrapped, HouseholdEnv)
+    assert not hasattr(env, "goal_progress") and not hasattr(env, "hidden_classes")
+    assert env.unwrapped.goal_progress()[1] > 0 and isinstance(env.unwrapped.hidden_classes(), set)
+    assert env.world is env.env.world  # declared: the world its faults change
 
 
 def test_a_bad_fault_config_is_a_one_line_error() -> None:

@@ -21,16 +21,25 @@ if TYPE_CHECKING:
     from egoagent.evaluation.episodes import EpisodeSpec
 
 
+class GroundTruth(Protocol):
+    """The simulator's ground-truth queries, for evaluation only (the feedback's goal progress, the diagnosis of a
+    failure); the agent's decisions never see them."""
+
+    def goal_progress(self) -> tuple[int, int]: ...
+
+    def hidden_classes(self) -> set[str]: ...
+
+
 class AlfredSimulator(Protocol):
-    """What the adapter needs of a simulator: ``egoagent.sim.api.Environment`` plus its ground-truth queries."""
+    """What the adapter needs of a simulator: ``egoagent.sim.api.Environment``, and under it (``unwrapped``, as
+    in Gymnasium: the simulator under every wrapper) the ground-truth queries."""
 
     def reset(self, task: TaskSpec) -> Observation: ...
 
     def step(self, action: Action) -> tuple[Observation, float, StepInfo]: ...
 
-    def goal_progress(self) -> tuple[int, int]: ...
-
-    def hidden_classes(self) -> set[str]: ...
+    @property
+    def unwrapped(self) -> GroundTruth: ...
 
 
 class AlfredEnv:
@@ -44,11 +53,16 @@ class AlfredEnv:
         self._blocked = 0
         self._limit: str | None = None  # the simulator's limit that ended the episode ("max_failures", ...)
 
+    @property
+    def unwrapped(self) -> GroundTruth:
+        """The simulator under every wrapper (fault injector, perception)."""
+        return self.sim.unwrapped
+
     def reset(self, task: TaskSpec) -> tuple[Observation, Feedback]:
         obs = self.sim.reset(task)
         self._failed = self._bad_masks = self._blocked = 0
         self._limit = None
-        met, tot = self.sim.goal_progress()
+        met, tot = self.sim.unwrapped.goal_progress()  # the feedback's bookkeeping, not the agent's
         return obs, _feedback(obs, None, int(met), int(tot))
 
     def step(self, action: Action) -> tuple[Observation, Feedback]:
@@ -73,7 +87,11 @@ class AlfredEnv:
             return failure_mode
         stages: tuple[Goal, ...] = goal.stages  # ALFRED's stages are goal-model goals
         types = set().union(*(s.types for s in stages))
-        return "object_in_closed_receptacle" if set(self.sim.hidden_classes()) & types else failure_mode
+        return (
+            "object_in_closed_receptacle"
+            if set(self.sim.unwrapped.hidden_classes()) & types
+            else failure_mode
+        )
 
     def record(self) -> dict[str, Any]:
         faulty: Any = self.sim

@@ -15,11 +15,11 @@ from egoagent.agent.domain import OrderedGoal
 from egoagent.domains.alfred.goals import alfred_goal
 from egoagent.errors import UserError
 from egoagent.goals import Goal
-from egoagent.language.hypotheses import GoalHypotheses
 
 if TYPE_CHECKING:
     from egoagent.config import Config
     from egoagent.domains.alfred.mental_state import MentalState
+    from egoagent.language.hypotheses import GoalHypotheses
 
 
 class GoalRevision:
@@ -37,6 +37,8 @@ class GoalRevision:
         description = getattr(task, "description", "") or ""
         if not config.language.revise_goal or not goal_text or not description.strip():
             return None
+        # the language model (torch) loads only here, when a description is read
+        from egoagent.language.hypotheses import GoalHypotheses
         from egoagent.language.parser import load_parser
 
         try:
