@@ -15,7 +15,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError, model_validator
 
 from egoagent.agent.config import AgentConfig
-from egoagent.envs import EnvConfig, spec
+from egoagent.envs import EnvConfig, check_perception
 from egoagent.errors import UserError
 from egoagent.evaluation.config import EvalConfig
 from egoagent.language.config import LanguageConfig
@@ -42,12 +42,10 @@ class Config(BaseModel):
     @model_validator(mode="after")
     def _perception_of_the_environment(self) -> Config:
         """``agent.perception`` is one of the modes ``env.name``'s registration supports (``egoagent.envs``)."""
-        modes = spec(self.env.name).perception_modes
-        if self.agent.perception not in modes:
-            raise ValueError(
-                f"agent.perception {_short_repr(self.agent.perception)} is no perception mode of environment "
-                f"{self.env.name!r}; its modes: {', '.join(modes)}"
-            )
+        try:
+            check_perception(self.env.name, self.agent.perception)
+        except UserError as e:
+            raise ValueError(str(e)) from None
         return self
 
 

@@ -74,7 +74,7 @@ def check_perception(env: str, mode: str) -> str:
     if mode not in s.perception_modes:
         raise UserError(
             f"environment {env!r} has no perception mode {mode!r}",
-            f"its modes: {', '.join(s.perception_modes)} (agent.perception or --perception)",
+            f"its modes: {', '.join(s.perception_modes)}; set agent.perception or --perception",
         )
     return mode
 

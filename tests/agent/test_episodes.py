@@ -127,7 +127,7 @@ def test_trace_validation_finds_missing_keys() -> None:
 def test_run_rejects_bad_input_with_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["run", "--task", "pick_heat_then_place_in_recep:Potato"]) == 2
     assert main(["run", "--task", "x", "--planner", "no-such-planner"]) == 2
-    assert "installed engines" in capsys.readouterr().err
+    assert "unknown planner 'no-such-planner' (known planners: fast-downward, pyperplan" in capsys.readouterr().err
     assert main(["run", "--task", "missing.json"]) == 2
 
 

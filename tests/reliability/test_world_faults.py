@@ -154,7 +154,7 @@ def test_trace_section_and_ground_truth_only_through_unwrapped() -> None:
     # the simulator's ground-truth queries are not the wrapper's: they are reached through ``unwrapped`` only
     assert env.unwrapped is env.env and isinstance(env.unwrapped, HouseholdEnv)
     assert not hasattr(env, "goal_progress") and not hasattr(env, "hidden_classes")
-    assert env.unwrapped.goal_progress()[1] > 0 and isinstance(env.unwrapped.hidden_classes(), set)
+    assert env.unwrapped.goal_progress() == env.env.goal_progress() and isinstance(env.unwrapped.hidden_classes(), set)
     assert env.world is env.env.world  # declared: the world its faults change
 
 

@@ -50,3 +50,34 @@ def test_gym_wrapper_runs_an_episode() -> None:
         if terminated or truncated:
             break
     assert info["step_info"].goal_total == 1
+
+
+def test_gymnasium_makes_the_household_by_id_and_its_checker_passes() -> None:
+    import warnings
+
+    from gymnasium.utils.env_checker import check_env
+
+    import egoagent.gym
+
+    env = gym.make(egoagent.gym.ENV_ID, scene="FloorPlan1", task_type="pick_and_place_simple")
+    assert isinstance(env.unwrapped, HouseholdGymEnv)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env.unwrapped, skip_render_check=True)
+    assert not [str(w.message) for w in caught if "gymnasium" in w.filename], "check_env warned"
+    obs, info = env.reset(seed=3)
+    again, _ = env.reset(seed=3)
+    assert info["task"].floor_plan == "FloorPlan1" and info["task"].task_type == "pick_and_place_simple"
+    assert all((obs[k] == again[k]).all() for k in ("pose", "objects"))  # a seed gives the same episode
+    # the "module:id" form imports the registering module itself; the default draws any type the scene has
+    any_type = gym.make("egoagent.gym:egoagent/Household-v0", scene=["FloorPlan1", "FloorPlan301"])
+    _, info = any_type.reset(seed=0)
+    assert info["task"].floor_plan in ("FloorPlan1", "FloorPlan301")
+
+
+def test_the_gymnasium_id_refuses_a_scene_it_does_not_have() -> None:
+    import egoagent.gym  # noqa: F401
+    from egoagent.errors import UserError
+
+    with pytest.raises(UserError, match="unknown scene 'FloorPlan999'"):
+        gym.make("egoagent/Household-v0", scene="FloorPlan999")
