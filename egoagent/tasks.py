@@ -121,10 +121,13 @@ def _alfred_task(
         if not scene:
             raise UserError("a PDDL goal needs --scene", "add e.g. --scene FloorPlan1")
         return tasks.task_from_goal(scene, text, seed)
-    # A description: everything that can be checked without reading it is checked first (the scene), since
-    # reading loads the language model.
+    # A description: everything that can be checked without reading it is checked first (the scene, and that
+    # the text is a description the parser can read at all), since reading loads the language model.
     if scene is not None:
         check_scene(scene)
+    from egoagent.language.precheck import check_readable
+
+    check_readable(text)
     from egoagent.language.parser import load_parser
 
     parsed = load_parser(config.language).parse(text)

@@ -35,6 +35,9 @@ from egoagent.language.model import (
     Heads,
     featurize,
 )
+from egoagent.language.precheck import MAX_CHARS as MAX_CHARS  # re-exported: the limit's old home
+from egoagent.language.precheck import check_description as check_description
+from egoagent.language.precheck import check_readable
 from egoagent.language.readings import ParseResult, Reading
 from egoagent.language.rerank import WEIGHTS as RERANK_WEIGHTS
 from egoagent.language.rerank import Reranker
@@ -50,7 +53,6 @@ from egoagent.language.vocab import (
     RECEPTACLES,
     SLICEABLE,
     Mention,
-    find_mentions,
     fits,
     without_names,
 )
@@ -104,9 +106,6 @@ _CARRIES = re.compile(
     r"^\s*(with|containing|holding|carrying|filled with|that (has|holds|contains|carries)|which (has|holds|contains))"
     r"((\s+(?!(and|then|to|in|on|into|onto|from|at|by|near|next)\b)[\w'-]+){0,3})?\s*$"
 )
-# The longest description accepted, in characters: ALFRED's human descriptions are at most ~120, so this leaves room
-# for a long paragraph and keeps a description whole in the encoder's window.
-MAX_CHARS = 1000
 # How many names, the likeliest by the role head, may fill each role: the readings searched stay a few dozen.
 _ROLE_CANDIDATES = 4
 _CARRIES_WEIGHT = 0.1  # how much less another task type counts when a container is said to carry the object
@@ -228,20 +227,6 @@ def changes_said(unnamed: str, low: str = "") -> dict[str, bool]:
         if len(kinds) == 1:
             said[kinds.pop()] = True
     return said
-
-
-def check_description(text: str) -> None:
-    """``UserError`` (one line) if ``text`` is empty or longer than ``MAX_CHARS``: checked before any parsing."""
-    if not text or not text.strip():
-        raise UserError(
-            "the task description is empty",
-            'describe the task, e.g. "put a heated apple in the garbage can"',
-        )
-    if len(text) > MAX_CHARS:
-        raise UserError(
-            f"the task description is {len(text)} characters long, over the limit of {MAX_CHARS}",
-            "describe one task in a sentence or two",
-        )
 
 
 def _holds(container: Mention, thing: Mention) -> bool:
@@ -379,15 +364,7 @@ class Parser:
         return self.parse_many([text])[0]
 
     def parse_many(self, texts: list[str]) -> list[ParseResult]:
-        for t in texts:
-            check_description(t)
-        mentions = [find_mentions(t) for t in texts]
-        for t, ms in zip(texts, mentions, strict=True):
-            if not ms:
-                raise UserError(
-                    f"the description {t.strip()!r} names no object the vocabulary knows",
-                    "name ALFRED objects, e.g. apple, mug, counter, fridge, desk lamp (see egoagent parse --help)",
-                )
+        mentions = [check_readable(t) for t in texts]
         if self.unknown is not None:
             # beside a name the lexicon knows, a phrase it lacks may name another thing ("the fruit in the fridge")
             mentions = [self.unknown.find(t, ms) for t, ms in zip(texts, mentions, strict=True)]

@@ -126,6 +126,8 @@ def test_import_egoagent_loads_nothing_else() -> None:
 REFUSED = [
     # the input: the scene is checked before the description is read (83 s to refuse it before)
     ["--task", "Glassbottle:Cart:pick_heat_and_cool_then_place_in_recep:sliced", "--scene", "FloorPlan999"],
+    # a description the parser would refuse anyway (no object it knows) is refused before the model loads
+    ["--task", "[bold]", "--scene", "FloorPlan1"],
     ["--task", "put a mug in the sink", "--planner", "no-such-planner"],
     ["--task", "put a mug in the sink", "--perception", "pixels"],
     ["--task", "put a mug in the sink", "--env", "atari"],
@@ -156,4 +158,6 @@ def test_bad_input_is_refused_before_any_model_loads() -> None:
     for argv, (rc, err) in zip(REFUSED, doc["out"], strict=True):
         assert rc == 2 and err.startswith("error: ") and len(err.splitlines()) == 1, (argv, err)
     assert "unknown scene 'FloorPlan999'" in doc["out"][0][1]
-    assert doc["heavy"] == [m for m in doc["heavy"] if m == "egoagent.language.config"]
+    assert "names no object the vocabulary knows" in doc["out"][1][1]
+    light = ("egoagent.language.config", "egoagent.language.precheck", "egoagent.language.vocab")
+    assert [m for m in doc["heavy"] if m not in light] == []
