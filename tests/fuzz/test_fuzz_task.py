@@ -211,7 +211,19 @@ def tasks(draw: st.DrawFn) -> tuple[str, str | bytes | None, str | None]:
     return draw(_ODD), None, scene
 
 
+def _warm_language_model() -> None:
+    """Load the language model and read one description before the bounded calls: the first description a process
+    reads costs about 12 s of CPU (the encoder, then its first parse), a cost of the process, not of the input,
+    which on a loaded machine alone took the 30 s bound. Bad input is refused before the model loads
+    (``egoagent.tasks``; tests/core/test_api.py checks it)."""
+    from egoagent.config import load_config
+    from egoagent.language.parser import load_parser
+
+    load_parser(load_config().language).parse("put a clean mug in the coffee machine")
+
+
 def test_task_surface(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    _warm_language_model()
     with surface("task", capsys, tmp_path) as s:
 
         @fuzz()
