@@ -46,9 +46,6 @@ def _up_planners() -> list[str]:
     """UP's installed OneshotPlanner engines (the project's own left out): imports unified-planning."""
     import unified_planning as up
 
-    from egoagent.planning import engines
-
-    engines.register()
     factory = up.environment.get_environment().factory
     out = []
     for n in factory.engines:
