@@ -18,6 +18,8 @@ One episode, as the loop drives it::
                    bp = domain.build_problem(..., anchors=anchors, explore=ExploreSpec(...)) -> planner(.., "explore")
         each plan step: for action in domain.expand(step, bp, ms): env.step(action); ms.update(obs)
                         domain.check_effect(step, bp, ms) -> None, or a MissedEffect (facts to distrust)
+        a skill's SkillRefusal (what it lacks) -> domain.on_refusal(...) -> anchors to explore for it at once, or
+                        facts learned; the same plan again, with nothing left to try for it, ends as skill_refused
         after a goal plan ran: domain.stage_holds(ms, stage) -> next stage, or success after the last one
     failures are named by domain.action_failure_mode / domain.no_plan_mode, refined by env.diagnose
     the trace: the loop's records, fb's goal progress and reward, and env.record()'s sections
@@ -51,6 +53,10 @@ FAILURE_MODES: tuple[str, ...] = (
     # budget's end by what failed instead: interaction_failed, collision or bad_mask)
     "bad_mask",  # (env's diagnosis) interactions named by a mask that named nothing: target not in the frame
     "belief_mismatch",  # the agent believed the goal achieved, the environment does not (a perception error)
+    "no_plan",  # no plan for the goal, nothing left to explore, and every object the goal names was seen
+    "agent_limit",  # the agent's own budget ran out: planning iterations (agent.max_iterations) or wall clock
+    "skill_refused",  # a skill refused a plan step for want of knowledge (a SkillRefusal), and exploring for what
+    # it lacked was tried until nothing was left to try: the episode's reason is the skill's
     "other",
 )
 
@@ -210,6 +216,40 @@ class SkillError(Exception):
     """A plan step cannot be expanded into actions from what the agent knows (no known path, no tool in view)."""
 
 
+# What a skill may say it lacks (``SkillRefusal.kind``); each domain turns a kind into what to explore for it.
+NEEDS_FREE_CELL_NEAR = (
+    "needs_free_cell_near"  # somewhere free to put a held thing down (near ``about``, if set)
+)
+NO_KNOWN_PATH = "no_known_path"  # no path over the known free space to where the step acts on ``about``
+NOT_IN_VIEW = "not_in_view"  # ``about`` (or a thing it needs, e.g. a tool at it) is not seen from here
+BLOCKED_APPROACH = "blocked_approach"  # every known way to ``about`` is blocked (by a thing, or by ``about``)
+REFUSAL_KINDS: tuple[str, ...] = (NEEDS_FREE_CELL_NEAR, NO_KNOWN_PATH, NOT_IN_VIEW, BLOCKED_APPROACH)
+
+
+class SkillRefusal(SkillError):
+    """A skill's refusal that says what the agent lacks, so that the loop can explore for it (``Domain.on_refusal``)
+    before it makes the same plan again: ``kind`` is one of ``REFUSAL_KINDS``, ``about`` the problem name of the
+    thing it concerns (None: the agent itself, or nothing in particular), ``message`` the skill's reason in words
+    (the episode's reason if nothing is left to try)."""
+
+    def __init__(self, kind: str, message: str, about: str | None = None) -> None:
+        if kind not in REFUSAL_KINDS:
+            raise ValueError(f"unknown refusal kind {kind!r}: one of {', '.join(REFUSAL_KINDS)}")
+        super().__init__(message)
+        self.kind, self.message, self.about = kind, message, about
+
+
+@dataclass(frozen=True)
+class RefusalAnswer:
+    """What a domain makes of a ``SkillRefusal``: anchors to explore for what the skill lacked (the loop plans an
+    exploration over them at once), or, with none, ``learned``: facts it put in the mental state that change what the
+    skill or the planner will do (e.g. a looser choice of cell once nothing is left to explore). Neither: nothing is
+    left to try for this refusal."""
+
+    anchors: tuple[Anchor, ...] = ()
+    learned: bool = False
+
+
 @dataclass(frozen=True)
 class ExplorationModel:
     """A domain's exploration defaults, used where ``agent.anchor_types`` / ``agent.exploration_actions`` /
@@ -303,5 +343,10 @@ class Domain(Protocol):
 
     def no_plan_mode(self, ms: MentalState, stage: Any) -> str:
         """The failure mode when no plan exists and nothing is left to explore: "object_not_found" when an object
-        the stage needs was never seen, else "other"."""
+        the stage needs was never seen, else "no_plan"."""
         ...
+
+    # Optional (the loop checks with getattr): a domain without it answers every refusal with nothing to try.
+    # def on_refusal(self, ms, stage, refusal: SkillRefusal, bp: BuiltProblem, given_up: frozenset[str])
+    #     -> RefusalAnswer: what to explore (anchors, none whose key is in ``given_up``) or learn for ``refusal``,
+    #     raised while expanding a step of the problem ``bp``.

@@ -101,6 +101,7 @@ def build_trace(
             "reward": fb.total_reward,
             "stages": {"done": out.stages_done, "total": len(out.goal.stages) if out.goal else 0},
             **({"goal_revisions": out.revisions} if out.revisions else {}),
+            **({"refusals": out.refusals} if out.refusals else {}),
             "times": {
                 "simulator": round(out.sim_time, 4),
                 "planning": round(out.planning_time, 4),

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from egoagent.agent.domain import (
+    Anchor,
     BuiltProblem,
     Domain,
     Environment,
@@ -27,7 +28,9 @@ from egoagent.agent.domain import (
     GoalError,
     MentalState,
     OrderedGoal,
+    RefusalAnswer,
     SkillError,
+    SkillRefusal,
 )
 from egoagent.config import Config
 from egoagent.planning.api import Atom, ExploreSpec, PlanningCall, ProblemSpec
@@ -35,7 +38,7 @@ from egoagent.planning.api import Atom, ExploreSpec, PlanningCall, ProblemSpec
 Planner = Callable[[ProblemSpec, str], PlanningCall]  # (problem, mode) -> record
 Listener = Callable[[str, dict[str, Any]], None]
 
-REPEAT_LIMIT = 3  # the same goal plan made this often without success ends the episode
+REPEAT_LIMIT = 3  # the same goal plan made this often, with nothing new tried in between, ends the episode
 # A planner call's status that, when nothing is left to try, is the episode's failure mode (else the domain's).
 PLANNER_FAILURE_MODES = {"timeout": "planner_timeout", "error": "planner_error"}
 
@@ -55,6 +58,9 @@ class Outcome:
     sim_time: float = 0.0
     planning_time: float = 0.0
     revisions: list[dict[str, Any]] = field(default_factory=list)  # goal revisions (Domain.revise_goal)
+    refusals: list[dict[str, Any]] = field(
+        default_factory=list
+    )  # skills' refusals and what was tried for each
 
 
 class EgocentricAgent:
@@ -81,6 +87,8 @@ class EgocentricAgent:
         self.distrust: set[Atom] = set()  # facts dropped after a skill ran without its effect
         self.plans_seen: dict[tuple[int, tuple[Atom, ...]], int] = {}
         self.failed = False  # an action or a plan step has failed in this episode
+        # the last failure when it was a skill's refusal (with the problem it was raised in); None after any other
+        self.refusal: tuple[SkillRefusal, BuiltProblem] | None = None
         self.last_failed_action: Any | None = (
             None  # the last failed action; None when a plan step failed last
         )
@@ -111,11 +119,15 @@ class EgocentricAgent:
                 key = (i, tuple(call.plan))
                 self.plans_seen[key] = self.plans_seen.get(key, 0) + 1
                 if self.plans_seen[key] > REPEAT_LIMIT:
-                    self._fail(
-                        f"the same plan was made {REPEAT_LIMIT} times without reaching the goal", "other"
-                    )
+                    self._fail_repeated()
                     break
                 done = self._execute(call, bp)
+                if not done and self.refusal is not None and not self.out.reason:
+                    # the skill said what it lacks: explore for it (or take in what the domain learned) before
+                    # the same plan is made again; then that plan is not a repeat. Nothing to try: it counts.
+                    if self._answer_refusal(stage):
+                        self.plans_seen.pop(key, None)
+                    continue
                 # An environment that ends the episode on its last successful action (BabyAI on success) ends
                 # the plan early too: the stage is checked all the same.
                 ended = self.out.last.done and self.out.last.success
@@ -138,8 +150,45 @@ class EgocentricAgent:
             if not self._act(probe.action, None) and probe.stop_on_failure:
                 return
 
+    def _answer_refusal(self, stage: Any) -> bool:
+        """Ask the domain what to explore (or learn) for the last refusal, and do it; False: nothing to try."""
+        assert self.refusal is not None
+        refusal, bp = self.refusal
+        on_refusal = getattr(self.domain, "on_refusal", None)
+        answer: RefusalAnswer = (
+            on_refusal(self.ms, stage, refusal, bp, frozenset(self.given_up))
+            if on_refusal is not None
+            else RefusalAnswer()
+        )
+        event = {
+            "kind": refusal.kind,
+            "about": refusal.about,
+            "anchors": [x.name for x in answer.anchors],
+            "learned": answer.learned,
+        }
+        self.listen("refusal", event)
+        self.out.refusals.append({**event, "reason": refusal.message, "steps_before": self.ms.step})
+        if answer.anchors:
+            self._explore_with(list(answer.anchors), stage)
+            return True
+        return answer.learned
+
+    def _fail_repeated(self) -> None:
+        """The same plan again with nothing new tried since: end, named by the last failure's cause."""
+        if self.refusal is not None:
+            r = self.refusal[0]
+            self._fail(
+                f"{r.message} ({r.kind}): the same plan was made {REPEAT_LIMIT} times and nothing is left to "
+                "explore for it",
+                "skill_refused",
+            )
+            return
+        self._fail(
+            f"the same plan was made {REPEAT_LIMIT} times without reaching the goal",
+            self._last_failure_mode(),
+        )
+
     def _explore_once(self, solve_call: PlanningCall, stage: Any) -> None:
-        a, model = self.cfg.agent, self.explore_model
         anchors = self.domain.anchors(self.ms, stage, frozenset(self.given_up))
         revise = getattr(self.domain, "revise_goal", None)  # optional: a domain that keeps goal hypotheses
         revised = revise(self.ms, self.out.goal, not anchors) if revise is not None else None
@@ -159,6 +208,11 @@ class EgocentricAgent:
             )
             self._fail(f"no plan for the goal and nothing left to explore{why}", mode)
             return
+        self._explore_with(anchors, stage)
+
+    def _explore_with(self, anchors: list[Anchor], stage: Any) -> None:
+        """Plan to explore ``anchors`` and carry the plan out; anchors no plan reaches are set aside."""
+        a, model = self.cfg.agent, self.explore_model
         excl = model.irreversible_actions if a.irreversible_after_goal_plan else ()
         spec = ExploreSpec(
             anchors=tuple(x.name for x in anchors),
@@ -217,11 +271,16 @@ class EgocentricAgent:
     # -- execution -----------------------------------------------------------------------------------------------
     def _execute(self, call: PlanningCall, bp: BuiltProblem) -> bool:
         """Run the plan's steps; False at the first failed action, impossible step, missed effect or limit."""
+        self.refusal = None
         for step in call.plan:
             try:
                 for action in self.domain.expand(step, bp, self.ms):
                     if not self._act(action, step):
                         return False
+            except SkillRefusal as e:
+                self._skill_failed(step, e.message, e)
+                self.refusal = (e, bp)
+                return False
             except SkillError as e:
                 self._skill_failed(step, str(e))
                 return False
@@ -234,9 +293,12 @@ class EgocentricAgent:
                 return False
         return True
 
-    def _skill_failed(self, step: Atom, error: str) -> None:
-        self.failed, self.last_failed_action = True, None
-        self.out.steps.append({"plan_step": " ".join(step), "action": None, "success": False, "error": error})
+    def _skill_failed(self, step: Atom, error: str, refusal: SkillRefusal | None = None) -> None:
+        self.failed, self.last_failed_action, self.refusal = True, None, None
+        rec: dict[str, Any] = {"plan_step": " ".join(step), "action": None, "success": False, "error": error}
+        if refusal is not None:
+            rec["refusal"] = {"kind": refusal.kind, "about": refusal.about}
+        self.out.steps.append(rec)
         self.listen("skill_error", {"step": " ".join(step), "error": error})
 
     def _act(self, action: Any, step: Atom | None) -> bool:
@@ -255,7 +317,7 @@ class EgocentricAgent:
         self.out.steps.append(rec)
         self.listen("step", rec)
         if not fb.success:
-            self.failed, self.last_failed_action = True, action
+            self.failed, self.last_failed_action, self.refusal = True, action, None
         self.ms.update(obs)
         return fb.success and not fb.done
 
@@ -269,9 +331,9 @@ class EgocentricAgent:
                 "step_or_failure_limit",
             )
         elif len(self.out.iterations) >= a.max_iterations:
-            self._fail(f"{a.max_iterations} planning iterations without reaching the goal", "other")
+            self._fail(f"{a.max_iterations} planning iterations without reaching the goal", "agent_limit")
         elif time.perf_counter() - self.started > a.episode_timeout_s:
-            self._fail(f"episode wall-clock cut-off of {a.episode_timeout_s:g} s reached", "other")
+            self._fail(f"episode wall-clock cut-off of {a.episode_timeout_s:g} s reached", "agent_limit")
         return bool(self.out.reason)
 
     def _fail(self, reason: str, mode: str | None) -> None:

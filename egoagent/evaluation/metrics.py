@@ -22,6 +22,9 @@ FAILURE_MODES: dict[str, str] = {
     "step_or_failure_limit": "Step or failure limit",
     "bad_mask": "Bad interact mask (target not in view)",
     "belief_mismatch": "Believed achieved, was not",
+    "no_plan": "No plan, nothing left to explore",
+    "agent_limit": "Agent's iteration or time limit",
+    "skill_refused": "Skill refused, nothing left to explore for it",
     "other": "Other",
     "error": "Episode raised an error",
 }

@@ -9,13 +9,14 @@ ranking by preferring the cheaper kind.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from egoagent.agent.config import AgentConfig
 from egoagent.agent.domain import Anchor
 from egoagent.domains.alfred.mental_state import Belief, MentalState
 from egoagent.domains.alfred.problem import cell_name, interest_classes, relevant_classes
-from egoagent.domains.alfred.spatial_graph import GRID, Cell
+from egoagent.domains.alfred.spatial_graph import GRID, Cell, pose_cell
 from egoagent.goals import Goal
 from egoagent.sim import vocab
 
@@ -124,3 +125,26 @@ def _anchor(x: Cell | Belief) -> Anchor:
         return Anchor(name=x.name, kind=RECEPTACLE, key=x.object_id, ref=x)
     n = cell_name(x)
     return Anchor(name=n, kind=CELL, key=n, ref=x)
+
+
+SURROUND_REACH = 1.5  # metres from a thing's whereabouts within which known free cells are its surroundings
+
+
+def surroundings(
+    ms: MentalState, where: tuple[float, float], given_up: frozenset[str], limit: int
+) -> list[Anchor]:
+    """Cells to look around from for what a skill lacked at a thing (a faucet never seen at its basin, a way to a
+    place whose approach is blocked): known free cells reachable by a known path within ``SURROUND_REACH`` of
+    ``where`` (floor-plan metres), not given up and not where the agent stands; cells not yet stood on first, then
+    the nearest to ``where``, then the shortest walk."""
+    dist = ms.graph.distances_from(ms.pose)
+    here = pose_cell(ms.pose)
+    x, z = where
+    out: list[tuple[tuple[bool, int, int], Cell]] = []
+    for c, steps in dist.items():
+        d = math.hypot(c[0] * GRID - x, c[1] * GRID - z)
+        if d > SURROUND_REACH or c == here or cell_name(c) in given_up:
+            continue
+        out.append(((c in ms.graph.visited, int(d / GRID), steps), c))
+    out.sort()
+    return [_anchor(c) for _, c in out[:limit]]

@@ -13,14 +13,28 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from egoagent.agent.domain import Anchor, ExplorationModel, MissedEffect, OrderedGoal, Probe
-from egoagent.domains.alfred.anchors import CELL, RECEPTACLE, missing_classes, rank_anchors
+from egoagent.agent.domain import (
+    Anchor,
+    ExplorationModel,
+    MissedEffect,
+    OrderedGoal,
+    Probe,
+    RefusalAnswer,
+    SkillRefusal,
+)
+from egoagent.domains.alfred.anchors import (
+    CELL,
+    RECEPTACLE,
+    missing_classes,
+    rank_anchors,
+    surroundings,
+)
 from egoagent.domains.alfred.effects import check_effect
 from egoagent.domains.alfred.goal_revision import GoalRevision
 from egoagent.domains.alfred.mental_state import MentalState
 from egoagent.domains.alfred.problem import BuiltProblem, build_problem
 from egoagent.domains.alfred.skills import ScanPolicy, expand, look_around
-from egoagent.domains.alfred.spatial_graph import AHEAD, pose_cell
+from egoagent.domains.alfred.spatial_graph import AHEAD, GRID, pose_cell
 from egoagent.goals import Goal
 from egoagent.planning.api import Atom, ExploreSpec
 from egoagent.sim.api import Action
@@ -124,5 +138,23 @@ class AlfredDomain:
     def action_failure_mode(self, action: Action | None) -> str:
         return "collision" if action is not None and action.name == "MoveAhead" else "interaction_failed"
 
+    def on_refusal(
+        self, ms: MentalState, stage: Goal, refusal: SkillRefusal, bp: BuiltProblem, given_up: frozenset[str]
+    ) -> RefusalAnswer:
+        """What a skill lacked at a thing or place (a faucet not in view at its basin, a thing not found again, a
+        place no known way reaches) as its surroundings: known free cells near it to go to and look around from."""
+        name = refusal.about or ""
+        where: tuple[float, float] | None = None
+        b = bp.objects.get(name)
+        if b is not None:
+            where = b.seen_at or ((b.pose.cx * GRID, b.pose.cz * GRID) if b.pose is not None else None)
+        elif name in bp.poses:
+            where = (bp.poses[name].cx * GRID, bp.poses[name].cz * GRID)
+        elif name in bp.cells:
+            where = (bp.cells[name][0] * GRID, bp.cells[name][1] * GRID)
+        if where is None or CELL not in self.exploration.anchor_types:
+            return RefusalAnswer()
+        return RefusalAnswer(anchors=tuple(surroundings(ms, where, given_up, self.cfg.agent.max_anchors)))
+
     def no_plan_mode(self, ms: MentalState, stage: Goal) -> str:
-        return "object_not_found" if missing_classes(ms, stage) else "other"
+        return "object_not_found" if missing_classes(ms, stage) else "no_plan"

@@ -61,7 +61,13 @@ class AlfredEnv:
         return obs, _feedback(obs, info.done_reason, info.goal_met, info.goal_total)
 
     def diagnose(self, failure_mode: str, goal: OrderedGoal) -> str:
-        if failure_mode in ("interaction_failed", "step_or_failure_limit", "other"):
+        if failure_mode in (
+            "interaction_failed",
+            "step_or_failure_limit",
+            "skill_refused",
+            "no_plan",
+            "other",
+        ):
             # most failed actions named a target the frame did not show (perception lost or mis-tracked it)
             if self._bad_masks and 2 * self._bad_masks >= self._failed:
                 return "bad_mask"

@@ -12,7 +12,7 @@ import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 
-from egoagent.agent.domain import SkillError
+from egoagent.agent.domain import BLOCKED_APPROACH, NO_KNOWN_PATH, NOT_IN_VIEW, SkillError, SkillRefusal
 from egoagent.domains.alfred.mental_state import MentalState
 from egoagent.domains.alfred.problem import BuiltProblem
 from egoagent.domains.alfred.spatial_graph import GRID, PoseKey
@@ -40,13 +40,14 @@ HORIZON_RANGE = (-30, 60)
 
 def expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> Iterator[Action]:
     """Primitive actions for one plan step. Reads ``ms`` lazily: call ``next`` only after updating it."""
+    names = {b.object_id: n for n, b in bp.objects.items()}
     for a in _expand(step, bp, ms, scan):
         if scan.find_target and a.object_id is not None:
-            yield from _find(a.object_id, ms)
+            yield from _find(a.object_id, ms, names.get(a.object_id))
         yield a
 
 
-def _find(oid: str, ms: MentalState) -> Iterator[Action]:
+def _find(oid: str, ms: MentalState, name: str | None = None) -> Iterator[Action]:
     """Look up and down until ``oid`` is in the frame (nearest horizons first); a SkillError if it never is.
 
     In the frame, not only believed visible: a thing the agent just put down is believed where it put it, but
@@ -68,7 +69,7 @@ def _find(oid: str, ms: MentalState) -> Iterator[Action]:
     for b in ms.objects.values():
         if b.object_id == oid or (b.parent == oid and b.pose is not None and b.pose.cell == here):
             b.pose = None
-    raise SkillError(f"{oid} is not in view from here")
+    raise SkillRefusal(NOT_IN_VIEW, f"{oid} is not in view from here", name)
 
 
 def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> Iterator[Action]:
@@ -127,8 +128,8 @@ def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> 
         if faucet is None and scan.find_target:  # never seen: looked for from poses that face the basin
             yield from _look_facing(sink, "Faucet", ms)
             faucet = _faucet(ms, sink, ms.visible_now)
-        if faucet is None:
-            raise SkillError("no faucet in view at the sink")
+        if faucet is None:  # what lacks is the sink's surroundings, seen from elsewhere
+            raise SkillRefusal(NOT_IN_VIEW, "no faucet in view at the sink", args[2])
         yield Action("PutObject", sink)
         yield from _to_see(faucet, ms, scan)
         yield Action("ToggleObjectOn", faucet)
@@ -225,8 +226,10 @@ def _move(dest: str, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> Ite
     else:
         raise SkillError(f"move to {dest!r}, a location the problem does not have")
     path = ms.graph.path(ms.pose, goal)
-    if path is None:
-        raise SkillError(f"no known path to {dest}")
+    if path is None:  # a known free cell no known way reaches: its approach is blocked (a move was refused)
+        cell = goal.cell if isinstance(goal, PoseKey) else goal
+        kind = BLOCKED_APPROACH if cell in ms.graph.free else NO_KNOWN_PATH
+        raise SkillRefusal(kind, f"no known path to {dest}", dest)
     for a in path:
         yield Action(a)
     if dest in bp.cells:

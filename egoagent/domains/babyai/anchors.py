@@ -122,3 +122,49 @@ def rank(
     pool.sort(key=lambda x: (x[0], x[1].name))
     top = pool[0][0]
     return [a for s, a in pool if s <= top + TIE_MARGIN][:limit]
+
+
+def near(
+    ms: MentalState,
+    given_up: frozenset[str],
+    kinds: tuple[str, ...],
+    limit: int,
+    cell: Cell,
+) -> list[Anchor]:
+    """Anchors for what a skill lacked near ``cell`` (a free cell to put an item down, a way to a thing): frontier
+    spots and closed doors onto unseen cells, ranked by the steps to them plus their distance from ``cell``, less
+    the view's gain. Unlike ``rank`` it looks at every reachable pose: the stage's own anchors may have run out
+    while the plan is still refused (the plan exists, so the loop did not explore)."""
+    scored: list[tuple[float, Anchor]] = []
+    keys = {t.color for t in ms.things.values() if t.type == "key" and (t.pos is not None or t.id == ms.held)}
+    doors = {
+        t.pos: t
+        for t in ms.things.values()
+        if "door" in kinds
+        and t.type == "door"
+        and t.pos is not None
+        and t.state != "open"
+        and t.id not in given_up
+        and not (t.state == "locked" and t.color not in keys)
+        and any(s not in ms.cells for s in ms.door_sides(t))
+    }
+
+    def dist(c: Cell) -> int:
+        return abs(c[0] - cell[0]) + abs(c[1] - cell[1])
+
+    for (c, d), steps in search_through(ms, lambda x: _extra(ms, x, keys)):
+        front = add(c, DIRS[d])
+        if "location" in kinds and ms.passable(c) and unseen_in_cone(ms, (c, d)):
+            name = spot_name(c, d)
+            gain = len(view_gain(ms, (c, d))) if name not in given_up else 0
+            if gain:
+                score = steps + dist(c) - GAIN_WEIGHT * min(gain, GAIN_CAP)
+                scored.append((score, Anchor(name, "location", name, (c, d))))
+        if front in doors:
+            t = doors.pop(front)
+            scored.append((steps + 1 + dist(front) - GAIN_WEIGHT * ROOM_GAIN, Anchor(t.id, "door", t.id, t)))
+    scored.sort(key=lambda x: (x[0], x[1].name))
+    if not scored:
+        return []
+    top = scored[0][0]
+    return [a for s, a in scored if s <= top + TIE_MARGIN][:limit]

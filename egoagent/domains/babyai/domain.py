@@ -7,12 +7,15 @@ from collections.abc import Iterator, Sequence
 from typing import Any
 
 from egoagent.agent.domain import (
+    NEEDS_FREE_CELL_NEAR,
     Anchor,
     ExplorationModel,
     GoalError,
     MissedEffect,
     OrderedGoal,
     Probe,
+    RefusalAnswer,
+    SkillRefusal,
 )
 from egoagent.config import REPO_ROOT
 from egoagent.domains.babyai import anchors as anchor_rank
@@ -90,12 +93,32 @@ class BabyAIDomain:
     def action_failure_mode(self, action: Action | None) -> str:
         return "collision" if action is not None and action.index == FORWARD else "interaction_failed"
 
+    def on_refusal(
+        self, ms: MentalState, stage: Stage, refusal: SkillRefusal, bp: BuiltProblem, given_up: frozenset[str]
+    ) -> RefusalAnswer:
+        """What a skill lacked, as exploration near where it lacked it: near the thing it concerns (a cell next to
+        it, a way to it), else near the agent (a free cell to put the held item down). With nothing left to
+        explore there, a refused drop learns that the item may go where it cuts no known floor in two."""
+        cell = ms.pos
+        thing = bp.things.get(refusal.about or "")
+        if thing is not None and thing.pos is not None:
+            cell = thing.pos
+        elif refusal.about in bp.spots:
+            cell = bp.spots[refusal.about][0]
+        found = anchor_rank.near(ms, given_up, self.exploration.anchor_types, self.max_anchors, cell)
+        if found:
+            return RefusalAnswer(anchors=tuple(found))
+        if refusal.kind == NEEDS_FREE_CELL_NEAR and refusal.about is None and not ms.loose_drop:
+            ms.loose_drop = True
+            return RefusalAnswer(learned=True)
+        return RefusalAnswer()
+
     def no_plan_mode(self, ms: MentalState, stage: Stage) -> str:
         for _k, c in remaining(ms, stage):
             for desc in (c.obj, c.fixed):
                 if desc is not None and not candidates(ms, desc):
                     return "object_not_found"
-        return "other"
+        return "no_plan"
 
 
 def make_domain(config: Any = None) -> BabyAIDomain:

@@ -12,7 +12,15 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Iterator
 
-from egoagent.agent.domain import MissedEffect, SkillError
+from egoagent.agent.domain import (
+    BLOCKED_APPROACH,
+    NEEDS_FREE_CELL_NEAR,
+    NO_KNOWN_PATH,
+    NOT_IN_VIEW,
+    MissedEffect,
+    SkillError,
+    SkillRefusal,
+)
 from egoagent.domains.babyai.api import Action
 from egoagent.domains.babyai.navigate import Pose, facing, path_to, view_gain
 from egoagent.domains.babyai.problem import BuiltProblem, remaining
@@ -40,18 +48,20 @@ def _thing(bp: BuiltProblem, name: str, step: Atom) -> Thing:
     return t
 
 
-def _walk(ms: MentalState, goal, what: str) -> Iterator[Action]:  # noqa: ANN001 - a pose predicate
-    found = path_to(ms, goal)
+def _walk(ms: MentalState, goal, what: str, kind: str, about: str | None) -> Iterator[Action]:  # noqa: ANN001
+    found = path_to(ms, goal)  # ``goal``: a pose predicate
     if found is None:
-        raise SkillError(f"no known path to {what}")
+        raise SkillRefusal(kind, f"no known path to {what}", about)
     for a in found[0]:
         yield Action(a)
 
 
 def _face(ms: MentalState, t: Thing) -> Iterator[Action]:
     if t.pos is None:
-        raise SkillError(f"{t.id} is not where the agent can see it")
-    yield from _walk(ms, facing(t.pos), f"face {t.id}")
+        raise SkillRefusal(NOT_IN_VIEW, f"{t.id} is not where the agent can see it", t.id)
+    # every cell around it known, and none on a known path: the way to it is blocked, not merely unseen
+    kind = BLOCKED_APPROACH if all(n in ms.cells for n in neighbours(t.pos)) else NO_KNOWN_PATH
+    yield from _walk(ms, facing(t.pos), f"face {t.id}", kind, t.id)
 
 
 def _harmless(ms: MentalState, f: Cell) -> bool:
@@ -74,11 +84,35 @@ def _harmless(ms: MentalState, f: Cell) -> bool:
     return all(n in seen for n in around)
 
 
-def _put_down(ms: MentalState, ok, what: str) -> Iterator[Action]:  # noqa: ANN001 - a cell predicate
-    def goal(pose: Pose) -> bool:
+def _out_of_the_way(ms: MentalState, f: Cell, memo: dict[Cell, bool]) -> bool:
+    """The looser choice, once nothing is left to explore for a harmless cell (``ms.loose_drop``): a free cell
+    whose item cuts no part of the known floor (doors of any state counted as floor) from the rest, though it may
+    stand beside a door or in a corridor (a corridor of one-cell rooms has no harmless cell)."""
+    if f in memo:
+        return memo[f]
+    ok = False
+    if ms.cells.get(f) == "empty" and f not in ms.at and f != ms.pos:
+
+        def floor(c: Cell) -> bool:
+            return c != f and (ms.passable(c) or ms.cells.get(c) == "door")
+
+        around = [n for n in neighbours(f) if floor(n)]
+        seen, todo = set(around[:1]), deque(around[:1])
+        while todo:
+            for n in neighbours(todo.popleft()):
+                if n not in seen and floor(n):
+                    seen.add(n)
+                    todo.append(n)
+        ok = all(n in seen for n in around)
+    memo[f] = ok
+    return ok
+
+
+def _put_down(ms: MentalState, ok, what: str, about: str | None) -> Iterator[Action]:  # noqa: ANN001
+    def goal(pose: Pose) -> bool:  # ``ok``: a cell predicate
         return ok(add(pose[0], DIRS[pose[1]]))
 
-    yield from _walk(ms, goal, what)
+    yield from _walk(ms, goal, what, NEEDS_FREE_CELL_NEAR, about)
     yield Action(DROP, ms.held)
 
 
@@ -94,16 +128,23 @@ def expand(step: Atom, bp: BuiltProblem, ms: MentalState) -> Iterator[Action]:
         yield from _face(ms, t)
         yield Action(PICKUP, t.id)
     elif name == "drop":
-        yield from _put_down(ms, lambda f: _harmless(ms, f), "a free cell to put the item down")
+        memo: dict[Cell, bool] = {}
+        yield from _put_down(
+            ms,
+            lambda f: _harmless(ms, f) or (ms.loose_drop and _out_of_the_way(ms, f, memo)),
+            "a free cell to put the item down",
+            None,
+        )
     elif name == "putnext":
         t = _thing(bp, args[1], step)
         if t.pos is None:
-            raise SkillError(f"{t.id} is not where the agent can see it")
+            raise SkillRefusal(NOT_IN_VIEW, f"{t.id} is not where the agent can see it", args[1])
         beside = set(neighbours(t.pos))
         yield from _put_down(
             ms,
             lambda f: f in beside and ms.cells.get(f) == "empty" and f not in ms.at,
             f"a cell next to {t.id}",
+            args[1],
         )
     elif name in TOGGLES:
         t = _thing(bp, args[0], step)
@@ -122,7 +163,7 @@ def _scout(ms: MentalState, bp: BuiltProblem, spot: str, step: Atom) -> Iterator
     hidden = view_gain(ms, target)
     found = path_to(ms, lambda pose: pose == target)
     if found is None:
-        raise SkillError(f"no known path to {spot}")
+        raise SkillRefusal(NO_KNOWN_PATH, f"no known path to {spot}", spot)
     wanted = _wanted(ms, bp)
     for a in found[0]:
         if hidden and all(c in ms.cells for c in hidden):

@@ -86,6 +86,9 @@ class MentalState:
     step: int = 0
     conflicts: int = 0  # views that disagreed with known walls (a dead-reckoning check; 0 when all is well)
     events: list[Event] = field(default_factory=list)  # per action: what it did, as perceived
+    # learned from a drop refused with nothing left to explore: an item may go beside a door or in a corridor,
+    # where it cuts no known floor in two (skills._out_of_the_way)
+    loose_drop: bool = False
     _counts: dict[str, int] = field(default_factory=dict)
     _box_opened_at: Cell | None = None
 
