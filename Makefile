@@ -86,10 +86,13 @@ eval-new-tasks: setup
 
 # BabyAI's 19 levels of the BabyAI paper (its PutNext as PutNextS6N3), 100 seeds each
 BABYAI_LEVELS := GoToObj,GoToRedBallGrey,GoToRedBall,GoToLocal,PutNextLocal,PickupLoc,GoToObjMaze,GoTo,Pickup,UnblockPickup,Open,Unlock,PutNextS6N3,Synth,SynthLoc,GoToSeq,SynthSeq,GoToImpUnlock,BossLevel
+# 12 more of minigrid 3.2.0's registered levels (issue 29), 100 seeds each too
+BABYAI_MORE_LEVELS := KeyCorridorS3R1,KeyCorridorS3R2,KeyCorridorS3R3,UnlockPickup,BlockedUnlockPickup,KeyInBox,UnlockToUnlock,OpenTwoDoors,OpenDoorsOrderN4,ActionObjDoor,FindObjS7,BossLevelNoUnlock
 .PHONY: eval-babyai
 eval-babyai: setup
-	$(EGO) eval --env babyai --levels $(BABYAI_LEVELS) --seeds 0-99 --workers 2 \
+	$(EGO) eval --env babyai --levels $(BABYAI_LEVELS),$(BABYAI_MORE_LEVELS) --seeds 0-99 --workers 2 \
 	    --out results/babyai --resume $(ARGS)
+	$(BIN)/python -m egoagent.bench.babyai_solvable --run results/babyai
 
 # The paper's ablation tables on a fixed subset of valid_unseen (20 episodes per task type), one run per preset;
 # the learned_* presets are both tables on learned perception. A part: make ablations PRESETS='configs/ablations/learned_*.yaml'

@@ -6,7 +6,9 @@ has not reached, then starts again with the keys it did reach (lying free or ins
 up. A door the mission says to open must also be unlocked or have its key reached. It over-approximates what an agent can do (objects are passable, since they can be moved aside), so a seed it
 calls unsolvable is unsolvable for any agent: the environment's success check can never fire there.
 
-``python -m egoagent.bench.babyai_solvable --level GoToImpUnlock --seeds 100`` prints the unsolvable seeds.
+``python -m egoagent.bench.babyai_solvable --level GoToImpUnlock --seeds 100`` prints the unsolvable seeds;
+``--run DIR`` (an ``egoagent eval --env babyai`` run, as ``make eval-babyai`` writes) prints each level's success
+over all its seeds and over the seeds some agent can solve.
 """
 
 from __future__ import annotations
@@ -15,6 +17,8 @@ import argparse
 import collections
 import contextlib
 import io
+import json
+from pathlib import Path
 from typing import Any
 
 
@@ -98,11 +102,43 @@ def unsolvable_seeds(level: str, seeds: list[int]) -> list[int]:
     return bad
 
 
+def run_table(run: Path) -> str:
+    """A markdown table of an eval run's BabyAI levels: seeds, success over all of them, the unsolvable seeds and
+    success over the solvable ones, level by level in name order."""
+    by_level: dict[str, dict[int, bool]] = {}
+    for f in sorted((run / "records").glob("*.json")):
+        r = json.loads(f.read_text())
+        if r.get("env") == "babyai":
+            by_level.setdefault(str(r["task_type"]), {})[int(r["seed"])] = bool(r["success"])
+    rows = [
+        "| Level | Seeds | Success % | Unsolvable seeds | Success % over solvable seeds |",
+        "|---|---:|---:|---|---:|",
+    ]
+    for level, runs in by_level.items():
+        bad = set(unsolvable_seeds(level, sorted(runs)))
+        ok = [s for s in runs if s not in bad]
+        over = 100 * sum(runs[s] for s in ok) / len(ok) if ok else float("nan")
+        rows.append(
+            f"| {level} | {len(runs)} | {100 * sum(runs.values()) / len(runs):.1f} | "
+            f"{', '.join(map(str, sorted(bad))) or 'none'} | {over:.1f} |"
+        )
+    return "\n".join(rows)
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--level", default="GoToImpUnlock", help="a BabyAI level name, e.g. GoToImpUnlock")
     ap.add_argument("--seeds", type=int, default=100, help="seeds 0..N-1")
+    ap.add_argument("--run", type=Path, default=None, help="an eval run directory: its levels' table")
     args = ap.parse_args(argv)
+    if args.run is not None:
+        if not (args.run / "records").is_dir():
+            print(
+                f"error: {args.run} holds no eval records; give the --out directory of egoagent eval --env babyai"
+            )
+            raise SystemExit(2)
+        print(run_table(args.run))
+        return
     bad = unsolvable_seeds(args.level, list(range(args.seeds)))
     print(f"{args.level}, seeds 0-{args.seeds - 1}: {len(bad)} unsolvable for any agent: {bad}")
     print(f"highest success rate any agent can reach: {100 * (args.seeds - len(bad)) / args.seeds:.1f}%")
