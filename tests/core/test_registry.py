@@ -54,7 +54,9 @@ def test_every_kind_is_found_through_a_registry() -> None:
     assert envs.spec("alfred").perception_modes == ("oracle", "gt-frames", "learned")
     assert envs.spec("babyai").perception_modes == ("oracle",)
     assert make_perception("gt-frames").mode == "gt-frames"
-    assert PLANNERS.spec("pyperplan").strips and PLANNERS.spec("blind-bfs").params == {"search": "astar(blind())"}
+    assert PLANNERS.spec("pyperplan").strips and PLANNERS.spec("blind-bfs").params == {
+        "search": "astar(blind())"
+    }
     assert PLANNERS.spec("up:pyperplan").path == "up"  # UP's factory, behind the registry
 
 
@@ -65,7 +67,9 @@ def test_an_unsupported_perception_mode_is_one_line_and_exit_2(capsys: pytest.Ca
         envs.check_perception("babyai", "gt-frames")
     assert main(["run", "--env", "babyai", "--perception", "gt-frames", "--task", "GoToObj"]) == 2
     err = capsys.readouterr().err.strip()
-    assert "no perception mode 'gt-frames'" in err and "its modes: oracle" in err and len(err.splitlines()) == 1
+    assert (
+        "no perception mode 'gt-frames'" in err and "its modes: oracle" in err and len(err.splitlines()) == 1
+    )
 
 
 def test_a_project_planner_name_and_an_unknown_one_need_no_unified_planning() -> None:
