@@ -115,6 +115,9 @@ def replay(trace: dict[str, Any]) -> Iterator[ReplayStep]:
 
     yield shot(0, None, True, True)
     for i, s in enumerate(steps, 1):
+        if not s.get("action"):  # a skill the agent gave up before sending an action (its target not in view)
+            yield shot(i, s, False, not s.get("success", False))
+            continue
         _, fb = env.step(Action(str(s.get("action")), s.get("target")))
         yield shot(i, s, fb.success, fb.success == bool(s.get("success", True)))
 
@@ -175,11 +178,12 @@ def compose(step: ReplayStep, top: TopDown, path: list[Pose], total: int) -> np.
     frame = np.full((PANEL + BAND, 2 * PANEL, 3), 255, np.uint8)
     frame[:PANEL, :PANEL] = step.rgb
     frame[:PANEL, PANEL:] = top.draw(path, step.pose, step.detections)
-    act = (
-        "start"
-        if step.action is None
-        else f"{step.action}({step.target or ''})" + ("" if step.ok else " FAILED")
-    )
+    if step.index == 0:
+        act = "start"
+    elif step.action is None:
+        act = "no action sent FAILED"
+    else:
+        act = f"{step.action}({step.target or ''})" + ("" if step.ok else " FAILED")
     line1 = f"step {step.index}/{total}  {act}"
     line2 = f"plan: {step.plan_step}" if step.plan_step else ""
     cv2.putText(frame, line1[:80], (6, PANEL + 17), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1, cv2.LINE_AA)

@@ -62,3 +62,20 @@ def test_bad_input_is_one_line_and_exit_2(
     assert main(["trace", "video", str(tmp_path / "none.json"), "--out", str(tmp_path / "x.png")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 3 and not any("Traceback" in e for e in err)
+
+
+def test_a_step_with_no_action_replays_without_moving(trace_file: Path) -> None:
+    """The agent logs a skill it gave up before acting (target not in view) as a step with no action; the replay
+    draws it without sending anything (it failed on `None` before)."""
+    doc = json.loads(trace_file.read_text())
+    given_up = {
+        "plan_step": "openObject p_1 fridge_1",
+        "action": None,
+        "success": False,
+        "error": "not in view",
+    }
+    k = len(doc["steps"]) // 2
+    doc["steps"].insert(k, given_up)
+    steps = list(replay(doc))  # steps[i] is the frame after the i-th step
+    assert len(steps) == len(doc["steps"]) + 1 and all(s.matches for s in steps)
+    assert steps[k + 1].action is None and not steps[k + 1].ok and steps[k + 1].pose == steps[k].pose
