@@ -212,9 +212,29 @@ def register(app: typer.Typer) -> None:
             list[Path],
             typer.Argument(help="a run directory, a directory of runs (ablations), or several runs"),
         ],
+        html: Annotated[
+            Path | None,
+            typer.Option(
+                "--html", help="also write the run's report as one self-contained page, e.g. report.html"
+            ),
+        ] = None,
+        details: Annotated[
+            int,
+            typer.Option(
+                "--details",
+                min=0,
+                help="--html: failed episodes shown with their strip of frames or plan and steps",
+            ),
+        ] = 8,
+        strip: Annotated[
+            int,
+            typer.Option("--strip", min=1, help="--html: frames in each strip (as `trace video --strip`)"),
+        ] = 6,
     ) -> None:
         """Print a run's tables again (refreshing its metrics files); for a directory of runs, one row per run; for
-        several runs, the per-type SR and GC of each side by side."""
+        several runs, the per-type SR and GC of each side by side. --html also writes the run's page: metrics,
+        per-type table and chart, failure modes, and every episode (sortable, filterable), the failed ones with
+        their trace and their strip of frames (camera runs) or their plan and steps (oracle runs)."""
         from egoagent.evaluation.report import (
             comparison,
             markdown_report,
@@ -223,6 +243,16 @@ def register(app: typer.Typer) -> None:
         )
         from egoagent.evaluation.store import RunDir
 
+        if html is not None:
+            if len(run_dirs) > 1 or not RunDir(run_dirs[0]).exists():
+                raise UserError(
+                    "--html writes the page of one run",
+                    "give one directory `egoagent eval` wrote, e.g. results/smoke",
+                )
+            if not html.parent.is_dir():
+                raise UserError(
+                    f"directory {html.parent} does not exist", "give --html a path in an existing directory"
+                )
         if len(run_dirs) > 1:
             runs = [RunDir(p) for p in run_dirs]
             for r in runs:
@@ -234,6 +264,14 @@ def register(app: typer.Typer) -> None:
         if run.exists():
             metrics = write_reports(run)
             print_report(markdown_report(metrics, str(metrics["run"]["name"] or run_dir.name)))
+            if html is not None:
+                from egoagent.evaluation.html_report import write_html
+
+                page = write_html(run, metrics, html, details=details, strip_frames=strip)
+                shown = f"{page.detailed} of {page.failed} failed episodes in detail"
+                shown += f", {page.strips} with a strip" if page.strips else ""
+                shown += f" ({page.strip_errors} strips could not be drawn)" if page.strip_errors else ""
+                typer.echo(f"wrote {html} ({page.episodes} episodes; {shown})")
             return
         md, _ = comparison(run_dir)
         print_report(f"## {run_dir.name}\n\nFigures in percent.\n\n" + md)
