@@ -309,13 +309,12 @@ def _plan_and_steps(trace: Mapping[str, Any]) -> str:
         tail = steps[-LAST_STEPS:]
         lines = []
         for s in tail:
-            mark = "ok " if s.get("success", True) else "ERR"
-            err = f"  {s['error']}" if s.get("error") else ""
+            ok = bool(s.get("success", True))
+            act = f"{s.get('action') or '(none sent)'} {s.get('target') or ''}".rstrip()
+            note = f"  {s['error']}" if s.get("error") else ""
             plan = f"  [{s['plan_step']}]" if s.get("plan_step") else ""
-            lines.append(
-                f'<span class="{"" if s.get("success", True) else "err"}">{mark} {s.get("index", "")!s:>4} '
-                f"{_e(s.get('action', ''))} {_e(s.get('target') or '')}{_e(err)}{_e(plan)}</span>"
-            )
+            text = f"{'ok ' if ok else 'ERR'} {s.get('index', '')!s:>4}  {act:<34}{plan}{note}"
+            lines.append(f'<span class="err">{_e(text)}</span>' if not ok else _e(text))
         what = f"last {len(tail)} of {len(steps)}" if len(steps) > len(tail) else f"all {len(steps)}"
         parts.append(f'<h4>Steps ({what})</h4><pre class="steps">{chr(10).join(lines)}</pre>')
     return "".join(parts) or '<p class="note">The trace holds no plan and no step.</p>'
@@ -356,7 +355,9 @@ def _detail_card(
             b64 = base64.b64encode(png).decode("ascii")
             body = (
                 f'<img class="strip" alt="strip of {strip_frames} frames of {_e(ep)}" '
-                f'src="data:image/png;base64,{b64}">'
+                f'src="data:image/png;base64,{b64}"><p class="caption">{strip_frames} steps from start to end, '
+                "as <code>egoagent trace video --strip</code> draws them: the camera's view beside the map "
+                "(path in blue, pose in red, what is detected in green).</p>"
             )
             drew = True
         except Exception as e:  # noqa: BLE001 - one episode that cannot be replayed leaves the rest of the page
@@ -435,6 +436,7 @@ pre.steps .err{color:var(--fail);font-weight:600}
 .plan{font-family:ui-monospace,SFMono-Regular,Menlo,Consolas,monospace;font-size:11px;word-break:break-word}
 tr.gap td{color:var(--muted);text-align:center}
 .note{color:var(--muted)}
+.caption{color:var(--muted);font-size:12px;margin:4px 0 0}
 footer{color:var(--muted);font-size:12px;text-align:center;padding:0 0 24px}
 """
 
