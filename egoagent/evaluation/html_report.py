@@ -191,8 +191,9 @@ def _fault_table(metrics: Mapping[str, Any]) -> str:
         return ""
     f = metrics["faults"]
     rows = "".join(
-        f'<tr data-fault="{_e(m)}"><th scope="row">{_e(FAULT_LABELS.get(m, m))}</th><td class="num">{v["injected"]}</td>'
-        f'<td class="num">{v["episodes"]}</td><td class="num">{v["failed"]}</td></tr>'
+        f'<tr data-fault="{_e(m)}"><th scope="row">{_e(FAULT_LABELS.get(m, m))}</th>'
+        f'<td class="num" data-col="injected">{v["injected"]}</td>'
+        f'<td class="num" data-col="episodes">{v["episodes"]}</td><td class="num" data-col="failed">{v["failed"]}</td></tr>'
         for m, v in f["modes"].items()
     )
     return (
@@ -367,6 +368,10 @@ def _detail_card(
             body += _plan_and_steps(trace)
     else:
         body = _plan_and_steps(trace)
+    if result.get("error"):  # the episode raised: its traceback
+        body += (
+            f'<details><summary>traceback</summary><pre class="steps">{_e(result["error"])}</pre></details>'
+        )
     return f'<article class="detail" id="{_anchor(ep)}">{head}{body}</article>', drew, failed
 
 
@@ -436,6 +441,7 @@ pre.steps .err{color:var(--fail);font-weight:600}
 .plan{font-family:ui-monospace,SFMono-Regular,Menlo,Consolas,monospace;font-size:11px;word-break:break-word}
 tr.gap td{color:var(--muted);text-align:center}
 .note{color:var(--muted)}
+details summary{cursor:pointer;color:var(--muted);margin:8px 0 4px}
 .caption{color:var(--muted);font-size:12px;margin:4px 0 0}
 footer{color:var(--muted);font-size:12px;text-align:center;padding:0 0 24px}
 """

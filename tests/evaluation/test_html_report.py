@@ -42,6 +42,7 @@ def traced_episode(task: Any, config: object, *, goal_text: str | None = None) -
     if not trace["result"]["success"] and task.seed in (3, 9):
         trace["result"]["failure_mode"] = "bad_mask"
     trace["result"]["reason"] = "goal achieved" if trace["result"]["success"] else "the planner gave up"
+    trace["result"]["faults"] = {"move_blocked": task.seed % 3, "detection_missed": 2 if task.seed > 4 else 0}
     return trace
 
 
@@ -101,6 +102,10 @@ def test_the_page_shows_metrics_json_and_every_episode(
     for k, c in modes.items():
         assert c == {"count": str(counts[k]), "percent": f"{metrics['failures']['percent'][k]:.2f}"}
 
+    faults = {r.attrs["data-fault"]: cells(r) for r in page.one("table", id="faults").find("tr") if r.attrs}
+    assert faults == {m: {k: str(n) for k, n in v.items()} for m, v in metrics["faults"]["modes"].items()}
+    assert faults["move_blocked"]["injected"] != "0"
+
     body = page.one("table", id="episodes").find("tbody")[0].find("tr")
     records = run.records()
     assert [r.find("td")[0].text for r in body] == [r["episode_id"] for r in records]
@@ -138,6 +143,10 @@ def test_failed_episodes_in_detail_are_bounded_and_taken_from_each_mode(tmp_path
     assert "Apple_1 not in view" in steps and steps.count("ok ") == html_report.LAST_STEPS - 1
     assert "8 iterations left out" in cards[0].text and "the planner gave up" in cards[0].text
     assert "raise --details" in page.text
+
+    assert (
+        "RuntimeError: boom in episode fake-6" in cards[2].one("details").text
+    )  # the raised episode's traceback
 
     write_html(run, metrics, tmp_path / "none.html", details=0)
     assert parse((tmp_path / "none.html").read_text()).find("article") == []
