@@ -223,9 +223,10 @@ def register(app: typer.Typer) -> None:
             typer.Option(
                 "--details",
                 min=0,
-                help="--html: failed episodes shown with their strip of frames or plan and steps",
+                help="--html: failed episodes shown with their strip of frames or plan and steps "
+                "(a strip replays its episode: seconds to a minute each)",
             ),
-        ] = 8,
+        ] = 4,
         strip: Annotated[
             int,
             typer.Option("--strip", min=1, help="--html: frames in each strip (as `trace video --strip`)"),

@@ -128,7 +128,7 @@ def per_type_svg(metrics: Mapping[str, Any]) -> str:
     """Horizontal bars of SR and GC per task type, 0-100 %, as inline SVG (each bar carries its value)."""
     types = list(metrics["per_type"])
     label_w = 16 + 7 * max((len(t) for t in types), default=8)  # about 7 px a character at 12 px
-    plot_w, row_h, top, bottom = 380, 38, 30, 28
+    plot_w, row_h, top, bottom = 300, 38, 30, 28
     width, height = label_w + plot_w + 44, top + row_h * max(1, len(types)) + bottom
     out = [
         f'<svg id="per-type-chart" viewBox="0 0 {width} {height}" width="{width}" height="{height}" '
@@ -397,7 +397,8 @@ h4{font-size:13px;margin:12px 0 6px;color:var(--muted);font-weight:600}
 .card .value{font-size:24px;font-weight:600;font-variant-numeric:tabular-nums;display:inline}
 .card .unit{display:inline;margin-left:2px;color:var(--muted)}
 .two{display:flex;flex-wrap:wrap;gap:24px;align-items:flex-start}
-.two>*{flex:1 1 420px;min-width:0}
+.two>:first-child{flex:0 1 auto;min-width:0}
+.two>:last-child{flex:1 1 360px;min-width:0}
 table.grid{border-collapse:collapse;width:100%;font-variant-numeric:tabular-nums}
 .grid th,.grid td{padding:5px 8px;border-bottom:1px solid var(--line);text-align:left;vertical-align:top}
 .grid thead th{font-size:12px;color:var(--muted);font-weight:600;border-bottom:2px solid var(--line);
@@ -507,11 +508,11 @@ def _run_line(metrics: Mapping[str, Any], manifest: Mapping[str, Any]) -> str:
         bits.append(f"commit {info['git_commit']}")
     if manifest.get("created"):
         bits.append(f"started {manifest['created']}")
-    return "".join(f"<span>{_e(b)}</span>" for b in bits if b)
+    return " ".join(f"<span>{_e(b)}</span>" for b in bits if b)
 
 
 def write_html(
-    run: RunDir, metrics: Mapping[str, Any], out: Path, *, details: int = 8, strip_frames: int = 6
+    run: RunDir, metrics: Mapping[str, Any], out: Path, *, details: int = 4, strip_frames: int = 6
 ) -> HtmlSummary:
     """Write the report page of ``run`` to ``out``. ``metrics`` is what ``metrics.json`` holds (the page shows
     those figures); ``details`` bounds the failed episodes shown with a strip of ``strip_frames`` frames (runs
