@@ -127,12 +127,14 @@ SR_COLOUR, GC_COLOUR = "#2f6fd0", "#e3902e"
 def per_type_svg(metrics: Mapping[str, Any]) -> str:
     """Horizontal bars of SR and GC per task type, 0-100 %, as inline SVG (each bar carries its value)."""
     types = list(metrics["per_type"])
-    label_w = 16 + 7 * max((len(t) for t in types), default=8)  # about 7 px a character at 12 px
+    label_w = round(
+        16 + 6.5 * max((len(t) for t in types), default=8)
+    )  # 12 px text: about 6.5 px a character
     plot_w, row_h, top, bottom = 300, 38, 30, 28
     width, height = label_w + plot_w + 44, top + row_h * max(1, len(types)) + bottom
     out = [
         f'<svg id="per-type-chart" viewBox="0 0 {width} {height}" width="{width}" height="{height}" '
-        f'style="width:100%;max-width:{width}px;height:auto" role="img" aria-label="SR and GC per task type">'
+        f'style="max-width:100%;height:auto" role="img" aria-label="SR and GC per task type">'
     ]
     for tick in (0, 25, 50, 75, 100):
         x = label_w + plot_w * tick / 100
@@ -398,7 +400,7 @@ h4{font-size:13px;margin:12px 0 6px;color:var(--muted);font-weight:600}
 .card .unit{display:inline;margin-left:2px;color:var(--muted)}
 .two{display:flex;flex-wrap:wrap;gap:24px;align-items:flex-start}
 .two>:first-child{flex:0 1 auto;min-width:0}
-.two>:last-child{flex:1 1 360px;min-width:0}
+.two>:last-child{flex:0 0 auto;max-width:100%}
 table.grid{border-collapse:collapse;width:100%;font-variant-numeric:tabular-nums}
 .grid th,.grid td{padding:5px 8px;border-bottom:1px solid var(--line);text-align:left;vertical-align:top}
 .grid thead th{font-size:12px;color:var(--muted);font-weight:600;border-bottom:2px solid var(--line);
