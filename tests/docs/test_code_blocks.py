@@ -111,6 +111,9 @@ def _env() -> dict[str, str]:
     env["PYTHONPATH"] = os.pathsep.join([str(REPO), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
     env.setdefault("HF_HUB_OFFLINE", "1")
     env.setdefault("TRANSFORMERS_OFFLINE", "1")
+    # printed as into a pipe, whole lines: a COLUMNS left by the caller (or another test) would wrap them
+    env.pop("COLUMNS", None)
+    env.pop("LINES", None)
     return env
 
 
