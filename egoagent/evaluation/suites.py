@@ -31,13 +31,14 @@ from egoagent.domains.alfred.goals import (
 from egoagent.errors import UserError
 from egoagent.evaluation.episodes import EpisodeSpec, read_jsonl, write_jsonl
 from egoagent.evaluation.templates import describe
+from egoagent.sim import splits
 from egoagent.sim.api import TaskSpec, TaskSpecParams
 
 SUITE_DIR = Path(__file__).resolve().parent.parent / "data" / "suites"
 SUITE_VERSION = 1
 SUITES = ("valid_seen", "valid_unseen", "new_tasks", "smoke")
 DERIVED = {"ablation": ("valid_unseen", 20)}  # name -> (suite, episodes per ALFRED task type)
-UNSEEN_FLOOR_PLANS = ("FloorPlan10", "FloorPlan219", "FloorPlan308", "FloorPlan424")
+UNSEEN_FLOOR_PLANS = splits.UNSEEN_FLOOR_PLANS  # the one split of the floor plans: egoagent.sim.splits
 # ALFRED's task-type mix: episodes per type of its validation-seen split (820 descriptions); the unseen suite uses
 # the same mix, its one extra episode going to the most common type.
 ALFRED_MIX = {

@@ -1,7 +1,7 @@
 """Which reading of an ambiguous name fits the other things named: co-occurrence of classes in ALFRED's rooms.
 
 "Lamp" may be a DeskLamp or a FloorLamp, "table" a DiningTable, SideTable or CoffeeTable. ALFRED's floor plans
-(``egoagent/data/scenes``) say which classes are found together: a lamp named with a CD and a desk is more likely
+(``egoagent/data/scenes``, the training ones) say which classes are found together: a lamp named with a CD and a desk is more likely
 a desk lamp. A naive-Bayes score over the floor plans picks the reading.
 """
 
@@ -18,9 +18,15 @@ SCENES = Path(__file__).resolve().parent.parent / "data" / "scenes"
 
 @functools.lru_cache(maxsize=1)
 def room_contents() -> tuple[frozenset[str], ...]:
-    """The set of classes present in each ALFRED floor plan (empty if the scene data is absent)."""
+    """The set of classes present in each of ALFRED's training floor plans (``egoagent.sim.splits``; the unseen
+    validation and the test floor plans are not counted), empty if the scene data is absent."""
+    from egoagent.sim.splits import training_floor_plans
+
     out = []
-    for p in sorted(SCENES.glob("FloorPlan*.json")):
+    for name in training_floor_plans():
+        p = SCENES / f"{name}.json"
+        if not p.exists():
+            continue
         d = json.loads(p.read_text())
         classes = set(d.get("objects", ())) | {r["class"] for r in d.get("receptacles", ())}
         out.append(frozenset(classes))

@@ -27,7 +27,7 @@ import numpy as np
 from egoagent.errors import UserError
 from egoagent.evaluation.suites import SUITE_DIR, UNSEEN_FLOOR_PLANS
 from egoagent.perception.learned.classes import class_map
-from egoagent.sim import vocab
+from egoagent.sim import splits, vocab
 from egoagent.sim.api import Pose
 from egoagent.sim.env import HouseholdEnv
 from egoagent.sim.geometry import HORIZON_MAX, HORIZON_MIN, HORIZON_STEP
@@ -60,8 +60,8 @@ def unseen_suite_floor_plans() -> frozenset[str]:
 
 def training_floor_plans() -> list[str]:
     """ALFRED's training floor plans without any unseen-suite or test floor plan (the generator's own list)."""
-    excluded = unseen_suite_floor_plans() | {f"FloorPlan{n}" for n in vocab.TEST_SCENES}
-    return [f"FloorPlan{n}" for n in vocab.TRAIN_SCENES if f"FloorPlan{n}" not in excluded]
+    excluded = unseen_suite_floor_plans()  # the suite's file, checked again: it holds no other floor plan
+    return [p for p in splits.training_floor_plans() if p not in excluded]
 
 
 @dataclass

@@ -35,12 +35,13 @@ import numpy as np  # noqa: E402
 from egoagent.config import REPO_ROOT  # noqa: E402
 from egoagent.errors import UserError  # noqa: E402
 from egoagent.perception.learned.classes import NUM_CLASSES  # noqa: E402
+from egoagent.sim import splits  # noqa: E402
 
 DATA_DIR = REPO_ROOT / "results" / "perception" / "data"
 CROP = 96
 MIN_DEPTH, MAX_DEPTH = 0.05, 12.0
 DEPTH_WEIGHT = 2.0
-VAL_EVERY = 23  # every 23rd training floor plan is held out for the end-of-training scores
+VAL_EVERY = splits.DEVELOPMENT_EVERY  # the development floor plans are held out for the end-of-training scores
 BALANCED = 0.6  # share of the crops centred near a pixel of a class drawn uniformly over the thing classes
 CENTRE_STRIDE = 3  # candidate crop centres: every 3rd pixel of the class map, each way
 # share of the structure pixels (floor, wall, ceiling, furniture: 61% of a balanced crop's pixels) the loss reads.
@@ -199,7 +200,7 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     load0 = os.getloadavg()[0]
     ds = load_dataset(args.data)
     plans = ds["manifest"]["floor_plans"]
-    val_plans = {i for i in range(len(plans)) if i % VAL_EVERY == VAL_EVERY // 2}
+    val_plans = {i for i in range(len(plans)) if splits.is_development(i)}  # the development split
     is_val = np.isin(ds["plan"], list(val_plans))
     tr_idx, va_idx = np.nonzero(~is_val)[0], np.nonzero(is_val)[0]
     # kept compact (uint8 labels, float16 log-depth, one elevation map per horizon), widened per batch
