@@ -10,7 +10,7 @@ One episode, as the loop drives it::
 
     obs, fb   = env.reset(task)                          # fb: Feedback (step count, done, goal progress)
     ms        = domain.new_mental_state(); ms.update(obs)
-    goal      = domain.goal(task, obs, goal_text)         # an OrderedGoal: stages to achieve in order
+    goal      = domain.goal(TaskBrief.of(task, goal_text), obs, goal_text)  # an OrderedGoal: stages in order
     for probe in domain.initial_actions(ms, rng): act     # look-around / the paper's random walk
     loop over goal.stages[i]:
         bp = domain.build_problem(ms, stage, name)        # -> planner(bp.spec, "solve")
@@ -66,7 +66,10 @@ class Feedback:
     """
 
     success: bool = True  # the last action took effect (True after reset)
-    error: str = ""  # why it did not, in the environment's words
+    error: str = ""  # why it did not, as the agent was told (ALFRED's frame modes: the refusal's kind alone)
+    sim_error: str = (
+        ""  # the environment's own words for it, when they differ: for the trace, never to decide
+    )
     step: int = 0  # primitive steps taken so far in the episode
     failures: int = 0  # failed actions so far
     done: bool = False  # the episode is over: no further step will be taken
@@ -160,6 +163,21 @@ class OrderedGoal:
             raise ValueError("an OrderedGoal needs at least one stage")
 
 
+@dataclass(frozen=True)
+class TaskBrief:
+    """What the domain is told of a task to choose its goal (``Domain.goal``): the goal it is given, if any (the
+    task's ground-truth goal, when no other goal text is given), and the task's description; nothing of the world
+    the task was generated in (its placement, its floor plan, its type)."""
+
+    goal: str = ""
+    description: str = ""
+
+    @staticmethod
+    def of(task: Any, goal_text: str | None) -> TaskBrief:
+        given = "" if goal_text else str(getattr(task, "goal", "") or "")
+        return TaskBrief(given, str(getattr(task, "description", "") or ""))
+
+
 class GoalError(Exception):
     """The goal cannot be read from the task (a mission outside the grammar, say). The episode fails with
     failure mode ``language_error``; bad command-line input is a ``UserError`` instead."""
@@ -248,9 +266,9 @@ class Domain(Protocol):
         """An empty mental state for a new episode (the loop calls ``update`` with the first observation)."""
         ...
 
-    def goal(self, task: Any, obs: Any, goal_text: str | None) -> OrderedGoal:
+    def goal(self, task: TaskBrief, obs: Any, goal_text: str | None) -> OrderedGoal:
         """The goal to pursue: from ``goal_text`` when given (a PDDL goal, a parsed instruction), else from the
-        task or the first observation (BabyAI's ``mission``). Raises ``GoalError`` (episode fails as
+        task's brief (its goal and description alone) or the first observation (BabyAI's ``mission``). Raises ``GoalError`` (episode fails as
         ``language_error``) or ``UserError`` (bad command-line input)."""
         ...
 

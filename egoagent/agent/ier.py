@@ -28,6 +28,7 @@ from egoagent.agent.domain import (
     MentalState,
     OrderedGoal,
     SkillError,
+    TaskBrief,
 )
 from egoagent.config import Config
 from egoagent.planning.api import Atom, ExploreSpec, PlanningCall, ProblemSpec
@@ -91,7 +92,9 @@ class EgocentricAgent:
         self.out.last = fb
         self.ms.update(obs)
         try:
-            goal = self.domain.goal(task, obs, goal_text)
+            goal = self.domain.goal(
+                TaskBrief.of(task, goal_text), obs, goal_text
+            )  # goal and description only
         except GoalError as e:
             self._fail(f"cannot read the goal: {e}", "language_error")
             return self.out
@@ -252,6 +255,8 @@ class EgocentricAgent:
             "success": fb.success,
             "error": fb.error or None,
         }
+        if fb.sim_error and fb.sim_error != fb.error:  # the simulator's words beside what the agent was told
+            rec["sim_error"] = fb.sim_error
         self.out.steps.append(rec)
         self.listen("step", rec)
         if not fb.success:

@@ -20,6 +20,7 @@ from egoagent.sim.api import Observation, Pose
 from egoagent.sim.camera import CAMERA, CAMERA_HEIGHT, world_coordinates
 
 if TYPE_CHECKING:
+    from egoagent.perception.views import GtFrame
     from egoagent.sim.render import Frames
 
 MIN_PIXELS = 10  # ALFRED's visibility threshold
@@ -158,8 +159,9 @@ def blind_gap(
     return gap
 
 
-def frames_percept(pose: Pose, fr: Frames) -> Percept:
-    """The percept of the rendered instance and depth frames: detections and the free floor from depth."""
+def frames_percept(pose: Pose, fr: Frames | GtFrame) -> Percept:
+    """The percept of the rendered instance and depth frames (or the gt-frames mode's view of them, whose labels
+    are the frame's own): detections and the free floor from depth."""
     xyz = world_coordinates(pose, fr.depth)
     dets = detections_from_segments(pose, fr.instance, fr.depth, fr.classes, coords=xyz)
     free, blind, obstacles = floor_cells(pose, fr.depth, xyz)
@@ -170,6 +172,7 @@ class GtFramesPerception:
     """Detections from the ground-truth instance and depth frames; no simulator ids."""
 
     mode = "gt-frames"
+    sees = frozenset({"rgb", "depth", "instance"})  # egoagent.perception.views.GtFrame
 
     def perceive(self, obs: Observation) -> Percept:
         fr = obs.frames

@@ -8,22 +8,29 @@ ground truth reaches them:
   container inferred from geometry, open or closed from what was seen and done, and the other states (heated,
   cooled, cleaned, sliced, on) from what the agent did, by ALFRED's rules (a heatable thing in a microwave that was
   turned on is hot). The free floor is what depth showed. The held object is the one the agent picked up.
-- A refusal's message is feedback the agent reads ("... is already open" makes the track open).
+- A refusal reaches the agent as its kind alone (``egoagent.sim.refusals``: "already_open", "out_of_reach", ...),
+  never the simulator's words with their ids and classes; the kind is what it reads ("already_open" makes the
+  track open, "not_pickupable" says the track is not what it seemed). The simulator's words go to the trace only
+  (``StepInfo.sim_error``).
 - An interaction naming a track is sent as that track's mask in the current frame; a track not in the frame is sent
-  with an empty mask, which the simulator refuses ("Bad interact mask"), a failure that counts. The simulator picks
-  the target from the mask (``HouseholdEnv.object_at_mask``): a wrong association acts on the wrong thing.
+  with an empty mask, which the simulator refuses (bad_interact_mask), a failure that counts. The simulator picks
+  the target from the mask (``HouseholdEnv.object_at_mask``): a wrong association acts on the wrong thing, and a
+  thing beyond reach under most of the mask is refused (out_of_reach).
+- The perception, and the observation's ``frames``, get only what the mode may see (``egoagent.perception.views``:
+  RGB alone in ``learned``; RGB, depth and a frame-local instance labelling with its classes in ``gt-frames``).
+- The pose is the agent's own odometry: the start pose, then each successful move, turn and look added to it.
 - With a fault injector (``egoagent.sim.faults.FaultyEnv``) inside it, its missed-detection rule (rate x distance /
   visibility, seeded) drops detections before they are tracked, and each miss is recorded as its fault.
 
-Ground-truth queries for evaluation (goal progress, the classes hidden in closed receptacles, the world for fault
-injection) pass through to the simulator; the agent's decisions never read them.
+Only the ``Environment`` protocol (``reset``, ``step``) is offered: nothing of the simulator is forwarded. Evaluation
+(goal progress, the classes hidden in closed receptacles, the trace's diagnosis) reaches the simulator through
+``unwrapped``, which the agent's side never reads.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-import re
 from typing import Any
 
 import numpy as np
@@ -31,6 +38,7 @@ import numpy as np
 from egoagent.perception.api import Detection, Percept, Perception
 from egoagent.perception.gt_frames import GtFramesPerception
 from egoagent.perception.tracking import Track, Tracker
+from egoagent.perception.views import GT_FRAMES_SEES, view_of
 from egoagent.sim import vocab
 from egoagent.sim.api import (
     INTERACT_ACTIONS,
@@ -40,9 +48,12 @@ from egoagent.sim.api import (
     ObjectState,
     ObjectView,
     Observation,
+    Pose,
     StepInfo,
     TaskSpec,
 )
+from egoagent.sim.geometry import HEADINGS, HORIZON_STEP
+from egoagent.sim.refusals import REFUTING, Refusal, kind_of
 
 GRID = 0.25
 # metres: a track this close to the edge of reach is not offered (its place is an estimate, and what stands at it,
@@ -55,14 +66,6 @@ REFUTED_MARGIN = 0.15  # metres around a refuted track's box where a new track o
 HAND_FRAMES = 3  # frames after a pick-up whose in-hand pixels are summed to judge the held thing's class
 HAND_EVIDENCE = 150  # in-hand pixels, summed, before the held thing's class is judged
 HAND_MAJORITY = 2.0  # times the held class's in-hand pixels another class must show to refute the held track
-# refusals that say the thing under the mask cannot do what the action needs: the track is not what it seemed
-REFUTING = (
-    "is not pickupable",
-    "is not openable",
-    "is not toggleable",
-    "is not sliceable",
-    "is not a receptacle",
-)
 
 
 @dataclasses.dataclass
@@ -98,6 +101,8 @@ class PerceivedEnv:
         self.act_pixels: tuple[int, int] = tuple(getattr(self.perception, "act_pixels", (0, 0)))  # type: ignore[assignment]
         self.reads_hand = bool(getattr(self.perception, "reads_hand", True))
         self.learned_classes = bool(getattr(self.perception, "learned_classes", False))
+        self.sees: frozenset[str] = frozenset(getattr(self.perception, "sees", GT_FRAMES_SEES))
+        self.pose: Pose | None = None  # the agent's odometry: its start pose plus its own successful motions
         self.tracker = Tracker(self.learned_classes, self.depth_error)
         self.believed: dict[str, Believed] = {}
         self.visibility = float(getattr(getattr(env, "config", None), "visibility_distance", 1.5))
@@ -122,10 +127,13 @@ class PerceivedEnv:
         self.hand_votes: dict[str, int] = {}
         self.relabelled: list[tuple[str, str]] = []  # (refuted held track, the track it turned out to be)
 
-    def __getattr__(self, name: str) -> Any:  # goal_progress, hidden_classes, world, ... of the simulator
-        if name == "env":
-            raise AttributeError(name)
-        return getattr(self.env, name)
+    @property
+    def unwrapped(self) -> Any:
+        """The simulator under every wrapper, for evaluation (goal progress, diagnosis); never the agent's."""
+        inner: Any = self.env
+        while "env" in vars(inner):
+            inner = vars(inner)["env"]
+        return inner
 
     # -- protocol ------------------------------------------------------------------------------------------------
     def reset(self, task: TaskSpec) -> Observation:
@@ -140,25 +148,46 @@ class PerceivedEnv:
         self.refuted = set()
         self.refuted_places = []
         self.hand_frames, self.hand_votes, self.relabelled = 0, {}, []
-        return self._convert(self.env.reset(task))
+        # the odometry's origin: where the agent starts (its own frame; every later pose is its own motions)
+        x, z, rot, hor = task.start_pose
+        self.pose = Pose(float(x), float(z), int(rot) % 360, int(hor))
+        return self._convert(self.env.reset(task), "")
 
     def step(self, action: Action) -> tuple[Observation, float, StepInfo]:
         sent = self._as_mask(action)
         self.just_put = None
-        before = (
-            getattr(getattr(self.env, "world", None), "pose", None) if action.name == "MoveAhead" else None
-        )
+        before = self.pose
         obs, cost, info = self.env.step(sent)
+        told = ""
         if info.success:
+            self._moved(action)
             self._did(action)
         else:
-            self._told(action, info.error)
+            kind = kind_of(info.error)
+            told = kind.value
+            self._told(action, kind)
             if action.name == "MoveAhead" and before is not None:  # the cell ahead is not floor to stand on
                 th = math.radians(before.rotation)
                 self.blocked.add(
                     (round(before.x / GRID + math.sin(th)), round(before.z / GRID + math.cos(th)))
                 )
-        return self._convert(obs), cost, info
+        info = dataclasses.replace(info, error=told, sim_error=info.sim_error or info.error)
+        return self._convert(obs, told), cost, info
+
+    def _moved(self, action: Action) -> None:
+        """Odometry: a successful motion moves the agent's pose as the action says (a step of ``GRID`` ahead, a
+        quarter turn, a ``HORIZON_STEP`` look)."""
+        p = self.pose
+        assert p is not None, "step() before reset()"
+        if action.name == "MoveAhead":
+            fx, fz = HEADINGS[p.rotation]
+            self.pose = Pose(round(p.x + fx * GRID, 4), round(p.z + fz * GRID, 4), p.rotation, p.horizon)
+        elif action.name in ("RotateLeft", "RotateRight"):
+            turn = -90 if action.name == "RotateLeft" else 90
+            self.pose = Pose(p.x, p.z, (p.rotation + turn) % 360, p.horizon)
+        elif action.name in ("LookUp", "LookDown"):
+            look = -HORIZON_STEP if action.name == "LookUp" else HORIZON_STEP
+            self.pose = Pose(p.x, p.z, p.rotation, p.horizon + look)
 
     # -- actions -------------------------------------------------------------------------------------------------
     def _as_mask(self, action: Action) -> Action:
@@ -192,51 +221,30 @@ class PerceivedEnv:
             b.is_sliced = True
         self._effects()
 
-    def _told(self, action: Action, error: str) -> None:
-        """What a refusal says about the target's state (AI2-THOR's messages: "... is already open")."""
+    def _told(self, action: Action, kind: Refusal) -> None:
+        """What a refusal's kind says about the target (the agent is told nothing else: no id, no class)."""
         tid = action.object_id
         if tid is None or tid not in self.tracker.tracks:
             return
-        if action.name == "PutObject":
-            self._held_named(error)
-        if "Bad interact mask" in error:
-            # the simulator dropped everything under the track's mask as out of reach: its place was
-            # underestimated (a mug deep in a fridge): not offered from this cell again
+        t = self.tracker.tracks[tid]
+        bad_mask = kind is Refusal.BAD_INTERACT_MASK and t.mask is not None and bool(t.mask.any())
+        if kind in (Refusal.OUT_OF_REACH, Refusal.NOT_VISIBLE) or bad_mask:
+            # what the track's mask named is beyond reach (its place was underestimated: a mug deep in a fridge),
+            # or a mask in the frame named nothing: not offered from this cell again
             pose = self.last_percept.pose if self.last_percept is not None else None  # where it was sent from
-            t = self.tracker.tracks[tid]
             if pose is not None and t.mask is not None and t.mask.any():
                 self.out_of_reach.add((tid, (round(pose.x / GRID), round(pose.z / GRID))))
-        elif any(k in error for k in REFUTING) or self._placed_in_other(error, self.tracker.tracks[tid].cls):
-            self._refute(self.tracker.tracks[tid])
-        elif action.name in ("OpenObject", "CloseObject") and "already" in error:
-            named = re.match(r"(\w+)\|", error)  # "Cabinet|+00.20|+02.02|-02.00 is already open"
-            if named is not None and named.group(1) != self.tracker.tracks[tid].cls:
-                # the mask named a thing of another class (an open cabinet's door read as a fridge): the track is
-                # a wrong blob, not an open one
-                self._refute(self.tracker.tracks[tid])
-            else:
-                self.tracker.set_open(tid, "already open" in error)
-        elif action.name == "PutObject" and "is closed" in error:
+        elif kind in REFUTING or kind is Refusal.CANNOT_PLACE_THERE:
+            # the thing under the mask cannot do what was asked: the track is not what it seemed (a put the
+            # receptacle refused: the receptacle track is taken to be the wrong one, the held thing is judged by
+            # what shows in the hand, ``_check_held``)
+            self._refute(t)
+        elif kind in (Refusal.ALREADY_OPEN, Refusal.ALREADY_CLOSED):
+            self.tracker.set_open(tid, kind is Refusal.ALREADY_OPEN)
+        elif kind is Refusal.CLOSED and action.name == "PutObject":
             self.tracker.set_open(tid, False)
-        elif action.name in ("ToggleObjectOn", "ToggleObjectOff") and "already" in error:
-            self.believed.setdefault(tid, Believed()).is_toggled = "already on" in error
-
-    def _held_named(self, error: str) -> None:
-        """A put refused as "X cannot be placed in Y (...)" names what the agent holds: when X is not the held
-        track's class, the thing picked up was not what its blob seemed (a pot taken for a cup, and every plan to
-        heat it refused the same way). The held track is refuted and a new one of class X is the held thing."""
-        tr = self.tracker
-        held = tr.tracks.get(tr.held or "")
-        named = _placement(error)
-        if held is not None and named is not None and named[0] != held.cls:
-            self._relabel_held(named[0])
-
-    @staticmethod
-    def _placed_in_other(error: str, cls: str) -> bool:
-        """A put refused as "X cannot be placed in Y (...)" with Y not the receptacle track's class: the mask named
-        another thing."""
-        named = _placement(error)
-        return named is not None and named[1] != cls
+        elif kind in (Refusal.ALREADY_ON, Refusal.ALREADY_OFF):
+            self.believed.setdefault(tid, Believed()).is_toggled = kind is Refusal.ALREADY_ON
 
     def _refute(self, t: Track) -> None:
         self.refuted.add(t.track_id)
@@ -348,8 +356,21 @@ class PerceivedEnv:
         self.missed += before - len(kept)
         return dataclasses.replace(percept, detections=kept)
 
-    def _convert(self, obs: Observation) -> Observation:
-        percept = self._missed(self.perception.perceive(obs), obs)
+    def _convert(self, obs: Observation, told: str) -> Observation:
+        """The agent's observation of the simulator's ``obs``: tracks, free floor, the odometry pose, the mode's
+        view of the frames, and ``told``, the refusal's kind, as its error."""
+        assert self.pose is not None, "step() before reset()"
+        if obs.frames is None:
+            from egoagent.errors import UserError
+
+            raise UserError(
+                f"{self.perception.mode} perception needs rendered frames",
+                "run the simulator with rendering on (render=True)",
+            )
+        view = view_of(obs.frames, self.sees)
+        # what the perception is given: the view and the odometry pose, nothing of the simulator's observation
+        sensed = Observation(pose=self.pose, held_object=None, objects=(), frames=view, step=obs.step)
+        percept = self._missed(self.perception.perceive(sensed), obs)
         self.last_percept = percept
         given = self.tracker.update(percept)
         self._check_held(given)
@@ -360,21 +381,21 @@ class PerceivedEnv:
         for t in self.tracker.in_view():
             if t.track_id in self.refuted or t.fused_into is not None:
                 continue
-            if self._within_reach(t, obs) and self._trusted(t):
-                views.append(self._view(t, obs, 0.3 if t.track_id == held else None))
+            if self._within_reach(t, sensed) and self._trusted(t):
+                views.append(self._view(t, sensed, 0.3 if t.track_id == held else None))
             elif t.position is not None:
                 # beyond reach, or too small a blob to act on yet: a sighting, to be seen closer
                 sighted.append((t.track_id, t.cls, round(t.position[0], 3), round(t.position[2], 3)))
         if held is not None and all(v.object_id != held for v in views):
-            views.append(self._view(self.tracker.tracks[held], obs, distance=0.3))
+            views.append(self._view(self.tracker.tracks[held], sensed, distance=0.3))
         put = self.tracker.tracks.get(self.just_put or "")
         if put is not None and put.position is None and all(v.object_id != put.track_id for v in views):
             # what the agent just put down is where it put it, seen or not (inside a safe below the view, say):
             # its container is its belief until it is seen again or picked up
             box = self.tracker.tracks.get(put.parent or "")
             at = box.position if box is not None and box.position is not None else None
-            near = math.hypot(at[0] - obs.pose.x, at[2] - obs.pose.z) if at is not None else 0.5
-            views.append(self._view(put, obs, distance=near))
+            near = math.hypot(at[0] - self.pose.x, at[2] - self.pose.z) if at is not None else 0.5
+            views.append(self._view(put, sensed, distance=near))
         self.obstacles |= percept.obstacle_cells
         self.floor_seen |= percept.free_cells - percept.blind_cells
         self.obstacles -= self.floor_seen  # its floor was seen
@@ -384,13 +405,20 @@ class PerceivedEnv:
         # back; one whose floor was seen keeps it (an overhanging top seen from elsewhere is no obstacle)
         taken_back = percept.obstacle_cells - self.floor_seen
         seen_blocked = tuple(sorted((a * GRID, b * GRID) for a, b in taken_back))
-        return dataclasses.replace(
-            obs,
+        return Observation(
+            pose=self.pose,
             held_object=held,
             objects=tuple(views),
             navigable=nav,
+            last_action=obs.last_action,
             blocked=seen_blocked,
             sighted=tuple(sighted),
+            success=obs.success,
+            error=told,
+            step=obs.step,
+            failures=obs.failures,
+            done=obs.done,
+            frames=view,
         )
 
     def _within_reach(self, t: Track, obs: Observation) -> bool:
@@ -446,10 +474,3 @@ class PerceivedEnv:
     # -- for tests and the trace ------------------------------------------------------------------------------------
     def detections(self) -> list[Detection]:
         return list(self.last_percept.detections) if self.last_percept else []
-
-
-def _placement(error: str) -> tuple[str, str] | None:
-    """(X, Y) of a put refused as "X cannot be placed in Y (Y's id)": the held thing's and the receptacle's classes
-    as the simulator names them."""
-    m = re.match(r"(\w+) cannot be placed in (\w+) \(", error)
-    return None if m is None else (m.group(1), m.group(2))

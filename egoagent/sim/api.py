@@ -126,6 +126,9 @@ class StepInfo:
     goal_met: int
     goal_total: int
     done_reason: str | None = None  # "max_steps" | "max_failures" | None
+    # the simulator's own message when ``error`` is what the agent was told instead (a refusal's kind, in the frame
+    # modes: ``egoagent.sim.refusals``); "" when ``error`` is the simulator's message. For the trace only.
+    sim_error: str = ""
 
 
 class TaskSpecParams(BaseModel):

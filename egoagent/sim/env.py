@@ -3,7 +3,8 @@
 Perception is ground truth and egocentric: each visible thing with its id, type, distance, state and box in the
 300x300 view, plus the free floor in view (``navigable``); with ``render=True`` every observation also carries the
 rendered frames (``egoagent.sim.render``). An interaction named by a mask is resolved on the instance frame as ALFRED's
-``va_interact`` does (see ``object_at_mask``). Goal progress is ALFRED's: the best number of goal
+``va_interact`` does (see ``object_at_mask``), and the thing it names is refused when it is beyond reach or not
+visible. Refusals are written in AI2-THOR's words; ``egoagent.sim.refusals`` names their kinds. Goal progress is ALFRED's: the best number of goal
 conditions met over all bindings of the goal's variables (``near`` = visible and within reach now).
 """
 
@@ -77,6 +78,8 @@ class HouseholdEnv:
             target = self.object_at_mask(action.mask)
             if target is None:
                 err = f"{action.name} failed: Bad interact mask"
+            else:
+                err = self._reach_refusal(target)
         if not err:
             err = w.apply(action.name, target, seen=by_mask)
         self.steps += 1
@@ -149,8 +152,9 @@ class HouseholdEnv:
 
     def mask_candidates(self, mask: object) -> list[tuple[str, float]]:
         """ALFRED's ``va_interact`` ranking: the things under the mask in the instance frame with their IoU, best
-        first; the held object and what is not interactable (structure, farther than the visibility distance,
-        measured to the centre the renderer drew) dropped. There is no minimum overlap."""
+        first; only the held object and what allows no interaction (structure: walls, floor, furniture) dropped.
+        There is no minimum overlap, and nothing is dropped for its distance: the top thing beyond reach is refused
+        afterwards, as AI2-THOR refuses it (``step``), not replaced by a nearer one."""
         import numpy as np
 
         w = self._require()
@@ -166,8 +170,6 @@ class HouseholdEnv:
         for i in np.nonzero(under)[0]:
             name = fr.names.get(int(i))
             if int(i) < FIRST_THING or name is None or name == w.held:
-                continue
-            if self.drawn_distance(name) > w.geo.visibility:
                 continue
             inter = int(under[i])
             out.append((name, inter / (area + int(total[i]) - inter)))
@@ -194,6 +196,22 @@ class HouseholdEnv:
             return w.distance(tid)
         c = (box[0] + box[1]) / 2
         return math.hypot(float(c[0]) - w.pose.x, float(c[2]) - w.pose.z)
+
+    def _reach_refusal(self, target: str) -> str:
+        """The simulator's refusal of the thing a mask named, as AI2-THOR refuses it after ``va_interact`` chose it:
+        "not visible" when fewer than ALFRED's 10 of its pixels are drawn, "beyond reach" when its drawn centre is
+        farther than the visibility distance; "" when it may be acted on."""
+        from egoagent.sim.camera_visibility import MIN_PIXELS
+
+        w = self._require()
+        fr = self.frames()
+        i = fr.ids_of(target)
+        if i is None or int((fr.instance == i).sum()) < MIN_PIXELS:
+            return f"{target} is not visible"
+        d = self.drawn_distance(target)
+        if d > w.geo.visibility:
+            return f"{target} is beyond reach ({d:.2f} m, reach {w.geo.visibility} m)"
+        return ""
 
     def object_at_mask(self, mask: object) -> str | None:
         """The thing an interaction mask names (the top of ``mask_candidates``), None when nothing is left."""

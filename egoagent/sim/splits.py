@@ -17,7 +17,9 @@ from __future__ import annotations
 from egoagent.sim import vocab
 
 UNSEEN_FLOOR_PLANS: tuple[str, ...] = ("FloorPlan10", "FloorPlan219", "FloorPlan308", "FloorPlan424")
-DEVELOPMENT_EVERY = 23  # one training floor plan in 23 is a development floor plan (the network's held-out ones)
+DEVELOPMENT_EVERY = (
+    23  # one training floor plan in 23 is a development floor plan (the network's held-out ones)
+)
 
 
 def training_floor_plans() -> list[str]:

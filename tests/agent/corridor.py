@@ -25,6 +25,7 @@ from egoagent.agent.domain import (
     OrderedGoal,
     Probe,
     SkillError,
+    TaskBrief,
 )
 from egoagent.planning.api import Atom, ExploreSpec, ProblemSpec
 
@@ -40,6 +41,14 @@ class CorridorTask(BaseModel):
     order: tuple[str, ...] = ("b", "a")  # the mission: light b, then a
     dud: str | None = None
     expert_path_length: int | None = None
+
+    @property
+    def goal(self) -> str:  # what the domain is told (``TaskBrief``): the mission, and the lamps' names
+        return ",".join(self.order)
+
+    @property
+    def description(self) -> str:
+        return "lamps " + " ".join(sorted(self.lamps))
 
 
 @dataclass(frozen=True)
@@ -147,9 +156,9 @@ class CorridorDomain:
     def new_mental_state(self) -> CorridorMS:
         return CorridorMS()
 
-    def goal(self, task: CorridorTask, obs: Obs, goal_text: str | None) -> OrderedGoal:
-        order = tuple(goal_text.split(",")) if goal_text else task.order
-        if any(k not in task.lamps for k in order):
+    def goal(self, task: TaskBrief, obs: Obs, goal_text: str | None) -> OrderedGoal:
+        order = tuple((goal_text or task.goal).split(","))
+        if any(k not in task.description.split()[1:] for k in order):
             raise GoalError(f"no such lamp in {order}")
         return OrderedGoal(order, ", then ".join(order))
 

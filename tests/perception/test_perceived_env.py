@@ -1,5 +1,6 @@
 """The simulator seen through gt-frames perception: observations name tracks (never simulator ids), actions on a
-track go as its mask, and a track out of the frame gets "Bad interact mask", a failure that counts."""
+track go as its mask, and a track out of the frame gets bad_interact_mask (the refusal's kind alone), a failure that
+counts."""
 
 from __future__ import annotations
 
@@ -48,7 +49,8 @@ def test_a_track_out_of_the_frame_is_a_bad_mask_that_counts() -> None:
     assert obs.visible("Apple_1") is None
     failures = sim.failures
     obs, _, info = env.step(Action("PickupObject", "Apple_1"))
-    assert not info.success and "Bad interact mask" in info.error and sim.failures == failures + 1
+    assert not info.success and info.error == "bad_interact_mask" and sim.failures == failures + 1
+    assert "Bad interact mask" in info.sim_error and obs.error == "bad_interact_mask"
     obs, _, info = env.step(Action("PickupObject", "NoSuchTrack_9"))
     assert not info.success and sim.failures == failures + 2
 

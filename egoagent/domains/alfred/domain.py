@@ -13,7 +13,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from egoagent.agent.domain import Anchor, ExplorationModel, MissedEffect, OrderedGoal, Probe
+from egoagent.agent.domain import Anchor, ExplorationModel, MissedEffect, OrderedGoal, Probe, TaskBrief
 from egoagent.domains.alfred.anchors import CELL, RECEPTACLE, missing_classes, rank_anchors
 from egoagent.domains.alfred.effects import check_effect
 from egoagent.domains.alfred.goal_revision import GoalRevision
@@ -54,7 +54,9 @@ class AlfredDomain:
     def new_mental_state(self) -> MentalState:
         return MentalState()
 
-    def goal(self, task: Any, obs: Any, goal_text: str | None) -> OrderedGoal:
+    def goal(self, task: TaskBrief, obs: Any, goal_text: str | None) -> OrderedGoal:
+        """The PDDL goal given (``goal_text``, or the brief's ground-truth goal); the brief holds the goal and the
+        description alone, never the task's placement."""
         text = goal_text or task.goal
         self.revision = GoalRevision.for_task(task, goal_text, self.cfg)  # this episode's goal hypotheses
         return OrderedGoal((Goal.from_pddl(text),), text)

@@ -15,6 +15,7 @@ from egoagent.agent.domain import Feedback, OrderedGoal
 from egoagent.goals import Goal
 from egoagent.sim.api import Action, Observation, StepInfo, TaskSpec
 from egoagent.sim.faults import FaultyEnv, wrap
+from egoagent.sim.refusals import Refusal, kind_of
 
 if TYPE_CHECKING:
     from egoagent.config import Config
@@ -44,21 +45,27 @@ class AlfredEnv:
         self._blocked = 0
         self._limit: str | None = None  # the simulator's limit that ended the episode ("max_failures", ...)
 
+    @property
+    def truth(self) -> AlfredSimulator:
+        """The simulator's ground truth for evaluation (goal progress, what is enclosed): under a perception wrapper,
+        the simulator it wraps (``unwrapped``); the agent's decisions never read it."""
+        return getattr(self.sim, "unwrapped", self.sim)
+
     def reset(self, task: TaskSpec) -> tuple[Observation, Feedback]:
         obs = self.sim.reset(task)
         self._failed = self._bad_masks = self._blocked = 0
         self._limit = None
-        met, tot = self.sim.goal_progress()
+        met, tot = self.truth.goal_progress()
         return obs, _feedback(obs, None, int(met), int(tot))
 
     def step(self, action: Action) -> tuple[Observation, Feedback]:
         obs, _cost, info = self.sim.step(action)  # ALFRED has no reward (its step cost is 1)
         if not info.success:
             self._failed += 1
-            self._bad_masks += "Bad interact mask" in info.error
+            self._bad_masks += kind_of(info.sim_error or info.error) is Refusal.BAD_INTERACT_MASK
             self._blocked += action.name == "MoveAhead"
         self._limit = info.done_reason
-        return obs, _feedback(obs, info.done_reason, info.goal_met, info.goal_total)
+        return obs, _feedback(obs, info.done_reason, info.goal_met, info.goal_total, info.sim_error)
 
     def diagnose(self, failure_mode: str, goal: OrderedGoal) -> str:
         if failure_mode in ("interaction_failed", "step_or_failure_limit", "other"):
@@ -73,7 +80,7 @@ class AlfredEnv:
             return failure_mode
         stages: tuple[Goal, ...] = goal.stages  # ALFRED's stages are goal-model goals
         types = set().union(*(s.types for s in stages))
-        return "object_in_closed_receptacle" if set(self.sim.hidden_classes()) & types else failure_mode
+        return "object_in_closed_receptacle" if set(self.truth.hidden_classes()) & types else failure_mode
 
     def record(self) -> dict[str, Any]:
         faulty: Any = self.sim
@@ -85,10 +92,11 @@ class AlfredEnv:
         return {"faults": section, "result": {"faults": section["counts"]}}
 
 
-def _feedback(obs: Observation, done_reason: str | None, met: int, tot: int) -> Feedback:
+def _feedback(obs: Observation, done_reason: str | None, met: int, tot: int, sim_error: str = "") -> Feedback:
     return Feedback(
         success=obs.success,
         error=obs.error,
+        sim_error=sim_error,
         step=obs.step,
         failures=obs.failures,
         done=obs.done,

@@ -6,10 +6,11 @@ The class map's connected components (opencv, 8-connected) per non-structure cla
 ``MIN_COMPONENT_PIXELS``, become the instance map, both are brought back to 300x300 (nearest for the map, bilinear
 for depth), and ``gt_frames.detections_from_segments`` makes the detections. The free floor comes from the class
 map and the floor plane (``floor_plane``), with depth used only where it agrees with the plane, not from depth
-(predicted depth showed cells free that are not). Nothing of the simulator's instance or depth frames is read, unless
-``gt`` names outputs to take from them instead (``agent.perception_gt``, the paper's w/ gt segmentation and w/ gt
+(predicted depth showed cells free that are not). It is shown the RGB frame alone
+(``egoagent.perception.views.RgbFrame``), unless ``gt`` names outputs to take from the rendered frames instead (``agent.perception_gt``, the paper's w/ gt segmentation and w/ gt
 depth ablations): ``segmentation`` replaces the class map's instances by the rendered instance frame and its
-classes, ``depth`` replaces the predicted depth by the rendered one. With both, the network is not run at all and
+classes, ``depth`` replaces the predicted depth by the rendered one; those presets alone are shown those frames
+(``views.RgbWithGt``, the instance frame relabelled per frame). With both, the network is not run at all and
 the percept is the ``gt-frames`` one.
 """
 
@@ -31,6 +32,7 @@ from egoagent.perception.gt_frames import detections_from_segments, frames_perce
 from egoagent.perception.learned.classes import CLASSES, STRUCTURE_INDICES, class_map
 from egoagent.perception.learned.floor_plane import plane_floor_cells
 from egoagent.perception.learned.weights import WEIGHTS_FILE, load_model
+from egoagent.perception.views import RgbWithGt
 from egoagent.sim.api import VIEW_SIZE, Observation, Pose
 from egoagent.sim.camera import world_coordinates
 from egoagent.sim.render import Frames
@@ -117,6 +119,12 @@ class LearnedPerception:
         # box), but 19 of 24 pick-ups on 18 bench tasks lifted another class than the track's
         self.reads_hand = True
         self.learned_classes = "segmentation" not in self.gt  # classes from the class map (``Tracker``)
+        # what it is shown of a frame (``egoagent.perception.views``): RGB, and the ground truth the preset names
+        self.sees = frozenset(
+            {"rgb"}
+            | ({"instance"} if "segmentation" in self.gt else set())
+            | ({"depth"} if "depth" in self.gt else set())
+        )
         if self.gt != set(GT_OUTPUTS):  # with every output from the frames, no network is needed
             import torch
 
@@ -184,15 +192,17 @@ class LearnedPerception:
             return frames_percept(obs.pose, fr)
         return self.percept(obs.pose, self.predict(fr.rgb, obs.pose), fr)
 
-    def percept(self, pose: Pose, pred: Prediction, fr: Frames) -> Percept:
+    def percept(self, pose: Pose, pred: Prediction, fr: Frames | RgbWithGt) -> Percept:
         """The percept of a prediction (with the outputs ``gt`` names taken from the rendered frames ``fr``)."""
         labels, depth_small = pred.labels, pred.depth
         _, inst, classes, depth = self.full_size(pred)
         step = VIEW_SIZE // labels.shape[0]
         if "segmentation" in self.gt:
+            assert fr.instance is not None and fr.classes is not None
             inst, classes = fr.instance, fr.classes
             labels = class_map(fr.instance, fr.classes)[::step, ::step]
         if "depth" in self.gt:
+            assert fr.depth is not None
             depth = fr.depth
             depth_small = fr.depth[::step, ::step]
         xyz = world_coordinates(pose, depth)

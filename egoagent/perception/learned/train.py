@@ -41,7 +41,9 @@ DATA_DIR = REPO_ROOT / "results" / "perception" / "data"
 CROP = 96
 MIN_DEPTH, MAX_DEPTH = 0.05, 12.0
 DEPTH_WEIGHT = 2.0
-VAL_EVERY = splits.DEVELOPMENT_EVERY  # the development floor plans are held out for the end-of-training scores
+VAL_EVERY = (
+    splits.DEVELOPMENT_EVERY
+)  # the development floor plans are held out for the end-of-training scores
 BALANCED = 0.6  # share of the crops centred near a pixel of a class drawn uniformly over the thing classes
 CENTRE_STRIDE = 3  # candidate crop centres: every 3rd pixel of the class map, each way
 # share of the structure pixels (floor, wall, ceiling, furniture: 61% of a balanced crop's pixels) the loss reads.
