@@ -62,7 +62,9 @@ def test_structure_is_never_a_candidate_and_far_things_are() -> None:
     assert not {"Wall", "Floor", "Ceiling", "Furniture"} & set(names)
     fr = env.frames()
     drawn = {n for i, n in fr.names.items() if i >= FIRST_THING and (fr.instance == i).any()}
-    assert set(names) == drawn  # every thing drawn is ranked, however far (ALFRED drops none for its distance)
+    assert (
+        set(names) == drawn
+    )  # every thing drawn is ranked, however far (ALFRED drops none for its distance)
 
 
 def _hand_made(env: HouseholdEnv, regions: dict[str, np.ndarray]) -> None:
