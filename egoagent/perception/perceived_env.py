@@ -90,7 +90,9 @@ def _bbox(mask: np.ndarray) -> tuple[int, int, int, int]:
 class PerceivedEnv:
     """A simulator seen through a Perception and a Tracker (see the module docstring)."""
 
-    def __init__(self, env: Environment, perception: Perception | None = None) -> None:
+    def __init__(
+        self, env: Environment, perception: Perception | None = None, visibility: float | None = None
+    ) -> None:
         self.env = env
         self.perception = perception or GtFramesPerception()
         # how far the perception's outputs are trusted to act on (ground-truth frames: fully): its depth's relative
@@ -105,7 +107,12 @@ class PerceivedEnv:
         self.pose: Pose | None = None  # the agent's odometry: its start pose plus its own successful motions
         self.tracker = Tracker(self.learned_classes, self.depth_error)
         self.believed: dict[str, Believed] = {}
-        self.visibility = float(getattr(getattr(env, "config", None), "visibility_distance", 1.5))
+        # the agent's reach (metres): given, or the simulator's setting of it
+        self.visibility = (
+            float(visibility)
+            if visibility is not None
+            else float(getattr(getattr(env, "config", None), "visibility_distance", 1.5))
+        )
         self.last_percept: Percept | None = None
         self.blocked: set[tuple[int, int]] = (
             set()
@@ -181,7 +188,9 @@ class PerceivedEnv:
         assert p is not None, "step() before reset()"
         if action.name == "MoveAhead":
             fx, fz = HEADINGS[p.rotation]
-            self.pose = Pose(round(p.x + fx * GRID, 4), round(p.z + fz * GRID, 4), p.rotation, p.horizon)
+            # a step of the 0.25 m grid: from the cell it stands in to the next one
+            x, z = (round(p.x / GRID) + fx) * GRID, (round(p.z / GRID) + fz) * GRID
+            self.pose = Pose(x, z, p.rotation, p.horizon)
         elif action.name in ("RotateLeft", "RotateRight"):
             turn = -90 if action.name == "RotateLeft" else 90
             self.pose = Pose(p.x, p.z, (p.rotation + turn) % 360, p.horizon)

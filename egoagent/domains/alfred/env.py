@@ -125,7 +125,9 @@ def make_env(config: Config) -> AlfredEnv:
         from egoagent.perception.modes import make_perception
         from egoagent.perception.perceived_env import PerceivedEnv
 
-        inner = PerceivedEnv(inner, make_perception(mode, config.agent.perception_gt))
+        inner = PerceivedEnv(
+            inner, make_perception(mode, config.agent.perception_gt), sim.visibility_distance
+        )
     return AlfredEnv(inner)
 
 
