@@ -60,9 +60,11 @@ def reachable_cells(floor_plan: str) -> frozenset[tuple[int, int]]:
     return frozenset((round(x / 0.25), round(z / 0.25)) for x, z in load_scene(floor_plan).reachable)
 
 
-def bench_samples(episodes: int = EPISODES, seed: int = SEED) -> list[Sample]:
-    """The benchmark's frames: ``episodes`` sampled episodes on each unseen floor plan."""
-    return [s for fp in EVAL_FLOOR_PLANS for s in floor_plan_samples(fp, episodes, seed)]
+def bench_samples(
+    episodes: int = EPISODES, seed: int = SEED, plans: tuple[str, ...] = EVAL_FLOOR_PLANS
+) -> list[Sample]:
+    """The benchmark's frames: ``episodes`` sampled episodes on each of ``plans`` (the unseen floor plans)."""
+    return [s for fp in plans for s in floor_plan_samples(fp, episodes, seed)]
 
 
 def fixed_samples(per_plan: int = 8) -> list[Sample]:
@@ -235,7 +237,17 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="benchmark the learned perception on unseen floor plans")
     ap.add_argument("--weights", type=Path, default=None)
     ap.add_argument("--episodes", type=int, default=EPISODES)
+    ap.add_argument(
+        "--split",
+        choices=("unseen", "development"),
+        default="unseen",
+        help="the unseen floor plans (the benchmark), or the development split of the training floor plans "
+        "(egoagent.sim.splits: where the agent's constants, DEPTH_ERROR first, are fitted)",
+    )
     args = ap.parse_args(argv)
+    from egoagent.sim.splits import development_floor_plans
+
+    plans = EVAL_FLOOR_PLANS if args.split == "unseen" else tuple(development_floor_plans())
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     import cv2
     import torch
@@ -250,13 +262,13 @@ def main(argv: list[str] | None = None) -> int:
     perception = LearnedPerception(args.weights)
     trained = read_weights(args.weights or WEIGHTS_FILE).get("train", {})
     t0 = time.perf_counter()
-    samples = bench_samples(args.episodes)
+    samples = bench_samples(args.episodes, plans=plans)
     render_s = time.perf_counter() - t0
     r = evaluate(samples, perception)
     load1 = os.getloadavg()[0]
     same_renderer = trained.get("renderer") == renderer_digest()
     print(
-        f"{r['frames']} frames of {', '.join(EVAL_FLOOR_PLANS)} (unseen; rendered in {render_s:.0f} s); "
+        f"{r['frames']} frames of {', '.join(plans)} ({args.split}; rendered in {render_s:.0f} s); "
         f"weights trained on {len(trained.get('train_floor_plans', []))} training floor plans"
         + ("" if same_renderer else " WITH ANOTHER RENDERER VERSION")
     )
@@ -291,7 +303,7 @@ def main(argv: list[str] | None = None) -> int:
         + ", ".join(f"{c} {v:.2f} ({conf[c][0]} {conf[c][1]:.0%})" for c, v in worst)
     )
     emit(
-        "perception",
+        "perception" if args.split == "unseen" else "perception-development",
         {
             "miou": round(r["miou"], 4),
             "depth_absrel": round(r["depth_absrel"], 4),
@@ -310,7 +322,8 @@ def main(argv: list[str] | None = None) -> int:
             "learned_vs_gt_frames_time": round(ratio, 2) if ratio else None,
             "frames": r["frames"],
             "classes": r["classes"],
-            "floor_plans": list(EVAL_FLOOR_PLANS),
+            "floor_plans": list(plans),
+            "split": args.split,
             "same_renderer_as_training": same_renderer,
             "load_average": [round(load0, 1), round(load1, 1)],
             "targets": {"ms_per_frame": TARGET_MS, "miou": TARGET_MIOU, "depth_absrel": TARGET_ABSREL},
