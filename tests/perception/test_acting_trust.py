@@ -11,6 +11,7 @@ from egoagent.perception.perceived_env import PerceivedEnv
 from egoagent.perception.tracking import Track
 from egoagent.sim.api import Action
 from egoagent.sim.env import HouseholdEnv
+from egoagent.sim.refusals import Refusal
 from tests.sim.conftest import kitchen_task
 
 
@@ -80,7 +81,7 @@ def test_a_right_pick_up_is_not_refuted() -> None:
     assert info.success and obs.held_object == "Apple_1" and not env.refuted and not env.relabelled
 
 
-def test_a_put_refused_for_another_class_than_the_held_tracks_names_what_is_held() -> None:
+def test_a_refused_put_names_no_class_the_receptacle_track_is_refuted_and_the_held_track_kept() -> None:
     env = PerceivedEnv(HouseholdEnv(render=True))
     env.reads_hand = False  # as for the learned class map: the hand is not read
     env.reset(kitchen_task())
@@ -88,19 +89,10 @@ def test_a_put_refused_for_another_class_than_the_held_tracks_names_what_is_held
     obs, _, info = env.step(Action("PickupObject", "Apple_1"))
     assert info.success and obs.held_object == "Apple_1"
     env.relabelled.clear()
-    env._told(
-        Action("PutObject", "CounterTop_1"),
-        "Apple cannot be placed in Microwave (Microwave|+01.0|+00.9|-01.3)",
-    )
-    held = env.tracker.held
-    assert held is not None and held != "Apple_1" and env.tracker.tracks[held].cls == "Apple"
-    assert "Apple_1" in env.refuted and env.relabelled == [("Apple_1", held)]
-    # a refusal naming the held track's own class says nothing new about it
-    env._told(
-        Action("PutObject", "CounterTop_1"),
-        "Apple cannot be placed in Microwave (Microwave|+01.0|+00.9|-01.3)",
-    )
-    assert env.tracker.held == held
+    # the agent is told the kind alone: nothing says what it holds, so the held track stays what it was
+    env._told(Action("PutObject", "CounterTop_1"), Refusal.CANNOT_PLACE_THERE)
+    assert env.tracker.held == "Apple_1" and not env.relabelled
+    assert "CounterTop_1" in env.refuted and "Apple_1" not in env.refuted
 
 
 def test_what_shows_in_the_hand_is_the_held_thing_whatever_its_class() -> None:

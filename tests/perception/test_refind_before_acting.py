@@ -1,6 +1,6 @@
 """A thing believed visible but not found again in the current frame (put down, then missed by perception) has no
 mask to act on it by: the skill looks for it first (and fails over to replanning) instead of sending an empty mask,
-which the simulator refuses as "Bad interact mask", a failed action that counts."""
+which the simulator refuses (the agent is told bad_interact_mask), a failed action that counts."""
 
 from __future__ import annotations
 
@@ -57,7 +57,7 @@ def test_a_thing_put_down_and_not_found_again_is_looked_for_not_sent_an_empty_ma
     # what the look-around avoids: the pick-up sent as it was, with no mask, is a failure that counts
     failures = sim.failures
     _, _, info = env.step(Action("PickupObject", "Apple_1"))
-    assert not info.success and "Bad interact mask" in info.error and sim.failures == failures + 1
+    assert not info.success and info.error == "bad_interact_mask" and sim.failures == failures + 1
 
 
 def test_a_thing_in_the_frame_is_acted_on_at_once() -> None:
