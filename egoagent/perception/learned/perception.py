@@ -49,8 +49,10 @@ MIN_COMPONENT_PIXELS = 10
 # initial walk were 283 different ones. About 0.2 MB each (the 150x150 class, instance and depth maps)
 CACHE_SIZE = 512
 # how far the network's outputs are trusted to act on (``PerceivedEnv`` reads them): predicted depth's relative
-# error (the bench's AbsRel was 0.185 for the weights before 02a008b, 0.166 after), allowed for before a thing counts
-# as within reach; the pixels at 300x300 a track must have shown before it is acted on, static receptacles and other
+# error, allowed for before a thing counts as within reach (first set from the AbsRel on the unseen floor plans, 0.185
+# for the weights before 02a008b, 0.166 after; on the development split, ``python -m egoagent.bench.perception
+# --split development --episodes 1``, 144 frames of FloorPlan19, 218, 319 and 418, the shipped weights' AbsRel is
+# 0.152: 0.2 is kept as the bound above it until the learned mode is measured with a refitted value); the pixels at 300x300 a track must have shown before it is acted on, static receptacles and other
 # things (on 4,443 detections within 1.5 m on 690 random-walk frames of 23 bench tasks, weights before 02a008b, a
 # static receptacle's blob under 400 pixels was of its class and within reach 18-22% of the time, one of 1,600 or
 # more 56%; a thing's under 100 pixels 8%, of 400 or more 29-39%)
