@@ -31,6 +31,7 @@ from egoagent.agent.domain import (
     RefusalAnswer,
     SkillError,
     SkillRefusal,
+    TaskBrief,
 )
 from egoagent.config import Config
 from egoagent.planning.api import Atom, ExploreSpec, PlanningCall, ProblemSpec
@@ -99,7 +100,9 @@ class EgocentricAgent:
         self.out.last = fb
         self.ms.update(obs)
         try:
-            goal = self.domain.goal(task, obs, goal_text)
+            goal = self.domain.goal(
+                TaskBrief.of(task, goal_text), obs, goal_text
+            )  # goal and description only
         except GoalError as e:
             self._fail(f"cannot read the goal: {e}", "language_error")
             return self.out
@@ -314,6 +317,8 @@ class EgocentricAgent:
             "success": fb.success,
             "error": fb.error or None,
         }
+        if fb.sim_error and fb.sim_error != fb.error:  # the simulator's words beside what the agent was told
+            rec["sim_error"] = fb.sim_error
         self.out.steps.append(rec)
         self.listen("step", rec)
         if not fb.success:

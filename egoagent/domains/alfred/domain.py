@@ -21,6 +21,7 @@ from egoagent.agent.domain import (
     Probe,
     RefusalAnswer,
     SkillRefusal,
+    TaskBrief,
 )
 from egoagent.domains.alfred.anchors import (
     CELL,
@@ -68,7 +69,9 @@ class AlfredDomain:
     def new_mental_state(self) -> MentalState:
         return MentalState()
 
-    def goal(self, task: Any, obs: Any, goal_text: str | None) -> OrderedGoal:
+    def goal(self, task: TaskBrief, obs: Any, goal_text: str | None) -> OrderedGoal:
+        """The PDDL goal given (``goal_text``, or the brief's ground-truth goal); the brief holds the goal and the
+        description alone, never the task's placement."""
         text = goal_text or task.goal
         self.revision = GoalRevision.for_task(task, goal_text, self.cfg)  # this episode's goal hypotheses
         return OrderedGoal((Goal.from_pddl(text),), text)

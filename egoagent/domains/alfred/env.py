@@ -15,6 +15,7 @@ from egoagent.agent.domain import Feedback, OrderedGoal
 from egoagent.goals import Goal
 from egoagent.sim.api import Action, Observation, StepInfo, TaskSpec
 from egoagent.sim.faults import FaultyEnv, wrap
+from egoagent.sim.refusals import Refusal, kind_of
 
 if TYPE_CHECKING:
     from egoagent.config import Config
@@ -69,10 +70,10 @@ class AlfredEnv:
         obs, _cost, info = self.sim.step(action)  # ALFRED has no reward (its step cost is 1)
         if not info.success:
             self._failed += 1
-            self._bad_masks += "Bad interact mask" in info.error
+            self._bad_masks += kind_of(info.sim_error or info.error) is Refusal.BAD_INTERACT_MASK
             self._blocked += action.name == "MoveAhead"
         self._limit = info.done_reason
-        return obs, _feedback(obs, info.done_reason, info.goal_met, info.goal_total)
+        return obs, _feedback(obs, info.done_reason, info.goal_met, info.goal_total, info.sim_error)
 
     def diagnose(self, failure_mode: str, goal: OrderedGoal) -> str:
         if failure_mode in (
@@ -109,10 +110,11 @@ class AlfredEnv:
         return {"faults": section, "result": {"faults": section["counts"]}}
 
 
-def _feedback(obs: Observation, done_reason: str | None, met: int, tot: int) -> Feedback:
+def _feedback(obs: Observation, done_reason: str | None, met: int, tot: int, sim_error: str = "") -> Feedback:
     return Feedback(
         success=obs.success,
         error=obs.error,
+        sim_error=sim_error,
         step=obs.step,
         failures=obs.failures,
         done=obs.done,
@@ -141,7 +143,9 @@ def make_env(config: Config) -> AlfredEnv:
         from egoagent.perception.modes import make_perception
         from egoagent.perception.perceived_env import PerceivedEnv
 
-        inner = PerceivedEnv(inner, make_perception(mode, config.agent.perception_gt))
+        inner = PerceivedEnv(
+            inner, make_perception(mode, config.agent.perception_gt), sim.visibility_distance
+        )
     return AlfredEnv(inner)
 
 
