@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated
 
 import typer
 
 from egoagent.errors import UserError
+from egoagent.evaluation.replay import trace_env  # also the run report's: `trace video`'s environment
 from egoagent.sim.api import Pose
 from egoagent.sim.scenes import Scene, list_scenes, load_scene
 
@@ -137,23 +138,6 @@ def write_render(name: str, pose_text: str, out: Path, task_file: Path | None, s
     typer.echo(
         f"wrote {out} ({img.shape[1]}x{img.shape[0]}: RGB | depth | instances; {things} things in view)"
     )
-
-
-def trace_env(config_doc: Any) -> Any:
-    """The environment a trace's config document makes (the one its episode ran in, perception mode included)."""
-    from pydantic import ValidationError
-
-    from egoagent.config import Config
-    from egoagent.envs import make_env
-
-    try:
-        config = Config.model_validate(config_doc)
-    except ValidationError as e:
-        first = str(e).splitlines()[0]
-        raise UserError(
-            f"the trace cannot be replayed: {first}", "give a trace written by `egoagent run`"
-        ) from None
-    return make_env("alfred", config)
 
 
 def trace_video(trace: Path, out: Path, strip: int) -> None:

@@ -68,11 +68,12 @@ def pick_failed(records: Sequence[Mapping[str, Any]], n: int) -> list[Mapping[st
 
 def strip_png(trace: Mapping[str, Any], frames: int) -> bytes:
     """The PNG strip of ``frames`` steps that ``egoagent trace video TRACE --out x.png --strip N`` writes."""
+    from egoagent.evaluation.replay import trace_env
     from egoagent.sim.camera_video import write_video
 
     with tempfile.TemporaryDirectory(prefix="egoagent-strip-") as d:
         out = Path(d) / "strip.png"
-        write_video(dict(trace), out, frames)
+        write_video(dict(trace), out, trace_env, frames)
         return out.read_bytes()
 
 

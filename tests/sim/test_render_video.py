@@ -77,6 +77,6 @@ def test_a_step_with_no_action_replays_without_moving(trace_file: Path) -> None:
     }
     k = len(doc["steps"]) // 2
     doc["steps"].insert(k, given_up)
-    steps = list(replay(doc))  # steps[i] is the frame after the i-th step
+    steps = list(replay(doc, trace_env))  # steps[i] is the frame after the i-th step
     assert len(steps) == len(doc["steps"]) + 1 and all(s.matches for s in steps)
     assert steps[k + 1].action is None and not steps[k + 1].ok and steps[k + 1].pose == steps[k].pose
