@@ -161,3 +161,17 @@ def test_bad_input_is_refused_before_any_model_loads() -> None:
     assert "names no object the vocabulary knows" in doc["out"][1][1]
     light = ("egoagent.language.config", "egoagent.language.precheck", "egoagent.language.vocab")
     assert [m for m in doc["heavy"] if m not in light] == []
+
+
+def test_babyai_environment_exposes_the_level_under_its_wrappers() -> None:
+    pytest.importorskip("minigrid")
+    from minigrid.minigrid_env import MiniGridEnv
+
+    env = egoagent.make("babyai")
+    assert env.unwrapped is None  # no level before the first reset
+    env.reset(
+        egoagent.make_task(
+            "BabyAI-GoToObj-v0", seed=3, config=egoagent.load_config(overrides=["env.name=babyai"])
+        )
+    )
+    assert isinstance(env.unwrapped, MiniGridEnv)

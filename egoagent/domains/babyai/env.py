@@ -69,6 +69,12 @@ class BabyAIEnv:
         self.total_reward = 0.0
         self.done = False
 
+    @property
+    def unwrapped(self) -> Any:
+        """The minigrid level under Gymnasium's wrappers (None before the first reset), as ``gymnasium.Env`` names
+        it: for evaluation and debugging; the agent sees only the observations."""
+        return None if self.env is None else self.env.unwrapped
+
     def reset(self, task: BabyAITask) -> tuple[Observation, Feedback]:
         import gymnasium as gym
 
