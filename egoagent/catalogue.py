@@ -10,6 +10,7 @@ language, the ALFRED domain, evaluation) and imports only the goal model.
 from __future__ import annotations
 
 from egoagent.errors import UserError
+from egoagent.formulas import And, Atom, FormulaGoal, Imply, Not, Quantified
 from egoagent.goals import Condition, Goal, Var
 from egoagent.task_params import TaskParams  # the one model of a task's parameters, kept importable here
 
@@ -30,7 +31,20 @@ NEW_TASK_TYPES: tuple[str, ...] = (
     "pick_heat_and_cool_then_place_in_recep",
     "pick_and_place_in_drawer",
 )
-TASK_TYPES: tuple[str, ...] = ALFRED_TASK_TYPES + NEW_TASK_TYPES
+# Goals over every object of a class (issue 28): no ALFRED agent handles them. Each is a ``FormulaGoal``.
+UNIVERSAL_TASK_TYPES: tuple[str, ...] = (
+    "put_all_in_recep",  # every <object> in/on a <parent>
+    "put_all_two_in_recep",  # every <object> and every <object2> in/on a <parent>
+    "heat_all",  # every <object> heated
+    "cool_all",  # every <object> cooled
+    "clean_all",  # every <object> cleaned
+    "close_all_recep",  # every <parent> (an openable receptacle) closed
+    "turn_off_all",  # every <toggle> off
+    "remove_all_from_recep",  # no <object> in/on a <parent>
+)
+TASK_TYPES: tuple[str, ...] = (
+    ALFRED_TASK_TYPES + NEW_TASK_TYPES
+)  # the types of ALFRED's shape (one goal object)
 
 # Which parameters each task type needs (besides object_sliced, which every type but the lamp one accepts).
 REQUIRED_PARAMS: dict[str, tuple[str, ...]] = {
@@ -46,7 +60,16 @@ REQUIRED_PARAMS: dict[str, tuple[str, ...]] = {
     "pick_clean_and_cool_then_place_in_recep": ("object_target", "parent_target"),
     "pick_heat_and_cool_then_place_in_recep": ("object_target", "parent_target"),
     "pick_and_place_in_drawer": ("object_target",),
+    "put_all_in_recep": ("object_target", "parent_target"),
+    "put_all_two_in_recep": ("object_target", "object2_target", "parent_target"),
+    "heat_all": ("object_target",),
+    "cool_all": ("object_target",),
+    "clean_all": ("object_target",),
+    "close_all_recep": ("parent_target",),
+    "turn_off_all": ("toggle_target",),
+    "remove_all_from_recep": ("object_target", "parent_target"),
 }
+UNIVERSAL_STATES: dict[str, str] = {"heat_all": "isHeated", "cool_all": "isCooled", "clean_all": "isCleaned"}
 
 # The state changes each task type asks of its object, and the appliance ALFRED makes each one with.
 STATE_CONDITIONS: dict[str, tuple[str, ...]] = {
@@ -60,13 +83,18 @@ STATE_CONDITIONS: dict[str, tuple[str, ...]] = {
 APPLIANCE: dict[str, str] = {"isCleaned": "SinkBasin", "isHeated": "Microwave", "isCooled": "Fridge"}
 
 
-def alfred_goal(task_type: str, p: TaskParams) -> Goal:
+def alfred_goal(task_type: str, p: TaskParams) -> Goal | FormulaGoal:
     """The goal of an ALFRED (or new) task type with its parameters, as ALFRED's goal conditions define it."""
     if task_type not in REQUIRED_PARAMS:
-        raise UserError(f"unknown task type {task_type!r}", f"choose one of {', '.join(TASK_TYPES)}")
+        raise UserError(
+            f"unknown task type {task_type!r}",
+            f"choose one of {', '.join(TASK_TYPES + UNIVERSAL_TASK_TYPES)}",
+        )
     missing = [k for k in REQUIRED_PARAMS[task_type] if not getattr(p, k)]
     if missing:
         raise UserError(f"task type {task_type} needs {', '.join(missing)}")
+    if task_type in UNIVERSAL_TASK_TYPES:
+        return universal_goal(task_type, p)
     o = Var("o", "obj", p.object_target or "")
     sliced = (Condition("isSliced", ("o",)),) if p.object_sliced else ()
     place = Var("r", "receptacle", p.parent_target or "")
@@ -101,6 +129,37 @@ def alfred_goal(task_type: str, p: TaskParams) -> Goal:
     raise AssertionError(task_type)  # pragma: no cover - REQUIRED_PARAMS covers every type
 
 
+def universal_goal(task_type: str, p: TaskParams) -> FormulaGoal:
+    """The goal of a universal task type: a ``forall`` over every object of the class, guarded by its type."""
+
+    def every(var: str, cls: str, body: object, kind: str = "obj") -> Quantified:
+        pred = "objectType" if kind == "obj" else "receptacleType"
+        return Quantified("forall", ((var, kind),), Imply(Atom(pred, (var, cls)), body))  # type: ignore[arg-type]
+
+    def inside(var: str, recep: str) -> Quantified:
+        return Quantified(
+            "exists",
+            (("r", "receptacle"),),
+            And((Atom("receptacleType", ("r", recep)), Atom("inReceptacle", (var, "r")))),
+        )
+
+    o, r = p.object_target or "", p.parent_target or ""
+    if task_type == "put_all_in_recep":
+        return FormulaGoal(every("o", o, inside("o", r)))
+    if task_type == "put_all_two_in_recep":
+        o2 = p.object2_target or ""
+        return FormulaGoal(And((every("o", o, inside("o", r)), every("o2", o2, inside("o2", r)))))
+    if task_type in UNIVERSAL_STATES:
+        return FormulaGoal(every("o", o, Atom(UNIVERSAL_STATES[task_type], ("o",))))
+    if task_type == "close_all_recep":
+        return FormulaGoal(every("r", r, Not(Atom("isOpen", ("r",))), "receptacle"))
+    if task_type == "turn_off_all":
+        return FormulaGoal(every("o", p.toggle_target or "", Not(Atom("isToggled", ("o",)))))
+    if task_type == "remove_all_from_recep":
+        return FormulaGoal(every("o", o, Not(inside("o", r))))
+    raise AssertionError(task_type)  # pragma: no cover - UNIVERSAL_TASK_TYPES lists every one
+
+
 def parse_structured_goal(text: str) -> tuple[str, TaskParams]:
     """Read ``task_type:Object[:Receptacle[:...]]`` as used on the command line.
 
@@ -110,7 +169,10 @@ def parse_structured_goal(text: str) -> tuple[str, TaskParams]:
     parts = [s.strip() for s in text.split(":")]
     task_type, fields = parts[0], parts[1:]
     if task_type not in REQUIRED_PARAMS:
-        raise UserError(f"unknown task type {task_type!r}", f"choose one of {', '.join(TASK_TYPES)}")
+        raise UserError(
+            f"unknown task type {task_type!r}",
+            f"choose one of {', '.join(TASK_TYPES + UNIVERSAL_TASK_TYPES)}",
+        )
     sliced = bool(fields) and fields[-1].lower() == "sliced"
     if sliced:
         fields = fields[:-1]

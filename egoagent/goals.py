@@ -5,7 +5,8 @@ fraction), the planning layer writes it as a PDDL goal, and the language module 
 
 A goal is a list of typed variables (``?o`` is some ``Potato``) and conditions over them, in the vocabulary of
 ``pddl/alfred.pddl`` (``PREDICATES`` are its goal predicates, with their signatures there; a test keeps the two
-in step). ``Goal.from_pddl`` reads a goal written by hand. Which goals a task asks for is a domain's catalogue,
+in step). ``Goal.from_pddl`` reads a goal written by hand. Goals with ``forall``, ``not``, ``or`` or ``imply`` are
+``egoagent.formulas.FormulaGoal``; ``formulas.read_goal`` reads either kind. Which goals a task asks for is a domain's catalogue,
 not this model's: ALFRED's task types and ``alfred_goal`` are in ``egoagent.catalogue``.
 """
 
@@ -91,6 +92,15 @@ class Goal:
     def types(self) -> set[str]:
         """The ALFRED classes the goal mentions."""
         return {v.type for v in self.variables}
+
+    @property
+    def predicates(self) -> set[str]:
+        """The goal predicates its conditions use."""
+        return {c.predicate for c in self.conditions}
+
+    def hiding_classes(self) -> frozenset[str]:
+        """An existential conjunction: no object not yet seen can make it false (``egoagent.formulas``)."""
+        return frozenset()
 
     def var(self, name: str) -> Var:
         return next(v for v in self.variables if v.name == name)
@@ -187,11 +197,13 @@ class Goal:
         self,
         candidates: Mapping[str, Sequence[str]],
         truth: Callable[[str, tuple[str, ...]], bool],
+        kind_of: Callable[[str], Kind] | None = None,
     ) -> tuple[int, int]:
         """Best (conditions met, conditions total) over all bindings of the variables.
 
         ``candidates`` maps an ALFRED class to the ids of the objects of that class; ``truth(predicate, ids)`` says
         whether a condition holds of concrete objects. Success is met == total; ALFRED's GC is met / total.
+        ``kind_of`` (a class's kind) is what ``FormulaGoal.evaluate`` may need; a conjunction does not.
         """
         total = len(self.conditions)
         domains = [list(candidates.get(v.type, ())) for v in self.variables]

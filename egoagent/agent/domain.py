@@ -57,6 +57,8 @@ FAILURE_MODES: tuple[str, ...] = (
     "agent_limit",  # the agent's own budget ran out: planning iterations (agent.max_iterations) or wall clock
     "skill_refused",  # a skill refused a plan step for want of knowledge (a SkillRefusal), and exploring for what
     # it lacked was tried until nothing was left to try: the episode's reason is the skill's
+    "premature_success",  # (env's diagnosis of belief_mismatch) the agent believed a goal over every object of a
+    # class achieved while an object that could falsify it was somewhere it had never looked
     "other",
 )
 
@@ -368,3 +370,8 @@ class Domain(Protocol):
     # def on_refusal(self, ms, stage, refusal: SkillRefusal, bp: BuiltProblem, given_up: frozenset[str])
     #     -> RefusalAnswer: what to explore (anchors, none whose key is in ``given_up``) or learn for ``refusal``,
     #     raised while expanding a step of the problem ``bp``.
+
+    # Optional (the loop checks with getattr): a domain without it has no goals over every object of a class.
+    # def hiding_anchors(self, ms, stage, given_up: frozenset[str]) -> list[Anchor]: the unexplored anchors (none
+    #     whose key is in ``given_up``) that could hide an object making ``stage`` false, by the domain's placement
+    #     rules; asked when ``stage_holds`` says yes, and the stage is believed only when the answer is empty.

@@ -75,12 +75,12 @@ def build_trace(
     met, tot = fb.goal_met, fb.goal_total
     success = tot > 0 and met == tot
     failure_mode = None if success else (out.failure_mode or "other")
-    if failure_mode is not None and out.goal is not None:
-        failure_mode = env.diagnose(failure_mode, out.goal)
     reason = out.reason
     if out.success and not success:
         reason = "the agent believed the goal achieved but the simulator does not"
         failure_mode = "belief_mismatch"
+    if failure_mode is not None and out.goal is not None:
+        failure_mode = env.diagnose(failure_mode, out.goal)
     goal = out.goal.text if out.goal is not None else (goal_text or "")
     extra = dict(env.record())
     doc = {
@@ -105,6 +105,7 @@ def build_trace(
             "stages": {"done": out.stages_done, "total": len(out.goal.stages) if out.goal else 0},
             **({"goal_revisions": out.revisions} if out.revisions else {}),
             **({"refusals": out.refusals} if out.refusals else {}),
+            **({"checks": out.checks} if out.checks else {}),
             "times": {
                 "simulator": round(out.sim_time, 4),
                 "planning": round(out.planning_time, 4),

@@ -4,7 +4,9 @@ Each iteration plans for the current stage of the goal over the mental state; wh
 explore instead (ExploreAct copies of the exploration actions over the unvisited anchors the domain ranks). The plan
 is executed step by step through the domain's skills; a failed action, an impossible step or a missed effect stops
 execution and, with fault recovery on, the agent replans from what it now knows. A stage is achieved when a goal
-plan was executed and the domain believes the stage holds; the goal is achieved after its last stage.
+plan was executed and the domain believes the stage holds; the goal is achieved after its last stage. A stage over
+every object of a class ("every egg in the fridge") is believed only once no place is left unexplored that could
+hide an object making it false (``Domain.hiding_anchors``): until then the loop explores those places and replans.
 
 The loop knows no world: it reads the environment only through ``Feedback`` and the world only through the
 domain (``egoagent/agent/domain.py``).
@@ -62,6 +64,7 @@ class Outcome:
     refusals: list[dict[str, Any]] = field(
         default_factory=list
     )  # skills' refusals and what was tried for each
+    checks: int = 0  # explorations of places that could hide an object falsifying a universal goal
 
 
 class EgocentricAgent:
@@ -134,7 +137,11 @@ class EgocentricAgent:
                 # An environment that ends the episode on its last successful action (BabyAI on success) ends
                 # the plan early too: the stage is checked all the same.
                 ended = self.out.last.done and self.out.last.success
-                if (done or ended) and self.domain.stage_holds(self.ms, stage):
+                if (
+                    (done or ended)
+                    and self.domain.stage_holds(self.ms, stage)
+                    and self._looked_everywhere(stage)
+                ):
                     self.out.stages_done += 1
                     n = len(self.out.goal.stages)
                     self.listen("stage", {"index": i, "of": n, "step": self.ms.step})
@@ -144,6 +151,22 @@ class EgocentricAgent:
                 continue
             self._explore_once(call, stage)
         return self.out
+
+    def _looked_everywhere(self, stage: Any) -> bool:
+        """A stage over every object of a class holds over the known ones: before it is believed, the anchors that
+        could hide an object making it false (``Domain.hiding_anchors``) are explored; True when none is left."""
+        hiding = getattr(self.domain, "hiding_anchors", None)  # optional: a domain without universal goals
+        if hiding is None or self.out.last.done:
+            return True
+        anchors = hiding(self.ms, stage, frozenset(self.given_up))
+        if not anchors:
+            return True
+        self.out.checks += 1
+        self.listen("check", {"anchors": [x.name for x in anchors], "step": self.ms.step})
+        self._explore_with(list(anchors), stage)
+        # what the exploration showed is new: the plan made next is no repeat
+        self.plans_seen = {k: v for k, v in self.plans_seen.items() if k[0] != self.out.stages_done}
+        return False
 
     def _initial_observation(self, rng: random.Random) -> None:
         """The domain's look-around (or the paper's random walk) before the first plan."""

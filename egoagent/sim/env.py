@@ -11,7 +11,8 @@ conditions met over all bindings of the goal's variables (``near`` = visible and
 from __future__ import annotations
 
 from egoagent.errors import UserError
-from egoagent.goals import Goal
+from egoagent.formulas import AnyGoal, read_goal
+from egoagent.goals import Kind
 from egoagent.sim import vocab
 from egoagent.sim.api import (
     ACTIONS,
@@ -45,11 +46,13 @@ class HouseholdEnv:
         self._frames: tuple[tuple[object, ...], Frames] | None = None
         self.world: World | None = None
         self.task: TaskSpec | None = None
-        self.goal: Goal | None = None
+        self.goal: AnyGoal | None = None
+        self.seen: set[str] = set()
         self.steps = 0
         self.failures = 0
         self._goal_cache: tuple[object, tuple[int, int]] | None = None
         self._props: dict[str, frozenset[str]] = {}
+        self._kinds: tuple[object, dict[str, str]] | None = None
 
     @property
     def unwrapped(self) -> HouseholdEnv:
@@ -63,7 +66,8 @@ class HouseholdEnv:
         x, z, rot, hor = task.start_pose
         self.world = World(geo, task.world, Pose(float(x), float(z), int(rot) % 360, int(hor)))
         self.task = task
-        self.goal = Goal.from_pddl(task.goal) if task.goal else None
+        self.goal = read_goal(task.goal) if task.goal else None
+        self.seen: set[str] = set()  # every thing that has been in view this episode (for evaluation only)
         self.steps = self.failures = 0
         self._goal_cache = None
         self._renderer, self._frames = None, None
@@ -106,11 +110,26 @@ class HouseholdEnv:
         w = self._require()
         if self.goal is None:
             return 0, 0
-        near = any(c.predicate == "near" for c in self.goal.conditions)
+        near = "near" in self.goal.predicates
         key = (w.version, w.pose if near else None)
         if self._goal_cache is None or self._goal_cache[0] != key:
-            self._goal_cache = (key, self.goal.evaluate(self.candidates(), self.truth))
+            self._goal_cache = (key, self.goal.evaluate(self.candidates(), self.truth, self.kind_of_class))
         return self._goal_cache[1]
+
+    def kind_of_class(self, cls: str) -> Kind:
+        """A class's kind in the goal vocabulary: ``receptacle`` for the static receptacles, else ``obj``."""
+        w = self._require()
+        if self._kinds is None or self._kinds[0] is not w:
+            self._kinds = (w, {t.cls: t.kind for t in w.things.values()})
+        return "receptacle" if self._kinds[1].get(cls) == "receptacle" else "obj"
+
+    def never_seen(self, classes: frozenset[str] | None) -> set[str]:
+        """Things of ``classes`` (None: of any class) that have not been in view once this episode."""
+        return {
+            t.id
+            for t in self._require().things.values()
+            if t.id not in self.seen and (classes is None or t.cls in classes)
+        }
 
     def hidden_classes(self) -> set[str]:
         """Classes with an instance inside a closed receptacle now (for diagnosing "object not found")."""
@@ -267,10 +286,12 @@ class HouseholdEnv:
 
     def _observe(self, last: str | None, ok: bool, err: str) -> Observation:
         w = self._require()
+        views = tuple(self._views())
+        self.seen.update(v.object_id for v in views)
         return Observation(
             pose=w.pose,
             held_object=w.held,
-            objects=tuple(self._views()),
+            objects=views,
             navigable=w.geo.navigable(w.pose),
             last_action=last,
             success=ok,

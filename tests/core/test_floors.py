@@ -31,8 +31,9 @@ NEVER: dict[str, set[str]] = {
     "sim": ABOVE_THE_SIMULATOR,
     "language": {"domains", "agent", "sim", "perception", "evaluation", "envs", "cli", "bench"},
     "catalogue": ABOVE_THE_SIMULATOR | {"sim", "planning"},
-    "goals": ABOVE_THE_SIMULATOR | {"sim", "catalogue"},
-    "planning": ABOVE_THE_SIMULATOR | {"sim", "catalogue", "goals"},
+    "goals": ABOVE_THE_SIMULATOR | {"sim", "catalogue", "formulas"},
+    "formulas": ABOVE_THE_SIMULATOR | {"sim", "catalogue"},
+    "planning": ABOVE_THE_SIMULATOR | {"sim", "catalogue", "goals", "formulas"},
     "agent": {"domains", "sim", "perception", "language", "evaluation", "cli", "bench"},
     "errors": {p.stem for p in ROOT.iterdir() if p.stem not in ("errors", "__init__", "__pycache__")},
 }

@@ -17,7 +17,7 @@ from egoagent.agent.domain import Anchor
 from egoagent.domains.alfred.mental_state import Belief, MentalState
 from egoagent.domains.alfred.problem import cell_name, interest_classes, relevant_classes
 from egoagent.domains.alfred.spatial_graph import GRID, Cell, pose_cell
-from egoagent.goals import Goal
+from egoagent.formulas import AnyGoal
 from egoagent.sim import vocab
 
 NEAR_CELLS = 6  # 1.5 m in grid cells: "near" a frontier cell for object preference
@@ -28,14 +28,14 @@ SCAN_COST = 8  # primitive steps of a look-around on arriving at a frontier cell
 CELL, RECEPTACLE = "location", "receptacle"  # ALFRED's anchor types (agent.anchor_types)
 
 
-def missing_classes(ms: MentalState, goal: Goal) -> set[str]:
+def missing_classes(ms: MentalState, goal: AnyGoal) -> set[str]:
     """Relevant classes of which no instance is known and reachable."""
     have = {b.cls for b in ms.objects.values() if b.pose is not None or b.object_id == ms.held}
     return relevant_classes(goal) - have
 
 
 def rank_anchors(
-    ms: MentalState, goal: Goal, given_up: frozenset[str], a: AgentConfig, anchor_types: tuple[str, ...]
+    ms: MentalState, goal: AnyGoal, given_up: frozenset[str], a: AgentConfig, anchor_types: tuple[str, ...]
 ) -> list[Anchor]:
     """The next unvisited anchors to offer the planner, best first, all of one kind."""
     dist = ms.graph.distances_from(ms.pose)
@@ -95,8 +95,54 @@ def rank_anchors(
     return []
 
 
+def hiding_anchors(
+    ms: MentalState, goal: AnyGoal, given_up: frozenset[str], a: AgentConfig, anchor_types: tuple[str, ...]
+) -> list[Anchor]:
+    """The unexplored anchors where an object that could make a goal over every object of a class false could be
+    hiding, best first, all of one kind: frontier cells (an unseen stretch of floor may hold anything) and closed
+    receptacles not yet seen open whose class can hold one of the goal's universal classes by ALFRED's placement
+    rules (``vocab.RECEPTACLE_OBJECTS``: an egg may be in a fridge or a drawer, never in a toilet). Empty for a goal
+    that seeing more can never make false (every existential conjunction)."""
+    hiding = goal.hiding_classes()
+    if hiding is not None and not hiding:
+        return []
+    dist = ms.graph.distances_from(ms.pose)
+
+    def could_hold(b: Belief) -> bool:
+        return hiding is None or bool(vocab.RECEPTACLE_OBJECTS.get(b.cls, frozenset()) & hiding)
+
+    closed = [
+        b
+        for b in ms.objects.values()
+        if RECEPTACLE in anchor_types
+        and b.is_receptacle
+        and "openable" in b.properties
+        and not b.inspected
+        and b.pose is not None
+        and b.object_id not in given_up
+        and b.pose.cell in dist
+        and could_hold(b)
+    ]
+    tiers: list[list[tuple[float, Any]]] = [
+        [(dist[b.pose.cell] + 1.0, b) for b in closed if b.pose is not None]
+    ]
+    if CELL in anchor_types:
+        for spacing in (a.frontier_spacing_m, a.frontier_spacing_m / 2, 0.25):
+            cells = [c for c in ms.graph.frontier(spacing) if c in dist and cell_name(c) not in given_up]
+            tiers.append([(float(dist[c] + SCAN_COST), c) for c in cells])
+    for tier in tiers:
+        if tier:
+            tier.sort(key=lambda t: (t[0], str(t[1])))
+            return [_anchor(x) for _, x in tier[: a.max_anchors]]
+    return []
+
+
 def _sighting_cells(
-    ms: MentalState, goal: Goal, dist: dict[Cell, int], given_up: frozenset[str], visits_count: bool = False
+    ms: MentalState,
+    goal: AnyGoal,
+    dist: dict[Cell, int],
+    given_up: frozenset[str],
+    visits_count: bool = False,
 ) -> list[Cell]:
     """Known free cells within reach of a relevant thing seen only from beyond reach (a basin across the room):
     going there and looking around brings it into the mental state. A sighting near which ``SIGHT_TRIES`` cells

@@ -26,6 +26,7 @@ from egoagent.agent.domain import (
 from egoagent.domains.alfred.anchors import (
     CELL,
     RECEPTACLE,
+    hiding_anchors,
     missing_classes,
     rank_anchors,
     surroundings,
@@ -36,7 +37,7 @@ from egoagent.domains.alfred.mental_state import MentalState
 from egoagent.domains.alfred.problem import BuiltProblem, build_problem
 from egoagent.domains.alfred.skills import ScanPolicy, expand, look_around
 from egoagent.domains.alfred.spatial_graph import AHEAD, GRID, pose_cell
-from egoagent.goals import Goal
+from egoagent.formulas import AnyGoal, read_goal
 from egoagent.planning.api import Atom, ExploreSpec
 from egoagent.sim.api import Action
 
@@ -74,7 +75,7 @@ class AlfredDomain:
         description alone, never the task's placement."""
         text = goal_text or task.goal
         self.revision = GoalRevision.for_task(task, goal_text, self.cfg)  # this episode's goal hypotheses
-        return OrderedGoal((Goal.from_pddl(text),), text)
+        return OrderedGoal((read_goal(text),), text)
 
     def revise_goal(
         self, ms: MentalState, goal: OrderedGoal, exhausted: bool
@@ -106,13 +107,13 @@ class AlfredDomain:
                 options += ["MoveAhead"] * 4
             yield Probe(Action(rng.choice(options)), stop_on_failure=False)
 
-    def stage_holds(self, ms: MentalState, stage: Goal) -> bool:
+    def stage_holds(self, ms: MentalState, stage: AnyGoal) -> bool:
         return ms.believes(stage)
 
     def build_problem(
         self,
         ms: MentalState,
-        stage: Goal,
+        stage: AnyGoal,
         name: str,
         *,
         anchors: Sequence[Anchor] = (),
@@ -129,8 +130,13 @@ class AlfredDomain:
             distrust=set(distrust),
         )
 
-    def anchors(self, ms: MentalState, stage: Goal, given_up: frozenset[str]) -> list[Anchor]:
+    def anchors(self, ms: MentalState, stage: AnyGoal, given_up: frozenset[str]) -> list[Anchor]:
         return rank_anchors(ms, stage, given_up, self.cfg.agent, self.exploration.anchor_types)
+
+    def hiding_anchors(self, ms: MentalState, stage: AnyGoal, given_up: frozenset[str]) -> list[Anchor]:
+        """Where an object could hide that would make a goal over every object of a class false (receptacles
+        by ALFRED's placement rules, and the unseen floor): explored before the goal is believed."""
+        return hiding_anchors(ms, stage, given_up, self.cfg.agent, self.exploration.anchor_types)
 
     def expand(self, step: Atom, bp: BuiltProblem, ms: MentalState) -> Iterator[Action]:
         return expand(step, bp, ms, self.scan)
@@ -142,7 +148,12 @@ class AlfredDomain:
         return "collision" if action is not None and action.name == "MoveAhead" else "interaction_failed"
 
     def on_refusal(
-        self, ms: MentalState, stage: Goal, refusal: SkillRefusal, bp: BuiltProblem, given_up: frozenset[str]
+        self,
+        ms: MentalState,
+        stage: AnyGoal,
+        refusal: SkillRefusal,
+        bp: BuiltProblem,
+        given_up: frozenset[str],
     ) -> RefusalAnswer:
         """What a skill lacked at a thing or place (a faucet not in view at its basin, a thing not found again, a
         place no known way reaches) as its surroundings: known free cells near it to go to and look around from."""
@@ -159,5 +170,5 @@ class AlfredDomain:
             return RefusalAnswer()
         return RefusalAnswer(anchors=tuple(surroundings(ms, where, given_up, self.cfg.agent.max_anchors)))
 
-    def no_plan_mode(self, ms: MentalState, stage: Goal) -> str:
+    def no_plan_mode(self, ms: MentalState, stage: AnyGoal) -> str:
         return "object_not_found" if missing_classes(ms, stage) else "no_plan"

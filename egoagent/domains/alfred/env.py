@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any, Protocol
 
 from egoagent.agent.domain import Feedback, OrderedGoal
-from egoagent.goals import Goal
+from egoagent.formulas import AnyGoal
 from egoagent.sim.api import Action, Observation, StepInfo, TaskSpec
 from egoagent.sim.faults import FaultyEnv, wrap
 from egoagent.sim.refusals import Refusal, kind_of
@@ -29,6 +29,8 @@ class GroundTruth(Protocol):
     def goal_progress(self) -> tuple[int, int]: ...
 
     def hidden_classes(self) -> set[str]: ...
+
+    def never_seen(self, classes: frozenset[str] | None) -> set[str]: ...
 
 
 class AlfredSimulator(Protocol):
@@ -76,6 +78,13 @@ class AlfredEnv:
         return obs, _feedback(obs, info.done_reason, info.goal_met, info.goal_total, info.sim_error)
 
     def diagnose(self, failure_mode: str, goal: OrderedGoal) -> str:
+        if failure_mode == "belief_mismatch":
+            # a goal over every object of a class, believed with one of them never seen: premature success
+            for stage in goal.stages:
+                hiding = stage.hiding_classes()
+                if (hiding is None or hiding) and self.sim.unwrapped.never_seen(hiding):
+                    return "premature_success"
+            return failure_mode
         if failure_mode in (
             "interaction_failed",
             "step_or_failure_limit",
@@ -92,7 +101,7 @@ class AlfredEnv:
             return failure_mode
         if failure_mode != "object_not_found":
             return failure_mode
-        stages: tuple[Goal, ...] = goal.stages  # ALFRED's stages are goal-model goals
+        stages: tuple[AnyGoal, ...] = goal.stages  # ALFRED's stages are goal-model goals
         types = set().union(*(s.types for s in stages))
         return (
             "object_in_closed_receptacle"

@@ -12,9 +12,9 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from egoagent.agent.domain import OrderedGoal
-from egoagent.catalogue import alfred_goal
+from egoagent.catalogue import UNIVERSAL_TASK_TYPES, alfred_goal
 from egoagent.errors import UserError
-from egoagent.goals import Goal
+from egoagent.formulas import read_goal
 
 if TYPE_CHECKING:
     from egoagent.config import Config
@@ -44,10 +44,10 @@ class GoalRevision:
         try:
             parsed = load_parser(config.language).parse(description)
             top = alfred_goal(parsed.task_type, parsed.params).to_pddl()
-            given = Goal.from_pddl(goal_text).to_pddl()
+            given = read_goal(goal_text).to_pddl()
         except (UserError, ValueError):
             return None
-        if top != given:
+        if top != given or parsed.task_type in UNIVERSAL_TASK_TYPES:  # a universal reading is not revised
             return None
         return cls(GoalHypotheses.from_parse(parsed), config.language.revise_after_steps)
 
@@ -63,4 +63,4 @@ class GoalRevision:
         text = alfred_goal(rev.revised.task_type, rev.revised.params).to_pddl()
         event = rev.to_event() | {"step": ms.step, "goal": text}
         self.events.append(event)
-        return OrderedGoal((Goal.from_pddl(text),), text), event
+        return OrderedGoal((read_goal(text),), text), event

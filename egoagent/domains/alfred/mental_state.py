@@ -13,7 +13,8 @@ import math
 from dataclasses import dataclass, field
 
 from egoagent.domains.alfred.spatial_graph import PoseKey, SpatialGraph
-from egoagent.goals import Goal
+from egoagent.formulas import AnyGoal
+from egoagent.goals import Kind
 from egoagent.sim import vocab
 from egoagent.sim.api import VIEW_SIZE, ObjectState, ObjectView, Observation, Pose
 from egoagent.sim.camera import CAMERA
@@ -172,12 +173,15 @@ class MentalState:
             "isOpen": s.is_open,
         }.get(predicate, False)
 
-    def goal_progress(self, goal: Goal) -> tuple[int, int]:
+    def goal_progress(self, goal: AnyGoal) -> tuple[int, int]:
+        """The goal over the objects the agent knows: (conditions met, total)."""
         cands: dict[str, list[str]] = {}
+        kinds: dict[str, Kind] = {}
         for b in self.objects.values():
             cands.setdefault(b.cls, []).append(b.object_id)
-        return goal.evaluate(cands, self.holds)
+            kinds[b.cls] = "receptacle" if b.is_receptacle else "obj"
+        return goal.evaluate(cands, self.holds, lambda c: kinds.get(c, "obj"))
 
-    def believes(self, goal: Goal) -> bool:
+    def believes(self, goal: AnyGoal) -> bool:
         met, total = self.goal_progress(goal)
         return met == total

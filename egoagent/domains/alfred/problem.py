@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 from egoagent.catalogue import APPLIANCE
 from egoagent.domains.alfred.mental_state import Belief, MentalState
 from egoagent.domains.alfred.spatial_graph import Cell, PoseKey
-from egoagent.goals import Goal, type_constant
+from egoagent.formulas import AnyGoal
+from egoagent.goals import type_constant
 from egoagent.planning.api import Atom, ExploreSpec, ProblemSpec
 from egoagent.sim import vocab
 
@@ -46,14 +47,14 @@ class BuiltProblem:
     objects: dict[str, Belief] = field(default_factory=dict)  # object name -> belief
 
 
-def relevant_classes(goal: Goal) -> set[str]:
+def relevant_classes(goal: AnyGoal) -> set[str]:
     need = set(goal.types)
-    for c in goal.conditions:
-        need |= TOOLS.get(c.predicate, frozenset())
+    for p in goal.predicates:
+        need |= TOOLS.get(p, frozenset())
     return need
 
 
-def interest_classes(goal: Goal) -> set[str]:
+def interest_classes(goal: AnyGoal) -> set[str]:
     """Classes whose sight makes a place promising: the relevant ones and the receptacles that hold goal objects."""
     need = relevant_classes(goal)
     holders = {r for r, objs in vocab.RECEPTACLE_OBJECTS.items() if objs & need}
@@ -62,7 +63,7 @@ def interest_classes(goal: Goal) -> set[str]:
 
 def build_problem(
     ms: MentalState,
-    goal: Goal,
+    goal: AnyGoal,
     name: str,
     *,
     anchors_cells: list[Cell] | None = None,
@@ -163,7 +164,7 @@ def object_predicates(cls: str, properties: frozenset[str]) -> list[str]:
     return preds
 
 
-def _facts(b: Belief, ms: MentalState, goal: Goal) -> set[Atom]:
+def _facts(b: Belief, ms: MentalState, goal: AnyGoal) -> set[Atom]:
     out: set[Atom] = set()
     n, props, s = b.name, b.properties, b.state
     if b.cls in goal.types:
