@@ -26,6 +26,8 @@ SIGHT_REACH = 1.0  # metres: a known free cell this close to a thing seen beyond
 SIGHT_TRIES = 2
 SCAN_COST = 8  # primitive steps of a look-around on arriving at a frontier cell
 CELL, RECEPTACLE = "location", "receptacle"  # ALFRED's anchor types (agent.anchor_types)
+# frontier spacings (times agent.frontier_spacing_m) of the cells to look from before a universal goal is believed
+HIDING_SPACINGS = (1.0, 0.5)
 
 
 def missing_classes(ms: MentalState, goal: AnyGoal) -> set[str]:
@@ -127,8 +129,8 @@ def hiding_anchors(
         [(dist[b.pose.cell] + 1.0, b) for b in closed if b.pose is not None]
     ]
     if CELL in anchor_types:
-        for spacing in (a.frontier_spacing_m, a.frontier_spacing_m / 2, 0.25):
-            cells = [c for c in ms.graph.frontier(spacing) if c in dist and cell_name(c) not in given_up]
+        for spacing in HIDING_SPACINGS:
+            cells = [c for c in ms.graph.frontier(spacing * a.frontier_spacing_m) if c in dist and cell_name(c) not in given_up]
             tiers.append([(float(dist[c] + SCAN_COST), c) for c in cells])
     for tier in tiers:
         if tier:
