@@ -20,6 +20,7 @@ from egoagent.config import Config
 from egoagent.errors import UserError
 from egoagent.evaluation.episodes import EpisodeSpec
 from egoagent.evaluation.store import RunDir
+from egoagent.goals import Goal
 from egoagent.processes import alarm
 from egoagent.sim.api import TaskSpec
 from egoagent.task_params import TaskParams
@@ -116,7 +117,9 @@ def failed_trace(
     """A trace (in the agent's trace schema) for an episode that did not run to its end: it raised, outlived its
     wall-clock guard, or the language module gave no goal. ``result.error`` holds the traceback."""
     try:
-        total = len(alfred_goal(spec.task_type, spec.task_params()).conditions)
+        goal = alfred_goal(spec.task_type, spec.task_params())
+        # a goal over every object of a class counts its conditions in the world, which did not run: one
+        total = len(goal.conditions) if isinstance(goal, Goal) else 1
     except UserError:
         total = 0
     task_doc = (
