@@ -3,6 +3,8 @@
 ``load_parser()`` loads the MiniLM encoder and the trained heads once; ``Parser.parse(text)`` finds the object names
 the vocabulary knows, asks the heads for the task type, sliced and each name's role, and picks the best consistent
 reading (each required parameter filled by a name of a fitting class). Other readings come back as alternatives.
+A universal or negative description ("put every egg in the fridge", "make sure no drawer is open") is read by the
+rules of ``egoagent.language.universal`` instead, ahead of the model.
 
 Parsing is linear in the text: a description longer than ``MAX_CHARS`` characters is refused (``UserError``) before
 any work is done on it, each step after that does a bounded amount of work per word or per name, and each role is
@@ -41,6 +43,7 @@ from egoagent.language.precheck import check_readable
 from egoagent.language.readings import ParseResult, Reading
 from egoagent.language.rerank import WEIGHTS as RERANK_WEIGHTS
 from egoagent.language.rerank import Reranker
+from egoagent.language.universal import read_universal
 from egoagent.language.unknown_names import UnknownNames
 from egoagent.language.vocab import (
     CLEANABLE,
@@ -368,12 +371,28 @@ class Parser:
         if self.unknown is not None:
             # beside a name the lexicon knows, a phrase it lacks may name another thing ("the fruit in the fridge")
             mentions = [self.unknown.find(t, ms) for t, ms in zip(texts, mentions, strict=True)]
-        feats = featurize(self.encoder, texts, mentions)
-        out = []
-        for t, ms, f in zip(texts, mentions, feats, strict=True):
-            p_type, p_sliced, p_role = self.heads.predict(f.sent, ms, f.mentions)
-            out.append(self._decide(t, ms, p_type, p_sliced, p_role, f))
-        return out
+        # "put every egg in the fridge", "make sure no drawer is open": read by rules, ahead of the model
+        universal = [read_universal(t, ms) for t, ms in zip(texts, mentions, strict=True)]
+        rest = [i for i, u in enumerate(universal) if u is None]
+        feats = featurize(self.encoder, [texts[i] for i in rest], [mentions[i] for i in rest]) if rest else []
+        decided = {}
+        for i, f in zip(rest, feats, strict=True):
+            p_type, p_sliced, p_role = self.heads.predict(f.sent, mentions[i], f.mentions)
+            decided[i] = self._decide(texts[i], mentions[i], p_type, p_sliced, p_role, f)
+        return [decided[i] if u is None else self._result(texts[i], u) for i, u in enumerate(universal)]
+
+    def _result(self, text: str, readings: list[Reading]) -> ParseResult:
+        """The parse of ``text`` from its readings, best first."""
+        best = readings[0]
+        return ParseResult(
+            text,
+            best.task_type,
+            best.params,
+            alfred_goal(best.task_type, best.params),
+            best.confidence,
+            tuple(readings[1 : 1 + self.config.top_k]),
+            tuple(readings[1 : 1 + max(self.config.hypotheses, self.config.top_k)]),
+        )
 
     def _decide(
         self,
@@ -388,16 +407,7 @@ class Parser:
         if self.reranker is not None and feats is not None:
             # the reranker reorders the likeliest readings by how well each goal fits the description
             readings = self.reranker.rerank(feats.sent[:DIM], feats.mentions[:, :DIM], ms, readings)
-        best = readings[0]
-        return ParseResult(
-            text,
-            best.task_type,
-            best.params,
-            alfred_goal(best.task_type, best.params),
-            best.confidence,
-            tuple(readings[1 : 1 + self.config.top_k]),
-            tuple(readings[1 : 1 + max(self.config.hypotheses, self.config.top_k)]),
-        )
+        return self._result(text, readings)
 
     def _readings(
         self, text: str, ms: list[Mention], p_type: np.ndarray, p_sliced: float, p_role: np.ndarray
