@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from egoagent.catalogue import TaskParams
+from egoagent.formulas import FormulaGoal
 from egoagent.goals import Goal
 
 
@@ -48,7 +49,7 @@ class ParseResult:
     text: str
     task_type: str
     params: TaskParams
-    goal: Goal
+    goal: Goal | FormulaGoal
     confidence: float
     alternatives: tuple[Reading, ...] = field(default=())
     # the next readings kept as goal hypotheses (``language.hypotheses`` of them; the alternatives come first)

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from egoagent.catalogue import TaskParams
+from egoagent.catalogue import REQUIRED_PARAMS, UNIVERSAL_TASK_TYPES, TaskParams
 from egoagent.errors import UserError
 from egoagent.language.context import best_reading
 from egoagent.language.model import STATE_WORDS
@@ -40,17 +40,8 @@ from egoagent.language.vocab import (
 )
 from egoagent.sim.vocab import OPENABLE, TOGGLEABLE
 
-# The families read here, with the parameters each fills (the goal catalogue builds their goals).
-UNIVERSAL_TYPES: tuple[str, ...] = (
-    "put_all_in_recep",
-    "put_all_two_in_recep",
-    "heat_all",
-    "cool_all",
-    "clean_all",
-    "close_all_recep",
-    "turn_off_all",
-    "remove_all_from_recep",
-)
+# The families read here: the goal catalogue's universal task types (it builds their goals).
+UNIVERSAL_TYPES: tuple[str, ...] = UNIVERSAL_TASK_TYPES
 _CHANGE_TYPE = {"heat": "heat_all", "cool": "cool_all", "clean": "clean_all"}
 _CHANGED = {"heat": "heated", "cool": "cooled", "clean": "cleaned"}
 _CHANGEABLE = {"heat": HEATABLE, "cool": COOLABLE, "clean": CLEANABLE}
@@ -85,7 +76,7 @@ _ALL = re.compile(
 _NO = re.compile(
     r"\b(no|none of "
     + _DET
-    + r"|not (a )?single|not one|(is|are|was|s)(n't| not) (a|an|one)|without (a|an|one)|nothing like (a|an)"
+    + r"|not (a )?single|not one|(is|are|was|s)(n't| not) (a|an|one)|without (a|an|one)"
     r"|never (a|an))" + _MODS + r"\s*$"
 )
 # "each" over a group the text counts ("two pencils, each in a drawer") is no universal quantifier.
@@ -97,6 +88,7 @@ _NEGATION = re.compile(r"(\b(not|never|without|no|nor|dont|doesnt|isnt|arent|won
 _CLAUSE_END = re.compile(r"[.;!?]|,\s*(but|then|and then)\b|\bthen\b")
 # "all the apples and (all) the tomatoes": the second name is quantified as the first one is.
 _AND = re.compile(r"^\s*(,\s*)?(and|&|as well as|plus|along with)(\s+(the|your))?\s*$")
+_OR = re.compile(r"^\s*(,\s*)?(or|nor)(\s+(the|your|any))?\s*$")  # "no apples or tomatoes": neither
 _SLICES = re.compile(r"^\s*(slices?|pieces?|wedges?|chunks?|halves)\b")
 _SLICES_OF = re.compile(r"\b(slices?|pieces?|wedges?|chunks?|halves) of (the |an? )?$")
 # Where things go, and where they come from, said right before a receptacle's name.
@@ -179,9 +171,8 @@ def _quantifiers(skel: str, pos: list[int], ms: list[Mention]) -> list[_Quant | 
                 clause = _CLAUSE_END.split(skel[: start + hit.start()])[-1]
                 if _NEGATION.search(clause):
                     q = _Quant(i, True)
-        if q is None and i and out[i - 1] is not None and _AND.match(before):
-            prev = out[i - 1]
-            assert prev is not None
+        prev = out[i - 1] if i else None
+        if q is None and prev is not None and (_AND.match(before) or (prev.negative and _OR.match(before))):
             q = _Quant(i, prev.negative)
         out.append(q)
     return out
@@ -197,8 +188,10 @@ def _choose(m: Mention, allowed: frozenset[str] | set[str], others: list[str]) -
     evidence = dict(best_reading(cands, others, prior=False))
     top = max(cands, key=lambda c: evidence[c])
     first = top if evidence[top] >= 1.5 * evidence[cands[0]] else cands[0]
-    share = dict(ranked)
-    return [(first, max(share[first], 0.5))] + [(c, p) for c, p in ranked if c != first]
+    # the usual reading first with the largest share, the others after it in the rooms' order
+    shares = sorted((p for _, p in ranked), reverse=True)
+    order = [first] + [c for c, _ in ranked if c != first]
+    return list(zip(order, shares, strict=True))
 
 
 def _refuse(text: str, why: str) -> UserError:
@@ -291,7 +284,7 @@ def read_universal(text: str, ms: list[Mention]) -> list[Reading] | None:
             ) or _raise(_refuse(text, "its place cannot hold such a thing"))
         # 4. none of them left unchanged: "make sure no plate is dirty"
         if len(changes) == 1:
-            return _change_readings(text, changes.pop(), things, reads)
+            return _change_readings(text, ms, changes.pop(), things, reads)
         raise _refuse(text, "it says no such thing may be, but not where or in what state")
     dest_set = {ms[j].cls for j in dests if j not in srcs}
     if changes:
@@ -301,7 +294,7 @@ def read_universal(text: str, ms: list[Mention]) -> list[Reading] | None:
         kind = next(iter(changes))
         if dest_set - _APPLIANCES[kind]:
             raise _refuse(text, "a state change and a place for every one is not a goal read")
-        return _change_readings(text, kind, things, reads)
+        return _change_readings(text, ms, kind, things, reads)
     pure_dests = [j for j in dests if j not in srcs]
     if pure_dests:
         # 6. every one put somewhere: "put every egg in the fridge", "put all the apples and every tomato..."
@@ -368,10 +361,14 @@ def _changes(skel: str, unnamed: str, ms: list[Mention], negative: bool) -> set[
 
 
 def _change_readings(
-    text: str, kind: str, things: list[_Quant], reads: Callable[[str, dict[str, _Role]], list[Reading]]
+    text: str,
+    ms: list[Mention],
+    kind: str,
+    things: list[_Quant],
+    reads: Callable[[str, dict[str, _Role]], list[Reading]],
 ) -> list[Reading]:
     """The reading of "every one changed" (``kind``: heat, cool or clean)."""
-    if len({q.index for q in things}) > 1:
+    if len({ms[q.index].cls for q in things}) > 1:
         raise _refuse(text, "a state change of two kinds of thing at once is not read")
     r = reads(_CHANGE_TYPE[kind], {"object_target": (things[0].index, _CHANGEABLE[kind])})
     if not r:
@@ -436,7 +433,7 @@ def describe(task_type: str, params: TaskParams, rng: random.Random) -> str:
     fields["in"], fields["out"] = ("on", "off") if on else ("in", "out of")
     options = [t for t in data["templates"][task_type] if all(f in fields for f in _placeholders(t))]
     if not options:
-        raise UserError(f"task type {task_type} needs {', '.join(_NEEDS[task_type])}")
+        raise UserError(f"task type {task_type} needs {', '.join(REQUIRED_PARAMS[task_type])}")
     return rng.choice(options).format(**fields)
 
 
@@ -450,7 +447,7 @@ def role_classes(task_type: str) -> dict[str, frozenset[str]]:
         return {"parent_target": OPENABLE_RECEPTACLES}
     if task_type == "turn_off_all":
         return {"toggle_target": TOGGLES}
-    if task_type not in _NEEDS:
+    if task_type not in UNIVERSAL_TASK_TYPES:
         raise UserError(
             f"{task_type!r} is no universal task type", f"choose one of {', '.join(UNIVERSAL_TYPES)}"
         )
@@ -458,18 +455,6 @@ def role_classes(task_type: str) -> dict[str, frozenset[str]]:
     if task_type == "put_all_two_in_recep":
         out["object2_target"] = PICKUPABLE
     return out
-
-
-_NEEDS = {
-    "put_all_in_recep": ("object_target", "parent_target"),
-    "put_all_two_in_recep": ("object_target", "object2_target", "parent_target"),
-    "heat_all": ("object_target",),
-    "cool_all": ("object_target",),
-    "clean_all": ("object_target",),
-    "close_all_recep": ("parent_target",),
-    "turn_off_all": ("toggle_target",),
-    "remove_all_from_recep": ("object_target", "parent_target"),
-}
 
 
 def _placeholders(template: str) -> list[str]:
