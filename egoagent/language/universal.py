@@ -102,7 +102,12 @@ _SRC = re.compile(
     + _MODS.replace("{0,2}", "{0,1}")
     + r"\s*$"
 )
-_CLEAR = re.compile(r"\b(clear|clean out|empty|rid)\b")
+# Verbs of taking things away, and of putting them somewhere: "remove every apple in the fridge" takes them out of
+# the fridge, unless the text also says where they go ("... and put them on the counter").
+_CLEAR = re.compile(r"\b(remove|clear|clean out|empty|rid)\b")
+_PUT = re.compile(
+    r"\b(put|place|set|move|bring|carry|leave|drop|store|return|stack|transfer|relocate|deposit|throw|toss)\b"
+)
 _OFF = re.compile(r"\b(off|unplug\w*|power(ed)? down)\b(?!\s+(of\s+)?((the|a|an|your|my)\s+)?<\d+>)")
 _ON = re.compile(
     r"\b(on|lit|running|glowing|burning|left on|switched on|turned on)\b(?!\s+((the|a|an|your|my)\s+)?<)"
@@ -269,12 +274,16 @@ def read_universal(text: str, ms: list[Mention]) -> list[Reading] | None:
         for j, m in enumerate(ms)
         if j not in thing_idx and (m.cls in RECEPTACLES or set(m.classes) & RECEPTACLES)
     ]
-    dests = [j for j in places if _DEST.search(_before(skel, pos, j))]
+    verbs = set(_templates()["verb_words"])
+    # a place named by the act of putting there ("throw away every apple") is where they go
+    dests = [
+        j for j in places if _DEST.search(_before(skel, pos, j)) or set(ms[j].text.lower().split()) & verbs
+    ]
     srcs = [j for j in places if _SRC.search(_before(skel, pos, j))]
     changes = _changes(skel, unnamed, ms, negative)
     if negative:
         # 3. none of them somewhere: "make sure there is no apple in the sink", "leave no mug on the table"
-        if len(things) > 1:
+        if len({ms[q.index].cls for q in things}) > 1:
             raise _refuse(text, "it keeps two kinds of thing out of a place; say one")
         where = (dests + srcs + places)[:1]
         if where:
@@ -286,9 +295,19 @@ def read_universal(text: str, ms: list[Mention]) -> list[Reading] | None:
         if len(changes) == 1:
             return _change_readings(text, ms, changes.pop(), things, reads)
         raise _refuse(text, "it says no such thing may be, but not where or in what state")
+    removing = bool(_CLEAR.search(unnamed)) and not _PUT.search(unnamed)
+    where = srcs[:1] or ([j for j in places if quants[j] is None][:1] if removing else [])
+    if where and (removing or not [j for j in dests if j not in srcs]):
+        # 5. every one taken out: "take every mug out of the cabinet", "remove all the cups on the table"
+        if len({ms[q.index].cls for q in things}) > 1:
+            raise _refuse(text, "it takes two kinds of thing out of a place; say one")
+        return reads(
+            "remove_all_from_recep",
+            {"object_target": (things[0].index, PICKUPABLE), "parent_target": (where[0], RECEPTACLES)},
+        )
     dest_set = {ms[j].cls for j in dests if j not in srcs}
     if changes:
-        # 5. every one changed: "cook every potato", "wash all the plates in the sink"
+        # 6. every one changed: "cook every potato", "wash all the plates in the sink"
         if len(changes) > 1:
             raise _refuse(text, "two state changes for every one is not a goal read")
         kind = next(iter(changes))
@@ -297,7 +316,7 @@ def read_universal(text: str, ms: list[Mention]) -> list[Reading] | None:
         return _change_readings(text, ms, kind, things, reads)
     pure_dests = [j for j in dests if j not in srcs]
     if pure_dests:
-        # 6. every one put somewhere: "put every egg in the fridge", "put all the apples and every tomato..."
+        # 7. every one put somewhere: "put every egg in the fridge", "put all the apples and every tomato..."
         if len({ms[j].cls for j in pure_dests}) > 1:
             raise _refuse(text, "it names two places for them; a universal task has one")
         if any(quants[j] is not None for j in pure_dests):
@@ -319,15 +338,6 @@ def read_universal(text: str, ms: list[Mention]) -> list[Reading] | None:
                 },
             )
         raise _refuse(text, "more than two kinds of thing at once is not read")
-    where = srcs[:1] or ([j for j in places if quants[j] is None][:1] if _CLEAR.search(unnamed) else [])
-    if where:
-        # 7. every one taken out: "take every mug out of the cabinet", "clear all the cups off the table"
-        if len(things) > 1:
-            raise _refuse(text, "it takes two kinds of thing out of a place; say one")
-        return reads(
-            "remove_all_from_recep",
-            {"object_target": (things[0].index, PICKUPABLE), "parent_target": (where[0], RECEPTACLES)},
-        )
     raise _refuse(text, "it says what every one is but not where it goes or what is done to it")
 
 

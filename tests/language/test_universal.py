@@ -104,6 +104,13 @@ FAMILIES = [
         {"object_target": "Plate", "parent_target": "SinkBasin"},
     ),
     ("The fridge should have no eggs in it.", _RM, {"object_target": "Egg", "parent_target": "Fridge"}),
+    ("Get rid of all the apples in the fridge.", _RM, {"object_target": "Apple", "parent_target": "Fridge"}),
+    (
+        "Remove all the apples from the fridge and put them on the counter.",
+        _PA,
+        {"object_target": "Apple", "parent_target": "CounterTop"},
+    ),
+    ("Throw away all the apples.", _PA, {"object_target": "Apple", "parent_target": "GarbageCan"}),
 ]
 
 # Quantifier words that do not make a description universal: existential "any", "no" that quantifies nothing,
@@ -117,6 +124,18 @@ EXISTENTIAL = [
     ("Pick up all of the lettuce and put it in the fridge.", "Lettuce", "Fridge"),
     ("Take two pencils and put each pencil in the drawer.", "Pencil", "Drawer"),
     ("Put the book on the desk, that is all.", "Book", "Desk"),
+]
+
+# More such words in sentences of today's tasks, checked by the rules alone (no reading is universal).
+NOT_QUANTIFIED = [
+    "Walk all the way to the fridge and put the apple inside.",
+    "Put a knife in the sink, no, in the drawer.",
+    "Any apple will do; put it in the fridge.",
+    "Place each of the two apples in the fridge.",
+    "Carry the mug all the way over to the coffee maker.",
+    "There is no time, put the apple on the table now.",
+    "Put two mugs in the cabinet, each on its own shelf.",
+    "Slice all of the bread and put a piece on the plate.",
 ]
 
 # Quantified descriptions of goals no family reads: refused with one line.
@@ -182,6 +201,11 @@ def test_quantifier_words_that_stay_existential(parser: Parser, text: str, obj: 
     r = parser.parse(text)
     assert r.task_type not in UNIVERSAL_TASK_TYPES and r.goal.to_pddl().startswith("(exists")
     assert (r.params.object_target, r.params.parent_target) == (obj, place)
+
+
+@pytest.mark.parametrize("text", NOT_QUANTIFIED)
+def test_quantifier_words_that_quantify_no_name(text: str) -> None:
+    assert read_universal(text, find_mentions(text)) is None
 
 
 @pytest.mark.parametrize(("text", "why"), REFUSED)
