@@ -38,7 +38,6 @@ from egoagent.language.vocab import (
     find_mentions,
     plural,
 )
-from egoagent.sim.vocab import OPENABLE, TOGGLEABLE
 
 # The families read here: the goal catalogue's universal task types (it builds their goals).
 UNIVERSAL_TYPES: tuple[str, ...] = UNIVERSAL_TASK_TYPES
@@ -51,9 +50,19 @@ _APPLIANCES = {
     "cool": {"Fridge"},
     "clean": {"SinkBasin", "BathtubBasin"},
 }
+_TEMPLATES_FILE = Path(__file__).resolve().parent.parent / "data" / "language" / "universal.json"
+
+
+@functools.cache
+def _templates() -> dict[str, Any]:
+    """The data file of this module, read once: the families' templates, ALFRED's openable and toggleable classes."""
+    data: dict[str, Any] = json.loads(_TEMPLATES_FILE.read_text())
+    return data
+
+
 # Receptacles that open and close, and things that turn off, which the lexicon names (ALFRED's affordances).
-OPENABLE_RECEPTACLES: frozenset[str] = frozenset(OPENABLE & RECEPTACLES)
-TOGGLES: frozenset[str] = frozenset(TOGGLEABLE & set(NAMES))
+OPENABLE_RECEPTACLES: frozenset[str] = frozenset(_templates()["openable"]) & RECEPTACLES
+TOGGLES: frozenset[str] = frozenset(_templates()["toggleable"]) & frozenset(NAMES)
 _FORMS = (
     "put every apple in the fridge; put all the apples and every tomato on the counter; cook every potato; "
     "close all the cabinets; turn off all the lamps; make sure there is no mug in the sink"
@@ -384,15 +393,6 @@ def _change_readings(
     if not r:
         raise _refuse(text, f"that thing cannot be made {_CHANGED[kind]}")
     return r
-
-
-_TEMPLATES_FILE = Path(__file__).resolve().parent.parent / "data" / "language" / "universal.json"
-
-
-@functools.cache
-def _templates() -> dict[str, Any]:
-    data: dict[str, Any] = json.loads(_TEMPLATES_FILE.read_text())
-    return data
 
 
 @functools.cache

@@ -13,7 +13,15 @@ from egoagent.cli import main
 from egoagent.errors import UserError
 from egoagent.language.generate import generate
 from egoagent.language.parser import Parser, load_parser
-from egoagent.language.universal import UNIVERSAL_TYPES, describe, names_for, read_universal, role_classes
+from egoagent.language.universal import (
+    OPENABLE_RECEPTACLES,
+    TOGGLES,
+    UNIVERSAL_TYPES,
+    describe,
+    names_for,
+    read_universal,
+    role_classes,
+)
 from egoagent.language.vocab import find_mentions, fits
 
 _PA, _P2, _RM = "put_all_in_recep", "put_all_two_in_recep", "remove_all_from_recep"
@@ -282,6 +290,13 @@ def test_describe_round_trip_through_the_parser(parser: Parser) -> None:
     texts = [describe(t, p, rng) for t, p in tasks]
     for (t, p), text, r in zip(tasks, texts, parser.parse_many(texts), strict=True):
         assert (r.task_type, r.params) == (t, p), text
+
+
+def test_affordances_are_alfreds() -> None:
+    from egoagent.sim import vocab
+
+    assert OPENABLE_RECEPTACLES == vocab.OPENABLE & vocab.RECEPTACLE_CLASSES
+    assert TOGGLES <= vocab.TOGGLEABLE and {"DeskLamp", "FloorLamp"} <= TOGGLES
 
 
 def test_describe_refuses_what_it_cannot_write() -> None:
