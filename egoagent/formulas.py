@@ -144,10 +144,10 @@ def _atom(e: list[Any], scope: Mapping[str, Kind]) -> Atom:
     if head == "=":
         if len(args) != 2:
             raise _err("(= ...) takes two variables")
-        names = [_var(a, scope, head) for a in args]
-        if scope[names[0]] != scope[names[1]]:
-            raise _err(f"(= ?{names[0]} ?{names[1]}) compares variables of different kinds")
-        return Atom("=", tuple(names))
+        pair = (_var(args[0], scope, head), _var(args[1], scope, head))
+        if scope[pair[0]] != scope[pair[1]]:
+            raise _err(f"(= ?{pair[0]} ?{pair[1]}) compares variables of different kinds")
+        return Atom("=", pair)
     if head in TYPE_PREDICATES:
         if len(args) != 2:
             raise _err(f"({head} ?x <Class>Type) takes two arguments")
@@ -228,8 +228,13 @@ def _required_types(f: Formula, var: str) -> frozenset[str] | None:
         found = [g for g in (_required_types(p, var) for p in f.parts) if g is not None]
         return frozenset.intersection(*found) if found else None
     if isinstance(f, Or):
-        found = [_required_types(p, var) for p in f.parts]
-        return None if any(g is None for g in found) else frozenset().union(*found)  # type: ignore[arg-type]
+        options = [_required_types(p, var) for p in f.parts]
+        out: set[str] = set()
+        for g in options:
+            if g is None:
+                return None
+            out |= g
+        return frozenset(out)
     if isinstance(f, Quantified) and var not in dict(f.variables):
         return _required_types(f.body, var) if f.quantifier == "exists" else None
     return None

@@ -67,7 +67,7 @@ class HouseholdEnv:
         self.world = World(geo, task.world, Pose(float(x), float(z), int(rot) % 360, int(hor)))
         self.task = task
         self.goal = read_goal(task.goal) if task.goal else None
-        self.seen: set[str] = set()  # every thing that has been in view this episode (for evaluation only)
+        self.seen = set()  # every thing that has been in view this episode (for evaluation only)
         self.steps = self.failures = 0
         self._goal_cache = None
         self._renderer, self._frames = None, None
