@@ -26,10 +26,10 @@ from egoagent.planning.explore import ExploreCopy, explore_problem, explore_task
 from egoagent.planning.pddl import Domain, load_domain
 from egoagent.planning.planners import PLANNERS
 from egoagent.planning.prune import prune as prune_problem
-from egoagent.planning.strips import GOAL_ACTION, NotStrips, to_strips
+from egoagent.planning.strips import NotStrips, is_goal_step, to_strips
 from egoagent.planning.validate import prepare as prepare_validation
 from egoagent.planning.validate import validate_plan
-from egoagent.planning.write import domain_text, write_pddl
+from egoagent.planning.write import domain_text, with_goal_requirements, write_pddl
 
 # The domain file of callers that name none (``egoagent plan`` tools, benches); the agent passes its domain's own
 # (``Domain.pddl_path``). Found beside the package, so the planning layer does not load the configuration.
@@ -121,7 +121,7 @@ def _solve(
     reuse = out_dom is dom
     dom_text, prob_text = write_pddl(out_dom, task.name, objects, init, goal, with_domain=not reuse, base=dom)
     if reuse:
-        dom_text = domain_text(dom)
+        dom_text = with_goal_requirements(domain_text(dom), dom, goal)
     t2 = time.perf_counter()
     call.times.update(build=t1 - t0, write=t2 - t1)
     call.problem_size = {
@@ -193,7 +193,7 @@ def _finish(
         call.reason = _reason(res)
         return
     if strips:
-        raw = [s for s in raw if s[0].lower() != GOAL_ACTION]
+        raw = [s for s in raw if not is_goal_step(s[0])]
     task = ahead.whole
     names = {o.lower(): o for o in {**task_dom.constants, **task.objects}}
     steps = []

@@ -8,6 +8,11 @@ it, it holds a kept object, it is the appliance a goal condition needs (heater, 
 held object can be put. A location stays if the agent is there, it is an exploration anchor, or a kept receptacle
 or object is there. The rest, and every atom that mentions them, are dropped. Only for the ALFRED domain (its
 predicates); other domains pass through unchanged.
+
+A goal that is not an existential conjunction (forall, or, imply, a negated compound) keeps more: every object of
+a universally quantified variable's type unless the variable is guarded by its class (the body is true for any
+object not of ``objectType``/``receptacleType`` C, as in "every egg ..."), and every receptacle that can take a kept
+object (a goal such as "no apple in the sink" needs somewhere to put the apple).
 """
 
 from __future__ import annotations
@@ -16,7 +21,8 @@ import re
 from collections import defaultdict
 
 from egoagent.planning.api import Atom, ProblemSpec
-from egoagent.planning.pddl import Domain
+from egoagent.planning.ground import is_conjunctive
+from egoagent.planning.pddl import Domain, SExpr, parse_sexpr, typed_list
 
 _TOKEN = re.compile(r"[^\s()]+")
 _NEEDS = {"isHeated": "heater", "isCooled": "cooler", "isCleaned": "cleaner"}
@@ -46,12 +52,19 @@ def prune(domain: Domain, spec: ProblemSpec) -> ProblemSpec:
         keep |= {a[1] for a in by_pred.get("canContain", []) if a[2] in held}
     if spec.explore is not None:
         keep |= set(spec.explore.anchors)
+    quantified = spec.explore is None and not _conjunctive(spec.goal)
+    if quantified:
+        for t in _unguarded_types(parse_sexpr(spec.goal)):
+            keep |= {o for o, ot in spec.objects.items() if t in domain.ancestors(ot)}
     changed = True
     while changed:  # containers of kept objects, and the objects' own containers
         before = len(keep)
         keep |= {a[2] for a in by_pred.get("inReceptacle", []) if a[1] in keep}
         keep |= {a[2] for a in by_pred.get("inReceptacleObject", []) if a[1] in keep}
         changed = len(keep) != before
+    if quantified:  # somewhere to put each kept object
+        keep |= {a[1] for a in by_pred.get("canContain", []) if a[2] in keep}
+        keep |= {a[1] for a in by_pred.get("canContainObject", []) if a[2] in keep}
     keep |= {a[1] for a in by_pred.get("atLocation", [])}
     keep |= {a[2] for a in by_pred.get("receptacleAtLocation", []) if a[1] in keep}
     keep |= {a[2] for a in by_pred.get("objectAtLocation", []) if a[1] in keep}
@@ -66,3 +79,53 @@ def prune(domain: Domain, spec: ProblemSpec) -> ProblemSpec:
     else:
         init = {a for a in spec.init if dropped.isdisjoint(a[1:])}
     return ProblemSpec(spec.name, objects, init, spec.goal, spec.explore)
+
+
+def _conjunctive(goal: str) -> bool:
+    try:
+        return is_conjunctive(parse_sexpr(goal))
+    except ValueError:
+        return True  # the writer reports it
+
+
+_GUARDS = ("objecttype", "receptacletype")
+
+
+def _unguarded_types(e: SExpr, positive: bool = True) -> set[str]:
+    """The types of the goal's universally quantified variables (forall, or a negated exists) that no class
+    guards: the body is not known to be true for an object outside some class."""
+    if isinstance(e, str) or not e:
+        return set()
+    head = str(e[0]).lower()
+    if head in ("and", "or"):
+        return set().union(*(_unguarded_types(x, positive) for x in e[1:])) if len(e) > 1 else set()
+    if head == "not" and len(e) == 2:
+        return _unguarded_types(e[1], not positive)
+    if head == "imply" and len(e) == 3:
+        return _unguarded_types(e[1], not positive) | _unguarded_types(e[2], positive)
+    if head in ("exists", "forall") and len(e) == 3 and isinstance(e[1], list):
+        out = _unguarded_types(e[2], positive)
+        if (head == "forall") == positive:
+            guarded = _guarded(e[2], positive)
+            out |= {t for v, t in typed_list(e[1]) if v.lower() not in guarded}
+        return out
+    return set()
+
+
+def _guarded(e: SExpr, positive: bool) -> set[str]:
+    """The variables that a top-level disjunct (not (objectType ?v C)) or (not (receptacleType ?v C)) of ``e``
+    guards (through nested universals, whose bodies' disjuncts are the enclosing body's)."""
+    if isinstance(e, str) or not e:
+        return set()
+    head = str(e[0]).lower()
+    if (head == "or" and positive) or (head == "and" and not positive):
+        return set().union(*(_guarded(x, positive) for x in e[1:])) if len(e) > 1 else set()
+    if head == "not" and len(e) == 2:
+        return _guarded(e[1], not positive)
+    if head == "imply" and len(e) == 3 and positive:
+        return _guarded(e[1], False) | _guarded(e[2], True)
+    if head in ("exists", "forall") and len(e) == 3 and (head == "forall") == positive:
+        return _guarded(e[2], positive)
+    if not positive and head in _GUARDS and len(e) == 3 and not str(e[2]).startswith("?"):
+        return {str(e[1]).lower()}
+    return set()

@@ -3,8 +3,15 @@
 Three compilations, each the textbook one: the existential goal becomes a goal action whose parameters are the
 goal's variables (its constants become domain constants); a negative literal (not (p x)) becomes (not-p x), kept
 complementary by every effect on p and initialised from the closed world; (not (= ?a ?b)) and (= ?a ?b) become
-static (neq-T1-T2 ?a ?b) / (eq-T1-T2 ?a ?b) over the parameters' types. Disjunctions are not compiled (the agent's
-goals are conjunctions); they raise ``NotStrips``.
+static (neq-T1-T2 ?a ?b) / (eq-T1-T2 ?a ?b) over the parameters' types. A goal that is not an existential
+conjunction (forall, or, imply, a negated compound) is grounded over the problem's objects first (``ground.py``):
+one goal action per disjunct, each adding the goal fact; a variable that its static literals allow several objects
+for ranges over a unary static predicate of those objects (pyperplan grounds an action over the objects its unary
+statics allow). A disjunct whose variables fall into independent groups (every egg in some cabinet: one cabinet
+variable per egg) is reached in a goal phase instead of by one action over their product: an action per group
+records it and ends the phase in which the domain's actions may run (they need (goal-acting)), so that every group
+is checked in the same final state. Conditions in action preconditions stay conjunctive: a disjunction there
+raises ``NotStrips``.
 """
 
 from __future__ import annotations
@@ -14,10 +21,18 @@ import math
 from collections.abc import Iterable
 
 from egoagent.planning.api import Atom
+from egoagent.planning.ground import Disjunct, TooLarge, ground_goal, is_conjunctive
 from egoagent.planning.pddl import ActionSchema, Domain, SExpr, parse_sexpr, typed_list
 
 GOAL_ACTION = "reach-goal"
 GOAL_FACT = "goal-reached"
+ACTING = "goal-acting"  # true until a goal phase begins: every domain action needs it then
+
+
+def is_goal_step(name: str) -> bool:
+    """Whether a plan step is one of the compilation's goal actions (dropped from the plan)."""
+    low = name.lower()
+    return low == GOAL_ACTION or low.startswith(GOAL_ACTION + "-")
 
 
 # The most initial facts the closed-world and equality compilations may add (they grow as the product of the
@@ -75,17 +90,27 @@ def to_strips(
     d.requirements = [":strips", ":typing"]
     init_set = set(init)
     all_objects = {**domain.constants, **objects}
-    goal_params: list[tuple[str, str]] = []
-    goal_lits = _flat_literals(parse_sexpr(goal) if isinstance(goal, str) else goal, goal_params)
-    d.actions[GOAL_ACTION] = ActionSchema(GOAL_ACTION, goal_params, ["and", *goal_lits], [GOAL_FACT])
+    g = parse_sexpr(goal) if isinstance(goal, str) else goal
+    if is_conjunctive(g):
+        goal_params: list[tuple[str, str]] = []
+        goal_lits = _flat_literals(g, goal_params)
+        d.actions[GOAL_ACTION] = ActionSchema(GOAL_ACTION, goal_params, ["and", *goal_lits], [GOAL_FACT])
+        goal_actions = [d.actions[GOAL_ACTION]]
+    else:
+        try:
+            grounded = ground_goal(domain, objects, init_set, g)
+        except TooLarge as e:
+            raise NotStrips(str(e)) from None
+        goal_actions = _goal_actions(d, grounded, init_set)
     d.predicates[GOAL_FACT] = []
-    variables = {n.lower() for n, _ in goal_params}
-    for lit in goal_lits:
-        for tok in _atom_of(lit)[1:]:
-            if isinstance(tok, str) and not tok.startswith("?") and tok.lower() not in variables:
-                if tok not in all_objects:
-                    raise NotStrips(f"goal names unknown object {tok}")
-                d.constants[tok] = all_objects[tok]
+    for ga in goal_actions:
+        variables = {n.lower() for n, _ in ga.parameters}
+        for lit in _flat_literals(ga.precondition, []):
+            for tok in _atom_of(lit)[1:]:
+                if isinstance(tok, str) and not tok.startswith("?") and tok.lower() not in variables:
+                    if tok not in all_objects:
+                        raise NotStrips(f"goal names unknown object {tok}")
+                    d.constants[tok] = all_objects[tok]
 
     negated: set[str] = set()
     equalities: dict[str, tuple[bool, str, str]] = {}
@@ -147,6 +172,85 @@ def to_strips(
                 init_set.add((name, x, y))
     problem_objects = {k: v for k, v in objects.items() if k not in d.constants}
     return d, problem_objects, init_set, [GOAL_FACT]
+
+
+def _goal_actions(d: Domain, grounded: list[Disjunct] | bool, init: set[Atom]) -> list[ActionSchema]:
+    """Goal actions for a grounded goal, added to ``d`` (with their predicates, and their facts to ``init``): none
+    when the goal is false, one without a precondition when it is true (the plan is empty)."""
+    if grounded is True:
+        grounded = [Disjunct({}, [])]
+    if grounded is False:
+        return []
+    domain_actions = list(d.actions.values())
+    out: list[ActionSchema] = []
+    counter = itertools.count(1)
+    staged = False
+
+    def objects_of(v: str, t: str, objs: list[str]) -> SExpr:
+        pred = f"goal-objects-{next(counter)}"
+        d.predicates[pred] = [("?x", t)]
+        init.update((pred, o) for o in objs)
+        return [pred, v]
+
+    for i, dj in enumerate(grounded):
+        name = GOAL_ACTION if i == 0 else f"{GOAL_ACTION}-{i + 1}"
+        ranges = {v: objects_of(v, dj.params[v], objs) for v, objs in dj.candidates.items()}
+        groups, ground = _groups(dj)
+        if len(groups) <= 1:
+            params = list(dj.params.items())
+            pre = ["and", *dj.literals, *ranges.values()]
+            out.append(ActionSchema(name, params, pre, [GOAL_FACT]))
+            continue
+        staged = True
+        parts: list[SExpr] = []
+        for j, (vs, lits) in enumerate(groups, 1):
+            fact = f"goal-part-{i + 1}-{j}"
+            d.predicates[fact] = []
+            parts.append([fact])
+            pre = ["and", *lits, *[ranges[v] for v in vs if v in ranges]]
+            params = [(v, dj.params[v]) for v in vs]
+            out.append(ActionSchema(f"{name}-part-{j}", params, pre, ["and", [fact], ["not", [ACTING]]]))
+        out.append(ActionSchema(name, [], ["and", *ground, *parts], [GOAL_FACT]))
+    if staged:
+        d.predicates[ACTING] = []
+        init.add((ACTING,))
+        for a in domain_actions:
+            d.actions[a.name] = ActionSchema(
+                a.name, a.parameters, ["and", [ACTING], a.precondition], a.effect
+            )
+    for a in out:
+        d.actions[a.name] = a
+    return out
+
+
+def _groups(dj: Disjunct) -> tuple[list[tuple[list[str], list[SExpr]]], list[SExpr]]:
+    """A disjunct's literals in groups that share variables (with the groups' variables), and its ground ones."""
+    parent = {v: v for v in dj.params}
+
+    def find(v: str) -> str:
+        while parent[v] != v:
+            parent[v] = parent[parent[v]]
+            v = parent[v]
+        return v
+
+    def variables(lit: SExpr) -> list[str]:
+        return [str(x) for x in _atom_of(lit)[1:] if str(x) in parent]
+
+    for lit in dj.literals:
+        vs = variables(lit)
+        for v in vs[1:]:
+            parent[find(v)] = find(vs[0])
+    groups: dict[str, tuple[list[str], list[SExpr]]] = {}
+    for v in dj.params:
+        groups.setdefault(find(v), ([], []))[0].append(v)
+    ground: list[SExpr] = []
+    for lit in dj.literals:
+        vs = variables(lit)
+        if vs:
+            groups[find(vs[0])][1].append(lit)
+        else:
+            ground.append(lit)
+    return list(groups.values()), ground
 
 
 def _atom_of(lit: SExpr) -> list[SExpr]:

@@ -83,11 +83,13 @@ class _World:
 
     def _exists(self, vs: list[tuple[str, str]], body: SExpr, b: Binding) -> Iterator[Binding]:
         """Bindings of ``vs`` that satisfy ``body``: positive atoms of a conjunction are joined with the state."""
+        types = dict(vs)
+        if not types.keys().isdisjoint(b):  # the quantifier's own variables shadow the enclosing ones
+            b = {k: v for k, v in b.items() if k not in types}
         lits = body[1:] if isinstance(body, list) and body and str(body[0]).lower() == "and" else [body]
         positives: list[SExpr] = [
             x for x in lits if isinstance(x, list) and x and str(x[0]).lower() not in _CONNECTIVES
         ]
-        types = dict(vs)
         yield from self._join(positives, lits, types, b)
 
     def _join(

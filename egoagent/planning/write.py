@@ -187,9 +187,25 @@ class _Builder:
 
         if not isinstance(decl, list):
             raise UserError(f"bad variable list {decl!r}")
-        vs = [self.lang.variable(n.lstrip("?"), self.skeleton.sort(t)) for n, t in typed_list(decl)]
+        try:
+            names = typed_list(decl)
+        except ValueError as e:
+            raise UserError(f"bad variable list {decl!r}: {e}") from None
+        taken = {v.symbol.lower() for v in scope.values()}
+        vs = []
         inner = dict(scope)
-        inner.update({"?" + v.symbol.lower(): v for v in vs})
+        for n, t in names:
+            symbol = n.lstrip("?")
+            k = 1
+            while (
+                symbol.lower() in taken
+            ):  # a variable of an enclosing quantifier has the name: rename this one
+                k += 1
+                symbol = f"{n.lstrip('?')}{k}"
+            taken.add(symbol.lower())
+            v = self.lang.variable(symbol, self.skeleton.sort(t))
+            vs.append(v)
+            inner["?" + n.lstrip("?").lower()] = v
         return vs, inner
 
     def formula(self, e: SExpr, scope: dict[str, Variable]) -> Formula:
@@ -281,9 +297,13 @@ def write_pddl(
                     continue
                 texts.append(b.action_text(prob, a))
         b.init(prob.init, init)
-        prob.goal = b.formula(parse_sexpr(goal) if isinstance(goal, str) else goal, {})
+        g = parse_sexpr(goal) if isinstance(goal, str) else goal
+        prob.goal = b.formula(g, {})
         w = _Writer(prob, texts, b.skeleton.section_texts)
-        dom_text = _tidy(_requirements(w.print_domain(b.domain_constants), domain)) if with_domain else ""
+        dom_text = ""
+        if with_domain:
+            reqs = [*(domain.requirements or [":strips", ":typing"]), *goal_requirements(domain, g)]
+            dom_text = _tidy(_requirements(w.print_domain(b.domain_constants), reqs))
         return dom_text, w.print_instance(b.domain_constants)
 
 
@@ -379,9 +399,66 @@ def _decl(params: list[tuple[str, str]]) -> list[SExpr]:
     return out
 
 
-def _requirements(text: str, domain: Domain) -> str:
+# What each connective of a goal needs declared, and the requirements that include others.
+_NEEDS = {
+    "forall": ":universal-preconditions",
+    "exists": ":existential-preconditions",
+    "or": ":disjunctive-preconditions",
+    "imply": ":disjunctive-preconditions",
+    "not": ":negative-preconditions",
+    "=": ":equality",
+}
+_INCLUDES = {
+    ":adl": {
+        ":strips",
+        ":typing",
+        ":negative-preconditions",
+        ":disjunctive-preconditions",
+        ":equality",
+        ":quantified-preconditions",
+        ":existential-preconditions",
+        ":universal-preconditions",
+        ":conditional-effects",
+    },
+    ":quantified-preconditions": {":existential-preconditions", ":universal-preconditions"},
+}
+
+
+def goal_requirements(domain: Domain, goal: SExpr) -> list[str]:
+    """The requirements ``goal`` uses that ``domain``'s :requirements do not declare (in a stable order)."""
+    used: set[str] = set()
+    stack = [goal]
+    while stack:
+        e = stack.pop()
+        if isinstance(e, str) or not e:
+            continue
+        head = str(e[0]).lower()
+        if head in _NEEDS:
+            used.add(_NEEDS[head])
+        if head in ("and", "or", "not", "imply"):
+            stack.extend(e[1:])
+        elif head in ("exists", "forall") and len(e) > 2:
+            stack.append(e[2])
+    declared = {r.lower() for r in domain.requirements}
+    for r in list(declared):
+        declared |= _INCLUDES.get(r, set())
+    return [r for r in dict.fromkeys(_NEEDS.values()) if r in used and r not in declared]
+
+
+def with_goal_requirements(text: str, domain: Domain, goal: str | SExpr) -> str:
+    """A domain text with the requirements ``goal`` uses added to its :requirements line (``text`` if none)."""
+    extra = goal_requirements(domain, parse_sexpr(goal) if isinstance(goal, str) else goal)
+    if not extra:
+        return text
+    start = text.find("(:requirements")
+    end = text.find(")", start)
+    if start < 0 or end < 0:
+        return text
+    return text[:end] + " " + " ".join(extra) + text[end:]
+
+
+def _requirements(text: str, reqs: list[str]) -> str:
     """tarski writes only :typing/:equality; keep the domain's own requirement list (other readers need it)."""
-    reqs = domain.requirements or [":strips", ":typing"]
     start = text.find("(:requirements")
     end = text.find(")", start)
     if start < 0 or end < 0:
