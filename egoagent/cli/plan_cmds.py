@@ -38,17 +38,29 @@ def register(app: typer.Typer) -> None:
             Path | None, typer.Option("--save-pddl", help="keep the written domain and problem here")
         ] = None,
         as_json: Annotated[bool, typer.Option("--json", help="print the call record as JSON")] = False,
+        goal: Annotated[
+            str | None,
+            typer.Option(
+                "--goal",
+                help="a PDDL goal formula to solve instead of the problem's :goal "
+                "(and/or/not/imply/exists/forall over the domain's predicates)",
+            ),
+        ] = None,
     ) -> None:
         """Solve a PDDL problem with a planner chosen by name; prints the plan and build/write/translate/search times."""
         from egoagent.planning.config import PlannerConfig
         from egoagent.planning.dispatch import plan, resolve
+        from egoagent.planning.ground import check_goal
         from egoagent.planning.pddl import load_domain, load_problem
 
         if not 0 < timeout < float("inf"):  # also refuses nan
             raise UserError(f"--timeout {timeout} must be a positive number of seconds")
         resolve(planner)
-        load_domain(domain)
+        dom = load_domain(domain)
         spec = load_problem(problem)
+        if goal is not None:
+            spec.goal = goal
+        check_goal(dom, spec.objects, spec.goal)
         cfg = PlannerConfig(
             name=planner,
             timeout_s=timeout,

@@ -23,7 +23,8 @@ from egoagent.planning import engines
 from egoagent.planning.api import Atom, PlanningCall, ProblemSpec, Status
 from egoagent.planning.config import PlannerConfig
 from egoagent.planning.explore import ExploreCopy, explore_problem, explore_task, map_back
-from egoagent.planning.pddl import Domain, load_domain
+from egoagent.planning.ground import check_goal, is_conjunctive
+from egoagent.planning.pddl import Domain, load_domain, parse_sexpr
 from egoagent.planning.planners import PLANNERS
 from egoagent.planning.prune import prune as prune_problem
 from egoagent.planning.strips import NotStrips, is_goal_step, to_strips
@@ -109,6 +110,8 @@ def _solve(
     prune: bool,
 ) -> None:
     copies: dict[str, ExploreCopy] = {}
+    if spec.explore is None and not is_conjunctive(parse_sexpr(spec.goal)):
+        check_goal(dom, spec.objects, spec.goal)  # a quantified goal's one-line error, for every planner
     pruned = prune_problem(dom, spec) if prune else spec
     task_dom, task = dom, pruned
     if spec.explore is not None:

@@ -12,7 +12,8 @@ predicates); other domains pass through unchanged.
 A goal that is not an existential conjunction (forall, or, imply, a negated compound) keeps more: every object of
 a universally quantified variable's type unless the variable is guarded by its class (the body is true for any
 object not of ``objectType``/``receptacleType`` C, as in "every egg ..."), and every receptacle that can take a kept
-object (a goal such as "no apple in the sink" needs somewhere to put the apple).
+object when the goal negates where an object is (a goal such as "no apple in the sink" needs somewhere to put the
+apple).
 """
 
 from __future__ import annotations
@@ -62,9 +63,10 @@ def prune(domain: Domain, spec: ProblemSpec) -> ProblemSpec:
         keep |= {a[2] for a in by_pred.get("inReceptacle", []) if a[1] in keep}
         keep |= {a[2] for a in by_pred.get("inReceptacleObject", []) if a[1] in keep}
         changed = len(keep) != before
-    if quantified:  # somewhere to put each kept object
-        keep |= {a[1] for a in by_pred.get("canContain", []) if a[2] in keep}
-        keep |= {a[1] for a in by_pred.get("canContainObject", []) if a[2] in keep}
+    if quantified and not _negated(parse_sexpr(spec.goal)).isdisjoint(_PLACEMENTS):
+        keep |= {
+            a[1] for a in by_pred.get("canContain", []) if a[2] in keep
+        }  # somewhere to put what is moved
     keep |= {a[1] for a in by_pred.get("atLocation", [])}
     keep |= {a[2] for a in by_pred.get("receptacleAtLocation", []) if a[1] in keep}
     keep |= {a[2] for a in by_pred.get("objectAtLocation", []) if a[1] in keep}
@@ -89,6 +91,31 @@ def _conjunctive(goal: str) -> bool:
 
 
 _GUARDS = ("objecttype", "receptacletype")
+_PLACEMENTS = {
+    "inreceptacle",
+    "inreceptacleobject",
+    "holds",
+    "holdsany",
+    "isinreceptacle",
+    "objectatlocation",
+}
+
+
+def _negated(e: SExpr, positive: bool = True) -> set[str]:
+    """The predicates (lower case) that occur negated in ``e`` (under an odd number of negations, counting the
+    antecedent of an imply as one)."""
+    if isinstance(e, str) or not e:
+        return set()
+    head = str(e[0]).lower()
+    if head in ("and", "or"):
+        return set().union(*(_negated(x, positive) for x in e[1:])) if len(e) > 1 else set()
+    if head == "not" and len(e) == 2:
+        return _negated(e[1], not positive)
+    if head == "imply" and len(e) == 3:
+        return _negated(e[1], not positive) | _negated(e[2], positive)
+    if head in ("exists", "forall") and len(e) == 3:
+        return _negated(e[2], positive)
+    return set() if positive else {head}
 
 
 def _unguarded_types(e: SExpr, positive: bool = True) -> set[str]:
