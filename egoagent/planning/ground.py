@@ -293,7 +293,7 @@ class _Grounder:
             name = f"?g{next(self.fresh)}"
             nb[v] = name
             decl.append([name, t])
-        inner = self.formula(body, nb, positive)
+        inner = self.ranges(self.formula(body, nb, positive), dict(map(tuple, decl)))  # type: ignore[arg-type]
         if _is_false(inner):
             return FALSE
         used = _variables(inner)
@@ -301,6 +301,58 @@ class _Grounder:
         if not kept:
             return inner
         return ["exists", kept, inner]
+
+    def ranges(self, inner: SExpr, own: dict[str, str]) -> SExpr:
+        """``inner`` with each conjunct that is a compound of static atoms over one variable of ``own`` (as in
+        (or (receptacleType ?r FridgeType) (receptacleType ?r CabinetType))) replaced by the objects it allows,
+        (RANGE ?r o1 o2 ...): multiplied out, it would be one disjunct per alternative."""
+        parts = inner[1:] if isinstance(inner, list) and inner and inner[0] == "and" else [inner]
+        out: list[SExpr] = []
+        changed = False
+        for c in parts:
+            vs = _variables(c)
+            v = next(iter(vs)) if len(vs) == 1 else ""
+            if (
+                not v
+                or v not in own
+                or not isinstance(c, list)
+                or c[0] not in ("or", "and")
+                or not self.static_only(c)
+            ):
+                out.append(c)
+                continue
+            objs = [o for o in self.objects_of(own[v]) if self.evaluate(c, {v: o})]
+            if not objs:
+                return FALSE
+            out.append([RANGE, v, *objs])
+            changed = True
+        return _junction(True, out) if changed else inner
+
+    def static_only(self, e: SExpr) -> bool:
+        if isinstance(e, str) or not e:
+            return False
+        head = str(e[0]).lower()
+        if head in ("and", "or", "not"):
+            return all(self.static_only(x) for x in e[1:])
+        return head == "=" or head in self.static
+
+    def evaluate(self, e: SExpr, b: dict[str, str]) -> bool:
+        """A formula of static atoms and equalities (and, or, not) under ``b``, on the initial state."""
+        assert isinstance(e, list)
+        head = str(e[0]).lower()
+        if head == "and":
+            return all(self.evaluate(x, b) for x in e[1:])
+        if head == "or":
+            return any(self.evaluate(x, b) for x in e[1:])
+        if head == "not":
+            return not self.evaluate(e[1], b)
+        args = [b.get(str(x), str(x)).lower() for x in e[1:]]
+        if head == "=":
+            return args[0] == args[1]
+        return (head, *args) in self.init
+
+
+RANGE = "@range"  # (@range ?v o1 o2 ...): ?v is one of the objects (a disjunct's candidates, never written)
 
 
 def _variables(e: SExpr) -> set[str]:
@@ -438,7 +490,7 @@ def _static_over(g: _Grounder, lit: SExpr, v: str) -> bool:
     atom = lit[1] if isinstance(lit, list) and lit[0] == "not" else lit
     assert isinstance(atom, list)
     head = str(atom[0]).lower()
-    if head != "=" and head not in g.static:
+    if head not in ("=", RANGE) and head not in g.static:
         return False
     vs = {str(x) for x in atom[1:] if str(x).startswith("?")}
     return vs == {v}
@@ -451,6 +503,8 @@ def _holds(g: _Grounder, lit: SExpr, b: dict[str, str]) -> bool:
     args = [b.get(str(x), str(x)).lower() for x in atom[1:]]
     if atom[0] == "=":
         value = args[0] == args[1]
+    elif atom[0] == RANGE:
+        value = args[0] in args[1:]
     else:
         value = (str(atom[0]).lower(), *args) in g.init
     return value == positive
@@ -469,7 +523,7 @@ def _fold(g: _Grounder, lits: list[SExpr]) -> list[SExpr] | None:
         atom = lit[1] if isinstance(lit, list) and lit[0] == "not" else lit
         assert isinstance(atom, list)
         ground = not any(str(x).startswith("?") for x in atom[1:])
-        if ground and (atom[0] == "=" or str(atom[0]).lower() in g.static):
+        if ground and (atom[0] in ("=", RANGE) or str(atom[0]).lower() in g.static):
             if not _holds(g, lit, {}):
                 return None
             continue

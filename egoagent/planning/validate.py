@@ -126,7 +126,7 @@ class _World:
                     else:
                         ok = False
                 else:
-                    ok = a == val
+                    ok = b.get(a, a) == val  # a constant, or a variable bound outside
                 if not ok:
                     break
             if ok:

@@ -121,6 +121,14 @@ CASES: dict[str, tuple[str, str, Callable[[ProblemSpec], None] | None, str, bool
         False,
     ),
     "every-mug-in-some-cabinet": ("FloorPlan1", EVERY_IN.format(o="Mug", r="Cabinet"), None, "solved", False),
+    "every-mug-in-a-cabinet-or-a-drawer": (
+        "FloorPlan1",
+        "(forall (?o - obj) (imply (objectType ?o MugType) (exists (?r - receptacle) (and (inReceptacle ?o ?r)"
+        " (or (receptacleType ?r CabinetType) (receptacleType ?r DrawerType))))))",
+        None,
+        "solved",
+        False,
+    ),
     "every-cabinet-closed": (
         "FloorPlan1",
         ALL_CLOSED.format(r="Cabinet"),
@@ -297,6 +305,10 @@ def test_grounding_expands_universals_and_folds_static_atoms() -> None:
     assert isinstance(mugs, list) and len(mugs) == 1
     assert len(mugs[0].params) == len(_of(spec, "Mug")) == 2
     assert all(sorted(c) == cabinets for c in mugs[0].candidates.values())
+    # a choice among classes is the objects it allows, not one disjunct per class and mug
+    either = ground_goal(dom, spec.objects, spec.init, CASES["every-mug-in-a-cabinet-or-a-drawer"][1])
+    assert isinstance(either, list) and len(either) == 1
+    assert all(sorted(c) == sorted(cabinets + _of(spec, "Drawer")) for c in either[0].candidates.values())
 
 
 def test_independent_existentials_are_reached_in_a_goal_phase_not_one_action_over_their_product() -> None:
@@ -388,3 +400,26 @@ def test_cli_plans_a_quantified_goal_and_refuses_a_malformed_one_with_exit_2(tmp
     assert (
         main(["plan", str(DEFAULT_DOMAIN), str(_problem_file(tmp_path, "(forall (?r - receptacle))"))]) == 2
     )
+
+
+def test_the_validator_joins_an_existential_on_a_variable_bound_outside_it() -> None:
+    """(exists (?r) (and (inReceptacle ?o ?r) ...)) under a forall over ?o: the join must take ?o's value."""
+    dom = load_domain(DEFAULT_DOMAIN)
+    objects = {"mug_1": "obj", "mug_2": "obj", "cab_1": "receptacle", "MugType": "itemtype"}
+    objects |= {"CabinetType": "itemtype", "sink_1": "receptacle", "SinkBasinType": "itemtype"}
+    init = {("objectType", "mug_1", "MugType"), ("objectType", "mug_2", "MugType")}
+    init |= {("receptacleType", "cab_1", "CabinetType"), ("receptacleType", "sink_1", "SinkBasinType")}
+    goal = (
+        "(forall (?o - obj) (imply (objectType ?o MugType) (exists (?r - receptacle)"
+        " (and (inReceptacle ?o ?r) (receptacleType ?r CabinetType)))))"
+    )
+    both = init | {("inReceptacle", "mug_1", "cab_1"), ("inReceptacle", "mug_2", "cab_1")}
+    one = init | {("inReceptacle", "mug_1", "cab_1"), ("inReceptacle", "mug_2", "sink_1")}
+    assert validate_plan(dom, objects, both, goal, [])[0]
+    assert not validate_plan(dom, objects, one, goal, [])[0]
+    shadowed = (  # the inner ?o is a receptacle, not the mug
+        "(forall (?o - obj) (imply (objectType ?o MugType) (exists (?o - receptacle)"
+        " (and (receptacleType ?o CabinetType) (not (isOpen ?o))))))"
+    )
+    assert validate_plan(dom, objects, init, shadowed, [])[0]
+    assert not validate_plan(dom, objects, init | {("isOpen", "cab_1")}, shadowed, [])[0]
