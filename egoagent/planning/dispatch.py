@@ -23,13 +23,14 @@ from egoagent.planning import engines
 from egoagent.planning.api import Atom, PlanningCall, ProblemSpec, Status
 from egoagent.planning.config import PlannerConfig
 from egoagent.planning.explore import ExploreCopy, explore_problem, explore_task, map_back
-from egoagent.planning.pddl import Domain, load_domain
+from egoagent.planning.ground import check_goal, is_conjunctive
+from egoagent.planning.pddl import Domain, load_domain, parse_sexpr
 from egoagent.planning.planners import PLANNERS
 from egoagent.planning.prune import prune as prune_problem
-from egoagent.planning.strips import GOAL_ACTION, NotStrips, to_strips
+from egoagent.planning.strips import NotStrips, is_goal_step, to_strips
 from egoagent.planning.validate import prepare as prepare_validation
 from egoagent.planning.validate import validate_plan
-from egoagent.planning.write import domain_text, write_pddl
+from egoagent.planning.write import domain_text, with_goal_requirements, write_pddl
 
 # The domain file of callers that name none (``egoagent plan`` tools, benches); the agent passes its domain's own
 # (``Domain.pddl_path``). Found beside the package, so the planning layer does not load the configuration.
@@ -109,6 +110,8 @@ def _solve(
     prune: bool,
 ) -> None:
     copies: dict[str, ExploreCopy] = {}
+    if spec.explore is None and not is_conjunctive(parse_sexpr(spec.goal)):
+        check_goal(dom, spec.objects, spec.goal)  # a quantified goal's one-line error, for every planner
     pruned = prune_problem(dom, spec) if prune else spec
     task_dom, task = dom, pruned
     if spec.explore is not None:
@@ -121,7 +124,7 @@ def _solve(
     reuse = out_dom is dom
     dom_text, prob_text = write_pddl(out_dom, task.name, objects, init, goal, with_domain=not reuse, base=dom)
     if reuse:
-        dom_text = domain_text(dom)
+        dom_text = with_goal_requirements(domain_text(dom), dom, goal)
     t2 = time.perf_counter()
     call.times.update(build=t1 - t0, write=t2 - t1)
     call.problem_size = {
@@ -193,7 +196,7 @@ def _finish(
         call.reason = _reason(res)
         return
     if strips:
-        raw = [s for s in raw if s[0].lower() != GOAL_ACTION]
+        raw = [s for s in raw if not is_goal_step(s[0])]
     task = ahead.whole
     names = {o.lower(): o for o in {**task_dom.constants, **task.objects}}
     steps = []
