@@ -1,8 +1,8 @@
 """Evaluation suites and external task lists: deterministic, versioned episode lists built from the simulator.
 
 Suites (files under ``egoagent/data/suites/``, generated once by ``egoagent suites generate`` and committed):
-``valid_seen`` (those of ALFRED's 251 validation-seen tasks the simulator can place, one episode per human
-description, on ALFRED's training floor plans), ``valid_unseen`` (821 generated episodes on ALFRED's unseen
+``valid_seen`` (ALFRED's 251 validation-seen tasks but its malformed records, one episode per human description,
+on ALFRED's training floor plans, or another floor plan where none of them holds a task's classes), ``valid_unseen`` (821 generated episodes on ALFRED's unseen
 validation floor plans 10, 219, 308 and 424, in ALFRED's task-type mix, with template descriptions), ``new_tasks``
 (the paper's 5 new task types, 20 each, on training floor plans) and ``smoke`` (2 per ALFRED type). ``ablation`` is
 the first 20 episodes of each ALFRED type of ``valid_unseen``.
@@ -35,7 +35,7 @@ from egoagent.evaluation.templates import describe
 from egoagent.sim.api import TaskSpec
 
 SUITE_DIR = Path(__file__).resolve().parent.parent / "data" / "suites"
-SUITE_VERSION = 1
+SUITE_VERSION = 2  # 2: valid_seen stages every task but the malformed records (egoagent.sim.furnish)
 SUITES = ("valid_seen", "valid_unseen", "new_tasks", "smoke")
 DERIVED = {"ablation": ("valid_unseen", 20)}  # name -> (suite, episodes per ALFRED task type)
 UNSEEN_FLOOR_PLANS = splits.UNSEEN_FLOOR_PLANS  # the one split of the floor plans: egoagent.splits
@@ -81,8 +81,9 @@ def parse_floor_plans(text: str | None) -> list[str] | None:
     return names
 
 
-def fits(floor_plan: str, task_type: str, p: TaskParams) -> bool:
-    """Whether the floor plan's room suits the task type and it holds every class the task needs."""
+def fits(floor_plan: str, task_type: str, p: TaskParams, placed: bool = True) -> bool:
+    """Whether the floor plan's room suits the task type and it holds every class the task needs (``placed``: counting
+    the receptacles ``egoagent.sim.furnish`` placed, not only those ALFRED's data positions)."""
     from egoagent.sim import vocab
     from egoagent.sim.scenes import load_scene
 
@@ -95,7 +96,8 @@ def fits(floor_plan: str, task_type: str, p: TaskParams) -> bool:
     receptacles = {c for c in (p.parent_target,) if c} | set(STATE_RECEPTACLES.get(task_type, ()))
     if task_type == "pick_and_place_in_drawer":
         receptacles.add(p.parent_target or "Drawer")
-    if not objects <= scene.object_classes or not receptacles <= scene.receptacle_classes():
+    have = {r.cls for r in scene.receptacles if placed or r.id not in scene.placed}
+    if not objects <= scene.object_classes or not receptacles <= have:
         return False
     return not p.object_sliced or bool(scene.object_classes & vocab.SLICERS)
 
@@ -267,14 +269,41 @@ def _read_tasks(path: Path) -> list[dict[str, Any]]:
     return rows
 
 
+MALFORMED = "malformed ALFRED record"
+
+
+def malformed(task_type: str, p: TaskParams) -> str | None:
+    """Why an ALFRED record's parameters cannot be its task type's (a few recovered ``pddl_params`` are wrong), or
+    None. A movable-receptacle task whose object is its own movable receptacle (a cup in a cup), or that names no
+    movable receptacle at all, is not a task ALFRED's goal can state; its trial's expert moved something else."""
+    if task_type != "pick_and_place_with_movable_recep":
+        return None
+    from egoagent.sim import vocab
+
+    m, r = p.mrecep_target, p.parent_target
+    if m in vocab.STATIC_RECEPTACLES and r in vocab.MOVABLE_RECEPTACLES:
+        m, r = r, m  # the slip that task_from_params reads the other way round
+    if m not in vocab.MOVABLE_RECEPTACLES:
+        return f"{MALFORMED}: the movable receptacle is {m!r}, not a movable class (with parent {r!r})"
+    if p.object_target == m:
+        return f"{MALFORMED}: the object {p.object_target!r} is its own movable receptacle ({m!r} in a {m!r} on a {r!r})"
+    return None
+
+
 def load_task_list(
     path: Path, floor_plans: list[str] | None = None, suite: str | None = None
 ) -> tuple[list[EpisodeSpec], list[dict[str, str]]]:
-    """Episodes of an external task list, one per description; and the tasks that could not be placed, with why."""
+    """Episodes of an external task list, one per description; and the tasks that could not be placed, with why.
+
+    Each task goes to a floor plan of ``floor_plans`` whose ALFRED data positions the receptacles it needs, else to
+    one where ``egoagent.sim.furnish`` placed them; one that none of them can hold goes, by the same order, to one of
+    the other floor plans (ALFRED's trial was on one of them), the unseen validation ones excepted. A malformed record (``malformed``) is
+    skipped with its reason."""
     from egoagent.sim.scenes import list_scenes
     from egoagent.sim.tasks import task_from_params
 
     pool = floor_plans or list_scenes()
+    rest = [fp for fp in list_scenes() if fp not in pool and fp not in UNSEEN_FLOOR_PLANS]
     out: list[EpisodeSpec] = []
     skipped: list[dict[str, str]] = []
     for row in _read_tasks(path):
@@ -284,12 +313,21 @@ def load_task_list(
             alfred_goal(task_type, p)
         except (UserError, ValueError) as e:
             raise UserError(f"{path}: task {tid} has bad parameters: {str(e).splitlines()[0]}") from None
+        bad = malformed(task_type, p)
+        if bad is not None:
+            skipped.append({"task_id": tid, "reason": bad})
+            continue
         if row.get("floor_plan"):
             candidates = [floor_plan_name(row["floor_plan"])]
         else:
-            candidates = sorted(
-                (fp for fp in pool if fits(fp, task_type, p)), key=lambda fp: _digest(f"{tid}/{fp}")
-            )
+            candidates = []
+            for plans, placed in ((pool, False), (pool, True), (rest, False), (rest, True)):
+                candidates = sorted(
+                    (fp for fp in plans if fits(fp, task_type, p, placed)),
+                    key=lambda fp: _digest(f"{tid}/{fp}"),
+                )
+                if candidates:
+                    break
         task = None
         why = "no floor plan holds the classes it needs"
         for fp in candidates[:5]:

@@ -1,4 +1,8 @@
-"""The 120 ALFRED floor plans: list them and load one (reachable grid, receptacles with interaction poses, classes)."""
+"""The 120 ALFRED floor plans: list them and load one (reachable grid, receptacles with interaction poses, classes).
+
+A floor plan's receptacles are those ALFRED's layout data positions, then one of each further receptacle class its
+object list names, placed by ``egoagent.sim.furnish`` (their ids are ``Scene.placed``).
+"""
 
 from __future__ import annotations
 
@@ -34,6 +38,9 @@ class Scene:
     reachable: tuple[tuple[float, float], ...]
     receptacles: tuple[Receptacle, ...]
     object_classes: frozenset[str]
+    placed: frozenset[str] = (
+        frozenset()
+    )  # ids of the receptacles egoagent.sim.furnish placed (not in ALFRED's data)
 
     def receptacle(self, rid: str) -> Receptacle:
         for r in self.receptacles:
@@ -74,12 +81,17 @@ def load_scene(name: str) -> Scene:
         )
         for r in doc["receptacles"]
     )
+    from egoagent.sim.furnish import furnish  # it builds on this module's Receptacle
+
+    reachable = tuple((p[0], p[1]) for p in doc["reachable"])
+    added = furnish(doc["name"], reachable, recs, doc["objects"])
     return Scene(
         name=doc["name"],
         room=doc["room"],
-        reachable=tuple((p[0], p[1]) for p in doc["reachable"]),
-        receptacles=recs,
+        reachable=reachable,
+        receptacles=recs + added,
         object_classes=frozenset(doc["objects"]),
+        placed=frozenset(r.id for r in added),
     )
 
 

@@ -2,7 +2,8 @@
 
 ``sample_task`` picks the parameters of a task type valid for the room (ALFRED's GOALS_VALID), then
 ``task_from_params`` places ALFRED's way: 1-3 instances of each of the scene's pickupable classes in compatible
-receptacles (closed openables among them), the task's objects included. Every task is replayed by the expert and
+receptacles (closed openables among them), the task's objects included; the receptacles ``egoagent.sim.furnish``
+adds to a floor plan start empty. Every task is replayed by the expert and
 carries its primitive path length; an unsolvable placement is redrawn.
 """
 
@@ -43,8 +44,9 @@ def _check_type(scene: Scene, task_type: str) -> None:
 
 
 def _candidate_params(scene: Scene, task_type: str) -> list[TaskParams]:
-    """Every parameter choice the scene supports for the task type (no sliced variants)."""
-    recs = sorted({r.cls for r in geometry(scene.name).reachable_receptacles()})
+    """Every parameter choice the scene supports for the task type (no sliced variants), over the receptacles ALFRED's
+    data positions (those egoagent.sim.furnish placed are left out, so that the generated suites stay as they were)."""
+    recs = sorted({r.cls for r in geometry(scene.name).reachable_receptacles() if r.id not in scene.placed})
     placeable = {o for o in scene.object_classes & vocab.PICKUPABLE if any(vocab.accepts(r, o) for r in recs)}
     objs = sorted(placeable - vocab.MOVABLE_RECEPTACLES)
     mreceps = sorted(placeable & vocab.MOVABLE_RECEPTACLES)
@@ -246,7 +248,9 @@ def place(scene: Scene, goal: Goal, params: TaskParams, rng: random.Random) -> d
     objects: list[dict[str, Any]] = []
     used: set[str] = set()
     for cls in classes:
-        fits = [r for r in geometry(scene.name).reachable_receptacles() if vocab.accepts(r.cls, cls)]
+        # where ALFRED's data puts receptacles; those egoagent.sim.furnish placed start empty unless nothing else fits
+        every = [r for r in geometry(scene.name).reachable_receptacles() if vocab.accepts(r.cls, cls)]
+        fits = [r for r in every if r.id not in scene.placed] or (every if cls in needed else [])
         spots = [r for r in fits if r.cls not in avoid.get(cls, set())] or fits
         if not spots:
             if cls in needed:

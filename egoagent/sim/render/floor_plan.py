@@ -216,7 +216,7 @@ def static_scene(name: str) -> StaticScene:
 # How receptacles sit with each other. Classes that stand on a surface (a microwave on a counter top), surfaces,
 # furniture that holds drawers, cabinets and shelves in it, and wall cabinets (recorded above WALL_CABINET_MIN_Y: their
 # underside is at WALL_CABINET_BOTTOM, about 0.5 m over a kitchen counter, or on what stands below them).
-STANDS_ON = frozenset({"Microwave", "Safe", "CoffeeMachine", "Toaster"})
+STANDS_ON = frozenset({"Microwave", "Safe", "CoffeeMachine", "Toaster", "StoveBurner"})
 SURFACES = frozenset(
     {"CounterTop", "DiningTable", "SideTable", "Desk", "Dresser", "TVStand", "CoffeeTable", "Shelf", "Cart"}
 )
