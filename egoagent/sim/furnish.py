@@ -6,8 +6,11 @@ GarbageCan, a StoveBurner, a Toaster, towel holders...). Each class a floor plan
 gets one instance, placed by one rule (``PLACES``), deterministic per floor plan (``random.Random`` seeded with the
 floor plan and the class):
 
-- ``counter``: appliances (CoffeeMachine, Toaster, StoveBurner; a SinkBasin where there is a counter) stand on a
-  counter top's free stretch, against its back (the side away from the floor), clear of what stands there already;
+- ``counter``: appliances (CoffeeMachine, StoveBurner, Toaster; a SinkBasin where there is a counter) stand on a
+  counter top's free stretch, against its back (the side away from the floor), clear of what stands there already,
+  packed against an end of the top or a neighbour (so that the next one still finds room); ``table``, where no
+  counter has room: the same on a dining or side table, a dresser or a desk; where none has room either (the stove
+  burner and toaster of FloorPlan25, whose one counter top holds a sink and the coffee machine), on the floor;
 - ``floor``: a GarbageCan, LaundryHamper, Toilet, Ottoman, Safe or floor Cabinet stands on the floor just off the
   reachable grid, against a wall (the cells under it and behind it are not reachable floor);
 - ``wall``: holders (ToiletPaperHanger, TowelHolder, HandTowelHolder), a wall Shelf, a wall-hung SinkBasin, hang at
@@ -39,14 +42,19 @@ GRID = 0.25
 REACH = 1.5  # ALFRED's visibility distance: how far the agent may interact
 MARGIN = 0.03  # metres kept between a placed receptacle and anything else
 COUNTER_BAND = 0.3
+FLAT = (
+    0.2  # metres: a thing on the floor lower than this lies on the plinth (render.floor_plan.PLINTH_HEIGHT)
+)
+PLINTH = 0.065
+STEP = 0.05  # metres between the spots tried along a top
 FLOOR_COLUMN = 1.3  # metres: nothing below this height may stand over a receptacle put on the floor  # metres above a counter top inside which standing things collide
 HORIZONS = (-30, -15, 0, 15, 30, 45, 60)
 CAMERA_HEIGHT = 1.5
 # class -> where it may go, in order of preference, and the height (m) it hangs at for "wall"
 PLACES: dict[str, tuple[tuple[str, ...], float]] = {
-    "StoveBurner": (("counter",), 0.0),
-    "Microwave": (("counter", "table"), 0.0),
     "CoffeeMachine": (("counter", "table", "floor"), 0.0),
+    "StoveBurner": (("counter", "table", "floor"), 0.0),
+    "Microwave": (("counter", "table"), 0.0),
     "Toaster": (("counter", "table", "floor"), 0.0),
     "SinkBasin": (("counter", "wall"), 0.85),
     "GarbageCan": (("floor",), 0.0),
@@ -66,7 +74,7 @@ NEAR = {"ToiletPaperHanger": "Toilet", "HandTowelHolder": "SinkBasin", "TowelHol
 COUNTERS = ("CounterTop",)
 TABLES = ("DiningTable", "SideTable", "Dresser", "Desk", "CoffeeTable")
 DRAWER_HOSTS = ("Dresser", "Desk", "SideTable", "CounterTop")
-NEAREST_OF = 3  # a holder is drawn among the spots this near its receptacle
+NEAREST_OF = 3  # a holder is drawn among the spots this near its receptacle, an appliance among the tightest
 HEADING_OF = {(0, 1): 0, (1, 0): 90, (0, -1): 180, (-1, 0): 270}
 
 Box = tuple[np.ndarray, np.ndarray]
@@ -86,14 +94,17 @@ def furnish(
 ) -> tuple[Receptacle, ...]:
     """The receptacles placed for ``name`` (see the module docstring), in class order."""
     from egoagent.sim.render.boxes import receptacle_box
-    from egoagent.sim.render.floor_plan import _front
+    from egoagent.sim.render.floor_plan import ReceptacleBox, _front, settle
 
     reach = frozenset((round(x / GRID), round(z / GRID)) for x, z in reachable)
     main = _largest_component(reach)
-    boxes: list[tuple[str, Box]] = []
+    drawn: dict[str, ReceptacleBox] = {}  # the data's receptacles as the renderer draws them (settled)
     for r in receptacles:
-        axis, _ = _front(None, reach, r.position[0], r.position[2], r.pose)  # type: ignore[arg-type]
-        boxes.append((r.id, receptacle_box(r.cls, r.position, axis)))
+        axis, sign = _front(None, reach, r.position[0], r.position[2], r.pose)  # type: ignore[arg-type]
+        lo, hi = receptacle_box(r.cls, r.position, axis)
+        drawn[r.id] = ReceptacleBox(r.id, r.cls, lo, hi, axis, sign)
+    settle(drawn)
+    boxes: list[tuple[str, Box]] = [(rid, (b.lo, b.hi)) for rid, b in drawn.items()]
     out: list[Receptacle] = []
     order = list(PLACES)
     for cls in sorted(
@@ -110,6 +121,7 @@ def furnish(
             anchors = [r.position for r in receptacles if r.cls == near]
             if anchors:
                 spots.sort(key=lambda s: min(math.hypot(s[0][0] - a[0], s[0][2] - a[2]) for a in anchors))
+            if anchors or kind in ("counter", "table"):
                 spots = spots[:NEAREST_OF]
             pos, pose, box = rng.choice(spots)
             rid = f"{cls}|{pos[0]:+06.2f}|{pos[1]:+06.2f}|{pos[2]:+06.2f}"
@@ -143,7 +155,7 @@ def _cell(x: float, z: float) -> tuple[int, int]:
 
 
 def _footprint(box: Box) -> set[tuple[int, int]]:
-    lo, hi = box
+    lo, hi = box[0] + 0.01, box[1] - 0.01  # a box touching a cell's edge does not stand on it
     return {
         (cx, cz)
         for cx in range(math.ceil(lo[0] / GRID - 0.5), math.floor(hi[0] / GRID + 0.5) + 1)
@@ -215,12 +227,14 @@ def _spots(
 
     w, h, d, anchor = RECEPTACLE_BOXES.get(cls, DEFAULT_RECEPTACLE_BOX)
     out: list[tuple[tuple[float, float, float], Pose, Box]] = []
-    tier: list[int] = []  # per spot: 0 at the back of a top, 1 in its middle (the back is preferred)
+    tier: list[tuple[int, float]] = []  # per spot: (0 at the back of a top, 1 in its middle; its side gap)
 
     def y_of(bottom: float) -> float:  # the recorded y of a box whose underside is at ``bottom``
         return {"base": bottom, "top": bottom + h, "floor": bottom + h}.get(anchor, bottom + h / 2)
 
-    def add(pos: tuple[float, float, float], axis: int, sign: int, box: Box, rank: int = 0) -> None:
+    def add(
+        pos: tuple[float, float, float], axis: int, sign: int, box: Box, rank: tuple[int, float] = (0, 0.0)
+    ) -> None:
         pose = _pose(pos, float(box[0][1] + box[1][1]) / 2, axis, sign, main)
         if pose is not None and _in_view(pose, (box[0] + box[1]) / 2):
             out.append(((round(pos[0], 3), round(pos[1], 3), round(pos[2], 3)), pose, box))
@@ -231,11 +245,11 @@ def _spots(
         hosts = [r for c in classes for r in receptacles if r.cls == c]
         for host in hosts:
             axis, sign = _front(None, reach, host.position[0], host.position[2], host.pose)  # type: ignore[arg-type]
-            hlo, hhi = receptacle_box(host.cls, host.position, axis)
+            hlo, hhi = next(b for rid, b in boxes if rid == host.id)
             side = 2 if axis == 0 else 0
             top = float(hhi[1])
             back = (hlo if sign > 0 else hhi)[axis] + sign * (d / 2 + MARGIN)  # against its back
-            band: tuple[float, float] | None = (top + 0.01, top + COUNTER_BAND)
+            band: tuple[float, float] | None = (top + 0.01, top + max(COUNTER_BAND, h + MARGIN))
             if kind == "inside":
                 depths = [(hhi if sign > 0 else hlo)[axis] - sign * d / 2]
                 bottom = top - 0.06 - h
@@ -250,21 +264,23 @@ def _spots(
                     else [(hlo[axis] + hhi[axis]) / 2]
                 )
                 bottom = top
-            along = np.arange(hlo[side] + w / 2 + MARGIN, hhi[side] - w / 2 - MARGIN + 1e-9, 0.1)
+            along = np.arange(hlo[side] + w / 2 + MARGIN, hhi[side] - w / 2 - MARGIN + 1e-9, STEP)
             for rank, depth_at, t in [(i, q, t) for i, q in enumerate(depths) for t in along]:
                 c = [0.0, 0.0, 0.0]
                 c[axis], c[side] = float(depth_at), float(t)
                 pos = (c[0], y_of(bottom), c[2])
                 box = receptacle_box(cls, pos, axis)
-                if not _clear(box, boxes, skip=host.id, band=band):
+                if _footprint(box) & reach or not _clear(box, boxes, skip=host.id, band=band):
                     continue
                 behind = [0.0, 0.0]
                 k = 0 if axis == 0 else 1
                 behind[k] = -sign * (d / 2 + 0.15)
                 if kind == "counter" and _cell(pos[0] + behind[0], pos[2] + behind[1]) in reach:
                     continue  # not against a wall
-                add(pos, axis, sign, box, rank)
-        return [s for s, k in zip(out, tier, strict=True) if k == min(tier, default=0)]
+                add(pos, axis, sign, box, (rank, _gap(box, side, axis, (hlo, hhi), boxes, host.id, band)))
+        best = min((k[0] for k in tier), default=0)
+        kept = sorted((k[1], i) for i, k in enumerate(tier) if k[0] == best)
+        return [out[i] for _, i in kept]  # the tightest first: packed against an end or a neighbour
     for gx, gz in sorted(main):
         for dx, dz in ((1, 0), (-1, 0), (0, 1), (0, -1)):
             if (gx + dx, gz + dz) in reach:
@@ -272,7 +288,11 @@ def _spots(
             axis, sign = (0, dx) if dx else (2, dz)
             off = GRID / 2 + d / 2 + (MARGIN if kind == "floor" else 0.01)
             x, z = gx * GRID + dx * off, gz * GRID + dz * off
-            bottom = 0.0 if kind == "floor" else height - (h if anchor in ("top", "floor") else h / 2)
+            bottom = height - (h if anchor in ("top", "floor") else h / 2)
+            if (
+                kind == "floor"
+            ):  # a flat thing lies on the low plinth the renderer draws off the reachable floor
+                bottom = 0.0 if h >= FLAT else PLINTH
             pos = (x, y_of(bottom), z)
             box = receptacle_box(cls, pos, axis)
             if _footprint(box) & reach:
@@ -283,6 +303,30 @@ def _spots(
                 continue  # on the floor: nothing may stand over it either (it would hide it)
             add(pos, axis, -sign, box)
     return out
+
+
+def _gap(
+    box: Box,
+    side: int,
+    axis: int,
+    host: Box,
+    boxes: list[tuple[str, Box]],
+    skip: str,
+    band: tuple[float, float] | None,
+) -> float:
+    """The free width beside ``box`` along its host's ``side`` axis, to the host's ends or the nearest thing on it."""
+    lo, hi = box
+    gaps = [float(lo[side] - host[0][side]), float(host[1][side] - hi[side])]
+    for rid, (blo, bhi) in boxes:
+        if rid == skip or bhi[axis] <= lo[axis] or blo[axis] >= hi[axis]:
+            continue
+        if band is not None and not (bhi[1] > band[0] and blo[1] < band[1]):
+            continue
+        if blo[side] >= hi[side]:
+            gaps.append(float(blo[side] - hi[side]))
+        elif bhi[side] <= lo[side]:
+            gaps.append(float(lo[side] - bhi[side]))
+    return round(max(0.0, min(gaps)), 3)
 
 
 def _in_view(pose: Pose, p: np.ndarray) -> bool:
