@@ -33,6 +33,7 @@ def text_map(scene: Scene) -> str:
         p = r.pose
         legend.append(
             f"  {s}  {r.id:42s} reach from x={p.x:+.2f} z={p.z:+.2f} rot={p.rotation} horizon={p.horizon}"
+            + ("  (placed by egoagent.sim.furnish)" if r.id in scene.placed else "")
         )
     rows = ["".join(row) for row in reversed(grid)]  # +z up
     head = f"{scene.name} ({scene.room}): {len(scene.reachable)} reachable positions, {len(scene.receptacles)} receptacles"
