@@ -16,14 +16,16 @@ floor plan and the class):
 - ``wall``: holders (ToiletPaperHanger, TowelHolder, HandTowelHolder), a wall Shelf, a wall-hung SinkBasin, hang at
   their class's height over such a spot; a holder goes near the receptacle it serves (a toilet paper hanger by the
   toilet, a hand towel holder by the basin, a towel holder by the bathtub) when the floor plan has one;
-- ``inside``: a Drawer sits in the front of a dresser, desk, side table or counter, below its top.
+- ``inside``: a Drawer sits in the front of a dresser, desk, side table or counter, below its top (on the floor by a
+  wall where none has room).
 
 A spot is taken only if its box (``render.boxes.RECEPTACLE_BOXES``) overlaps no other receptacle and some cell of
 the reachable grid's main component lies straight in front of it within ALFRED's reach (1.5 m): that cell, facing
 it, at the camera horizon nearest its centre, is its interaction pose. The reachable grid is not changed: every
 spot is off it, so no placed receptacle blocks a path or any existing task. The task generator leaves placed
-receptacles empty at the start (its objects go where ALFRED's data puts receptacles, as before); goals may name
-them, and the agent may put things in them.
+receptacles empty at the start (its objects go where ALFRED's data puts receptacles, as before) and does not draw
+them as a sampled task's target (so the generated suites stay as they were); a task list or a goal may name them,
+and the agent may put things in them.
 """
 
 from __future__ import annotations
