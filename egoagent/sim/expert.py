@@ -2,6 +2,9 @@
 
 It reads the world (which the agent never sees), so it proves a task solvable and gives the primitive path length
 ALFRED's path-weighted metrics (PLWSR, PLWGC) need. The plan is executed in the simulator, not just written down.
+A goal over every object of a class (``FormulaGoal``, read by ``egoagent.sim.universal.requirements``) is solved
+by visiting every matching thing, nearest first, and acting on each: carry it to (or out of) the receptacle, run
+the appliance once over all of them, close or switch off each one.
 """
 
 from __future__ import annotations
@@ -10,6 +13,8 @@ import itertools
 from collections.abc import Iterator
 
 from egoagent import graphs
+from egoagent.catalogue import APPLIANCE
+from egoagent.formulas import FormulaGoal
 from egoagent.goals import Goal
 from egoagent.sim import vocab
 from egoagent.sim.api import Action, Pose, TaskSpec
@@ -204,6 +209,8 @@ def solve(task: TaskSpec, config: SimConfig | None = None) -> list[Action] | Non
     goal = env.goal
     if goal is None:
         return []
+    if isinstance(goal, FormulaGoal):
+        return _solve_universal(env, goal)
     cands = env.candidates()
     domains = [sorted(cands.get(v.type, ())) for v in goal.variables]
     if any(not d for d in domains):
@@ -226,3 +233,103 @@ def solve(task: TaskSpec, config: SimConfig | None = None) -> list[Action] | Non
         if met == total:
             return ex.actions
     return None
+
+
+def _solve_universal(env: HouseholdEnv, goal: FormulaGoal) -> list[Action] | None:
+    from egoagent.sim.universal import requirements
+
+    reqs = requirements(goal)
+    if reqs is None:
+        return None
+    ex = Expert(env)
+    try:
+        for r in reqs:
+            _achieve_every(ex, r)
+    except _Failed:
+        return None
+    met, total = env.goal_progress()
+    return ex.actions if met == total else None
+
+
+def _nearest(ex: Expert, ids: list[str]) -> str:
+    w = ex.world
+
+    def d(tid: str) -> tuple[float, str]:
+        a = w.anchor(tid)
+        x, _, z = w.things[a].position if a != HAND else (w.pose.x, 0.0, w.pose.z)
+        return ((x - w.pose.x) ** 2 + (z - w.pose.z) ** 2, tid)
+
+    return min(ids, key=d)
+
+
+def _reachable(ex: Expert, cls_ok: object) -> list[str]:
+    return sorted(r.id for r in ex.world.geo.reachable_receptacles() if cls_ok(r.cls))  # type: ignore[operator]
+
+
+def _achieve_every(ex: Expert, r: object) -> None:
+    """Make one requirement true of every thing of its class, nearest first."""
+    from egoagent.sim.universal import Requirement
+
+    assert isinstance(r, Requirement)
+    w = ex.world
+    env = ex.env
+
+    def _in_class(tid: str) -> bool:
+        return any(w.things[a].kind == "receptacle" and w.things[a].cls == r.arg for a in w.ancestors(tid))
+
+    def todo() -> list[str]:
+        ids = [t.id for t in w.things.values() if t.cls == r.cls]
+        if r.op in ("in", "not_in"):
+            return [i for i in ids if (r.op == "in") != _in_class(i)]
+        return [i for i in ids if env.truth(r.arg, (i,)) != (r.op == "state")]
+
+    if r.op in ("in", "not_in"):
+        if r.op == "in":
+            dests = _reachable(ex, lambda c: c == r.arg and vocab.accepts(c, r.cls))
+        else:
+            dests = _reachable(
+                ex, lambda c: c != r.arg and c not in vocab.OPENABLE and vocab.accepts(c, r.cls)
+            ) or _reachable(ex, lambda c: c != r.arg and vocab.accepts(c, r.cls))
+        if not dests:
+            raise _Failed(f"nowhere to put a {r.cls}")
+        while todo():
+            tid = _nearest(ex, todo())
+            ex.pick(tid)
+            ex.put(_nearest(ex, dests))
+        return
+    if r.arg in ("isHeated", "isCooled", "isCleaned"):
+        app = APPLIANCE[r.arg]
+        dest = next(iter(_reachable(ex, lambda c: c == app)), None)
+        if dest is None:
+            raise _Failed(f"no reachable {app}")
+        pending = todo()
+        if not pending:
+            return
+        while pending:
+            tid = _nearest(ex, pending)
+            pending.remove(tid)
+            ex.pick(tid)
+            ex.put(dest)
+        if r.arg == "isHeated":
+            ex.goto(dest)
+            ex.do("CloseObject", dest)
+            ex.do("ToggleObjectOn", dest)
+            ex.do("ToggleObjectOff", dest)
+        elif r.arg == "isCleaned":
+            faucet = w.faucets[dest]
+            ex.goto(dest)
+            ex.do("ToggleObjectOn", faucet)
+            ex.do("ToggleObjectOff", faucet)
+        return
+    verb = {
+        ("isOpen", True): "OpenObject",
+        ("isOpen", False): "CloseObject",
+        ("isToggled", True): "ToggleObjectOn",
+        ("isToggled", False): "ToggleObjectOff",
+    }.get((r.arg, r.op == "state"))
+    if verb is None:
+        raise _Failed(f"cannot make every {r.cls} {r.op} {r.arg}")
+    while todo():
+        tid = _nearest(ex, todo())
+        ex.goto(tid)
+        ex.do(verb, tid)

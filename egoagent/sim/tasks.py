@@ -4,6 +4,13 @@
 ``task_from_params`` places ALFRED's way: 1-3 instances of each of the scene's pickupable classes in compatible
 receptacles (closed openables among them), the task's objects included. Every task is replayed by the expert and
 carries its primitive path length; an unsolvable placement is redrawn.
+
+A goal over every object of a class (the catalogue's universal task types, or any ``FormulaGoal``) is staged so
+that it is false at the start and the agent has to look for it: ``place_universal`` puts 2-4 instances of each
+class the goal quantifies over in compatible receptacles, at least one of them inside a closed openable receptacle
+that can hold it (a drawer, a cabinet, a fridge), none where the goal wants them; "none in" goals get some in the
+receptacle, "every ... closed" some of the class open, "every ... off" several lamps, some on, and the state goals
+objects not in the state yet (dishes dirty).
 """
 
 from __future__ import annotations
@@ -11,8 +18,17 @@ from __future__ import annotations
 import random
 from typing import Any
 
-from egoagent.catalogue import APPLIANCE, STATE_CONDITIONS, TASK_TYPES, TaskParams, alfred_goal
+from egoagent.catalogue import (
+    APPLIANCE,
+    STATE_CONDITIONS,
+    TASK_TYPES,
+    UNIVERSAL_STATES,
+    UNIVERSAL_TASK_TYPES,
+    TaskParams,
+    alfred_goal,
+)
 from egoagent.errors import UserError
+from egoagent.formulas import AnyGoal, FormulaGoal, read_goal
 from egoagent.goals import Goal
 from egoagent.sim import vocab
 from egoagent.sim.api import TaskSpec
@@ -31,8 +47,12 @@ STATE_SET = {"isCleaned": vocab.CLEANABLE, "isHeated": vocab.HEATABLE, "isCooled
 
 
 def _check_type(scene: Scene, task_type: str) -> None:
+    if task_type in UNIVERSAL_TASK_TYPES:
+        return  # any room: what the floor plan must hold is checked with the parameters (_check_universal)
     if task_type not in TASK_TYPES:
-        raise UserError(f"unknown task type {task_type!r}", f"choose one of {', '.join(TASK_TYPES)}")
+        raise UserError(
+            f"unknown task type {task_type!r}", f"choose one of {', '.join(TASK_TYPES + UNIVERSAL_TASK_TYPES)}"
+        )
     rooms = vocab.ALL_GOALS_VALID[task_type]
     if scene.room not in rooms:
         ok = sorted(t for t in TASK_TYPES if scene.room in vocab.ALL_GOALS_VALID[t])
@@ -138,6 +158,9 @@ def task_from_params(
         p = TaskParams(**{**p.__dict__, "mrecep_target": p.parent_target, "parent_target": p.mrecep_target})
     _check_classes(p)
     goal = alfred_goal(task_type, p)
+    if isinstance(goal, FormulaGoal):
+        _check_universal(scene, task_type, p)
+        return _build(scene, task_type, p, goal, seed, task_id)
     for v in goal.variables:
         if v.kind == "receptacle" and v.type not in scene.receptacle_classes():
             raise UserError(
@@ -148,15 +171,16 @@ def task_from_params(
 
 
 def task_from_goal(floor_plan: str, goal_pddl: str, seed: int, task_id: str | None = None) -> TaskSpec:
-    """A "custom" task: any conjunction of goal conditions written as a PDDL goal (see ``Goal.to_pddl``)."""
+    """A "custom" task: a PDDL goal, an existential conjunction (see ``Goal.to_pddl``) or a quantified formula
+    (``egoagent.formulas``; staged by ``place_universal``, solvable when the expert knows its shape)."""
     scene = load_scene(floor_plan)
-    goal = Goal.from_pddl(goal_pddl)
+    goal = read_goal(goal_pddl)
     return _build(scene, "custom", TaskParams(), goal, seed, task_id)
 
 
-def goal_of(task: TaskSpec) -> Goal:
-    """The task's goal as a Goal."""
-    return Goal.from_pddl(task.goal)
+def goal_of(task: TaskSpec) -> AnyGoal:
+    """The task's goal (a Goal, or a FormulaGoal for a quantified one)."""
+    return read_goal(task.goal)
 
 
 def _check_classes(p: TaskParams) -> None:
@@ -188,14 +212,17 @@ def _as_params(params: TaskParams | dict[str, Any]) -> TaskParams:
 
 
 def _build(
-    scene: Scene, task_type: str, params: TaskParams, goal: Goal, seed: int, task_id: str | None
+    scene: Scene, task_type: str, params: TaskParams, goal: AnyGoal, seed: int, task_id: str | None
 ) -> TaskSpec:
     from egoagent.sim.expert import solve  # the expert runs the simulator, which imports this module's users
 
     rng = random.Random(f"{scene.name}/{task_type}/place/{seed}")
     starts = sorted(geometry(scene.name).main)
     for _ in range(MAX_ATTEMPTS):
-        world = place(scene, goal, params, rng)
+        if isinstance(goal, FormulaGoal):
+            world = place_universal(scene, goal, params, rng)
+        else:
+            world = place(scene, goal, params, rng)
         cx, cz = rng.choice(starts)
         start = (cx * 0.25, cz * 0.25)
         task = TaskSpec(
@@ -208,6 +235,8 @@ def _build(
             start_pose=(start[0], start[1], rng.choice((0, 90, 180, 270)), START_HORIZON),
             world=world,
         )
+        if isinstance(goal, FormulaGoal) and _holds_at_start(task):
+            continue  # a goal over every object must be false at the start (redraw)
         plan = solve(task)
         if plan is not None:
             return task.model_copy(update={"expert_path_length": len(plan)})
@@ -271,3 +300,138 @@ def supported_task_types(floor_plan: str) -> list[str]:
     """The task types ALFRED allows in the room whose objects and receptacles the floor plan has."""
     scene = load_scene(floor_plan)
     return [t for t in TASK_TYPES if scene.room in vocab.ALL_GOALS_VALID[t] and _candidate_params(scene, t)]
+
+
+# -- goals over every object of a class -------------------------------------------------------------------------
+UNIVERSAL_COUNT = (2, 4)  # instances of each class a universal goal quantifies over
+UNIVERSAL_LAMPS = 3  # at most this many lamps of the class for "every ... off", at distinct hosts
+
+
+def _check_universal(scene: Scene, task_type: str, p: TaskParams) -> None:
+    """The floor plan holds what a universal task type needs (the classes are checked by ``_check_classes``)."""
+    recs = {r.cls for r in geometry(scene.name).reachable_receptacles()}
+    need = set()
+    if task_type in ("put_all_in_recep", "put_all_two_in_recep", "remove_all_from_recep", "close_all_recep"):
+        need.add(p.parent_target or "")
+    if task_type in UNIVERSAL_STATES:
+        need.add(STATE_RECEPTACLE[UNIVERSAL_STATES[task_type]])
+    missing = sorted(need - recs)
+    if missing:
+        raise UserError(
+            f"{scene.name} has no reachable {', '.join(missing)} for {task_type}",
+            f"choose a receptacle it has: {', '.join(sorted(recs))}",
+        )
+    if task_type == "close_all_recep" and p.parent_target not in vocab.OPENABLE:
+        raise UserError(
+            f"close_all_recep needs an openable receptacle class, not {p.parent_target}",
+            f"use one of {', '.join(sorted(vocab.OPENABLE & recs))}",
+        )
+    state = UNIVERSAL_STATES.get(task_type)
+    if state and p.object_target not in STATE_SET[state]:
+        raise UserError(
+            f"{task_type}: a {p.object_target} cannot be {state[2:].lower()}",
+            f"use one of {', '.join(sorted(STATE_SET[state] & vocab.PICKUPABLE))}",
+        )
+
+
+def _holds_at_start(task: TaskSpec) -> bool:
+    from egoagent.sim.env import HouseholdEnv
+
+    env = HouseholdEnv()
+    env.reset(task)
+    met, total = env.goal_progress()
+    return met == total
+
+
+def place_universal(
+    scene: Scene, goal: FormulaGoal, params: TaskParams, rng: random.Random
+) -> dict[str, Any]:
+    """The initial world for a goal over every object of a class (see the module docstring): the scene's other
+    pickupable classes placed as ``place`` places them, the quantified classes re-placed so that the goal is false
+    and at least one instance of each is hidden in a closed openable receptacle that can hold it."""
+    from egoagent.sim.universal import requirements
+
+    reqs = requirements(goal)
+    if reqs is None:
+        raise UserError(
+            f"the simulator cannot stage the goal {goal.to_pddl()}",
+            "write a conjunction of (forall (?o - obj) (imply (objectType ?o <Class>Type) BODY)), BODY one of "
+            "(exists (?r - receptacle) (and (receptacleType ?r <R>Type) (inReceptacle ?o ?r))), its negation, "
+            "a state predicate or its negation",
+        )
+    world = place(scene, Goal((), ()), params, rng)
+    movable = sorted({r.cls for r in reqs if r.kind == "obj" and r.cls in vocab.PICKUPABLE})
+    world["objects"] = [o for o in world["objects"] if o["class"] not in movable]
+    reachable = list(geometry(scene.name).reachable_receptacles())
+    used = {o["id"] for o in world["objects"]}
+    for cls in movable:
+        mine = [r for r in reqs if r.cls == cls]
+        avoid = {r.arg for r in mine if r.op == "in"}
+        avoid |= {STATE_RECEPTACLE[r.arg] for r in mine if r.op == "state" and r.arg in STATE_RECEPTACLE}
+        inside = sorted({r.arg for r in mine if r.op == "not_in"})
+        fits = [r for r in reachable if vocab.accepts(r.cls, cls)]
+        spots = [r for r in fits if r.cls not in avoid]
+        if not spots:
+            raise UserError(
+                f"{scene.name} has no reachable receptacle that can hold a {cls} away from {', '.join(avoid)}",
+                "choose another scene",
+            )
+        first: list[Any] = []
+        for rc in inside:  # "none in R": some start in R
+            at = [r for r in fits if r.cls == rc]
+            if not at:
+                raise UserError(f"{scene.name} has no reachable {rc} that can hold a {cls}", "choose another scene")
+            first.append(rng.choice(at))
+        if not any(r.cls in vocab.OPENABLE for r in first):
+            hidden = [r for r in spots if r.cls in vocab.OPENABLE]
+            if hidden:  # one where the agent has to open something to see it
+                first.append(rng.choice(hidden))
+        count = max(len(first), rng.randint(*UNIVERSAL_COUNT))
+        rest = [r for r in spots if r not in first]
+        rng.shuffle(rest)
+        chosen = first + [rest[i % len(rest)] if rest else rng.choice(spots) for i in range(count - len(first))]
+        dirty = cls in DIRTY or any(r.op == "state" and r.arg == "isCleaned" for r in mine)
+        for i, r in enumerate(chosen):
+            x, y, z = r.position
+            oid = thing_id(cls, x + rng.uniform(-0.2, 0.2), y + 0.05, z + rng.uniform(-0.2, 0.2))
+            while oid in used:
+                oid = thing_id(cls, x + rng.uniform(-0.3, 0.3), y + 0.05 + i * 0.01, z)
+            used.add(oid)
+            state = {"is_dirty": True} if dirty else {}
+            world["objects"].append({"id": oid, "class": cls, "parent": r.id, "state": state})
+    for req in reqs:
+        if req.kind == "receptacle" and req.op == "not_state" and req.arg == "isOpen":
+            mine_r = sorted(r.id for r in reachable if r.cls == req.cls)
+            k = rng.randint(1, min(3, len(mine_r))) if mine_r else 0
+            world["open"] = sorted(set(world["open"]) | set(rng.sample(mine_r, k)))
+        if req.cls in vocab.LAMPS and req.op in ("state", "not_state") and req.arg == "isToggled":
+            lamps = _lamps(scene, world, req.cls, reachable, rng)
+            if req.op == "not_state":
+                k = rng.randint(1, len(lamps))
+                world["toggled"] = sorted(set(world["toggled"]) | set(rng.sample(lamps, k)))
+    return world
+
+
+def _lamps(
+    scene: Scene, world: dict[str, Any], cls: str, reachable: list[Any], rng: random.Random
+) -> list[str]:
+    """Lamps of ``cls`` at up to ``UNIVERSAL_LAMPS`` distinct reachable hosts (the scene's own first), with ids."""
+    prefs = ("Desk", "SideTable", "Dresser", "Shelf", "CoffeeTable", "TVStand", "DiningTable", "ArmChair", "Sofa")
+    by_id = {r.id: r for r in scene.receptacles}
+    fixtures = [f for f in world["fixtures"] if f["class"] != cls]
+    own = [f["host"] for f in world["fixtures"] if f["class"] == cls]
+    hosts = [r.id for r in reachable if r.cls in prefs and r.id not in own]
+    rng.shuffle(hosts)
+    n = rng.randint(min(2, len(own) + len(hosts)), min(UNIVERSAL_LAMPS, len(own) + len(hosts)))
+    reach = {r.id for r in reachable}
+    ids = []
+    for h in (own + hosts)[:n]:
+        hx, hy, hz = by_id[h].position
+        fid = thing_id(cls, hx, hy + 0.1, hz)
+        fixtures.append({"class": cls, "host": h, "id": fid})
+        if h in reach:  # one the agent can reach to switch
+            ids.append(fid)
+    if not ids:
+        raise UserError(f"{scene.name} has no reachable place for a {cls}", "choose another scene")
+    world["fixtures"] = fixtures
+    return ids
