@@ -4,8 +4,11 @@ Suites (files under ``egoagent/data/suites/``, generated once by ``egoagent suit
 ``valid_seen`` (those of ALFRED's 251 validation-seen tasks the simulator can place, one episode per human
 description, on ALFRED's training floor plans), ``valid_unseen`` (821 generated episodes on ALFRED's unseen
 validation floor plans 10, 219, 308 and 424, in ALFRED's task-type mix, with template descriptions), ``new_tasks``
-(the paper's 5 new task types, 20 each, on training floor plans) and ``smoke`` (2 per ALFRED type). ``ablation`` is
-the first 20 episodes of each ALFRED type of ``valid_unseen``.
+(the paper's 5 new task types, 20 each, on training floor plans), ``smoke`` (2 per ALFRED type) and ``universal``
+(goals over every object of a class, issue 28: the catalogue's 8 universal task types, 18 each, on the training
+floor plans of every room type that are neither unseen nor development ones, with descriptions written by
+``egoagent.language.universal.describe``). ``ablation`` is the first 20 episodes of each ALFRED type of
+``valid_unseen``.
 
 An external task list (``--tasks FILE.jsonl``) holds ALFRED tasks one a line (``task_id``, ``task_type``,
 ``pddl_params``, ``descriptions``, optional ``floor_plan``); each task is placed on its floor plan or on one chosen
@@ -26,6 +29,7 @@ from egoagent.catalogue import (
     APPLIANCE,
     NEW_TASK_TYPES,
     STATE_CONDITIONS,
+    UNIVERSAL_TASK_TYPES,
     TaskParams,
     alfred_goal,
 )
@@ -36,7 +40,8 @@ from egoagent.sim.api import TaskSpec
 
 SUITE_DIR = Path(__file__).resolve().parent.parent / "data" / "suites"
 SUITE_VERSION = 1
-SUITES = ("valid_seen", "valid_unseen", "new_tasks", "smoke")
+SUITES = ("valid_seen", "valid_unseen", "new_tasks", "smoke", "universal")
+UNIVERSAL_PER_TYPE = 18  # episodes per universal task type (8 types: 144 episodes)
 DERIVED = {"ablation": ("valid_unseen", 20)}  # name -> (suite, episodes per ALFRED task type)
 UNSEEN_FLOOR_PLANS = splits.UNSEEN_FLOOR_PLANS  # the one split of the floor plans: egoagent.splits
 # ALFRED's task-type mix: episodes per type of its validation-seen split (820 descriptions); the unseen suite uses
@@ -153,6 +158,47 @@ def _sampled(suite: str, plan: Iterable[tuple[str, list[str], int]]) -> list[Epi
     return out
 
 
+def _universal(suite: str) -> list[EpisodeSpec]:
+    """The universal suite: for each universal task type, ``UNIVERSAL_PER_TYPE`` tasks sampled round-robin over the
+    room types (then floor plans) that can hold it, each with a description the parser reads back."""
+    import random
+
+    from egoagent.language.universal import describe as describe_universal
+    from egoagent.sim import vocab
+    from egoagent.sim.scenes import load_scene
+    from egoagent.sim.tasks import sample_task, supports
+
+    out: list[EpisodeSpec] = []
+    plans = splits.network_floor_plans()  # training floor plans, neither unseen nor development ones
+    for task_type in UNIVERSAL_TASK_TYPES:
+        by_room: dict[str, list[str]] = {}
+        for fp in _shuffled(suite, task_type, [p for p in plans if supports(p, task_type)]):
+            by_room.setdefault(load_scene(fp).room, []).append(fp)
+        rooms = [r for r in vocab.ROOM_TYPES if r in by_room]
+        order = [
+            by_room[r][i]
+            for i in range(max(len(v) for v in by_room.values()))
+            for r in rooms
+            if i < len(by_room[r])
+        ]
+        made, attempt = 0, 0
+        while made < UNIVERSAL_PER_TYPE:
+            if attempt > 20 * UNIVERSAL_PER_TYPE:
+                raise UserError(f"cannot sample {task_type} tasks on the training floor plans")
+            fp = order[attempt % len(order)]
+            attempt += 1
+            seed = _digest(f"{suite}/{task_type}/{fp}/{attempt}") % (1 << 30)
+            try:
+                task = sample_task(fp, task_type, seed)
+                text = describe_universal(task_type, task.params, random.Random(seed))
+            except UserError:
+                continue
+            n = len(out)
+            out.append(_spec(task, f"{suite}/{n}", text, f"{suite}-{n}"))
+            made += 1
+    return out
+
+
 def _params(task: TaskSpec) -> TaskParams:
     return task.params
 
@@ -180,6 +226,11 @@ def generate_suite(
         eps = _sampled(name, [(t, _shuffled(name, t, _plans_for(t, seen)), 20) for t in NEW_TASK_TYPES])
     elif name == "valid_unseen":
         eps = _sampled(name, [(t, _plans_for(t, list(UNSEEN_FLOOR_PLANS)), n) for t, n in ALFRED_MIX.items()])
+    elif name == "universal":
+        eps = _universal(name)
+        header["floor_plans"] = (
+            "training floor plans without the unseen and the development ones (egoagent.splits)"
+        )
     elif name == "valid_seen":
         if shared_valid_seen is None or not shared_valid_seen.exists():
             raise UserError(

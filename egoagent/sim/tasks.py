@@ -51,7 +51,8 @@ def _check_type(scene: Scene, task_type: str) -> None:
         return  # any room: what the floor plan must hold is checked with the parameters (_check_universal)
     if task_type not in TASK_TYPES:
         raise UserError(
-            f"unknown task type {task_type!r}", f"choose one of {', '.join(TASK_TYPES + UNIVERSAL_TASK_TYPES)}"
+            f"unknown task type {task_type!r}",
+            f"choose one of {', '.join(TASK_TYPES + UNIVERSAL_TASK_TYPES)}",
         )
     rooms = vocab.ALL_GOALS_VALID[task_type]
     if scene.room not in rooms:
@@ -70,6 +71,8 @@ def _candidate_params(scene: Scene, task_type: str) -> list[TaskParams]:
     mreceps = sorted(placeable & vocab.MOVABLE_RECEPTACLES)
     lamps = sorted(scene.object_classes & vocab.LAMPS)
     out: list[TaskParams] = []
+    if task_type in UNIVERSAL_TASK_TYPES:
+        return _universal_params(scene, task_type, objs, mreceps, lamps)
     if task_type == "look_at_obj_in_light":
         return [TaskParams(object_target=o, toggle_target=lamp) for o in objs for lamp in lamps]
     if task_type == "pick_and_place_with_movable_recep":
@@ -120,6 +123,7 @@ def sample_task(floor_plan: str, task_type: str, seed: int) -> TaskSpec:
         p = rng.choice(options)
         sliced = (
             task_type != "look_at_obj_in_light"
+            and task_type not in UNIVERSAL_TASK_TYPES
             and has_knife
             and p.object_target in vocab.SLICEABLE
             and rng.random() < 0.3
@@ -307,6 +311,61 @@ UNIVERSAL_COUNT = (2, 4)  # instances of each class a universal goal quantifies 
 UNIVERSAL_LAMPS = 3  # at most this many lamps of the class for "every ... off", at distinct hosts
 
 
+def _universal_params(
+    scene: Scene, task_type: str, objs: list[str], mreceps: list[str], lamps: list[str]
+) -> list[TaskParams]:
+    """The parameter choices of a universal task type on a scene, each of which can be staged with a class instance
+    hidden in a closed openable receptacle (every family but the lamps' and the openables' own)."""
+    reach = geometry(scene.name).reachable_receptacles()
+    recs = sorted({r.cls for r in reach})
+    count = {c: sum(r.cls == c for r in reach) for c in recs}
+
+    def hides(
+        o: str, away: set[str]
+    ) -> bool:  # somewhere closed to hide one, away from where the goal wants it
+        return any(vocab.accepts(r, o) and r in vocab.OPENABLE and r not in away for r in recs)
+
+    def elsewhere(o: str, r: str) -> bool:
+        return any(vocab.accepts(x, o) and x != r for x in recs)
+
+    if task_type == "put_all_in_recep":
+        return [
+            TaskParams(object_target=o, parent_target=r)
+            for o in objs
+            for r in recs
+            if vocab.accepts(r, o) and hides(o, {r})
+        ]
+    if task_type == "put_all_two_in_recep":
+        return [
+            TaskParams(object_target=a, object2_target=b, parent_target=r)
+            for a in objs
+            for b in objs
+            if a < b
+            for r in recs
+            if vocab.accepts(r, a) and vocab.accepts(r, b) and hides(a, {r}) and hides(b, {r})
+        ]
+    if task_type in UNIVERSAL_STATES:
+        s = UNIVERSAL_STATES[task_type]
+        app = STATE_RECEPTACLE[s]
+        return [
+            TaskParams(object_target=o)
+            for o in objs + mreceps
+            if o in STATE_SET[s] and app in recs and vocab.accepts(app, o) and hides(o, {app})
+        ]
+    if task_type == "close_all_recep":
+        return [TaskParams(parent_target=r) for r in recs if r in vocab.OPENABLE and count[r] >= 2]
+    if task_type == "turn_off_all":
+        return [TaskParams(toggle_target=lamp) for lamp in lamps]
+    if task_type == "remove_all_from_recep":
+        return [
+            TaskParams(object_target=o, parent_target=r)
+            for o in objs
+            for r in recs
+            if vocab.accepts(r, o) and elsewhere(o, r) and (r in vocab.OPENABLE or hides(o, {r}))
+        ]
+    raise AssertionError(task_type)  # pragma: no cover - UNIVERSAL_TASK_TYPES lists every one
+
+
 def _check_universal(scene: Scene, task_type: str, p: TaskParams) -> None:
     """The floor plan holds what a universal task type needs (the classes are checked by ``_check_classes``)."""
     recs = {r.cls for r in geometry(scene.name).reachable_receptacles()}
@@ -380,7 +439,9 @@ def place_universal(
         for rc in inside:  # "none in R": some start in R
             at = [r for r in fits if r.cls == rc]
             if not at:
-                raise UserError(f"{scene.name} has no reachable {rc} that can hold a {cls}", "choose another scene")
+                raise UserError(
+                    f"{scene.name} has no reachable {rc} that can hold a {cls}", "choose another scene"
+                )
             first.append(rng.choice(at))
         if not any(r.cls in vocab.OPENABLE for r in first):
             hidden = [r for r in spots if r.cls in vocab.OPENABLE]
@@ -389,7 +450,9 @@ def place_universal(
         count = max(len(first), rng.randint(*UNIVERSAL_COUNT))
         rest = [r for r in spots if r not in first]
         rng.shuffle(rest)
-        chosen = first + [rest[i % len(rest)] if rest else rng.choice(spots) for i in range(count - len(first))]
+        chosen = first + [
+            rest[i % len(rest)] if rest else rng.choice(spots) for i in range(count - len(first))
+        ]
         dirty = cls in DIRTY or any(r.op == "state" and r.arg == "isCleaned" for r in mine)
         for i, r in enumerate(chosen):
             x, y, z = r.position
@@ -416,7 +479,17 @@ def _lamps(
     scene: Scene, world: dict[str, Any], cls: str, reachable: list[Any], rng: random.Random
 ) -> list[str]:
     """Lamps of ``cls`` at up to ``UNIVERSAL_LAMPS`` distinct reachable hosts (the scene's own first), with ids."""
-    prefs = ("Desk", "SideTable", "Dresser", "Shelf", "CoffeeTable", "TVStand", "DiningTable", "ArmChair", "Sofa")
+    prefs = (
+        "Desk",
+        "SideTable",
+        "Dresser",
+        "Shelf",
+        "CoffeeTable",
+        "TVStand",
+        "DiningTable",
+        "ArmChair",
+        "Sofa",
+    )
     by_id = {r.id: r for r in scene.receptacles}
     fixtures = [f for f in world["fixtures"] if f["class"] != cls]
     own = [f["host"] for f in world["fixtures"] if f["class"] == cls]
@@ -435,3 +508,11 @@ def _lamps(
         raise UserError(f"{scene.name} has no reachable place for a {cls}", "choose another scene")
     world["fixtures"] = fixtures
     return ids
+
+
+def supports(floor_plan: str, task_type: str) -> bool:
+    """Whether the floor plan has objects and receptacles for the task type (any of the catalogue's types)."""
+    scene = load_scene(floor_plan)
+    if task_type not in UNIVERSAL_TASK_TYPES and scene.room not in vocab.ALL_GOALS_VALID.get(task_type, ()):
+        return False
+    return bool(_candidate_params(scene, task_type))
