@@ -10,7 +10,7 @@ export TRANSFORMERS_OFFLINE := 1
 
 .PHONY: setup demo test test-fast lint docs data config-defaults \
         bench-sim bench-planning bench-episodes bench-eval bench-language bench-render bench-perception \
-        eval-smoke eval-seen eval-unseen eval-new-tasks ablations faults soak kill-test train-language \
+        bench-universal eval-smoke eval-seen eval-unseen eval-new-tasks eval-universal ablations faults soak kill-test train-language \
         perception-data train-perception clean
 
 setup: $(STAMP)
@@ -58,6 +58,11 @@ bench-eval: setup
 bench-language: setup
 	$(BIN)/python -m egoagent.bench.language
 
+# goals over every object of a class (issue 28): the universal suite with the oracle (ground-truth goals, then goals
+# read from the descriptions) and gt-frames (ground-truth goals); SR, premature successes, steps beside the expert's
+bench-universal: setup
+	$(BIN)/python -m egoagent.bench.universal $(ARGS)
+
 # BabyAI (issue 15): egoagent and the BabyAI bot on BossLevel and GoToImpUnlock, seeds 0-99
 .PHONY: bench-babyai
 bench-babyai: setup
@@ -88,6 +93,9 @@ eval-unseen: setup
 
 eval-new-tasks: setup
 	$(EGO) eval --suite new_tasks --workers 2 --out results/new_tasks --resume $(ARGS)
+
+eval-universal: setup
+	$(EGO) eval --suite universal --workers 2 --out results/universal/oracle_text --resume $(ARGS)
 
 # BabyAI's 19 levels of the BabyAI paper (its PutNext as PutNextS6N3), 100 seeds each
 BABYAI_LEVELS := GoToObj,GoToRedBallGrey,GoToRedBall,GoToLocal,PutNextLocal,PickupLoc,GoToObjMaze,GoTo,Pickup,UnblockPickup,Open,Unlock,PutNextS6N3,Synth,SynthLoc,GoToSeq,SynthSeq,GoToImpUnlock,BossLevel

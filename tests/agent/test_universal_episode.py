@@ -52,7 +52,9 @@ def _run(task: TaskSpec, perception: str = "oracle") -> dict[str, Any]:
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("cls", "hide_in"), [("Spoon", "Drawer"), ("Egg", "Fridge")])
-def test_the_agent_opens_the_drawer_before_it_claims_every_spoon_is_in_the_sink(cls: str, hide_in: str) -> None:
+def test_the_agent_opens_the_drawer_before_it_claims_every_spoon_is_in_the_sink(
+    cls: str, hide_in: str
+) -> None:
     task, drawer = hidden_task(cls, hide_in)
     doc = _run(task)
     r = doc["result"]

@@ -141,3 +141,25 @@ def test_the_universal_suite_covers_every_family_and_room() -> None:
     assert rooms == {"Kitchen", "LivingRoom", "Bedroom", "Bathroom"}
     assert not {e.floor_plan for e in eps} & {"FloorPlan10", "FloorPlan219", "FloorPlan308", "FloorPlan424"}
     assert all(e.description for e in eps)
+
+
+@pytest.mark.slow
+def test_the_descriptions_read_back_as_their_episodes() -> None:
+    from egoagent.language.parser import load_parser
+
+    parser = load_parser()
+    eps = load_suite("universal")[::4]
+    for e, parsed in zip(eps, parser.parse_many([e.description for e in eps]), strict=True):
+        assert (parsed.task_type, parsed.params) == (e.task_type, e.params), e.description
+
+
+@pytest.mark.slow
+def test_the_universal_suite_file_is_what_the_generator_makes() -> None:
+    from egoagent.evaluation.episodes import read_jsonl
+    from egoagent.evaluation.suites import SUITE_DIR, generate_suite
+
+    header, eps = generate_suite("universal")
+    assert (header, eps) == read_jsonl(SUITE_DIR / "universal.jsonl")
+    spec = eps[0]
+    task = instantiate(spec)
+    assert task.goal == spec.goal_pddl() and task.start_pose == spec.start_pose
