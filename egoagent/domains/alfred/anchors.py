@@ -119,7 +119,7 @@ def hiding_anchors(
         and "openable" in b.properties
         and not b.inspected
         and b.pose is not None
-        and b.object_id not in given_up
+        and _hiding_key(b) not in given_up
         and b.pose.cell in dist
         and could_hold(b)
     ]
@@ -133,8 +133,21 @@ def hiding_anchors(
     for tier in tiers:
         if tier:
             tier.sort(key=lambda t: (t[0], str(t[1])))
-            return [_anchor(x) for _, x in tier[: a.max_anchors]]
+            return [_hiding_anchor(x) for _, x in tier[: a.max_anchors]]
     return []
+
+
+def _hiding_key(b: Belief) -> str:
+    """A closed receptacle's key as a hiding place: with the pose it is opened from. A receptacle set aside from
+    one pose (its skill found it not in view there, as it may from a pose estimated far off) is offered again
+    once a closer view gives it another; the pose only ever improves, so it is offered a bounded number of times."""
+    return f"{b.object_id}@{b.pose}"
+
+
+def _hiding_anchor(x: Cell | Belief) -> Anchor:
+    if isinstance(x, Belief):
+        return Anchor(name=x.name, kind=RECEPTACLE, key=_hiding_key(x), ref=x)
+    return _anchor(x)
 
 
 def _sighting_cells(
