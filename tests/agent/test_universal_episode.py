@@ -68,6 +68,16 @@ def test_the_agent_opens_the_drawer_before_it_claims_every_spoon_is_in_the_sink(
 
 
 @pytest.mark.slow
+def test_through_rendered_frames_the_agent_also_finds_the_spoon_in_the_drawer() -> None:
+    # gt-frames names things by its own track ids, so the trace cannot be matched to the drawer's id: success
+    # itself says the hidden spoon was found (it is in the sink at the end), and the check ran
+    task, _ = hidden_task()
+    r = _run(task, "gt-frames")["result"]
+    assert r["success"], (r["failure_mode"], r["reason"])
+    assert r["checks"] >= 1
+
+
+@pytest.mark.slow
 def test_without_the_check_the_claim_is_premature_and_the_failure_table_says_so(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
