@@ -99,9 +99,10 @@ def hiding_anchors(
     ms: MentalState, goal: AnyGoal, given_up: frozenset[str], a: AgentConfig, anchor_types: tuple[str, ...]
 ) -> list[Anchor]:
     """The unexplored anchors where an object that could make a goal over every object of a class false could be
-    hiding, best first, all of one kind: frontier cells (an unseen stretch of floor may hold anything) and closed
+    hiding, best first, all of one kind: frontier cells down to half the frontier spacing (an unseen stretch of
+    floor may hold anything) and closed
     receptacles not yet seen open whose class can hold one of the goal's universal classes by ALFRED's placement
-    rules (``vocab.RECEPTACLE_OBJECTS``: an egg may be in a fridge or a drawer, never in a toilet). Empty for a goal
+    rules (``vocab.RECEPTACLE_OBJECTS``: an egg may be in a fridge or a microwave, never in a drawer or a toilet). Empty for a goal
     that seeing more can never make false (every existential conjunction)."""
     hiding = goal.hiding_classes()
     if hiding is not None and not hiding:
@@ -127,7 +128,10 @@ def hiding_anchors(
         [(dist[b.pose.cell] + 1.0, b) for b in closed if b.pose is not None]
     ]
     if CELL in anchor_types:
-        for spacing in (a.frontier_spacing_m, a.frontier_spacing_m / 2, 0.25):
+        # frontier cells down to half the spacing, not every unvisited cell: a cell within half a metre of one the
+        # agent looked around from hides nothing its look-around missed (the universal suite's oracle episodes ran
+        # into the 1,000-step limit while walking every last 0.25 m cell, in a quarter of them)
+        for spacing in (a.frontier_spacing_m, a.frontier_spacing_m / 2):
             cells = [c for c in ms.graph.frontier(spacing) if c in dist and cell_name(c) not in given_up]
             tiers.append([(float(dist[c] + SCAN_COST), c) for c in cells])
     for tier in tiers:
