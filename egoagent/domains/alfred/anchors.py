@@ -100,10 +100,10 @@ def hiding_anchors(
 ) -> list[Anchor]:
     """The unexplored anchors where an object that could make a goal over every object of a class false could be
     hiding, best first, all of one kind: frontier cells down to half the frontier spacing (an unseen stretch of
-    floor may hold anything) and closed
-    receptacles not yet seen open whose class can hold one of the goal's universal classes by ALFRED's placement
-    rules (``vocab.RECEPTACLE_OBJECTS``: an egg may be in a fridge or a microwave, never in a drawer or a toilet). Empty for a goal
-    that seeing more can never make false (every existential conjunction)."""
+    floor may hold anything) and closed receptacles not yet seen open whose class can hold one of the goal's
+    universal classes by ALFRED's placement rules (``vocab.RECEPTACLE_OBJECTS``: an egg may be in a fridge or a
+    microwave, never in a drawer or a toilet). Empty for a goal that seeing more can never make false (every
+    existential conjunction)."""
     hiding = goal.hiding_classes()
     if hiding is not None and not hiding:
         return []
