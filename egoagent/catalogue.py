@@ -40,7 +40,7 @@ UNIVERSAL_TASK_TYPES: tuple[str, ...] = (
     "clean_all",  # every <object> cleaned
     "close_all_recep",  # every <parent> (an openable receptacle) closed
     "turn_off_all",  # every <toggle> off
-    "remove_all_from_recep",  # no <object> in/on a <parent>
+    "remove_all_from_recep",  # no <object> in/on a <parent> (nor in the hand: each put somewhere else)
 )
 TASK_TYPES: tuple[str, ...] = (
     ALFRED_TASK_TYPES + NEW_TASK_TYPES
@@ -156,7 +156,9 @@ def universal_goal(task_type: str, p: TaskParams) -> FormulaGoal:
     if task_type == "turn_off_all":
         return FormulaGoal(every("o", p.toggle_target or "", Not(Atom("isToggled", ("o",)))))
     if task_type == "remove_all_from_recep":
-        return FormulaGoal(every("o", o, Not(inside("o", r))))
+        # put somewhere else, not just picked up: a goal that the hand alone could keep true would be broken again by
+        # the first exploration that frees the hand to open something (put back where it came from)
+        return FormulaGoal(every("o", o, And((Not(inside("o", r)), Not(Atom("holds", ("o",)))))))
     raise AssertionError(task_type)  # pragma: no cover - UNIVERSAL_TASK_TYPES lists every one
 
 

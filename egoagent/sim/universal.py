@@ -3,7 +3,7 @@
 A ``FormulaGoal`` of the shapes the catalogue's universal task types write is a conjunction of top-level
 ``forall`` s, each guarded by one class: ``(forall (?o - obj) (imply (objectType ?o EggType) BODY))``. ``requirements``
 reads each into a ``Requirement``: every object of the class in/on a receptacle class (``in``), in none
-(``not_in``), with a state predicate true (``state``: isHeated, isCooled, isCleaned, isOpen, isToggled) or false
+(``not_in``, also "nor held": ``(and (not IN) (not (holds ?o)))``), with a state predicate true (``state``: isHeated, isCooled, isCleaned, isOpen, isToggled) or false
 (``not_state``). Anything else (a disjunction, a nested quantifier over two classes) gives None: the simulator's
 task generator and expert do not know how to stage or solve it.
 """
@@ -53,6 +53,15 @@ def _requirement(f: object) -> Requirement | None:
         return None
     cls = guard.args[1]
     concl = body.conclusion
+    if (
+        isinstance(concl, And) and kind == "obj"
+    ):  # "none in R, nor in the hand": (and (not IN) (not (holds ?o)))
+        rest = [p for p in concl.parts if p != Not(Atom("holds", (var,)))]
+        if len(rest) == 1 and len(concl.parts) == 2 and isinstance(rest[0], Not):
+            recep = _inside(rest[0].part, var)
+            if recep is not None:
+                return Requirement("not_in", cls, kind, recep)
+        return None
     negated = isinstance(concl, Not)
     inner = concl.part if isinstance(concl, Not) else concl
     if isinstance(inner, Atom) and inner.predicate in STATE_PREDICATES and inner.args == (var,):
