@@ -84,7 +84,8 @@ def register(app: typer.Typer) -> None:
     @app.command("eval")
     def eval_cmd(
         suite: Annotated[
-            str | None, typer.Option("--suite", help="valid_seen, valid_unseen, new_tasks, smoke, universal, ablation")
+            str | None,
+            typer.Option("--suite", help="valid_seen, valid_unseen, new_tasks, smoke, universal, ablation"),
         ] = None,
         tasks: Annotated[Path | None, typer.Option("--tasks", help="JSON-lines ALFRED task list")] = None,
         limit: Annotated[
