@@ -26,8 +26,6 @@ SIGHT_REACH = 1.0  # metres: a known free cell this close to a thing seen beyond
 SIGHT_TRIES = 2
 SCAN_COST = 8  # primitive steps of a look-around on arriving at a frontier cell
 CELL, RECEPTACLE = "location", "receptacle"  # ALFRED's anchor types (agent.anchor_types)
-# frontier spacings (times agent.frontier_spacing_m) of the cells to look from before a universal goal is believed
-HIDING_SPACINGS = (1.0, 0.5)
 
 
 def missing_classes(ms: MentalState, goal: AnyGoal) -> set[str]:
@@ -101,10 +99,11 @@ def hiding_anchors(
     ms: MentalState, goal: AnyGoal, given_up: frozenset[str], a: AgentConfig, anchor_types: tuple[str, ...]
 ) -> list[Anchor]:
     """The unexplored anchors where an object that could make a goal over every object of a class false could be
-    hiding, best first, all of one kind: frontier cells (an unseen stretch of floor may hold anything) and closed
-    receptacles not yet seen open whose class can hold one of the goal's universal classes by ALFRED's placement
-    rules (``vocab.RECEPTACLE_OBJECTS``: an egg may be in a fridge or a drawer, never in a toilet). Empty for a goal
-    that seeing more can never make false (every existential conjunction)."""
+    hiding, best first, all of one kind: frontier cells down to half the frontier spacing (an unseen stretch of
+    floor may hold anything) and closed receptacles not yet seen open whose class can hold one of the goal's
+    universal classes by ALFRED's placement rules (``vocab.RECEPTACLE_OBJECTS``: an egg may be in a fridge or a
+    microwave, never in a drawer or a toilet). Empty for a goal that seeing more can never make false (every
+    existential conjunction)."""
     hiding = goal.hiding_classes()
     if hiding is not None and not hiding:
         return []
@@ -121,7 +120,7 @@ def hiding_anchors(
         and "openable" in b.properties
         and not b.inspected
         and b.pose is not None
-        and b.object_id not in given_up
+        and _hiding_key(b) not in given_up
         and b.pose.cell in dist
         and could_hold(b)
     ]
@@ -129,14 +128,30 @@ def hiding_anchors(
         [(dist[b.pose.cell] + 1.0, b) for b in closed if b.pose is not None]
     ]
     if CELL in anchor_types:
-        for spacing in HIDING_SPACINGS:
-            cells = [c for c in ms.graph.frontier(spacing * a.frontier_spacing_m) if c in dist and cell_name(c) not in given_up]
+        # frontier cells down to half the spacing, not every unvisited cell: a cell within half a metre of one the
+        # agent looked around from hides nothing its look-around missed (the universal suite's oracle episodes ran
+        # into the 1,000-step limit while walking every last 0.25 m cell, in a quarter of them)
+        for spacing in (a.frontier_spacing_m, a.frontier_spacing_m / 2):
+            cells = [c for c in ms.graph.frontier(spacing) if c in dist and cell_name(c) not in given_up]
             tiers.append([(float(dist[c] + SCAN_COST), c) for c in cells])
     for tier in tiers:
         if tier:
             tier.sort(key=lambda t: (t[0], str(t[1])))
-            return [_anchor(x) for _, x in tier[: a.max_anchors]]
+            return [_hiding_anchor(x) for _, x in tier[: a.max_anchors]]
     return []
+
+
+def _hiding_key(b: Belief) -> str:
+    """A closed receptacle's key as a hiding place: with the pose it is opened from. A receptacle set aside from
+    one pose (its skill found it not in view there, as it may from a pose estimated far off) is offered again
+    once a closer view gives it another; the pose only ever improves, so it is offered a bounded number of times."""
+    return f"{b.object_id}@{b.pose}"
+
+
+def _hiding_anchor(x: Cell | Belief) -> Anchor:
+    if isinstance(x, Belief):
+        return Anchor(name=x.name, kind=RECEPTACLE, key=_hiding_key(x), ref=x)
+    return _anchor(x)
 
 
 def _sighting_cells(
