@@ -161,3 +161,14 @@ class Environment(Protocol):
     def reset(self, task: TaskSpec) -> Observation: ...
 
     def step(self, action: Action) -> tuple[Observation, float, StepInfo]: ...
+
+
+@dataclass(frozen=True)
+class Receptacle:
+    """A static receptacle instance: AI2-THOR id, class, centre (x, y, z) and the pose ALFRED reaches it from."""
+
+    id: str
+    cls: str
+    position: tuple[float, float, float]
+    pose: Pose
+    openable: bool

@@ -37,8 +37,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 from egoagent.sim import vocab
-from egoagent.sim.api import Pose
-from egoagent.sim.scenes import Receptacle
+from egoagent.sim.api import Pose, Receptacle
 
 GRID = 0.25
 REACH = 1.5  # ALFRED's visibility distance: how far the agent may interact
@@ -95,8 +94,8 @@ def furnish(
     object_classes: Iterable[str],
 ) -> tuple[Receptacle, ...]:
     """The receptacles placed for ``name`` (see the module docstring), in class order."""
+    from egoagent.sim.render.arrange import ReceptacleBox, _front, settle
     from egoagent.sim.render.boxes import receptacle_box
-    from egoagent.sim.render.floor_plan import ReceptacleBox, _front, settle
 
     reach = frozenset((round(x / GRID), round(z / GRID)) for x, z in reachable)
     main = _largest_component(reach)
@@ -224,8 +223,8 @@ def _spots(
     receptacle_box,  # noqa: ANN001 - egoagent.sim.render.boxes.receptacle_box
 ) -> list[tuple[tuple[float, float, float], Pose, Box]]:
     """Every free spot of ``kind`` for ``cls``: (recorded position, interaction pose, box)."""
+    from egoagent.sim.render.arrange import _front
     from egoagent.sim.render.boxes import DEFAULT_RECEPTACLE_BOX, RECEPTACLE_BOXES
-    from egoagent.sim.render.floor_plan import _front
 
     w, h, d, anchor = RECEPTACLE_BOXES.get(cls, DEFAULT_RECEPTACLE_BOX)
     out: list[tuple[tuple[float, float, float], Pose, Box]] = []

@@ -13,20 +13,10 @@ from pathlib import Path
 
 from egoagent.errors import UserError
 from egoagent.sim import vocab
-from egoagent.sim.api import Pose
+from egoagent.sim.api import Pose, Receptacle
+from egoagent.sim.furnish import furnish
 
 SCENE_DIR = Path(__file__).resolve().parent.parent / "data" / "scenes"
-
-
-@dataclass(frozen=True)
-class Receptacle:
-    """A static receptacle instance: AI2-THOR id, class, centre (x, y, z) and the pose ALFRED reaches it from."""
-
-    id: str
-    cls: str
-    position: tuple[float, float, float]
-    pose: Pose
-    openable: bool
 
 
 @dataclass(frozen=True)
@@ -81,8 +71,6 @@ def load_scene(name: str) -> Scene:
         )
         for r in doc["receptacles"]
     )
-    from egoagent.sim.furnish import furnish  # it builds on this module's Receptacle
-
     reachable = tuple((p[0], p[1]) for p in doc["reachable"])
     added = furnish(doc["name"], reachable, recs, doc["objects"])
     return Scene(

@@ -15,7 +15,7 @@ from egoagent.sim.camera_visibility import MIN_PIXELS
 from egoagent.sim.furnish import furnish, missing_classes
 from egoagent.sim.geometry import cell, geometry
 from egoagent.sim.render import Renderer, static_scene
-from egoagent.sim.render.floor_plan import HOSTS, INNER, SURFACES, _over
+from egoagent.sim.render.arrange import HOSTS, INNER, SURFACES, _over
 from egoagent.sim.scenes import SCENE_DIR, Receptacle, list_scenes, load_scene
 from egoagent.sim.tasks import task_from_params
 from egoagent.sim.world import World

@@ -46,8 +46,14 @@ __all__ = [
 # Source digests that draw exactly the frames of an earlier one, mapped to it. 783b610a960c is the one-file renderer
 # (egoagent/sim/render.py at 3f93f76) that the shipped perception weights were trained on; its split into this
 # package rendered byte-identical frames (RGB, depth, instances, boxes) over expert episodes on seven floor plans,
-# and so did the package with the reachable-floor distances through egoagent.graphs (005845bd880c).
-SAME_FRAMES_AS: dict[str, str] = {"38d2abee02d2": "783b610a960c", "005845bd880c": "783b610a960c"}
+# and so did the package with the reachable-floor distances through egoagent.graphs (005845bd880c). bff4d63b3341
+# draws the receptacles egoagent.sim.furnish places (new frames); moving how boxes sit into arrange.py
+# (d67de8071696) drew byte-identical frames at 18 poses on seven floor plans, placed receptacles in view.
+SAME_FRAMES_AS: dict[str, str] = {
+    "38d2abee02d2": "783b610a960c",
+    "005845bd880c": "783b610a960c",
+    "d67de8071696": "bff4d63b3341",
+}
 
 
 def source_digest() -> str:
