@@ -248,10 +248,10 @@ def read_universal(text: str, ms: list[Mention]) -> list[Reading] | None:
         conf = _CONFIDENCE
         for v in chosen.values():
             conf *= v[0][1]
-        out = [Reading(task, TaskParams(**best), conf)]
+        out = [Reading(task, _params(best), conf)]
         for k, v in chosen.items():
             for c, p in v[1:]:
-                out.append(Reading(task, TaskParams(**dict(best, **{k: c})), _CONFIDENCE * p))
+                out.append(Reading(task, _params({**best, k: c}), _CONFIDENCE * p))
         return out
 
     # 1. things turned off: "turn off all the lamps", "make sure no lamp is on"
@@ -469,3 +469,13 @@ def role_classes(task_type: str) -> dict[str, frozenset[str]]:
 
 def _placeholders(template: str) -> list[str]:
     return re.findall(r"\{(\w+)\}", template)
+
+
+def _params(roles: dict[str, str]) -> TaskParams:
+    """Task parameters from role -> class (``object_target``, ``parent_target``, ...)."""
+    return TaskParams(
+        object_target=roles.get("object_target"),
+        parent_target=roles.get("parent_target"),
+        toggle_target=roles.get("toggle_target"),
+        object2_target=roles.get("object2_target"),
+    )
