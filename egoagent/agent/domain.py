@@ -57,6 +57,8 @@ FAILURE_MODES: tuple[str, ...] = (
     "agent_limit",  # the agent's own budget ran out: planning iterations (agent.max_iterations) or wall clock
     "skill_refused",  # a skill refused a plan step for want of knowledge (a SkillRefusal), and exploring for what
     # it lacked was tried until nothing was left to try: the episode's reason is the skill's
+    "no_progress",  # the same goal plan ran to its end REPEAT_LIMIT times, nothing failing, and the goal was still
+    # not believed after it (what the plan did was not perceived as the plan expected: a track taken for another)
     "premature_success",  # (env's diagnosis of belief_mismatch) the agent believed a goal over every object of a
     # class achieved while an object that could falsify it was somewhere it had never looked
     "other",

@@ -209,9 +209,10 @@ class EgocentricAgent:
                 "skill_refused",
             )
             return
+        # with no failure since the start, each of those plans ran to its end and the goal was still not believed
         self._fail(
             f"the same plan was made {REPEAT_LIMIT} times without reaching the goal",
-            self._last_failure_mode(),
+            self._last_failure_mode() if self.failed else "no_progress",
         )
 
     def _explore_once(self, solve_call: PlanningCall, stage: Any) -> None:

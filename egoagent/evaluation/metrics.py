@@ -25,6 +25,7 @@ FAILURE_MODES: dict[str, str] = {
     "no_plan": "No plan, nothing left to explore",
     "agent_limit": "Agent's iteration or time limit",
     "skill_refused": "Skill refused, nothing left to explore for it",
+    "no_progress": "Same plan ran to its end, goal still not believed",
     "premature_success": "Claimed a universal goal with a matching object unseen",
     "other": "Other",
     "error": "Episode raised an error",

@@ -90,3 +90,14 @@ class _NoAnchors:
 
     def anchors(self, ms, stage, given_up):  # noqa: ANN001, ANN201
         return [] if not self.inner.exploration.anchor_types else self.inner.anchors(ms, stage, given_up)
+
+
+def test_a_plan_that_runs_to_its_end_without_the_goal_believed_is_no_progress() -> None:
+    """The same goal plan made again and again, each run to its end with nothing failing, while the domain never
+    believes the stage: the ending is named (no_progress), not filed under other."""
+    agent, _ = _agent()
+    agent.domain.stage_holds = lambda ms, stage: False  # type: ignore[method-assign]
+    out = agent.run(CorridorTask(order=("a",)))
+    assert not out.success
+    assert out.failure_mode == "no_progress" and "same plan was made" in out.reason
+    assert not any(s["success"] is False for s in out.steps)
