@@ -10,6 +10,7 @@ ranking by preferring the cheaper kind.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 from egoagent.agent.config import AgentConfig
@@ -44,22 +45,10 @@ def rank_anchors(
     interest = interest_classes(goal)
     known = [(b.pose.cell, b.cls) for b in ms.objects.values() if b.pose is not None]
     use_cells = CELL in anchor_types
-    closed = [
-        b
-        for b in ms.objects.values()
-        if RECEPTACLE in anchor_types
-        and b.is_receptacle
-        and "openable" in b.properties
-        and not b.inspected
-        and b.pose is not None
-        and b.object_id not in given_up
-        and b.pose.cell in dist
-    ]
+    closed = _unopened(ms, dist, anchor_types, lambda b: b.object_id not in given_up)
 
     def cells_at(spacing: float) -> list[Cell]:
-        if not use_cells:
-            return []
-        return [c for c in ms.graph.frontier(spacing) if c in dist and cell_name(c) not in given_up]
+        return _frontier(ms, dist, spacing, given_up) if use_cells else []
 
     def cell_cost(c: Cell) -> float:
         cost = float(dist[c] + SCAN_COST)
@@ -112,18 +101,7 @@ def hiding_anchors(
     def could_hold(b: Belief) -> bool:
         return hiding is None or bool(vocab.RECEPTACLE_OBJECTS.get(b.cls, frozenset()) & hiding)
 
-    closed = [
-        b
-        for b in ms.objects.values()
-        if RECEPTACLE in anchor_types
-        and b.is_receptacle
-        and "openable" in b.properties
-        and not b.inspected
-        and b.pose is not None
-        and _hiding_key(b) not in given_up
-        and b.pose.cell in dist
-        and could_hold(b)
-    ]
+    closed = _unopened(ms, dist, anchor_types, lambda b: _hiding_key(b) not in given_up and could_hold(b))
     tiers: list[list[tuple[float, Any]]] = [
         [(dist[b.pose.cell] + 1.0, b) for b in closed if b.pose is not None]
     ]
@@ -132,13 +110,36 @@ def hiding_anchors(
         # agent looked around from hides nothing its look-around missed (the universal suite's oracle episodes ran
         # into the 1,000-step limit while walking every last 0.25 m cell, in a quarter of them)
         for spacing in (a.frontier_spacing_m, a.frontier_spacing_m / 2):
-            cells = [c for c in ms.graph.frontier(spacing) if c in dist and cell_name(c) not in given_up]
-            tiers.append([(float(dist[c] + SCAN_COST), c) for c in cells])
+            tiers.append([(float(dist[c] + SCAN_COST), c) for c in _frontier(ms, dist, spacing, given_up)])
     for tier in tiers:
         if tier:
             tier.sort(key=lambda t: (t[0], str(t[1])))
             return [_hiding_anchor(x) for _, x in tier[: a.max_anchors]]
     return []
+
+
+def _unopened(
+    ms: MentalState, dist: dict[Cell, int], anchor_types: tuple[str, ...], keep: Callable[[Belief], bool]
+) -> list[Belief]:
+    """Closed receptacles not yet seen open, whose pose a known path reaches, that ``keep`` keeps (none when
+    receptacles are not an anchor type)."""
+    if RECEPTACLE not in anchor_types:
+        return []
+    return [
+        b
+        for b in ms.objects.values()
+        if b.is_receptacle
+        and "openable" in b.properties
+        and not b.inspected
+        and b.pose is not None
+        and b.pose.cell in dist
+        and keep(b)
+    ]
+
+
+def _frontier(ms: MentalState, dist: dict[Cell, int], spacing: float, given_up: frozenset[str]) -> list[Cell]:
+    """Frontier cells at ``spacing`` that a known path reaches and that were not given up."""
+    return [c for c in ms.graph.frontier(spacing) if c in dist and cell_name(c) not in given_up]
 
 
 def _hiding_key(b: Belief) -> str:
