@@ -3,7 +3,8 @@
 Nodes are found in breadth-first order; each node's neighbours are taken in the order its function gives them, and a
 node is kept with the first parent that reaches it, so a caller's neighbour order is its tie-breaking. ``walk`` yields
 nodes as they are found (lazily: a caller may stop early), ``path`` is the shortest labelled path to the first node
-found that satisfies a goal, and ``distances`` the step count from one or several sources to every reachable node.
+found that satisfies a goal, and ``distances`` the step count from one or several sources to every reachable node;
+``largest_grid_component`` is the largest 4-connected region of a set of grid cells.
 """
 
 from __future__ import annotations
@@ -79,3 +80,25 @@ def distances(sources: Iterable[N], neighbours: Callable[[N], Iterable[N]]) -> d
                 dist[nxt] = d
                 todo.append(nxt)
     return dist
+
+
+Cell = tuple[int, int]
+
+
+def largest_grid_component(cells: frozenset[Cell]) -> frozenset[Cell]:
+    """The largest 4-connected region of ``cells`` (ties: the one holding the smallest cell)."""
+
+    def neighbours(c: Cell) -> Iterator[Cell]:
+        cx, cz = c
+        return (n for n in ((cx + 1, cz), (cx - 1, cz), (cx, cz + 1), (cx, cz - 1)) if n in cells)
+
+    seen: set[Cell] = set()
+    best: frozenset[Cell] = frozenset()
+    for start in sorted(cells):
+        if start in seen:
+            continue
+        comp = frozenset(distances([start], neighbours))
+        seen |= comp
+        if len(comp) > len(best):
+            best = comp
+    return best

@@ -36,6 +36,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
+from egoagent import graphs
 from egoagent.sim import vocab
 from egoagent.sim.api import Pose, Receptacle
 
@@ -98,7 +99,7 @@ def furnish(
     from egoagent.sim.render.boxes import receptacle_box
 
     reach = frozenset((round(x / GRID), round(z / GRID)) for x, z in reachable)
-    main = _largest_component(reach)
+    main = graphs.largest_grid_component(reach)
     drawn: dict[str, ReceptacleBox] = {}  # the data's receptacles as the renderer draws them (settled)
     for r in receptacles:
         axis, sign = _front(None, reach, r.position[0], r.position[2], r.pose)  # type: ignore[arg-type]
@@ -130,25 +131,6 @@ def furnish(
             boxes.append((rid, box))
             break
     return tuple(out)
-
-
-def _largest_component(cells: frozenset[tuple[int, int]]) -> frozenset[tuple[int, int]]:
-    seen: set[tuple[int, int]] = set()
-    best: set[tuple[int, int]] = set()
-    for start in sorted(cells):
-        if start in seen:
-            continue
-        comp, stack = {start}, [start]
-        while stack:
-            cx, cz = stack.pop()
-            for nxt in ((cx + 1, cz), (cx - 1, cz), (cx, cz + 1), (cx, cz - 1)):
-                if nxt in cells and nxt not in comp:
-                    comp.add(nxt)
-                    stack.append(nxt)
-        seen |= comp
-        if len(comp) > len(best):
-            best = comp
-    return frozenset(best)
 
 
 def _cell(x: float, z: float) -> tuple[int, int]:

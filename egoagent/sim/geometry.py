@@ -13,6 +13,7 @@ import functools
 import math
 from dataclasses import dataclass, field
 
+from egoagent import graphs
 from egoagent.sim.api import VIEW_SIZE, Pose
 from egoagent.sim.scenes import Receptacle, Scene, load_scene
 
@@ -109,25 +110,7 @@ class SceneGeometry:
     def __post_init__(self) -> None:
         self.cells = frozenset(cell(x, z) for x, z in self.scene.reachable)
         self.by_id = {r.id: r for r in self.scene.receptacles}
-        self.main = self._largest_component()
-
-    def _largest_component(self) -> frozenset[tuple[int, int]]:
-        seen: set[tuple[int, int]] = set()
-        best: set[tuple[int, int]] = set()
-        for start in sorted(self.cells):
-            if start in seen:
-                continue
-            comp, stack = {start}, [start]
-            while stack:
-                cx, cz = stack.pop()
-                for nxt in ((cx + 1, cz), (cx - 1, cz), (cx, cz + 1), (cx, cz - 1)):
-                    if nxt in self.cells and nxt not in comp:
-                        comp.add(nxt)
-                        stack.append(nxt)
-            seen |= comp
-            if len(comp) > len(best):
-                best = comp
-        return frozenset(best)
+        self.main = graphs.largest_grid_component(self.cells)
 
     def reachable_receptacles(self) -> tuple[Receptacle, ...]:
         """Receptacles whose interaction pose lies in the main component (ALFRED's grid leaves a few cut off)."""
