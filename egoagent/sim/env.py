@@ -52,7 +52,7 @@ class HouseholdEnv:
         self.failures = 0
         self._goal_cache: tuple[object, tuple[int, int]] | None = None
         self._props: dict[str, frozenset[str]] = {}
-        self._kinds: tuple[object, dict[str, str]] | None = None
+        self._kinds: dict[str, str] = {}  # class -> its things' kind, for this episode's world
 
     @property
     def unwrapped(self) -> HouseholdEnv:
@@ -67,6 +67,7 @@ class HouseholdEnv:
         self.world = World(geo, task.world, Pose(float(x), float(z), int(rot) % 360, int(hor)))
         self.task = task
         self.goal = read_goal(task.goal) if task.goal else None
+        self._kinds = {t.cls: t.kind for t in self.world.things.values()}
         self.seen = set()  # every thing that has been in view this episode (for evaluation only)
         self.steps = self.failures = 0
         self._goal_cache = None
@@ -118,10 +119,7 @@ class HouseholdEnv:
 
     def kind_of_class(self, cls: str) -> Kind:
         """A class's kind in the goal vocabulary: ``receptacle`` for the static receptacles, else ``obj``."""
-        w = self._require()
-        if self._kinds is None or self._kinds[0] is not w:
-            self._kinds = (w, {t.cls: t.kind for t in w.things.values()})
-        return "receptacle" if self._kinds[1].get(cls) == "receptacle" else "obj"
+        return "receptacle" if self._kinds.get(cls) == "receptacle" else "obj"
 
     def never_seen(self, classes: frozenset[str] | None) -> set[str]:
         """Things of ``classes`` (None: of any class) that have not been in view once this episode."""
