@@ -33,6 +33,9 @@ class Detection:
     distance: float = 0.0
     pixels: int = 0
     object_id: str | None = None
+    lit: bool | None = (
+        None  # a lamp: whether its pixels show it on (``egoagent.perception.lamps``); None: unknown
+    )
 
 
 @dataclass

@@ -2,9 +2,9 @@
 truth" condition), by the same code a learned model's class map and depth will go through.
 
 An instance segment becomes a detection when it covers at least ``MIN_PIXELS``; its class is the segment's class,
-its 3D place comes from depth and the camera model. Segment numbers are not passed on: the same object in the next
-frame is found again only by association (``egoagent.perception.tracking``). Free floor comes from depth alone (see
-``free_cells``).
+its 3D place comes from depth and the camera model, and a lamp's colours say whether it is lit. Segment numbers are
+not passed on: the same object in the next frame is found again only by association
+(``egoagent.perception.tracking``). Free floor comes from depth alone (see ``free_cells``).
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ import numpy as np
 
 from egoagent.errors import UserError
 from egoagent.perception.api import Detection, Percept
+from egoagent.perception.lamps import lamp_lit
 from egoagent.sim.api import Observation, Pose
 from egoagent.sim.camera import CAMERA, CAMERA_HEIGHT, world_coordinates
 
@@ -41,11 +42,13 @@ def detections_from_segments(
     classes: dict[int, str],
     score: float = 1.0,
     coords: tuple[np.ndarray, ...] | None = None,
+    rgb: np.ndarray | None = None,
 ) -> list[Detection]:
     """One detection per segment of an instance map (any labelling: ground truth or a model's components).
 
     Its place is the mean of its back-projected pixels, its box their extent. ``coords``: the frame's world
-    coordinates, if already computed (``world_coordinates(pose, depth)``)."""
+    coordinates, if already computed (``world_coordinates(pose, depth)``). ``rgb``: the colour frame, from which a
+    lamp's detection says whether it is lit (``egoagent.perception.lamps``)."""
     flat = instance.ravel()
     counts = np.bincount(flat)
     keep = [
@@ -75,6 +78,7 @@ def detections_from_segments(
                 hi=(hi[0], hi[1], hi[2]),
                 distance=math.hypot(pos[0] - pose.x, pos[2] - pose.z),
                 pixels=int(counts[i]),
+                lit=lamp_lit(classes[i], pose, rgb, mask, depth, xyz),
             )
         )
     return out
@@ -163,7 +167,7 @@ def frames_percept(pose: Pose, fr: Frames | GtFrame) -> Percept:
     """The percept of the rendered instance and depth frames (or the gt-frames mode's view of them, whose labels
     are the frame's own): detections and the free floor from depth."""
     xyz = world_coordinates(pose, fr.depth)
-    dets = detections_from_segments(pose, fr.instance, fr.depth, fr.classes, coords=xyz)
+    dets = detections_from_segments(pose, fr.instance, fr.depth, fr.classes, coords=xyz, rgb=fr.rgb)
     free, blind, obstacles = floor_cells(pose, fr.depth, xyz)
     return Percept(pose, dets, free, fr.depth, blind, obstacles)
 

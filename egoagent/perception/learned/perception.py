@@ -208,6 +208,6 @@ class LearnedPerception:
             depth = fr.depth
             depth_small = fr.depth[::step, ::step]
         xyz = world_coordinates(pose, depth)
-        dets = detections_from_segments(pose, inst, depth, classes, coords=xyz)
+        dets = detections_from_segments(pose, inst, depth, classes, coords=xyz, rgb=fr.rgb)
         free, blind, obstacles = plane_floor_cells(pose, labels, depth_small)
         return Percept(pose, dets, free, depth, blind, obstacles)

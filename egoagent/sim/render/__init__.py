@@ -48,7 +48,8 @@ __all__ = [
 # package rendered byte-identical frames (RGB, depth, instances, boxes) over expert episodes on seven floor plans,
 # and so did the package with the reachable-floor distances through egoagent.graphs (005845bd880c). bff4d63b3341
 # draws the receptacles egoagent.sim.furnish places (new frames); moving how boxes sit into arrange.py
-# (d67de8071696) drew byte-identical frames at 18 poses on seven floor plans, placed receptacles in view.
+# (d67de8071696) drew byte-identical frames at 18 poses on seven floor plans, placed receptacles in view. 33df6af1abb0
+# draws a lit lamp's shade glowing (new frames wherever a lamp is on; those with every lamp off are unchanged).
 SAME_FRAMES_AS: dict[str, str] = {
     "38d2abee02d2": "783b610a960c",
     "005845bd880c": "783b610a960c",

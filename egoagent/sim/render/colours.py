@@ -1,5 +1,5 @@
-"""Appearance: a base colour per class (from a hash of its name), varied per floor plan and per instance, and shading
-by face orientation. All of it is deterministic.
+"""Appearance: a base colour per class (from a hash of its name), varied per floor plan and per instance, shading
+by face orientation, and the glow of a lit lamp. All of it is deterministic.
 """
 
 from __future__ import annotations
@@ -11,6 +11,9 @@ import zlib
 import numpy as np
 
 LIGHT = np.array([0.35, 1.0, 0.55]) / np.linalg.norm([0.35, 1.0, 0.55])
+# a lit lamp's shade gives off its own light: drawn in this colour on every face, unshaded. No shaded surface comes
+# near it: a class's colour has saturation >= 0.28 and so a smallest channel <= 0.72 x 255 = 184 before shading
+GLOW = np.array([255, 244, 204], dtype=np.uint8)
 
 
 def hash01(*parts: str) -> float:

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from egoagent.sim.render.colours import shade
+from egoagent.sim.render.colours import GLOW, shade
 
 CEILING = 2.6
 
@@ -79,6 +79,13 @@ def box_faces(
         shade(np.tile(colour, (len(keep), 1)), normals, dbl),
         np.full(len(keep), inst, np.int32),
     )
+
+
+def glowing_box_faces(lo: np.ndarray, hi: np.ndarray, inst: int) -> FaceSet:
+    """A box that gives off light (a lit lamp's shade): every face in ``GLOW``, unshaded."""
+    faces = box_faces(lo, hi, np.zeros(3), inst)
+    faces.colour[:] = GLOW
+    return faces
 
 
 def quad(

@@ -4,8 +4,8 @@ in front of the camera.
 
 Objects are boxes sized by ``boxes.OBJECT_BOXES``, on top of their receptacle, or inside it for openable ones (see
 ``_object_place``); a closed openable box hides what it holds, an open one loses its front face (a drawer slides out
-and loses its top) and shows a door. Fixtures (faucets, lamps) stand at their host. The held object is drawn in front
-of the camera, low in the view.
+and loses its top) and shows a door. Fixtures (faucets, lamps) stand at their host; a lamp that is on has a glowing
+shade (``colours.GLOW``). The held object is drawn in front of the camera, low in the view.
 """
 
 from __future__ import annotations
@@ -20,11 +20,15 @@ from egoagent.sim.api import Pose
 from egoagent.sim.camera import CAMERA_HEIGHT, rotation
 from egoagent.sim.render.boxes import object_box
 from egoagent.sim.render.colours import hash01, instance_colour
-from egoagent.sim.render.faces import FIRST_THING, FaceSet, box_faces, quad
+from egoagent.sim.render.faces import FIRST_THING, FaceSet, box_faces, glowing_box_faces, quad
 from egoagent.sim.render.floor_plan import PLINTH_HEIGHT, StaticScene, face_index, static_scene
 
 if TYPE_CHECKING:
     from egoagent.sim.world import World
+
+
+# the share of a lamp's height that is its shade, which glows when the lamp is on
+SHADE_SHARE = {"DeskLamp": 0.4, "FloorLamp": 0.25}
 
 
 @dataclass
@@ -92,7 +96,14 @@ def build_model(
         lo = np.array([c[0] - w / 2, y0, c[2] - d / 2])
         hi = np.array([c[0] + w / 2, y0 + h, c[2] + d / 2])
         boxes[t.id] = (lo, hi)
-        parts.append(box_faces(lo, hi, instance_colour(t.cls, name, t.id), ids[t.id]))
+        colour = instance_colour(t.cls, name, t.id)
+        if t.cls in vocab.LAMPS and t.is_toggled:  # its shade, the top of its box, glows
+            cut = hi.copy()
+            cut[1] = hi[1] - SHADE_SHARE[t.cls] * (hi[1] - lo[1])
+            parts.append(box_faces(lo, cut, colour, ids[t.id]))
+            parts.append(glowing_box_faces(np.array([lo[0], cut[1], lo[2]]), hi, ids[t.id]))
+        else:
+            parts.append(box_faces(lo, hi, colour, ids[t.id]))
     # objects, parents before children (movable receptacles carry what is on them); on one parent, those with a
     # slot kept from before first, so a newcomer takes a free spot instead of pushing them
     pending = sorted(
