@@ -33,9 +33,10 @@ class Detection:
     distance: float = 0.0
     pixels: int = 0
     object_id: str | None = None
-    lit: bool | None = (
-        None  # a lamp: whether its pixels show it on (``egoagent.perception.lamps``); None: unknown
-    )
+    # a lamp: whether its pixels show it on (``egoagent.perception.lamps``); None: unknown or not a lamp
+    lit: bool | None = None
+    # an openable receptacle whose depth has a hollow: it is open (``egoagent.perception.openness``)
+    shows_open: bool = False
 
 
 @dataclass

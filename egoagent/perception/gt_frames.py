@@ -2,9 +2,10 @@
 truth" condition), by the same code a learned model's class map and depth will go through.
 
 An instance segment becomes a detection when it covers at least ``MIN_PIXELS``; its class is the segment's class,
-its 3D place comes from depth and the camera model, and a lamp's colours say whether it is lit. Segment numbers are
-not passed on: the same object in the next frame is found again only by association
-(``egoagent.perception.tracking``). Free floor comes from depth alone (see ``free_cells``).
+its 3D place comes from depth and the camera model; a lamp's colours say whether it is lit, and a hollow in an
+openable receptacle's depth that it is open. Segment numbers are not passed on: the same object in the next frame is
+found again only by association (``egoagent.perception.tracking``). Free floor comes from depth alone (see
+``free_cells``).
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ import numpy as np
 from egoagent.errors import UserError
 from egoagent.perception.api import Detection, Percept
 from egoagent.perception.lamps import lamp_lit
+from egoagent.perception.openness import shows_open
+from egoagent.sim import vocab
 from egoagent.sim.api import Observation, Pose
 from egoagent.sim.camera import CAMERA, CAMERA_HEIGHT, world_coordinates
 
@@ -26,6 +29,7 @@ if TYPE_CHECKING:
 
 MIN_PIXELS = 10  # ALFRED's visibility threshold
 STRUCTURE_CLASSES = frozenset({"Floor", "Wall", "Ceiling", "Furniture"})
+OPENABLE_RECEPTACLES = vocab.OPENABLE & vocab.STATIC_RECEPTACLES
 GRID = 0.25
 FLOOR_EPS = 0.03  # metres: a point this close to y = 0 is floor
 OBSTACLE_TOP = 1.8  # metres: points between the floor and this height block a cell
@@ -43,12 +47,14 @@ def detections_from_segments(
     score: float = 1.0,
     coords: tuple[np.ndarray, ...] | None = None,
     rgb: np.ndarray | None = None,
+    hollows: bool = False,
 ) -> list[Detection]:
     """One detection per segment of an instance map (any labelling: ground truth or a model's components).
 
     Its place is the mean of its back-projected pixels, its box their extent. ``coords``: the frame's world
     coordinates, if already computed (``world_coordinates(pose, depth)``). ``rgb``: the colour frame, from which a
-    lamp's detection says whether it is lit (``egoagent.perception.lamps``)."""
+    lamp's detection says whether it is lit (``egoagent.perception.lamps``). ``hollows``: whether depth is exact
+    enough to read an openable receptacle open from a hollow in it (``egoagent.perception.openness``)."""
     flat = instance.ravel()
     counts = np.bincount(flat)
     keep = [
@@ -79,6 +85,7 @@ def detections_from_segments(
                 distance=math.hypot(pos[0] - pose.x, pos[2] - pose.z),
                 pixels=int(counts[i]),
                 lit=lamp_lit(classes[i], pose, rgb, mask, depth, xyz),
+                shows_open=hollows and classes[i] in OPENABLE_RECEPTACLES and shows_open(mask, depth),
             )
         )
     return out
@@ -167,7 +174,9 @@ def frames_percept(pose: Pose, fr: Frames | GtFrame) -> Percept:
     """The percept of the rendered instance and depth frames (or the gt-frames mode's view of them, whose labels
     are the frame's own): detections and the free floor from depth."""
     xyz = world_coordinates(pose, fr.depth)
-    dets = detections_from_segments(pose, fr.instance, fr.depth, fr.classes, coords=xyz, rgb=fr.rgb)
+    dets = detections_from_segments(
+        pose, fr.instance, fr.depth, fr.classes, coords=xyz, rgb=fr.rgb, hollows=True
+    )
     free, blind, obstacles = floor_cells(pose, fr.depth, xyz)
     return Percept(pose, dets, free, fr.depth, blind, obstacles)
 

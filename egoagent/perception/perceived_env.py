@@ -5,9 +5,10 @@ and keeps that protocol, so the ALFRED mental state and skills run on it unchang
 ground truth reaches them:
 
 - Each observation's objects are the tracker's instances (``Mug_2``) within reach and in the current frame, with the
-  container inferred from geometry, open or closed from what was seen and done, a lamp on or off as its shade was
-  seen (``egoagent.perception.lamps``), and the other states (heated, cooled, cleaned, sliced, switched on) from
-  what the agent did, by ALFRED's rules (a heatable thing in a microwave that was turned on is hot). The free floor is what depth showed. The held object is the one the agent picked up.
+  container inferred from geometry, open or closed from what was seen (inside it, or a hollow in its depth) and
+  done, a lamp on or off as its shade was seen (``egoagent.perception.lamps``), and the other states (heated,
+  cooled, cleaned, sliced, switched on) from what the agent did, by ALFRED's rules (a heatable thing in a microwave
+  that was turned on is hot). The free floor is what depth showed. The held object is the one the agent picked up.
 - A refusal reaches the agent as its kind alone (``egoagent.sim.refusals``: "already_open", "out_of_reach", ...),
   never the simulator's words with their ids and classes; the kind is what it reads ("already_open" makes the
   track open, "not_pickupable" says the track is not what it seemed). The simulator's words go to the trace only
@@ -383,9 +384,12 @@ class PerceivedEnv:
         percept = self._missed(self.perception.perceive(sensed), obs)
         self.last_percept = percept
         given = self.tracker.update(percept)
-        for d, t in given:  # a lamp seen lit or dark is on or off, whatever the agent believed
+        # a lamp seen lit or dark is on or off, a receptacle seen hollow is open, whatever was believed
+        for d, t in given:
             if d.lit is not None:
                 self.believed.setdefault(t.track_id, Believed()).is_toggled = d.lit
+            if d.shows_open and t.is_open is not True:
+                self.tracker.set_open(t.track_id, True)
         self._check_held(given)
         self._refute_at_refuted_places()
         self._effects()
