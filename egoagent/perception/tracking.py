@@ -29,6 +29,7 @@ from egoagent.sim.camera import CAMERA, project
 
 NEAR_GATE = 0.12  # metres: centres this close are the same thing
 BOX_MARGIN = 0.03  # metres: a centre this far outside a box still counts as in it
+ON_TOP = 0.3  # metres: a centre up to this far above a surface's box stands on it
 CHECK_RANGE = 1.5  # metres: a track farther than this is not expected to be detected
 OCCLUSION_MARGIN = 0.05  # metres: depth nearer than the track by more than this hides it
 HELD_RANGE = 0.8  # metres: a detection of the held class this close to the camera is the held object
@@ -532,7 +533,10 @@ class Tracker:
                     continue
                 if not (r.lo[2] - BOX_MARGIN <= z <= r.hi[2] + BOX_MARGIN):
                     continue
-                if not (r.lo[1] - BOX_MARGIN <= y <= r.hi[1] + 0.3):
+                # a thing stands on a surface (its centre up to ``ON_TOP`` above the surface seen), but is inside an
+                # openable (a drawer's front seen just under a dresser's top does not hold what stands on the top)
+                top = BOX_MARGIN if r.cls in vocab.OPENABLE else ON_TOP
+                if not (r.lo[1] - BOX_MARGIN <= y <= r.hi[1] + top):
                     continue
                 vol = (r.hi[0] - r.lo[0]) * (r.hi[2] - r.lo[2])
                 if vol < best_vol:

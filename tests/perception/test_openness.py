@@ -52,7 +52,9 @@ def test_a_box_has_no_hollow_and_a_box_open_at_the_front_has_one() -> None:
     mask = np.zeros((300, 300), bool)
     mask[100:200, 100:200] = True
     cols = np.arange(300, dtype=np.float32)
-    depth = np.broadcast_to(1.5 + 0.004 * np.abs(cols - 150), (300, 300)).copy()  # two faces meeting at a corner
+    depth = np.broadcast_to(
+        1.5 + 0.004 * np.abs(cols - 150), (300, 300)
+    ).copy()  # two faces meeting at a corner
     assert not shows_open(mask, depth)
     depth[120:190, 115:185] += 0.4  # its inside, behind its rims
     assert shows_open(mask, depth)

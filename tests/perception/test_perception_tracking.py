@@ -12,7 +12,7 @@ from egoagent.bench.render import poses_for
 from egoagent.errors import UserError
 from egoagent.perception.gt_frames import GtFramesPerception
 from egoagent.perception.modes import check_mode, make_perception
-from egoagent.perception.tracking import Tracker
+from egoagent.perception.tracking import Track, Tracker
 from egoagent.sim.api import Action, Pose
 from egoagent.sim.env import HouseholdEnv
 from egoagent.sim.render import Renderer
@@ -132,3 +132,22 @@ def test_modes() -> None:
     assert make_perception("gt-frames").mode == "gt-frames"
     with pytest.raises(UserError, match="unknown perception mode 'learnt'"):
         check_mode("learnt")
+
+
+def test_a_thing_on_a_dresser_is_on_it_not_in_the_drawer_seen_under_its_top() -> None:
+    tr = Tracker()
+    tr.step = 1
+    seen = [  # (id, class, lo, hi): a dresser's top, the front of its top drawer just under it, a book on the top
+        ("Dresser_1", "Dresser", (0.0, 0.0, 0.0), (1.0, 0.8, 0.5)),
+        ("Drawer_1", "Drawer", (0.1, 0.55, 0.45), (0.9, 0.75, 0.5)),
+        ("Book_1", "Book", (0.4, 0.8, 0.4), (0.6, 0.86, 0.5)),
+    ]
+    for tid, cls, lo, hi in seen:
+        centre = tuple((a + b) / 2 for a, b in zip(lo, hi, strict=True))
+        tr.tracks[tid] = Track(tid, cls, centre, lo, hi, 1, 1)  # type: ignore[arg-type]
+    tr._infer_containment()
+    assert tr.tracks["Book_1"].parent == "Dresser_1"
+    # and a thing inside the drawer's box is in the drawer
+    tr.tracks["Book_1"].position = (0.5, 0.65, 0.48)
+    tr._infer_containment()
+    assert tr.tracks["Book_1"].parent == "Drawer_1"
