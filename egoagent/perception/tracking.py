@@ -29,6 +29,7 @@ from egoagent.sim.camera import CAMERA, project
 
 NEAR_GATE = 0.12  # metres: centres this close are the same thing
 BOX_MARGIN = 0.03  # metres: a centre this far outside a box still counts as in it
+ON_TOP = 0.3  # metres: a centre at most this far above a receptacle's box is on it
 CHECK_RANGE = 1.5  # metres: a track farther than this is not expected to be detected
 OCCLUSION_MARGIN = 0.05  # metres: depth nearer than the track by more than this hides it
 HELD_RANGE = 0.8  # metres: a detection of the held class this close to the camera is the held object
@@ -222,13 +223,13 @@ class Tracker:
         free: list[Detection] = []
         acted, self._acted = self._acted, None
         held = self.tracks.get(self.held) if self.held else None
+        # the held thing is the view of its class in the hand, else the nearest one of its class within
+        # ``HELD_RANGE``: another of its class on a table beside the agent is that thing, not the held one (a card
+        # put on a side table, taken for the card picked up next, lost its place there)
+        in_reach = [d for d in dets if held is not None and d.cls == held.cls and d.distance <= HELD_RANGE]
+        hand = min(in_reach, key=lambda d: (not in_hand(d), d.distance), default=None)
         for d in dets:
-            if (
-                held is not None
-                and d.cls == held.cls
-                and d.distance <= HELD_RANGE
-                and held.track_id not in taken
-            ):
+            if held is not None and d is hand:
                 held.mask, held.last_seen = d.mask, self.step
                 taken.add(held.track_id)
                 out.append((d, held))
@@ -378,7 +379,14 @@ class Tracker:
         # with predicted depth both the receptacle's box and the view are off by its error: a laptop put on a
         # table and seen again beside the box was another laptop, and the agent believed it had put two
         m = OPENED_GATE / 2 + self.depth_error * d.distance
-        return box.lo[0] - m <= x <= box.hi[0] + m and box.lo[2] - m <= z <= box.hi[2] + m
+        # and at its height, as ``_infer_containment`` reads in or on: an egg put in a sink is not the egg seen in
+        # the microwave above it
+        e = BOX_MARGIN + self.depth_error * d.distance
+        return (
+            box.lo[0] - m <= x <= box.hi[0] + m
+            and box.lo[2] - m <= z <= box.hi[2] + m
+            and box.lo[1] - e <= y <= box.hi[1] + ON_TOP + e
+        )
 
     def _opened_near(self, d: Detection, taken: set[str]) -> Track | None:
         """The track believed open, of ``d``'s class and not yet matched, that ``d`` is a changed view of."""
@@ -509,8 +517,8 @@ class Tracker:
                 continue
             if depth[int(v), int(u)] < z - OCCLUSION_MARGIN:
                 continue  # something nearer stands in front of where it was
-            t.position = None
-            t.parent = None
+            # not where it was: nor where the agent put it (its container is re-inferred where it is seen again)
+            t.position, t.parent, t.put_by_agent = None, None, False
 
     def _infer_containment(self) -> None:
         receps = [
@@ -532,7 +540,7 @@ class Tracker:
                     continue
                 if not (r.lo[2] - BOX_MARGIN <= z <= r.hi[2] + BOX_MARGIN):
                     continue
-                if not (r.lo[1] - BOX_MARGIN <= y <= r.hi[1] + 0.3):
+                if not (r.lo[1] - BOX_MARGIN <= y <= r.hi[1] + ON_TOP):
                     continue
                 vol = (r.hi[0] - r.lo[0]) * (r.hi[2] - r.lo[2])
                 if vol < best_vol:

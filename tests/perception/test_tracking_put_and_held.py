@@ -1,0 +1,117 @@
+"""Association around a put-down and a pick-up, with several things of one class: the held thing is the one in the
+hand, not another of its class beside the agent; a thing put down and then missing is no longer where it was put;
+a thing put in a receptacle is not a thing of its class seen above it, in another. Synthetic detections with known
+boxes, so each rule is checked on its own (they were the universal suite's gt-frames loops, issue 28)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from egoagent.perception.api import Detection, Percept
+from egoagent.perception.tracking import Track, Tracker
+from egoagent.sim.api import Pose
+from egoagent.sim.camera import CAMERA, project
+
+POSE = Pose(0.0, 0.0, 0, 45)  # facing +z, looking down
+FAR = 10.0  # metres: depth that hides nothing
+
+
+def det(
+    cls: str,
+    lo: tuple[float, float, float],
+    hi: tuple[float, float, float],
+    rows: slice = slice(100, 140),
+    cols: slice = slice(0, 40),
+) -> Detection:
+    mask = np.zeros((300, 300), bool)
+    mask[rows, cols] = True
+    pos = tuple((a + b) / 2 for a, b in zip(lo, hi, strict=True))
+    return Detection(
+        cls,
+        mask,
+        1.0,
+        pos,
+        lo,
+        hi,
+        distance=float(np.hypot(pos[0] - POSE.x, pos[2] - POSE.z)),
+        pixels=int(mask.sum()),
+    )  # type: ignore[arg-type]
+
+
+def frame(tr: Tracker, *dets: Detection, depth: bool = False) -> None:
+    tr.update(Percept(POSE, list(dets), depth=np.full((300, 300), FAR) if depth else None))
+
+
+def only(tr: Tracker, cls: str) -> Track:
+    (t,) = tr.of_class(cls)
+    return t
+
+
+TABLE = ((-0.4, 0.0, 0.3), (0.4, 0.6, 0.8))
+CARD_ON_TABLE = ((-0.05, 0.6, 0.45), (0.05, 0.62, 0.5))
+CARD_IN_HAND = ((-0.03, 1.05, 0.15), (0.03, 1.07, 0.2))  # low and central in the frame, 0.18 m ahead
+HAND = (slice(230, 280), slice(130, 170))
+
+
+def test_the_held_thing_is_the_one_in_the_hand_not_one_of_its_class_beside_the_agent() -> None:
+    tr = Tracker()
+    frame(tr, det("SideTable", *TABLE), det("CreditCard", *CARD_ON_TABLE))
+    on_table = only(tr, "CreditCard")
+    picked = tr.hold_new("CreditCard")  # a second card, picked up from elsewhere
+    # the card on the table is nearer the frame's top-left and listed first; the held one shows in the hand
+    frame(
+        tr,
+        det("SideTable", *TABLE),
+        det("CreditCard", *CARD_ON_TABLE),
+        det("CreditCard", *CARD_IN_HAND, rows=HAND[0], cols=HAND[1]),
+    )
+    assert len(tr.of_class("CreditCard")) == 2  # no new track for what shows in the hand
+    assert on_table.mask is not None and on_table.last_seen == tr.step  # the table's card is seen where it is
+    assert picked.mask is not None and picked.mask[HAND].all()  # the held track's mask is the hand's
+    assert on_table.parent == only(tr, "SideTable").track_id
+
+
+def test_a_thing_put_down_then_missing_gets_its_container_from_where_it_is_seen_again() -> None:
+    tr = Tracker()
+    card_at = (0.0, 0.61, 0.9)
+    q = project(POSE, card_at, CAMERA)
+    assert q is not None and 2 <= q[0] < 298 and 2 <= q[1] < 298  # in the frame, in range: expected in view
+    table = ((-0.4, 0.0, 0.7), (0.4, 0.6, 1.1))
+    card = ((-0.05, 0.6, 0.88), (0.05, 0.62, 0.92))
+    frame(tr, det("SideTable", *table, cols=slice(0, 100)))
+    t = tr.hold_new("CreditCard")
+    tr.set_put(t.track_id, only(tr, "SideTable").track_id)
+    frame(tr, det("SideTable", *table, cols=slice(0, 100)), det("CreditCard", *card, cols=slice(120, 130)))
+    assert t.position is not None and t.put_by_agent  # found where it was put
+    # then not seen where depth shows nothing in front of its place: it moved (someone took it)
+    frame(tr, det("SideTable", *table, cols=slice(0, 100)), depth=True)
+    assert t.position is None and t.parent is None
+    # and seen again on a shelf: that is its container now
+    shelf = ((1.0, 0.8, 0.2), (1.6, 1.0, 0.6))
+    frame(
+        tr,
+        det("Shelf", *shelf, cols=slice(200, 260)),
+        det("CreditCard", (1.25, 1.0, 0.35), (1.35, 1.02, 0.45)),
+    )
+    assert t.position is not None and t.parent == only(tr, "Shelf").track_id
+
+
+def test_a_thing_put_in_a_receptacle_is_not_one_of_its_class_seen_above_it_in_another() -> None:
+    tr = Tracker()
+    sink = ((-0.3, 0.7, 0.8), (0.3, 0.9, 1.2))
+    microwave = ((-0.25, 1.3, 0.8), (0.25, 1.6, 1.2))  # on a shelf above the sink, open
+    frame(tr, det("SinkBasin", *sink, cols=slice(0, 100)), det("Microwave", *microwave, cols=slice(100, 200)))
+    egg = tr.hold_new("Egg")
+    sink_id = only(tr, "SinkBasin").track_id
+    tr.set_put(egg.track_id, sink_id)
+    # the egg in the sink does not show (deep in the basin); an egg in the microwave above it does
+    frame(
+        tr,
+        det("SinkBasin", *sink, cols=slice(0, 100)),
+        det("Microwave", *microwave, cols=slice(100, 200)),
+        det("Egg", (-0.03, 1.35, 0.97), (0.03, 1.41, 1.03), cols=slice(210, 220)),
+    )
+    assert len(tr.of_class("Egg")) == 2
+    assert egg.position is None and egg.parent == sink_id and egg.put_by_agent  # still believed in the sink
+    other = next(t for t in tr.of_class("Egg") if t is not egg)
+    assert other.parent == only(tr, "Microwave").track_id
