@@ -6,7 +6,9 @@ track is matched at most once per frame, nearest first, so two mugs side by side
 be in view now (it projects into the frame, in range, and the depth there does not hide it) but that no detection
 matched has moved or been hidden: it loses its place until a detection of its class with no track to join is seen. Containment is inferred from geometry
 (an object's place on or in a receptacle track's box); an openable is believed open once something is seen inside it,
-or from what the agent did (``set_open``). The held object is the agent's own belief (``held``), not a detection's.
+or from what the agent did (``set_open``). The held object is the agent's own belief (``held``), not a detection's;
+its view is the one of its class in the hand, else the nearest. What the agent put down is where it put it until
+it is picked up or found missing, and is found again only at its container (across the floor and in height).
 
 With a class map's classes and predicted depth (learned perception) three rules allow for the network's errors: the
 association gates widen by depth's relative error times the distance (a thing seen from another distance is no
