@@ -6,7 +6,9 @@ track is matched at most once per frame, nearest first, so two mugs side by side
 be in view now (it projects into the frame, in range, and the depth there does not hide it) but that no detection
 matched has moved or been hidden: it loses its place until a detection of its class with no track to join is seen. Containment is inferred from geometry
 (an object's place on or in a receptacle track's box); an openable is believed open once something is seen inside it,
-or from what the agent did (``set_open``). The held object is the agent's own belief (``held``), not a detection's.
+or from what the agent did (``set_open``). The held object is the agent's own belief (``held``), not a detection's;
+its view is the one of its class in the hand, else the nearest. What the agent put down is where it put it until
+it is picked up or found missing, and is found again only at its container (across the floor and in height).
 
 With a class map's classes and predicted depth (learned perception) three rules allow for the network's errors: the
 association gates widen by depth's relative error times the distance (a thing seen from another distance is no
@@ -85,6 +87,13 @@ class Track:
     mask: np.ndarray | None = field(
         default=None, repr=False
     )  # its mask in the latest frame, None if not in it
+
+
+def _above(cls: str) -> float:
+    """How far (metres) above a receptacle's seen box a thing's centre may be and the thing be on or in it: a thing
+    stands on a surface (up to ``ON_TOP`` above it), but is inside an openable (a drawer's front seen just under a
+    dresser's top does not hold what stands on the top)."""
+    return BOX_MARGIN if cls in vocab.OPENABLE else ON_TOP
 
 
 def _inside(
@@ -223,13 +232,13 @@ class Tracker:
         free: list[Detection] = []
         acted, self._acted = self._acted, None
         held = self.tracks.get(self.held) if self.held else None
+        # the held thing is the view of its class in the hand, else the nearest one of its class within
+        # ``HELD_RANGE``: another of its class on a table beside the agent is that thing, not the held one (a card
+        # put on a side table, taken for the card picked up next, lost its place there)
+        in_reach = [d for d in dets if held is not None and d.cls == held.cls and d.distance <= HELD_RANGE]
+        hand = min(in_reach, key=lambda d: (not in_hand(d), d.distance), default=None)
         for d in dets:
-            if (
-                held is not None
-                and d.cls == held.cls
-                and d.distance <= HELD_RANGE
-                and held.track_id not in taken
-            ):
+            if held is not None and d is hand:
                 held.mask, held.last_seen = d.mask, self.step
                 taken.add(held.track_id)
                 out.append((d, held))
@@ -379,7 +388,14 @@ class Tracker:
         # with predicted depth both the receptacle's box and the view are off by its error: a laptop put on a
         # table and seen again beside the box was another laptop, and the agent believed it had put two
         m = OPENED_GATE / 2 + self.depth_error * d.distance
-        return box.lo[0] - m <= x <= box.hi[0] + m and box.lo[2] - m <= z <= box.hi[2] + m
+        # and at its height, as ``_infer_containment`` reads in or on: an egg put in a sink is not the egg seen in
+        # the microwave above it
+        e = BOX_MARGIN + self.depth_error * d.distance
+        return (
+            box.lo[0] - m <= x <= box.hi[0] + m
+            and box.lo[2] - m <= z <= box.hi[2] + m
+            and box.lo[1] - e <= y <= box.hi[1] + _above(box.cls) + e
+        )
 
     def _opened_near(self, d: Detection, taken: set[str]) -> Track | None:
         """The track believed open, of ``d``'s class and not yet matched, that ``d`` is a changed view of."""
@@ -510,8 +526,8 @@ class Tracker:
                 continue
             if depth[int(v), int(u)] < z - OCCLUSION_MARGIN:
                 continue  # something nearer stands in front of where it was
-            t.position = None
-            t.parent = None
+            # not where it was: nor where the agent put it (its container is re-inferred where it is seen again)
+            t.position, t.parent, t.put_by_agent = None, None, False
 
     def _infer_containment(self) -> None:
         receps = [
@@ -533,10 +549,7 @@ class Tracker:
                     continue
                 if not (r.lo[2] - BOX_MARGIN <= z <= r.hi[2] + BOX_MARGIN):
                     continue
-                # a thing stands on a surface (its centre up to ``ON_TOP`` above the surface seen), but is inside an
-                # openable (a drawer's front seen just under a dresser's top does not hold what stands on the top)
-                top = BOX_MARGIN if r.cls in vocab.OPENABLE else ON_TOP
-                if not (r.lo[1] - BOX_MARGIN <= y <= r.hi[1] + top):
+                if not (r.lo[1] - BOX_MARGIN <= y <= r.hi[1] + _above(r.cls)):
                     continue
                 vol = (r.hi[0] - r.lo[0]) * (r.hi[2] - r.lo[2])
                 if vol < best_vol:
