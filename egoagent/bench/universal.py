@@ -6,8 +6,8 @@ descriptions (``oracle_text``), and ``gt-frames`` perception with ground-truth g
 SR, the premature-success count (the agent claimed the goal while a matching object was somewhere it had not
 looked), the steps an episode takes beside the expert's (mean and median), SR per task type and the failures by
 mode, with the issue's targets (SR >= 95% / 90% / 85%, premature success 0). ``--every N`` runs one episode in N
-of a column (``--every-text``, ``--every-frames`` for the slower columns; gt-frames runs one in 6 unless told, 24
-episodes, about a minute each on one core); ``--from-runs`` only reads the runs already in ``--out``.
+of a column (``--every-text``, ``--every-frames`` for the other two; every column runs the whole suite unless told,
+gt-frames in about 15 minutes on one core); ``--from-runs`` only reads the runs already in ``--out``.
 """
 
 from __future__ import annotations
@@ -92,9 +92,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--columns", default=",".join(COLUMNS), help="which columns (comma-separated)")
     ap.add_argument("--every", type=int, default=1, help="one episode in N (oracle_gt)")
     ap.add_argument("--every-text", type=int, default=1, help="one episode in N (oracle_text)")
-    ap.add_argument(
-        "--every-frames", type=int, default=6, help="one episode in N (gt_frames_gt; rendering is slow)"
-    )
+    ap.add_argument("--every-frames", type=int, default=1, help="one episode in N (gt_frames_gt)")
     ap.add_argument("--limit", type=int, default=None, help="at most N episodes a column")
     ap.add_argument("--set", action="append", default=[], help="config override for every column")
     ap.add_argument("--from-runs", action="store_true", help="only read the runs already in --out")
