@@ -402,7 +402,8 @@ class PerceivedEnv:
                 views.append(self._view(t, sensed, 0.3 if t.track_id == held else None))
             elif t.position is not None:
                 # beyond reach, or too small a blob to act on yet: a sighting, to be seen closer
-                sighted.append((t.track_id, t.cls, round(t.position[0], 3), round(t.position[2], 3)))
+                p = t.position
+                sighted.append((t.track_id, t.cls, round(p[0], 3), round(p[2], 3), round(p[1], 3)))
         if held is not None and all(v.object_id != held for v in views):
             views.append(self._view(self.tracker.tracks[held], sensed, distance=0.3))
         put = self.tracker.tracks.get(self.just_put or "")

@@ -104,9 +104,9 @@ class Observation:
     # Grid positions (x, z) perception saw not to be free floor (an obstacle in depth), for a spatial graph that may
     # have taken them for free from an earlier view; empty where perception is ground truth (it never errs so).
     blocked: tuple[tuple[float, float], ...] = ()
-    # Things perception saw beyond reach (id, class, x, z): where to go to see them within reach. The ground-truth
-    # observation reports only what is within reach and leaves this empty.
-    sighted: tuple[tuple[str, str, float, float], ...] = ()
+    # Things perception saw beyond reach (id, class, x, z, height): where to go to see them within reach (and how
+    # high to look there). The ground-truth observation reports only what is within reach and leaves this empty.
+    sighted: tuple[tuple[str, str, float, float, float], ...] = ()
     success: bool = True
     error: str = ""  # AI2-THOR-style errorMessage when success is False
     step: int = 0  # primitive steps taken so far

@@ -8,6 +8,7 @@ from __future__ import annotations
 from egoagent.catalogue import TaskParams, alfred_goal
 from egoagent.domains.alfred.anchors import _sighting_cells
 from egoagent.domains.alfred.mental_state import MentalState
+from egoagent.domains.alfred.problem import relevant_classes
 from egoagent.sim.api import Observation, Pose
 
 FREE = tuple((0.25 * i, 0.0) for i in range(14))
@@ -15,12 +16,12 @@ GOAL = alfred_goal("pick_cool_then_place_in_recep", TaskParams("Apple", "Counter
 
 
 def _cells(ms: MentalState, learned: bool = True) -> list[tuple[int, int]]:
-    return _sighting_cells(ms, GOAL, ms.graph.distances_from(ms.pose), frozenset(), learned)
+    return _sighting_cells(ms, relevant_classes(GOAL), ms.graph.distances_from(ms.pose), frozenset(), learned)
 
 
 def test_a_sighting_is_a_reason_to_go_until_two_cells_near_it_were_stood_on() -> None:
     ms = MentalState()
-    seen = (("Fridge_1", "Fridge", 2.5, 0.0),)  # a fridge seen from afar, never within reach
+    seen = (("Fridge_1", "Fridge", 2.5, 0.0, 0.9),)  # a fridge seen from afar, never within reach
     ms.update(
         Observation(pose=Pose(0.0, 0.0, 90, 30), held_object=None, objects=(), navigable=FREE, sighted=seen)
     )

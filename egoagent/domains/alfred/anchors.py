@@ -65,7 +65,7 @@ def rank_anchors(
     # a learned class map's sightings are often false (a blob of the wrong class): there a cell stood on counts
     # as a try; through ground-truth frames a sighting is a real thing, looked for until cells are given up
     learned = a.perception == "learned"
-    sight = _sighting_cells(ms, goal, dist, given_up, learned) if use_cells else []
+    sight = _sighting_cells(ms, relevant_classes(goal), dist, given_up, learned) if use_cells else []
     tiers: list[list[tuple[float, Any]]] = [
         [(cell_cost(c), c) for c in cells_at(a.frontier_spacing_m)]
         + [(cell_cost(c) - 3.0, c) for c in sight]
@@ -88,10 +88,11 @@ def hiding_anchors(
     ms: MentalState, goal: AnyGoal, given_up: frozenset[str], a: AgentConfig, anchor_types: tuple[str, ...]
 ) -> list[Anchor]:
     """The unexplored anchors where an object that could make a goal over every object of a class false could be
-    hiding, best first, all of one kind: frontier cells down to half the frontier spacing (an unseen stretch of
-    floor may hold anything) and closed receptacles not yet seen open whose class can hold one of the goal's
-    universal classes by ALFRED's placement rules (``vocab.RECEPTACLE_OBJECTS``: an egg may be in a fridge or a
-    microwave, never in a drawer or a toilet). Empty for a goal that seeing more can never make false (every
+    hiding, best first, all of one kind: closed receptacles not yet seen open whose class can hold one of the
+    goal's universal classes by ALFRED's placement rules (``vocab.RECEPTACLE_OBJECTS``: an egg may be in a fridge
+    or a microwave, never in a drawer or a toilet); then the cells near such a receptacle, or a thing of those
+    classes, seen only from beyond reach; then frontier cells down to half the frontier spacing (an unseen
+    stretch of floor may hold anything). Empty for a goal that seeing more can never make false (every
     existential conjunction)."""
     hiding = goal.hiding_classes()
     if hiding is not None and not hiding:
@@ -106,6 +107,16 @@ def hiding_anchors(
         [(dist[b.pose.cell] + 1.0, b) for b in closed if b.pose is not None]
     ]
     if CELL in anchor_types:
+        # a thing of a universal class, or a receptacle that could hold one, seen only from beyond reach (a wall
+        # cabinet across the kitchen): the known free cells near it, to bring it within reach and look
+        if hiding is None:
+            need = None
+        else:
+            need = set(hiding) | {r for r, objs in vocab.RECEPTACLE_OBJECTS.items() if objs & hiding}
+        learned = a.perception == "learned"
+        tiers.append(
+            [(float(dist[c] + SCAN_COST), c) for c in _sighting_cells(ms, need, dist, given_up, learned)]
+        )
         # frontier cells down to half the spacing, not every unvisited cell: a cell within half a metre of one the
         # agent looked around from hides nothing its look-around missed (the universal suite's oracle episodes ran
         # into the 1,000-step limit while walking every last 0.25 m cell, in a quarter of them)
@@ -157,21 +168,20 @@ def _hiding_anchor(x: Cell | Belief) -> Anchor:
 
 def _sighting_cells(
     ms: MentalState,
-    goal: AnyGoal,
+    need: set[str] | None,
     dist: dict[Cell, int],
     given_up: frozenset[str],
     visits_count: bool = False,
 ) -> list[Cell]:
-    """Known free cells within reach of a relevant thing seen only from beyond reach (a basin across the room):
-    going there and looking around brings it into the mental state. A sighting near which ``SIGHT_TRIES`` cells
-    were given up (or, with ``visits_count``, given up or stood on) is not pursued further."""
-    need = relevant_classes(goal)
+    """Known free cells within reach of a thing of a class in ``need`` (None: any) seen only from beyond reach (a
+    basin across the room): going there and looking around brings it into the mental state. A sighting near which
+    ``SIGHT_TRIES`` cells were given up (or, with ``visits_count``, given up or stood on) is not pursued further."""
     visited = ms.graph.visited if visits_count else set()
     r = SIGHT_REACH / GRID
     out: set[Cell] = set()
     for oid, (cls, (x, z)) in ms.sighted.items():
         b = ms.objects.get(oid)
-        if cls not in need or (b is not None and b.pose is not None):
+        if (need is not None and cls not in need) or (b is not None and b.pose is not None):
             continue
         gx, gz = x / GRID, z / GRID
         near = [c for c in dist if (c[0] - gx) ** 2 + (c[1] - gz) ** 2 <= r * r]

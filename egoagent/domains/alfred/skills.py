@@ -18,6 +18,7 @@ from egoagent.domains.alfred.problem import BuiltProblem
 from egoagent.domains.alfred.spatial_graph import GRID, PoseKey
 from egoagent.planning.api import Atom
 from egoagent.sim.api import Action
+from egoagent.sim.camera import CAMERA_HEIGHT
 
 __all__ = ["ScanPolicy", "SkillError", "expand", "look_around"]
 
@@ -236,12 +237,31 @@ def _move(dest: str, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> Ite
         yield from look_around(ms, scan)
 
 
+# a thing seen from afar this far above the camera (a wall cabinet) is out of the view at horizon 0 from close by:
+# looking around near it, the agent looks up too
+HIGH_ABOVE = 0.4  # metres
+UP_HORIZON = -30
+SIGHT_NEAR = 1.0  # metres across the floor: a sighting this close to the cell is near it
+
+
 def look_around(ms: MentalState, scan: ScanPolicy) -> Iterator[Action]:
-    """Turn full circle at each scan horizon, so everything within reach of this cell is seen once."""
+    """Turn full circle at each scan horizon, so everything within reach of this cell is seen once (and at
+    ``UP_HORIZON`` too, near a thing seen high up from afar and not yet within reach)."""
     horizons = list(scan.horizons)
+    if scan.find_target and _high_sighting_near(ms) and UP_HORIZON not in horizons:
+        horizons.append(UP_HORIZON)
     if scan.nearest_first:
         horizons.sort(key=lambda h: abs(h - int(ms.pose.horizon)))
     for i, h in enumerate(horizons):
         yield from (Action(a) for a in ms.graph.horizon_actions(int(ms.pose.horizon), h))
         for _ in range(scan.turns - 1):
             yield Action("RotateRight" if i % 2 == 0 else "RotateLeft")
+
+
+def _high_sighting_near(ms: MentalState) -> bool:
+    x, z = ms.pose.x, ms.pose.z
+    return any(
+        ms.sighted_height.get(oid, 0.0) >= CAMERA_HEIGHT + HIGH_ABOVE
+        and math.hypot(sx - x, sz - z) <= SIGHT_NEAR
+        for oid, (_cls, (sx, sz)) in ms.sighted.items()
+    )

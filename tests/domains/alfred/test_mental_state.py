@@ -103,7 +103,11 @@ def test_a_thing_sighted_beyond_reach_is_an_anchor_until_seen_within_it() -> Non
     free = tuple((0.25 * i, 0.0) for i in range(12))
     ms.update(
         Observation(
-            pose=P0, held_object=None, objects=(), navigable=free, sighted=(("Fridge_1", "Fridge", 2.5, 0.5),)
+            pose=P0,
+            held_object=None,
+            objects=(),
+            navigable=free,
+            sighted=(("Fridge_1", "Fridge", 2.5, 0.5, 0.9),),
         )
     )
     goal = alfred_goal("pick_cool_then_place_in_recep", TaskParams("Apple", "CounterTop"))
@@ -112,3 +116,36 @@ def test_a_thing_sighted_beyond_reach_is_an_anchor_until_seen_within_it() -> Non
     assert cells and all(abs(c[0] * 0.25 - 2.5) ** 2 + 0.25 <= 1.0 for c in cells)  # within 1 m of the fridge
     ms.update(Observation(pose=P0, held_object=None, objects=(view("Fridge_1", "Fridge"),), navigable=free))
     assert "Fridge_1" not in ms.sighted
+
+
+def test_a_cabinet_sighted_high_up_is_a_place_a_universal_goal_looks_and_the_agent_looks_up_near_it() -> None:
+    from egoagent.agent.config import AgentConfig
+    from egoagent.domains.alfred.anchors import CELL, RECEPTACLE, hiding_anchors
+    from egoagent.domains.alfred.skills import UP_HORIZON, ScanPolicy, look_around
+    from egoagent.formulas import read_goal
+
+    ms = MentalState()
+    free = tuple((0.25 * i, 0.0) for i in range(12))
+    high = (("Cabinet_1", "Cabinet", 2.5, 0.5, 2.3),)  # a wall cabinet across the room, seen only from afar
+    ms.update(Observation(pose=P0, held_object=None, objects=(), navigable=free, sighted=high))
+    goal = read_goal(
+        "(forall (?o - obj) (imply (objectType ?o BowlType) (exists (?r - receptacle) "
+        "(and (receptacleType ?r FridgeType) (inReceptacle ?o ?r)))))"
+    )
+    cfg = AgentConfig(frontier_spacing_m=50.0)  # no frontier: only the sighting can hide a bowl
+    cells = [a.ref for a in hiding_anchors(ms, goal, frozenset(), cfg, (CELL, RECEPTACLE))]
+    assert cells and all(
+        abs(c[0] * 0.25 - 2.5) ** 2 + 0.25 <= 1.0 for c in cells
+    )  # within 1 m of the cabinet
+    # a cabinet cannot hide a lamp: a goal over lamps does not send the agent to it
+    lamps = read_goal("(forall (?o - obj) (imply (objectType ?o DeskLampType) (not (isToggled ?o))))")
+    assert not [a for a in hiding_anchors(ms, lamps, frozenset(), cfg, (CELL, RECEPTACLE)) if a.ref in cells]
+    # standing near it, the look-around looks up too (from close by, a wall cabinet is above the view at 0)
+    scan = ScanPolicy(find_target=True)
+    ms.update(
+        Observation(pose=Pose(2.0, 0.0, 0, 30), held_object=None, objects=(), navigable=free, sighted=high)
+    )
+    ups = [a.name for a in look_around(ms, scan)].count("LookUp")
+    ms.update(Observation(pose=P0, held_object=None, objects=(), navigable=free, sighted=high))
+    far = [a.name for a in look_around(ms, scan)].count("LookUp")
+    assert ups > far and UP_HORIZON < 0
