@@ -75,8 +75,14 @@ def build_problem(
     appliance whose skill ran but did not take effect)."""
     need = relevant_classes(goal)
     chosen: dict[str, Belief] = {}
+    hiding = goal.hiding_classes()
     for b in ms.objects.values():
         if b.cls in need and (b.pose is not None or b.object_id == ms.held):
+            chosen[b.object_id] = b
+        elif b.cls in need and (hiding is None or b.cls in hiding):
+            # a known object a goal over every object of its class ranges over, its whereabouts lost (not found
+            # again where it was seen): in the problem without a location, so the goal over it is what the agent
+            # believes of it (met, or unsolvable until it is found again: explore), not vacuously true
             chosen[b.object_id] = b
     if ms.held and ms.held in ms.objects:
         chosen[ms.held] = ms.objects[ms.held]

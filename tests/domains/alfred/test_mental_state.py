@@ -112,3 +112,33 @@ def test_a_thing_sighted_beyond_reach_is_an_anchor_until_seen_within_it() -> Non
     assert cells and all(abs(c[0] * 0.25 - 2.5) ** 2 + 0.25 <= 1.0 for c in cells)  # within 1 m of the fridge
     ms.update(Observation(pose=P0, held_object=None, objects=(view("Fridge_1", "Fridge"),), navigable=free))
     assert "Fridge_1" not in ms.sighted
+
+
+def test_a_lost_object_a_universal_goal_ranges_over_stays_in_the_problem() -> None:
+    """A known apple not found again where it was seen (its whereabouts lost) and not yet heated: the goal "heat
+    every apple" over the problem is what the agent believes (false, so the planner finds no plan and the agent
+    explores), not vacuously true for want of the apple (a plan of no steps, made again and again). The planner
+    is run: Fast Downward says unsolvable; an existential goal keeps leaving the lost apple out."""
+    from egoagent.config import load_config
+    from egoagent.domains.alfred.domain import PDDL_PATH
+    from egoagent.formulas import read_goal
+    from egoagent.planning.dispatch import plan
+
+    ms = kitchen()
+    ms.update(Observation(pose=P0, held_object=None, objects=(view("CounterTop|1", "CounterTop"),)))
+    assert ms.objects["Apple|1"].pose is None  # lost
+    every = read_goal("(forall (?o - obj) (imply (objectType ?o AppleType) (isHeated ?o)))")
+    assert not ms.believes(every)
+    bp = build_problem(ms, every, "p")
+    assert bp.spec.objects.get("apple_1") == "obj"
+    assert not any(a[0] == "objectAtLocation" and a[1] == "apple_1" for a in bp.spec.init)
+    cfg = load_config()
+    call = plan(bp.spec, cfg.planner, domain=PDDL_PATH, mode="solve")
+    assert call.status == "unsolvable"
+    # heated already (the agent did it out of sight): met over the lost apple, a plan of no steps is right
+    ms.objects["Apple|1"].state = ObjectState(is_hot=True)
+    assert ms.believes(every)
+    call = plan(build_problem(ms, every, "q").spec, cfg.planner, domain=PDDL_PATH, mode="solve")
+    assert call.status == "solved" and call.plan == []
+    some = alfred_goal("pick_heat_then_place_in_recep", TaskParams("Apple", "CounterTop"))
+    assert "apple_1" not in build_problem(ms, some, "r").spec.objects
