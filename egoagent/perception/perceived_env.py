@@ -121,6 +121,9 @@ class PerceivedEnv:
         self.obstacles: set[tuple[int, int]] = set()  # cells depth showed an obstacle in (and no floor)
         self.floor_seen: set[tuple[int, int]] = set()  # cells whose floor depth showed free (not assumed so)
         self.just_put: str | None = None  # the track the last action put down (see ``_convert``)
+        # the tracks whose inferred states the last action changed (a thing heated in the closed microwave the
+        # agent turned on): told to the agent with that observation, seen or not (see ``_convert``)
+        self.changed: set[str] = set()
         # (track, cell) pairs where an interaction sent with the track's mask named nothing within reach
         self.out_of_reach: set[tuple[str, tuple[int, int]]] = set()
         # tracks whose mask named a thing that cannot do what was asked ("X is not pickupable"): not what they
@@ -151,6 +154,7 @@ class PerceivedEnv:
         self.floor_seen = set()
         self.missed = 0
         self.just_put = None
+        self.changed = set()
         self.out_of_reach = set()
         self.refuted = set()
         self.refuted_places = []
@@ -163,6 +167,7 @@ class PerceivedEnv:
     def step(self, action: Action) -> tuple[Observation, float, StepInfo]:
         sent = self._as_mask(action)
         self.just_put = None
+        self.changed = set()
         before = self.pose
         obs, cost, info = self.env.step(sent)
         told = ""
@@ -228,7 +233,9 @@ class PerceivedEnv:
             b.is_toggled = action.name == "ToggleObjectOn"
         elif action.name == "SliceObject":
             b.is_sliced = True
+        before = {k: dataclasses.replace(v) for k, v in self.believed.items()}
         self._effects()
+        self.changed = {k for k, v in self.believed.items() if v != before.get(k, Believed())}
 
     def _told(self, action: Action, kind: Refusal) -> None:
         """What a refusal's kind says about the target (the agent is told nothing else: no id, no class)."""
@@ -405,6 +412,18 @@ class PerceivedEnv:
             at = box.position if box is not None and box.position is not None else None
             near = math.hypot(at[0] - self.pose.x, at[2] - self.pose.z) if at is not None else 0.5
             views.append(self._view(put, sensed, distance=near))
+        for tid in sorted(self.changed):
+            # what the agent's action changed out of sight (heated inside the closed microwave it turned on): told
+            # with this observation, where the agent believes it (in its container), without a mask to act by
+            t = self.tracker.tracks.get(tid)
+            if t is None or t.parent is None or t.track_id in self.refuted or t.fused_into is not None:
+                continue
+            if t.mask is not None or any(v.object_id == tid for v in views):  # in the frame: as perceived
+                continue
+            box = self.tracker.tracks.get(t.parent)
+            at = t.position or (box.position if box is not None else None)
+            near = math.hypot(at[0] - self.pose.x, at[2] - self.pose.z) if at is not None else 0.5
+            views.append(self._view(t, sensed, distance=near))
         self.obstacles |= percept.obstacle_cells
         self.floor_seen |= percept.free_cells - percept.blind_cells
         self.obstacles -= self.floor_seen  # its floor was seen

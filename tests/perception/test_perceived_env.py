@@ -135,3 +135,29 @@ def test_what_the_agent_put_down_unseen_is_where_it_put_it() -> None:
     assert info.success and apple is not None and apple.parent_id == "CounterTop_1"
     obs, _, _ = env.step(Action("RotateLeft"))
     assert obs.visible("Apple_1") is None  # reported once, where it was put; the mental state keeps it
+
+
+def test_what_the_agent_heated_out_of_sight_is_told_hot_where_it_put_it() -> None:
+    """An apple put into the microwave that no view shows again (a sliver of the microwave between cabinets): the
+    agent closes it and turns it on, and that observation tells it the apple, in the microwave, is hot (else the
+    mental state kept it cold, and "heat every apple" stayed false after every apple was heated)."""
+    sim = HouseholdEnv(render=True)
+    blind = _Blind()
+    env = PerceivedEnv(sim, blind)
+    env.reset(kitchen_task())
+    _, _, info = env.step(Action("PickupObject", "Apple_1"))
+    assert info.success
+    for a in ["RotateRight"] + ["MoveAhead"] * 4 + ["RotateLeft", "LookUp", "LookUp"]:  # before the microwave
+        _, _, info = env.step(Action(a))
+        assert info.success, a
+    blind.hide = "Apple"
+    for a in ("OpenObject", "PutObject", "CloseObject"):
+        _, _, info = env.step(Action(a, "Microwave_1"))
+        assert info.success, a
+    obs, _, info = env.step(Action("ToggleObjectOn", "Microwave_1"))
+    apple = obs.visible("Apple_1")
+    assert info.success and apple is not None and apple.parent_id == "Microwave_1" and apple.state.is_hot
+    assert apple.bbox == (0, 0, 0, 0)  # not in the frame: nothing to act on it by
+    assert sim.world is not None and sim.world.things[APPLE].is_hot  # and so it is
+    obs, _, _ = env.step(Action("ToggleObjectOff", "Microwave_1"))
+    assert obs.visible("Apple_1") is None  # told once; the mental state keeps it
