@@ -222,13 +222,17 @@ class Tracker:
         free: list[Detection] = []
         acted, self._acted = self._acted, None
         held = self.tracks.get(self.held) if self.held else None
-        for d in dets:
-            if (
-                held is not None
-                and d.cls == held.cls
-                and d.distance <= HELD_RANGE
-                and held.track_id not in taken
-            ):
+        # the held thing is the view of its class that shows in the hand, else the nearest within ``HELD_RANGE``:
+        # not merely the first (a tomato in the fridge the agent stands at, 0.75 m away, was taken for the one in
+        # its hand, which then started a new track: the agent believed a fourth tomato was in front of it)
+        in_hand_of = [
+            (not in_hand(d), d.distance, i)
+            for i, d in enumerate(dets)
+            if held is not None and d.cls == held.cls and d.distance <= HELD_RANGE
+        ]
+        held_view = min(in_hand_of)[2] if in_hand_of else None
+        for i, d in enumerate(dets):
+            if held is not None and i == held_view:
                 held.mask, held.last_seen = d.mask, self.step
                 taken.add(held.track_id)
                 out.append((d, held))

@@ -90,3 +90,34 @@ def test_a_receptacle_known_closed_is_not_taken_for_open_by_what_shows_inside_it
         det("Apple", (0.2, 0.95, 0.15), (0.28, 1.03, 0.23), slice(120, 130)),  # sunk into the counter with it
     )
     assert mw.is_open is False
+
+
+def _at(cls: str, pos: tuple[float, float, float], rows: slice, cols: slice) -> Detection:
+    mask = np.zeros((300, 300), bool)
+    mask[rows, cols] = True
+    lo = tuple(p - 0.04 for p in pos)
+    hi = tuple(p + 0.04 for p in pos)
+    return Detection(
+        cls, mask, 1.0, pos, lo, hi, distance=float(np.hypot(pos[0], pos[2])), pixels=int(mask.sum())
+    )  # type: ignore[arg-type]
+
+
+def test_the_held_thing_is_the_view_in_the_hand_not_another_of_its_class_within_reach() -> None:
+    """Holding a tomato before an open fridge with a tomato in it 0.75 m away: the tomato in the hand (low in the
+    frame, near) is the held track, listed after the fridge's; the fridge's keeps its own track and place (the
+    first of the class within ``HELD_RANGE`` was taken for the held one, the fridge's tomato lost its place and
+    the one in the hand started a fourth track, a phantom the agent then tried to pick up)."""
+    tr = Tracker()
+    in_fridge = (0.3, 0.9, 0.7)
+    frame(tr, _at("Tomato", in_fridge, slice(120, 140), slice(200, 220)))
+    frame(tr, _at("Tomato", (0.0, 1.0, 0.5), slice(140, 160), slice(100, 120)))  # the one to pick up
+    tomato, other = tr.tracks["Tomato_2"], tr.tracks["Tomato_1"]
+    tr.set_held(tomato.track_id)
+    frame(
+        tr,
+        _at("Tomato", in_fridge, slice(120, 140), slice(200, 220)),
+        _at("Tomato", (0.0, 1.1, 0.17), slice(250, 300), slice(126, 174)),  # in the hand
+    )
+    assert sorted(tr.tracks) == ["Tomato_1", "Tomato_2"]
+    assert tomato.mask is not None and tomato.mask[260, 150]  # the hand's view is the held track's
+    assert other.position == in_fridge and other.mask is not None and other.mask[130, 210]
