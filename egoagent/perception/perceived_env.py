@@ -415,15 +415,15 @@ class PerceivedEnv:
         for tid in sorted(self.changed):
             # what the agent's action changed out of sight (heated inside the closed microwave it turned on): told
             # with this observation, where the agent believes it (in its container), without a mask to act by
-            t = self.tracker.tracks.get(tid)
-            if t is None or t.parent is None or t.track_id in self.refuted or t.fused_into is not None:
+            ch = self.tracker.tracks.get(tid)
+            if ch is None or ch.parent is None or ch.track_id in self.refuted or ch.fused_into is not None:
                 continue
-            if t.mask is not None or any(v.object_id == tid for v in views):  # in the frame: as perceived
+            if ch.mask is not None or any(v.object_id == tid for v in views):  # in the frame: as perceived
                 continue
-            box = self.tracker.tracks.get(t.parent)
-            at = t.position or (box.position if box is not None else None)
+            box = self.tracker.tracks.get(ch.parent)
+            at = ch.position or (box.position if box is not None else None)
             near = math.hypot(at[0] - self.pose.x, at[2] - self.pose.z) if at is not None else 0.5
-            views.append(self._view(t, sensed, distance=near))
+            views.append(self._view(ch, sensed, distance=near))
         self.obstacles |= percept.obstacle_cells
         self.floor_seen |= percept.free_cells - percept.blind_cells
         self.obstacles -= self.floor_seen  # its floor was seen
