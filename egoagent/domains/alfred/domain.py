@@ -96,6 +96,8 @@ class AlfredDomain:
             # horizons: look down at it once, or a start in a nook knows no cell to move to
             scan = replace(scan, horizons=(*scan.horizons, FLOOR_HORIZON))
         yield from (Probe(action) for action in look_around(ms, scan))
+        if scan.find_target:
+            yield from _step_out(ms)
 
     def _random_walk(self, ms: MentalState, rng: random.Random, n: int) -> Iterator[Probe]:
         """The paper's initial observation phase: ``n`` random exploration steps (a failed one does not stop it)."""
@@ -172,3 +174,24 @@ class AlfredDomain:
 
     def no_plan_mode(self, ms: MentalState, stage: AnyGoal) -> str:
         return "object_not_found" if missing_classes(ms, stage) else "no_plan"
+
+
+def _known_move(ms: MentalState) -> bool:
+    """Whether a known path leads from where the agent stands to a known free cell it has not stood on."""
+    return any(c not in ms.graph.visited for c in ms.graph.distances_from(ms.pose))
+
+
+def _step_out(ms: MentalState) -> Iterator[Probe]:
+    """Seen through frames, a start whose every neighbouring cell the views took for an obstacle (a bed's box drawn
+    over the edge of the next cell, seen from above at the floor horizon) knows no move, so no anchor is reachable
+    and a goal over every object of a class was believed at once, with nothing explored. The agent stands on floor
+    it can leave: try a step ahead in each heading until one succeeds (a refused step marks that move blocked and
+    counts as a failure, as any refused move does), from where each step leads, until the spatial graph knows a way
+    to a free cell not yet stood on."""
+    for _ in range(2 * len(AHEAD)):
+        if _known_move(ms):
+            return
+        before = pose_cell(ms.pose)
+        yield Probe(Action("MoveAhead"), stop_on_failure=False)
+        if pose_cell(ms.pose) == before:  # refused: the next heading
+            yield Probe(Action("RotateRight"), stop_on_failure=False)

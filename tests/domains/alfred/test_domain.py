@@ -132,3 +132,40 @@ def test_the_failure_limit_is_named_by_what_failed(action: Action, mode: str) ->
     assert env.diagnose("step_or_failure_limit", goal) == mode
     env.reset(kitchen_task(MUG_IN_SINK))  # no failure: the limit is not the failure limit
     assert env.diagnose("step_or_failure_limit", goal) == "step_or_failure_limit"
+
+
+def test_a_start_whose_views_show_no_way_out_tries_a_step_in_each_heading() -> None:
+    """Seen through frames, a start whose neighbouring cells every view took for an obstacle (a bed's box drawn over
+    the edge of the next cell, seen from above) knows no move: no anchor is reachable, and "no pen on the night
+    table" was believed after the look-around (universal/132, premature success in 17 steps). The start look-around
+    then tries a step ahead, turning after each refused one, until the graph knows a way to a cell not stood on."""
+    from egoagent.domains.alfred.domain import _step_out
+    from egoagent.domains.alfred.mental_state import MentalState
+    from egoagent.sim.api import Observation, Pose
+
+    ms = MentalState()
+    here = Pose(1.75, -0.25, 270, 60)
+    far = ((0.75, -0.25), (0.75, 0.0))  # free floor seen across the room, no known way to it
+    ms.update(Observation(pose=here, held_object=None, objects=(), navigable=far))
+    probes = _step_out(ms)
+    assert next(probes).action == Action("MoveAhead")
+    ms.update(Observation(pose=here, held_object=None, objects=(), last_action="MoveAhead", success=False))
+    assert next(probes).action == Action("RotateRight")  # refused: the next heading
+    turned = Pose(1.75, -0.25, 0, 60)
+    ms.update(Observation(pose=turned, held_object=None, objects=(), last_action="RotateRight"))
+    assert next(probes).action == Action("MoveAhead")
+    stepped = Pose(1.75, 0.0, 0, 60)  # it stepped out, and sees the way on
+    ms.update(
+        Observation(
+            pose=stepped,
+            held_object=None,
+            objects=(),
+            last_action="MoveAhead",
+            navigable=((1.5, 0.0), (1.25, 0.0)),
+        )
+    )
+    assert list(probes) == []
+    # a start that knows a way to a cell not yet stood on tries nothing
+    ms2 = MentalState()
+    ms2.update(Observation(pose=here, held_object=None, objects=(), navigable=((1.5, -0.25),)))
+    assert list(_step_out(ms2)) == []
