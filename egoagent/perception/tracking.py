@@ -536,7 +536,11 @@ class Tracker:
                     continue
                 if not (r.lo[2] - BOX_MARGIN <= z <= r.hi[2] + BOX_MARGIN):
                     continue
-                if not (r.lo[1] - BOX_MARGIN <= y <= r.hi[1] + 0.3):
+                # on a surface up to 0.3 m above its top; in an openable (a drawer, a cabinet, a fridge) only within
+                # its box: a pen on a night table above the drawer under its top was taken to be in that drawer,
+                # whose footprint is smaller, and "no pen on the night table" was believed with the pen still there
+                top = r.hi[1] + (BOX_MARGIN if r.cls in vocab.OPENABLE else 0.3)
+                if not (r.lo[1] - BOX_MARGIN <= y <= top):
                     continue
                 vol = (r.hi[0] - r.lo[0]) * (r.hi[2] - r.lo[2])
                 if vol < best_vol:

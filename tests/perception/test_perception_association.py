@@ -121,3 +121,23 @@ def test_the_held_thing_is_the_view_in_the_hand_not_another_of_its_class_within_
     assert sorted(tr.tracks) == ["Tomato_1", "Tomato_2"]
     assert tomato.mask is not None and tomato.mask[260, 150]  # the hand's view is the held track's
     assert other.position == in_fridge and other.mask is not None and other.mask[130, 210]
+
+
+def test_a_thing_on_a_night_table_is_on_it_not_in_the_drawer_under_its_top() -> None:
+    """A pen on a night table, above the table's drawer (whose box, slid out, has the smaller footprint): it is on
+    the table, not in the drawer it only stands above (universal/132: "no pen on the night table" was believed with
+    the pen still there, believed in the drawer). A pen inside the drawer (within both boxes) is in the drawer, the
+    smaller; a potato on a counter top, beside an open fridge whose box (its door swung out) holds it at its height,
+    is on the counter, the smaller footprint."""
+    tr = Tracker()
+    frame(tr, det("SideTable", (-2.75, 0.43, -0.82), (-1.42, 1.24, -0.18), slice(0, 100)))
+    frame(tr, det("Drawer", (-2.68, 0.07, -0.77), (-1.39, 0.8, -0.25), slice(100, 200)))
+    frame(tr, _at("Pen", (-2.49, 1.07, -0.62), slice(50, 60), slice(50, 60)))
+    assert tr.tracks["Pen_1"].parent == "SideTable_1"
+    frame(tr, _at("Pen", (-2.0, 0.5, -0.5), slice(150, 160), slice(150, 160)))
+    assert tr.tracks["Pen_2"].parent == "Drawer_1"
+    tr = Tracker()
+    frame(tr, det("CounterTop", (-3.06, 0.06, -0.5), (-2.36, 0.96, 0.72), slice(0, 100)))
+    frame(tr, det("Fridge", (-3.21, 0.0, 0.47), (-1.76, 1.3, 1.23), slice(100, 200)))
+    frame(tr, _at("Potato", (-2.6, 1.0, 0.68), slice(50, 60), slice(50, 60)))
+    assert tr.tracks["Potato_1"].parent == "CounterTop_1"
