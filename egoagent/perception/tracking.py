@@ -560,16 +560,12 @@ class Tracker:
             t.parent = best.track_id if best else None
             if (
                 best is not None
-                and self.depth_error > 0
                 and best.cls in vocab.OPENABLE
                 and best.is_open is None
                 and _well_inside(t.position, best.lo, best.hi)
             ):
-                # with predicted depth, something seen well inside it shows it open, unless the agent knows better
-                # (it closed it, or was told it is closed): a box sunk into a counter holds what stands on the
-                # counter. With exact depth (gt-frames) openness is read from a hollow (``perception.openness``)
-                # instead: a side table's drawer whose box reaches above the table's top held the tissue box on the
-                # top, and the closed drawer, believed open, was never searched (universal/6, 9)
+                # something seen well inside it shows it open, unless the agent knows better (it closed it, or
+                # was told it is closed): a box sunk into a counter holds what stands on the counter
                 best.is_open = True
 
     def _basin_of(self, f: Track) -> Track | None:

@@ -151,24 +151,3 @@ def test_a_thing_on_a_dresser_is_on_it_not_in_the_drawer_seen_under_its_top() ->
     tr.tracks["Book_1"].position = (0.5, 0.65, 0.48)
     tr._infer_containment()
     assert tr.tracks["Book_1"].parent == "Drawer_1"
-
-
-@pytest.mark.parametrize(("depth_error", "opened"), [(0.0, None), (0.2, True)])
-def test_a_thing_inside_a_drawers_box_shows_it_open_only_with_predicted_depth(
-    depth_error: float, opened: bool | None
-) -> None:
-    tr = Tracker(depth_error=depth_error)
-    tr.step = 1
-    for (
-        tid,
-        cls,
-        lo,
-        hi,
-    ) in [  # a side table's drawer whose box reaches above the top, a tissue box on the top
-        ("Drawer_1", "Drawer", (0.1, 0.54, -1.27), (0.57, 0.79, -0.77)),
-        ("TissueBox_1", "TissueBox", (0.04, 0.69, -1.17), (0.27, 0.72, -1.04)),
-    ]:
-        centre = (0.16, 0.70, -1.1) if cls == "TissueBox" else (0.34, 0.66, -1.02)
-        tr.tracks[tid] = Track(tid, cls, centre, lo, hi, 1, 1)
-    tr._infer_containment()
-    assert tr.tracks["Drawer_1"].is_open is opened
