@@ -9,6 +9,7 @@ Sliced pieces (``AppleSliced``) have their own rules (``SLICED_RECEPTACLE_OBJECT
 from __future__ import annotations
 
 import json
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -81,6 +82,12 @@ def room_of(floor_plan: str | int) -> str:
         f"unknown floor plan {floor_plan!r}",
         "use FloorPlan1-30 (kitchens), 201-230 (living rooms), 301-330 (bedrooms) or 401-430 (bathrooms)",
     )
+
+
+def holders(object_classes: Iterable[str]) -> set[str]:
+    """The receptacle classes ALFRED lets hold an object of any of ``object_classes`` (``RECEPTACLE_OBJECTS``)."""
+    want = frozenset(object_classes)
+    return {r for r, objs in RECEPTACLE_OBJECTS.items() if objs & want}
 
 
 def accepts(receptacle_class: str, object_class: str) -> bool:

@@ -41,7 +41,7 @@ def rank_anchors(
     """The next unvisited anchors to offer the planner, best first, all of one kind."""
     dist = ms.graph.distances_from(ms.pose)
     missing = missing_classes(ms, goal)
-    holders = {r for r, objs in vocab.RECEPTACLE_OBJECTS.items() if objs & missing}
+    holders = vocab.holders(missing)
     interest = interest_classes(goal)
     known = [(b.pose.cell, b.cls) for b in ms.objects.values() if b.pose is not None]
     use_cells = CELL in anchor_types
@@ -98,9 +98,10 @@ def hiding_anchors(
     if hiding is not None and not hiding:
         return []
     dist = ms.graph.distances_from(ms.pose)
+    holders = vocab.holders(hiding) if hiding is not None else set()
 
     def could_hold(b: Belief) -> bool:
-        return hiding is None or bool(vocab.RECEPTACLE_OBJECTS.get(b.cls, frozenset()) & hiding)
+        return hiding is None or b.cls in holders
 
     closed = _unopened(ms, dist, anchor_types, lambda b: _hiding_key(b) not in given_up and could_hold(b))
     tiers: list[list[tuple[float, Any]]] = [
@@ -109,10 +110,7 @@ def hiding_anchors(
     if CELL in anchor_types:
         # a thing of a universal class, or a receptacle that could hold one, seen only from beyond reach (a wall
         # cabinet across the kitchen): the known free cells near it, to bring it within reach and look
-        if hiding is None:
-            need = None
-        else:
-            need = set(hiding) | {r for r, objs in vocab.RECEPTACLE_OBJECTS.items() if objs & hiding}
+        need = None if hiding is None else set(hiding) | holders
         learned = a.perception == "learned"
         tiers.append(
             [(float(dist[c] + SCAN_COST), c) for c in _sighting_cells(ms, need, dist, given_up, learned)]

@@ -57,8 +57,7 @@ def relevant_classes(goal: AnyGoal) -> set[str]:
 def interest_classes(goal: AnyGoal) -> set[str]:
     """Classes whose sight makes a place promising: the relevant ones and the receptacles that hold goal objects."""
     need = relevant_classes(goal)
-    holders = {r for r, objs in vocab.RECEPTACLE_OBJECTS.items() if objs & need}
-    return need | holders
+    return need | vocab.holders(need)
 
 
 def build_problem(
