@@ -101,21 +101,30 @@ _PLACEMENTS = {
 }
 
 
+def _polar_parts(e: SExpr, positive: bool) -> list[tuple[SExpr, bool]] | None:
+    """The sub-formulas of a connective or quantifier ``e`` with the polarity each is read in (the antecedent of an
+    imply counts as one negation); None for an atom."""
+    head = str(e[0]).lower()
+    if head in ("and", "or"):
+        return [(x, positive) for x in e[1:]]
+    if head == "not" and len(e) == 2:
+        return [(e[1], not positive)]
+    if head == "imply" and len(e) == 3:
+        return [(e[1], not positive), (e[2], positive)]
+    if head in ("exists", "forall") and len(e) == 3:
+        return [(e[2], positive)]
+    return None
+
+
 def _negated(e: SExpr, positive: bool = True) -> set[str]:
     """The predicates (lower case) that occur negated in ``e`` (under an odd number of negations, counting the
     antecedent of an imply as one)."""
     if isinstance(e, str) or not e:
         return set()
-    head = str(e[0]).lower()
-    if head in ("and", "or"):
-        return set().union(*(_negated(x, positive) for x in e[1:])) if len(e) > 1 else set()
-    if head == "not" and len(e) == 2:
-        return _negated(e[1], not positive)
-    if head == "imply" and len(e) == 3:
-        return _negated(e[1], not positive) | _negated(e[2], positive)
-    if head in ("exists", "forall") and len(e) == 3:
-        return _negated(e[2], positive)
-    return set() if positive else {head}
+    parts = _polar_parts(e, positive)
+    if parts is None:
+        return set() if positive else {str(e[0]).lower()}
+    return set().union(*(_negated(x, p) for x, p in parts))
 
 
 def _unguarded_types(e: SExpr, positive: bool = True) -> set[str]:
@@ -123,20 +132,18 @@ def _unguarded_types(e: SExpr, positive: bool = True) -> set[str]:
     guards: the body is not known to be true for an object outside some class."""
     if isinstance(e, str) or not e:
         return set()
+    parts = _polar_parts(e, positive)
+    if parts is None:
+        return set()
     head = str(e[0]).lower()
-    if head in ("and", "or"):
-        return set().union(*(_unguarded_types(x, positive) for x in e[1:])) if len(e) > 1 else set()
-    if head == "not" and len(e) == 2:
-        return _unguarded_types(e[1], not positive)
-    if head == "imply" and len(e) == 3:
-        return _unguarded_types(e[1], not positive) | _unguarded_types(e[2], positive)
-    if head in ("exists", "forall") and len(e) == 3 and isinstance(e[1], list):
-        out = _unguarded_types(e[2], positive)
-        if (head == "forall") == positive:
-            guarded = _guarded(e[2], positive)
-            out |= {t for v, t in typed_list(e[1]) if v.lower() not in guarded}
-        return out
-    return set()
+    variables = e[1] if head in ("exists", "forall") else []
+    if not isinstance(variables, list):
+        return set()
+    out = set().union(*(_unguarded_types(x, p) for x, p in parts))
+    if variables and (head == "forall") == positive:
+        guarded = _guarded(e[2], positive)
+        out |= {t for v, t in typed_list(variables) if v.lower() not in guarded}
+    return out
 
 
 def _guarded(e: SExpr, positive: bool) -> set[str]:
