@@ -15,33 +15,19 @@ from egoagent.perception.lamps import lamp_lit
 from egoagent.sim import vocab
 from egoagent.sim.api import Pose
 from egoagent.sim.camera import world_coordinates
-from egoagent.sim.geometry import GRID, geometry
-from egoagent.sim.render import Renderer
-from egoagent.sim.world import World
 from egoagent.splits import development_floor_plans
+from tests.perception.floor_views import views
 
 
 def _calls(name: str, on: bool, stride: int) -> Counter[bool | None]:
     """The rule's answers for the floor plan's lamps, all on or all off, over its reachable cells (every
     ``stride``-th), four headings and three horizons."""
-    geo = geometry(name)
-    world = World(geo, {"objects": []}, Pose(0.0, 0.0, 0, 30))
-    lamps = [t.id for t in world.things.values() if t.cls in vocab.LAMPS]
-    assert lamps, name
-    for tid in lamps:
-        world.things[tid].is_toggled = on
-    world.version += 1
-    renderer, calls = Renderer(), Counter[bool | None]()
-    for cx, cz in sorted(geo.main)[::stride]:
-        for rot in (0, 90, 180, 270):
-            for hor in (0, 30, 60):
-                pose = Pose(cx * GRID, cz * GRID, rot, hor)
-                fr = renderer.render(world, pose)
-                xyz = world_coordinates(pose, fr.depth)
-                for tid in lamps:
-                    mask = fr.instance == (fr.ids_of(tid) or -1)
-                    if mask.sum() >= 10:
-                        calls[lamp_lit(world.things[tid].cls, pose, fr.rgb, mask, fr.depth, xyz)] += 1
+    calls = Counter[bool | None]()
+    lamps = views(name, lambda t: t.cls in vocab.LAMPS, lambda t: setattr(t, "is_toggled", on), stride)
+    for pose, fr, seen in lamps:
+        xyz = world_coordinates(pose, fr.depth)
+        for t, mask in seen:
+            calls[lamp_lit(t.cls, pose, fr.rgb, mask, fr.depth, xyz)] += 1
     return calls
 
 

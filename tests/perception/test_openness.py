@@ -13,30 +13,23 @@ from egoagent.config import load_config
 from egoagent.evaluation.suites import instantiate, suite_episode
 from egoagent.perception.openness import shows_open
 from egoagent.sim import vocab
-from egoagent.sim.api import Pose
-from egoagent.sim.geometry import GRID, geometry
-from egoagent.sim.render import Renderer
-from egoagent.sim.world import World
 from egoagent.splits import development_floor_plans
+from tests.perception.floor_views import views
 
 
 def _calls(name: str, is_open: bool, stride: int) -> Counter[bool]:
-    geo = geometry(name)
-    world = World(geo, {"objects": []}, Pose(0.0, 0.0, 0, 30))
-    ids = [t.id for t in world.things.values() if t.cls in vocab.OPENABLE and t.kind == "receptacle"]
-    assert ids, name
-    for tid in ids:
-        world.things[tid].is_open = is_open
-    world.version += 1
-    renderer, calls = Renderer(), Counter[bool]()
-    for cx, cz in sorted(geo.main)[::stride]:
-        for rot in (0, 90, 180, 270):
-            for hor in (0, 30, 60):
-                fr = renderer.render(world, Pose(cx * GRID, cz * GRID, rot, hor))
-                for tid in ids:
-                    mask = fr.instance == (fr.ids_of(tid) or -1)
-                    if mask.sum() >= 10:
-                        calls[shows_open(mask, fr.depth)] += 1
+    """The rule's answers for the floor plan's openable receptacles, all open or all closed, over its reachable
+    cells (every ``stride``-th), four headings and three horizons."""
+    calls = Counter[bool]()
+    openables = views(
+        name,
+        lambda t: t.cls in vocab.OPENABLE and t.kind == "receptacle",
+        lambda t: setattr(t, "is_open", is_open),
+        stride,
+    )
+    for _pose, fr, seen in openables:
+        for _t, mask in seen:
+            calls[shows_open(mask, fr.depth)] += 1
     return calls
 
 
