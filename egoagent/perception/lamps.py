@@ -16,7 +16,7 @@ import numpy as np
 
 from egoagent.sim import vocab
 from egoagent.sim.api import Pose
-from egoagent.sim.camera import CAMERA, centre, rotation
+from egoagent.sim.camera import CAMERA, to_camera
 
 GLOW_MIN = 196  # the smallest channel of a glowing pixel (0-255)
 LIT_SHARE = 0.05  # of the segment's pixels glowing: the lamp is on
@@ -37,7 +37,7 @@ def top_in_sight(pose: Pose, mask: np.ndarray, depth: np.ndarray, coords: tuple[
     rows = mask[:, cols].argmax(0)  # each column's topmost pixel of the segment
     above = np.stack([a[rows, cols] for a in coords], 1).astype(np.float64)
     above[:, 1] += RISE
-    cam = (above - centre(pose)) @ rotation(pose).T  # x right, y down, z forward
+    cam = to_camera(pose, above)  # x right, y down, z forward
     z = np.maximum(cam[:, 2], 1e-6)
     u = np.floor(CAMERA.cx + CAMERA.focal * cam[:, 0] / z).astype(np.int64)
     v = np.floor(CAMERA.cy + CAMERA.focal * cam[:, 1] / z).astype(np.int64)
