@@ -177,7 +177,7 @@ def _sighting_cells(
     visited = ms.graph.visited if visits_count else set()
     r = SIGHT_REACH / GRID
     out: set[Cell] = set()
-    for oid, (cls, (x, z)) in ms.sighted.items():
+    for oid, (cls, (x, z), _height) in ms.sighted.items():
         b = ms.objects.get(oid)
         if (need is not None and cls not in need) or (b is not None and b.pose is not None):
             continue

@@ -75,9 +75,9 @@ class MentalState:
     # of those, the ones drawn in the current view (a box of pixels): seen through frames, a thing believed where
     # the agent just put it but not found again in this frame is visible without a mask to act on it by
     in_frame: set[str] = field(default_factory=set)
-    # things seen beyond reach and not known within it (perception from frames): id -> (class, (x, z))
-    sighted: dict[str, tuple[str, tuple[float, float]]] = field(default_factory=dict)
-    sighted_height: dict[str, float] = field(default_factory=dict)  # id -> the height it was seen at (metres)
+    # things seen beyond reach and not known within it (perception from frames): id -> (class, (x, z), the height
+    # it was seen at in metres)
+    sighted: dict[str, tuple[str, tuple[float, float], float]] = field(default_factory=dict)
     step: int = 0
     _counts: dict[str, int] = field(default_factory=dict)
 
@@ -102,11 +102,9 @@ class MentalState:
             b = self.objects[self.held]
             b.parent, b.pose = None, None
         for oid, cls, x, z, y in obs.sighted:
-            self.sighted[oid] = (cls, (x, z))
-            self.sighted_height[oid] = y
+            self.sighted[oid] = (cls, (x, z), y)
         for oid in [o for o in self.sighted if o == self.held or o in self.visible_now]:
             del self.sighted[oid]
-            self.sighted_height.pop(oid, None)
         self.graph.observe(obs.pose, obs.navigable, self.visible_now, obs.blocked)
 
     def _see(self, view: ObjectView, here: PoseKey, frames: bool = False) -> None:

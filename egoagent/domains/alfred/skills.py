@@ -261,7 +261,6 @@ def look_around(ms: MentalState, scan: ScanPolicy) -> Iterator[Action]:
 def _high_sighting_near(ms: MentalState) -> bool:
     x, z = ms.pose.x, ms.pose.z
     return any(
-        ms.sighted_height.get(oid, 0.0) >= CAMERA_HEIGHT + HIGH_ABOVE
-        and math.hypot(sx - x, sz - z) <= SIGHT_NEAR
-        for oid, (_cls, (sx, sz)) in ms.sighted.items()
+        height >= CAMERA_HEIGHT + HIGH_ABOVE and math.hypot(sx - x, sz - z) <= SIGHT_NEAR
+        for _cls, (sx, sz), height in ms.sighted.values()
     )
