@@ -7,11 +7,13 @@ import math
 import numpy as np
 import pytest
 
+from egoagent.sim import vocab
 from egoagent.sim.api import Pose
 from egoagent.sim.camera import CAMERA, CAMERA_HEIGHT, backproject, project, world_coordinates
 from egoagent.sim.camera_visibility import MIN_PIXELS, visible_in_frames
 from egoagent.sim.env import HouseholdEnv
 from egoagent.sim.render import FLOOR, FaceSet, Renderer, box_faces, static_scene
+from egoagent.sim.scenes import list_scenes
 from tests.sim.conftest import APPLE, CABINET, MUG, kitchen_task
 
 EYE = Pose(0.0, 0.0, 0, 0)  # at the origin, looking along +z, level
@@ -130,6 +132,48 @@ def test_the_apple_on_the_counter_is_seen_and_a_closed_cabinet_hides_the_mug(kit
         w.things[CABINET].is_open = False
         w.version += 1
     assert opened.get(MUG, 0) >= MIN_PIXELS
+
+
+def test_what_a_drawer_holds_slides_out_with_it_and_shows() -> None:
+    """An object keeps its spot relative to its drawer: rendered once with the drawer shut, then with it open from
+    the drawer's pose, it shows (it stayed behind in the furniture, out of sight, before)."""
+    drawer = "Drawer|+00.95|+00.56|-02.20"
+    card = "CreditCard|+00.95|+00.60|-02.20"
+    task = kitchen_task()
+    task.world["objects"].append({"id": card, "class": "CreditCard", "parent": drawer})
+    env = HouseholdEnv()
+    env.reset(task)
+    w = env.world
+    assert w is not None
+    at = w.geo.by_id[drawer].pose
+    pose = Pose(at.x, at.z, at.rotation, 45)  # slid out toward the camera, it shows under the pose's horizon
+    r = Renderer()
+    assert card not in visible_in_frames(r.render(w, pose))
+    shut = {k: lo.copy() for k, (lo, _hi) in r.model(w).boxes.items() if k in (card, drawer)}
+    w.things[drawer].is_open = True
+    w.version += 1
+    assert visible_in_frames(r.render(w, pose)).get(card, 0) >= MIN_PIXELS
+    now = r.model(w).boxes
+    slid = now[drawer][0] - shut[drawer]
+    assert np.linalg.norm(slid) > 0.1
+    assert np.allclose(now[card][0] - shut[card], slid)
+
+
+def test_no_two_openables_of_a_class_draw_their_fronts_over_each_other() -> None:
+    """Stacked or side-by-side drawers and cabinets whose fronts are in one plane meet where their boxes met (else
+    their fronts fight in depth, and every one's pixels spread over all of them)."""
+    for name in list_scenes():
+        bs = [b for b in static_scene(name).boxes.values() if b.cls in vocab.OPENABLE]
+        for i, a in enumerate(bs):
+            for b in bs[i + 1 :]:
+                if a.cls != b.cls or (a.front_axis, a.front_sign) != (b.front_axis, b.front_sign):
+                    continue
+                ax, sg = a.front_axis, a.front_sign
+                fa, fb = (a.hi if sg > 0 else a.lo)[ax], (b.hi if sg > 0 else b.lo)[ax]
+                shared = np.minimum(a.hi, b.hi) - np.maximum(a.lo, b.lo)
+                shared[ax] = 1.0
+                assert abs(fa - fb) > 0.02 or (shared <= 1e-6).any(), (name, a.id, b.id)
+        assert all(b.lo[1] >= 0.0 for b in bs), name
 
 
 def test_every_receptacle_has_a_box_and_the_plan_has_walls() -> None:

@@ -85,12 +85,30 @@ def _overlap(a: ReceptacleBox, b: ReceptacleBox) -> float:
     return float(inter / max(min(va, vb), 1e-9))
 
 
+def _abutting(a: ReceptacleBox, b: ReceptacleBox) -> int | None:
+    """The axis along which two boxes facing one way overlap a little, side by side or one over the other (drawers
+    10 cm apart in a coffee table, drawn 16 cm tall), so that they should meet halfway through what they share;
+    None when they do not overlap, or face different ways, or share most of the box (the two doors of one cabinet)."""
+    if (a.front_axis, a.front_sign) != (b.front_axis, b.front_sign):
+        return None
+    shared = np.minimum(a.hi, b.hi) - np.maximum(a.lo, b.lo)
+    if (shared <= 0.0).any():
+        return None
+    gaps = np.abs((a.lo + a.hi) - (b.lo + b.hi)) / 2
+    gaps[a.front_axis] = -1.0
+    axis = int(np.argmax(gaps))
+    return axis if gaps[axis] > shared[axis] / 2 else None
+
+
 def settle(boxes: dict[str, ReceptacleBox]) -> None:
     """Make the receptacles of one floor plan sit with each other as they do in AI2-THOR (in place):
     - a receptacle that stands on a surface (``STANDS_ON``) and reaches into it sits on its top;
     - a sink basin in a counter has its top just above the counter's, where it shows;
     - a wall cabinet's underside is at ``WALL_CABINET_BOTTOM`` or on what stands below it, and below the ceiling;
-    - two openables of a class that share most of their box (the two doors of one cabinet) split it between them;
+    - two openables of a class that share most of their box (the two doors of one cabinet) split it between them,
+      and two that overlap a little, side by side or one over the other (drawers 10 cm apart in a coffee table),
+      meet halfway through what they share instead of drawing their fronts over each other; none reaches below the
+      floor;
     - a drawer, cabinet or shelf inside a piece of furniture reaches to that furniture's face on its front side,
       and furniture with a shelf in it is drawn open on that side;
     - a top with something close above it is ``covered``."""
@@ -128,6 +146,16 @@ def settle(boxes: dict[str, ReceptacleBox]) -> None:
             mid = (lo + hi) / 2
             first.lo[axis], first.hi[axis] = lo, mid
             second.lo[axis], second.hi[axis] = mid, hi
+    for i, a in enumerate(bs):
+        for b in bs[i + 1 :]:
+            axis = _abutting(a, b) if a.cls == b.cls and a.cls in vocab.OPENABLE else None
+            if axis is not None:
+                first, second = (a, b) if a.lo[axis] + a.hi[axis] <= b.lo[axis] + b.hi[axis] else (b, a)
+                cut = (second.lo[axis] + first.hi[axis]) / 2
+                first.hi[axis], second.lo[axis] = cut, cut
+    for b in bs:
+        if b.cls in vocab.OPENABLE and b.lo[1] < 0.0:
+            b.lo[1] = 0.0
     for b in bs:
         if b.cls not in INNER:
             continue

@@ -49,8 +49,9 @@ def build_model(
     world: World, ids: dict[str, int], slots: dict[str, tuple[str, float, float, float]] | None = None
 ) -> SceneModel:
     """Faces of the world as it is now (receptacles open or closed, objects where they are, the held one left out).
-    ``slots``: where each object sits on its parent (parent id, x, z, bottom), kept from earlier calls of one
-    episode so a thing stays where it was put while others come and go; updated in place."""
+    ``slots``: where each object sits on its parent (parent id, and x, z and bottom from the corner of the parent's
+    box), kept from earlier calls of one episode so a thing stays where it was put while others come and go, and
+    moves with its parent (a drawer sliding out, a plate carried off); updated in place."""
     from egoagent.sim.world import HAND
 
     slots = {} if slots is None else slots
@@ -214,7 +215,8 @@ def _object_place(
     mine = taken.setdefault(parent, [])
     kept = slots.get(tid)
     if kept is not None and kept[0] == parent:
-        x, z, y0 = kept[1], kept[2], kept[3]
+        # kept relative to the parent's box, so a thing moves with it (a drawer sliding out, a carried plate)
+        x, z, y0 = plo[0] + kept[1], plo[2] + kept[2], plo[1] + kept[3]
     else:
         margin = 0.02
         steps = FRONT_STEPS if to_front else SLOT_STEPS
@@ -255,6 +257,6 @@ def _object_place(
             return tot
 
         x, z, y0 = min(cands, key=lambda q: (overlap(q) > 1e-9, overlap(q)))
-        slots[tid] = (parent, x, z, y0)
+        slots[tid] = (parent, x - plo[0], z - plo[2], y0 - plo[1])
     mine.append((x - w / 2, x + w / 2, z - d / 2, z + d / 2, y0, y0 + h))
     return np.array([x - w / 2, y0, z - d / 2]), np.array([x + w / 2, y0 + h, z + d / 2])
