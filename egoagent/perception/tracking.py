@@ -203,7 +203,9 @@ class Tracker:
         gap = _dist(d.position, t.position)
         slack = self.depth_error * d.distance  # 0 with ground-truth depth
         m = BOX_MARGIN + slack
-        if gap <= self._near_gate(d.distance):
+        stacked = t.cls in vocab.STATIC_RECEPTACLES and _height_share(d.lo, d.hi, t.lo, t.hi) < HEIGHT_SHARE
+        if gap <= self._near_gate(d.distance) and not stacked:
+            # (drawers stacked 10 cm apart in a coffee table have centres this close, and share no height)
             return gap
         if t.cls in vocab.STATIC_RECEPTACLES:
             # furniture does not move: a view of it (a door opened, a drawer slid out, a part of a tall fridge)
