@@ -37,6 +37,7 @@ class ScanPolicy:
 
 
 HORIZON_RANGE = (-30, 60)
+SLIDING = frozenset({"Drawer"})  # openables that slide out toward the agent when opened
 
 
 def expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> Iterator[Action]:
@@ -97,7 +98,17 @@ def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> 
     elif name == "putobjectinobject":
         yield Action("PutObject", target(2))
     elif name == "openobject":
-        yield Action("OpenObject", target(1))
+        rid = target(1)
+        yield Action("OpenObject", rid)
+        b = ms.objects.get(rid)
+        if (
+            b is not None
+            and b.cls in SLIDING
+            and b.state.is_open
+            and ms.pose.horizon + 15 <= HORIZON_RANGE[1]
+        ):
+            # a drawer slides out toward the agent, under the view it was opened in: look down into it
+            yield Action("LookDown")
     elif name == "closeobject":
         yield Action("CloseObject", target(1))
     elif name == "toggleon":
