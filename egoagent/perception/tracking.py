@@ -75,6 +75,8 @@ class Track:
     parent: str | None = None  # the receptacle track it is on or in, inferred from geometry
     put_by_agent: bool = False  # its container is where the agent put it (not re-inferred until picked up)
     is_open: bool | None = None  # openables: None until seen open or acted on
+    # an open openable's views while open (a drawer slid out, a door swung out): what it holds may stand there
+    open_box: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
     best_pose: Pose | None = None  # where it was seen from closest
     best_distance: float = math.inf
     peak_pixels: int = 0  # the most pixels it showed in one frame
@@ -113,6 +115,20 @@ def in_hand(d: Detection) -> bool:
         return False
     x0, y0, x1, y1 = HAND_BOX
     return int(d.mask[y0:y1, x0:x1].sum()) >= HAND_SHARE * d.pixels
+
+
+def _union(
+    box: tuple[tuple[float, float, float], tuple[float, float, float]] | None,
+    other: tuple[tuple[float, float, float], tuple[float, float, float]],
+) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+    """The box holding both (``box`` None: ``other``)."""
+    if box is None:
+        return other
+    (alo, ahi), (blo, bhi) = box, other
+    return (
+        (min(alo[0], blo[0]), min(alo[1], blo[1]), min(alo[2], blo[2])),
+        (max(ahi[0], bhi[0]), max(ahi[1], bhi[1]), max(ahi[2], bhi[2])),
+    )
 
 
 def _dist(a: tuple[float, float, float], b: tuple[float, float, float]) -> float:
@@ -425,7 +441,10 @@ class Tracker:
             t.seen += 1
             big = t.cls in vocab.STATIC_RECEPTACLES
             if big and t.cls in vocab.OPENABLE and t.is_open:
-                pass  # an open one keeps the box it was seen with closed (a door out, a drawer slid out)
+                # an open one keeps the box it was seen with closed; its views now (a door out, a drawer slid out)
+                # make a box of their own, where what is in it may be seen
+                if d.lo is not None and d.hi is not None:
+                    t.open_box = _union(t.open_box, (d.lo, d.hi))
             elif big and t.lo is not None and t.hi is not None and d.lo is not None and d.hi is not None:
                 # a receptacle is seen a part at a time: its box is what all views showed
                 lo = (min(t.lo[0], d.lo[0]), min(t.lo[1], d.lo[1]), min(t.lo[2], d.lo[2]))
@@ -546,16 +565,18 @@ class Tracker:
             for r in receps:
                 if r.track_id == t.track_id or r.lo is None or r.hi is None:
                     continue
-                x, y, z = t.position
-                if not (r.lo[0] - BOX_MARGIN <= x <= r.hi[0] + BOX_MARGIN):
-                    continue
-                if not (r.lo[2] - BOX_MARGIN <= z <= r.hi[2] + BOX_MARGIN):
-                    continue
-                if not (r.lo[1] - BOX_MARGIN <= y <= r.hi[1] + _above(r.cls)):
-                    continue
-                vol = (r.hi[0] - r.lo[0]) * (r.hi[2] - r.lo[2])
-                if vol < best_vol:
-                    best, best_vol = r, vol
+                boxes = [(r.lo, r.hi)] + ([r.open_box] if r.is_open and r.open_box is not None else [])
+                for lo, hi in boxes:
+                    x, y, z = t.position
+                    if not (lo[0] - BOX_MARGIN <= x <= hi[0] + BOX_MARGIN):
+                        continue
+                    if not (lo[2] - BOX_MARGIN <= z <= hi[2] + BOX_MARGIN):
+                        continue
+                    if not (lo[1] - BOX_MARGIN <= y <= hi[1] + _above(r.cls)):
+                        continue
+                    vol = (hi[0] - lo[0]) * (hi[2] - lo[2])
+                    if vol < best_vol:
+                        best, best_vol = r, vol
             if t.cls == "Faucet":  # it stands at the back of its basin, above its rim: the basin next to it
                 best = self._basin_of(t) or best
             best = self._canonical(best) if best is not None else None
@@ -646,6 +667,8 @@ class Tracker:
         if track_id in self.tracks:
             t = self.tracks[track_id]
             t.is_open = is_open
+            if not is_open:
+                t.open_box = None
             if acted and t.mask is not None and t.cls in vocab.STATIC_RECEPTACLES:
                 self._acted = (track_id, t.mask)
             if is_open and t.position is not None:

@@ -6,10 +6,12 @@ from __future__ import annotations
 import math
 import random
 
+import numpy as np
 import pytest
 
 from egoagent.bench.render import poses_for
 from egoagent.errors import UserError
+from egoagent.perception.api import Detection
 from egoagent.perception.gt_frames import GtFramesPerception
 from egoagent.perception.modes import check_mode, make_perception
 from egoagent.perception.tracking import Track, Tracker
@@ -151,3 +153,27 @@ def test_a_thing_on_a_dresser_is_on_it_not_in_the_drawer_seen_under_its_top() ->
     tr.tracks["Book_1"].position = (0.5, 0.65, 0.48)
     tr._infer_containment()
     assert tr.tracks["Book_1"].parent == "Drawer_1"
+
+
+def test_a_thing_in_a_drawer_slid_out_is_in_the_drawer_not_on_the_table() -> None:
+    """An open drawer keeps the box it was seen with shut; what it showed open (slid out over the floor) is a box
+    of its own, and a thing seen there is in the drawer, not on the nightstand beside it."""
+    tr = Tracker()
+    tr.step = 1
+    table = Track("SideTable_1", "SideTable", (0.25, 0.35, 0.25), (0.0, 0.0, 0.0), (0.5, 0.7, 0.5), 1, 1)
+    drawer = Track("Drawer_1", "Drawer", (0.5, 0.62, 0.25), (0.49, 0.54, 0.05), (0.51, 0.7, 0.45), 1, 1)
+    card = Track("CreditCard_1", "CreditCard", (0.7, 0.58, 0.25), (0.65, 0.57, 0.2), (0.75, 0.59, 0.3), 1, 1)
+    for t in (table, drawer, card):
+        tr.tracks[t.track_id] = t
+    tr._infer_containment()
+    assert card.parent != "Drawer_1"
+    tr.set_open("Drawer_1", True)
+    slid = Detection(
+        "Drawer", np.zeros((300, 300), bool), 1.0, (0.68, 0.6, 0.25), (0.5, 0.54, 0.05), (0.86, 0.62, 0.45)
+    )
+    tr._refresh(drawer, slid, Pose(1.5, 0.25, 270, 45))
+    assert drawer.lo == (0.49, 0.54, 0.05)  # its own box is the one seen shut
+    tr._infer_containment()
+    assert card.parent == "Drawer_1"
+    tr.set_open("Drawer_1", False)  # shut again, what it showed open is gone with it
+    assert drawer.open_box is None

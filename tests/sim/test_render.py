@@ -13,6 +13,7 @@ from egoagent.sim.camera import CAMERA, CAMERA_HEIGHT, backproject, project, wor
 from egoagent.sim.camera_visibility import MIN_PIXELS, visible_in_frames
 from egoagent.sim.env import HouseholdEnv
 from egoagent.sim.render import FLOOR, FaceSet, Renderer, box_faces, static_scene
+from egoagent.sim.render.arrange import HOSTS, INNER, _over
 from egoagent.sim.scenes import list_scenes
 from tests.sim.conftest import APPLE, CABINET, MUG, kitchen_task
 
@@ -174,6 +175,20 @@ def test_no_two_openables_of_a_class_draw_their_fronts_over_each_other() -> None
                 shared[ax] = 1.0
                 assert abs(fa - fb) > 0.02 or (shared <= 1e-6).any(), (name, a.id, b.id)
         assert all(b.lo[1] >= 0.0 for b in bs), name
+
+
+def test_no_drawer_reaches_through_the_top_of_the_furniture_it_is_in() -> None:
+    """A nightstand recorded 0.6 m tall with its top drawer centred at 0.62 m is drawn as tall as the drawer: else the
+    drawer's box pokes through the top and hides what stands on it."""
+    for name in list_scenes():
+        bs = list(static_scene(name).boxes.values())
+        for b in bs:
+            if b.cls not in INNER:
+                continue
+            c = (b.lo + b.hi) / 2
+            for h in bs:
+                if h is not b and h.cls in HOSTS and h.cls != b.cls and _over(b, h) and h.lo[1] <= c[1]:
+                    assert not (b.lo[1] < h.hi[1] < b.hi[1] - 1e-6), (name, b.id, h.id)
 
 
 def test_every_receptacle_has_a_box_and_the_plan_has_walls() -> None:

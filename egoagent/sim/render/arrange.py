@@ -70,6 +70,9 @@ WALL_CABINET_MIN_Y = 1.3
 WALL_CABINET_BOTTOM = 1.45
 COVERED_CLEARANCE = 0.45  # metres of free height over a top below which what is put on it goes to the front
 FLUSH = 0.01  # an inner drawer's or cabinet's front stands this far proud of its host's
+# metres: a drawer centred up to this far above its furniture's recorded top (a nightstand's top drawer at 0.62 m in
+# one recorded 0.6 m tall) is in it, and the furniture is as tall as the drawer
+THROUGH_TOP = 0.2
 
 
 def _over(inner: ReceptacleBox, host: ReceptacleBox) -> bool:
@@ -102,6 +105,7 @@ def _abutting(a: ReceptacleBox, b: ReceptacleBox) -> int | None:
 
 def settle(boxes: dict[str, ReceptacleBox]) -> None:
     """Make the receptacles of one floor plan sit with each other as they do in AI2-THOR (in place):
+    - furniture whose top a drawer, cabinet or shelf in it reaches through is as tall as that drawer;
     - a receptacle that stands on a surface (``STANDS_ON``) and reaches into it sits on its top;
     - a sink basin in a counter has its top just above the counter's, where it shows;
     - a wall cabinet's underside is at ``WALL_CABINET_BOTTOM`` or on what stands below it, and below the ceiling;
@@ -113,6 +117,14 @@ def settle(boxes: dict[str, ReceptacleBox]) -> None:
       and furniture with a shelf in it is drawn open on that side;
     - a top with something close above it is ``covered``."""
     bs = list(boxes.values())
+    for b in bs:  # furniture is as tall as the drawers in it: its top covers a drawer recorded through it
+        if b.cls not in INNER:
+            continue
+        c = (b.lo + b.hi) / 2
+        for h in bs:
+            if h is not b and h.cls in HOSTS and h.cls != b.cls and _over(b, h):
+                if h.lo[1] <= c[1] <= h.hi[1] + THROUGH_TOP and b.lo[1] < h.hi[1] < b.hi[1]:
+                    h.hi[1] = b.hi[1] + FLUSH
     for b in bs:
         if b.cls in STANDS_ON:
             for h in bs:
