@@ -17,7 +17,7 @@ from __future__ import annotations
 import random
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from egoagent.agent.domain import (
@@ -37,6 +37,7 @@ from egoagent.agent.domain import (
 )
 from egoagent.config import Config
 from egoagent.planning.api import Atom, ExploreSpec, PlanningCall, ProblemSpec
+from egoagent.planning.explore import HAND
 
 Planner = Callable[[ProblemSpec, str], PlanningCall]  # (problem, mode) -> record
 Listener = Callable[[str, dict[str, Any]], None]
@@ -255,6 +256,11 @@ class EgocentricAgent:
             distrust=frozenset(self.distrust),
         )
         call = self._plan(bp, "explore")
+        if call.status == "unsolvable" and any(atom[0] == HAND for atom in bp.spec.init):
+            # the held thing can be put nowhere the agent knows (the one place for it lost from view): explore
+            # carrying it, rather than set every anchor aside for want of a free hand
+            bp.spec.explore = replace(spec, hand_empty=False)
+            call = self._plan(bp, "explore")
         if call.status != "solved":
             # These anchors cannot be reached by any plan: set them aside and try the others next iteration.
             self.given_up.update(x.key for x in anchors)

@@ -22,13 +22,15 @@ class ExploreSpec:
     ``actions`` maps an exploration action of the domain to the name of its parameter that takes the anchor
     (``{"move": "?to", "openObject": "?r"}``); ``anchors`` are the objects not yet visited. For each action a and
     anchor o the domain gains ExploreAct(a, o): a with (unvisited o) added to its precondition and (explored) and
-    (not (unvisited o)) to its effect. The goal becomes (and (explored) (not (holdsAny))).
+    (not (unvisited o)) to its effect. The goal becomes (and (explored) (not (holdsAny))), or (explored) without
+    ``hand_empty`` (a held thing that no known place can take is carried while exploring).
     ``exclude_actions`` drops actions from the exploration domain (irreversible ones, by the agent's option).
     """
 
     anchors: tuple[str, ...]
     actions: dict[str, str]
     exclude_actions: tuple[str, ...] = ()
+    hand_empty: bool = True
 
 
 @dataclass

@@ -3,7 +3,8 @@
 For each exploration action a (with the parameter that takes the anchor) and each unvisited anchor o whose type
 fits that parameter, ExploreAct(a, o) is a copy of a with the parameter bound to o, (unvisited o) added to its
 precondition and (explored), (not (unvisited o)) to its effect. The goal becomes (and (explored) (not (holdsAny)))
-(the hand condition only where the domain declares ``holdsAny``). Anchors become domain constants.
+(the hand condition only where the domain declares ``holdsAny``, and the problem asks for it: ``hand_empty``).
+Anchors become domain constants.
 """
 
 from __future__ import annotations
@@ -94,7 +95,7 @@ def explore_task(explore_domain: Domain, spec: ProblemSpec) -> ProblemSpec:
     ex = spec.explore
     if ex is None:
         raise ValueError("explore_task needs spec.explore")
-    hand = HAND in explore_domain.predicates
+    hand = HAND in explore_domain.predicates and ex.hand_empty
     goal = f"(and ({EXPLORED}) (not ({HAND})))" if hand else f"({EXPLORED})"
     init = set(spec.init) | {(UNVISITED, o) for o in ex.anchors}
     objects = {k: v for k, v in spec.objects.items() if k not in ex.anchors}

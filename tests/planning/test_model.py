@@ -106,6 +106,12 @@ def test_explore_act_on_a_non_alfred_domain() -> None:
     ok, why = validate_plan(ed, ep.objects, ep.init, ep.goal, [("move__explore__room_b", "room_a")])
     assert ok, why
     assert not validate_plan(ed, ep.objects, ep.init, ep.goal, [("move__explore__room_c", "room_a")])[0]
+    # holding a ball that no known place can take, the agent explores carrying it: no free hand asked for
+    spec.init |= {("holding", "ball_1"), ("holdsAny",)}
+    spec.explore = ExploreSpec(("room_b",), {"move": "?to"}, hand_empty=False)
+    ed, ep, _ = explore_problem(d, spec)
+    assert ep.goal == "(explored)"
+    assert validate_plan(ed, ep.objects, ep.init, ep.goal, [("move__explore__room_b", "room_a")])[0]
 
 
 def test_strips_compilation_removes_negation_equality_and_quantifier() -> None:
