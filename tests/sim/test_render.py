@@ -160,6 +160,24 @@ def test_what_a_drawer_holds_slides_out_with_it_and_shows() -> None:
     assert np.allclose(now[card][0] - shut[card], slid)
 
 
+def test_a_thing_in_a_shut_cabinet_is_drawn_inside_it_whatever_its_size() -> None:
+    """A pan is wider than a narrow wall cabinet: drawn to fit, it does not poke through the shut doors (the agent
+    saw it and took the cabinet for open)."""
+    narrow = "Cabinet|-01.10|+02.02|-02.00"  # FloorPlan20's, 0.27 m wide
+    pan = "Pan|test"
+    task = kitchen_task().model_copy(
+        update={"floor_plan": "FloorPlan20", "start_pose": (1.0, -0.25, 180, 30)}
+    )
+    task.world = {"objects": [{"id": pan, "class": "Pan", "parent": narrow}]}
+    env = HouseholdEnv()
+    env.reset(task)
+    assert env.world is not None
+    boxes = Renderer().model(env.world).boxes
+    (plo, phi), (clo, chi) = boxes[pan], boxes[narrow]
+    assert chi[0] - clo[0] < 0.3
+    assert (plo >= clo - 1e-9).all() and (phi <= chi + 1e-9).all()
+
+
 def test_no_two_openables_of_a_class_draw_their_fronts_over_each_other() -> None:
     """Stacked or side-by-side drawers and cabinets whose fronts are in one plane meet where their boxes met (else
     their fronts fight in depth, and every one's pixels spread over all of them)."""

@@ -52,7 +52,8 @@ __all__ = [
 # draws a lit lamp's shade glowing (new frames wherever a lamp is on; those with every lamp off are unchanged).
 # a16c08a650e0 keeps a thing's spot relative to its container (it slides out with a drawer, goes with a carried plate)
 # and has openables whose fronts share a plane meet halfway (new frames wherever a drawer is open or drawers abut);
-# 7a601637bcd8 draws furniture as tall as the drawers recorded through its top (27 drawers on 20 floor plans).
+# 7a601637bcd8 draws furniture as tall as the drawers recorded through its top (27 drawers on 20 floor plans);
+# 2ae4cc26356d draws a thing inside a shut openable no wider or deeper than the inside (a pan poked out of a wall cabinet).
 SAME_FRAMES_AS: dict[str, str] = {
     "38d2abee02d2": "783b610a960c",
     "005845bd880c": "783b610a960c",

@@ -205,8 +205,10 @@ def _object_place(
     rb = st.boxes.get(parent)
     inside = p.kind == "receptacle" and p.cls in vocab.OPENABLE and rb is not None
     to_front = rb is not None and (inside or rb.covered)
-    if inside:
+    if inside:  # drawn to fit: what pokes out of a shut box shows through it
         h = min(h, max(phi[1] - plo[1] - 0.04, 0.01))
+        w = min(w, max(phi[0] - plo[0] - 0.04, 0.01))
+        d = min(d, max(phi[2] - plo[2] - 0.04, 0.01))
         levels = [max(plo[1] + 0.02, PLINTH_HEIGHT + 0.01)]  # above the plinth drawn under furniture
         while levels[-1] + 1.75 * SHELF_GAP <= phi[1]:  # a level with room above it for most things
             levels.append(levels[-1] + SHELF_GAP)
