@@ -209,6 +209,15 @@ def test_no_drawer_reaches_through_the_top_of_the_furniture_it_is_in() -> None:
                     assert not (b.lo[1] < h.hi[1] < b.hi[1] - 1e-6), (name, b.id, h.id)
 
 
+def test_no_drawer_runs_through_its_furniture_to_a_far_face() -> None:
+    """A desk's drawer that faced the floor beside the desk reached to the desk's far face, 1.4 m deep: it faces the
+    way the desk does instead, and no drawer or cabinet is drawn deeper than a piece of furniture is."""
+    for name in list_scenes():
+        for b in static_scene(name).boxes.values():
+            if b.cls in INNER:
+                assert (b.hi - b.lo)[b.front_axis] <= 0.8, (name, b.id)
+
+
 def test_every_receptacle_has_a_box_and_the_plan_has_walls() -> None:
     st = static_scene("FloorPlan1")
     assert set(st.boxes) == {r.id for r in st.scene.receptacles}

@@ -70,6 +70,7 @@ WALL_CABINET_MIN_Y = 1.3
 WALL_CABINET_BOTTOM = 1.45
 COVERED_CLEARANCE = 0.45  # metres of free height over a top below which what is put on it goes to the front
 FLUSH = 0.01  # an inner drawer's or cabinet's front stands this far proud of its host's
+MAX_REACH = 0.3  # metres: an inner drawer or cabinet reaches at most this far to its furniture's face
 # metres: a drawer centred up to this far above its furniture's recorded top (a nightstand's top drawer at 0.62 m in
 # one recorded 0.6 m tall) is in it, and the furniture is as tall as the drawer
 THROUGH_TOP = 0.2
@@ -113,8 +114,9 @@ def settle(boxes: dict[str, ReceptacleBox]) -> None:
       and two that overlap a little, side by side or one over the other (drawers 10 cm apart in a coffee table),
       meet halfway through what they share instead of drawing their fronts over each other; none reaches below the
       floor;
-    - a drawer, cabinet or shelf inside a piece of furniture reaches to that furniture's face on its front side,
-      and furniture with a shelf in it is drawn open on that side;
+    - a drawer, cabinet or shelf inside a piece of furniture reaches to that furniture's face on its front side
+      (up to ``MAX_REACH``; one whose face that way is farther faces the way its furniture does), and furniture
+      with a shelf in it is drawn open on that side;
     - a top with something close above it is ``covered``."""
     bs = list(boxes.values())
     for b in bs:  # furniture is as tall as the drawers in it: its top covers a drawer recorded through it
@@ -180,7 +182,13 @@ def settle(boxes: dict[str, ReceptacleBox]) -> None:
             ax, sg = b.front_axis, b.front_sign
             face = (h.hi if sg > 0 else h.lo)[ax]
             edge = b.hi if sg > 0 else b.lo
-            if sg * (edge[ax] - face) < FLUSH:
+            if sg * (face - edge[ax]) > MAX_REACH and (h.front_axis, h.front_sign) != (ax, sg):
+                # its face that way is far across the furniture (a desk's drawer faced toward the floor beside
+                # the desk and ran 1.4 m through it): it faces the way its furniture does
+                ax, sg = b.front_axis, b.front_sign = h.front_axis, h.front_sign
+                face = (h.hi if sg > 0 else h.lo)[ax]
+                edge = b.hi if sg > 0 else b.lo
+            if sg * (edge[ax] - face) < FLUSH and sg * (face - edge[ax]) <= MAX_REACH:
                 edge[ax] = face + sg * FLUSH
             if b.cls == "Shelf":
                 h.open_face = face_index(ax, sg)
