@@ -51,6 +51,7 @@ HEIGHT_SHARE = (
 # metres across the floor: an openable the agent opened looks different from every pose (a door swung out, a drawer
 # slid out, seen from the side), so an unmatched view of its class this close, at most of its height, is of it
 OPENED_GATE = 0.8
+IN_ROWS = frozenset({"Drawer", "Cabinet"})  # openables that stand side by side, a front's width apart
 BASINS = frozenset({"SinkBasin", "BathtubBasin"})
 FAUCET_REACH = 0.3  # metres across the floor from a basin's box: a faucet this close is that basin's
 CANONICAL_SHARE = 0.8
@@ -227,7 +228,14 @@ class Tracker:
             # furniture does not move: a view of it (a door opened, a drawer slid out, a part of a tall fridge)
             # is of a track near it across the floor at a height they share, or mostly inside its box
             across = math.hypot(d.position[0] - t.position[0], d.position[2] - t.position[2])
-            if across <= OPENABLE_GATE + slack and _height_share(d.lo, d.hi, t.lo, t.hi) >= HEIGHT_SHARE:
+            # (drawers and cabinets stand in rows, a neighbour's front 0.45 m away at the same height: their shut
+            # ones are matched by their boxes below, and only an open one's changed look by its nearness)
+            near = t.is_open is True or t.cls not in IN_ROWS
+            if (
+                near
+                and across <= OPENABLE_GATE + slack
+                and _height_share(d.lo, d.hi, t.lo, t.hi) >= HEIGHT_SHARE
+            ):
                 return across
             # a part of it seen alone (the top edge of a cabinet under a counter, a sliver at the frame's edge)
             # lies within what was seen of it, or what was seen of it lies within the new view
