@@ -569,7 +569,11 @@ class Tracker:
                 continue
             if t.last_seen != self.step or t.put_by_agent:  # not seen now, or put by the agent: keeps it
                 continue
-            best, best_vol = None, math.inf
+            # of the boxes that hold its centre, the surface it rests on: the highest top under its bottom (a phone on a
+            # desk's top, not on the shelf a centimetre under that top; an apple on the plate on the counter);
+            # inside boxes only (a spoon in a drawer in a dresser), the smallest (the drawer)
+            best, best_key = None, (math.inf, math.inf)
+            bottom = t.lo[1] if t.lo is not None else t.position[1]
             for r in receps:
                 if r.track_id == t.track_id or r.lo is None or r.hi is None:
                     continue
@@ -583,8 +587,9 @@ class Tracker:
                     if not (lo[1] - BOX_MARGIN <= y <= hi[1] + _above(r.cls)):
                         continue
                     vol = (hi[0] - lo[0]) * (hi[2] - lo[2])
-                    if vol < best_vol:
-                        best, best_vol = r, vol
+                    key = (-hi[1] if hi[1] <= bottom + BOX_MARGIN else math.inf, vol)
+                    if key < best_key:
+                        best, best_key = r, key
             if t.cls == "Faucet":  # it stands at the back of its basin, above its rim: the basin next to it
                 best = self._basin_of(t) or best
             best = self._canonical(best) if best is not None else None

@@ -150,9 +150,27 @@ def test_a_thing_on_a_dresser_is_on_it_not_in_the_drawer_seen_under_its_top() ->
     tr._infer_containment()
     assert tr.tracks["Book_1"].parent == "Dresser_1"
     # and a thing inside the drawer's box is in the drawer
-    tr.tracks["Book_1"].position = (0.5, 0.65, 0.48)
+    book = tr.tracks["Book_1"]
+    book.position, book.lo, book.hi = (0.5, 0.65, 0.48), (0.4, 0.6, 0.46), (0.6, 0.7, 0.5)
     tr._infer_containment()
     assert tr.tracks["Book_1"].parent == "Drawer_1"
+
+
+def test_a_thing_on_a_desk_is_on_its_top_not_on_the_shelf_seen_just_under_it() -> None:
+    """Of the boxes that hold a thing's centre, it rests on the highest top under its bottom: a phone on a desk is on
+    the desk, though a shelf seen under the desk's top reaches above the phone's centre (its views of shelves stacked
+    below widened its box)."""
+    tr = Tracker()
+    tr.step = 1
+    desk = Track("Desk_1", "Desk", (2.24, 0.43, -1.54), (1.63, 0.06, -1.88), (2.84, 0.81, -1.2), 1, 1)
+    shelf = Track("Shelf_1", "Shelf", (2.31, 0.73, -1.49), (1.77, 0.56, -1.75), (2.85, 0.89, -1.24), 1, 1)
+    phone = Track(
+        "CellPhone_1", "CellPhone", (2.51, 0.79, -1.36), (2.47, 0.78, -1.44), (2.55, 0.8, -1.3), 1, 1
+    )
+    for t in (desk, shelf, phone):
+        tr.tracks[t.track_id] = t
+    tr._infer_containment()
+    assert phone.parent == "Desk_1"
 
 
 def test_a_thing_in_a_drawer_slid_out_is_in_the_drawer_not_on_the_table() -> None:
