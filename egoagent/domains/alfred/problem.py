@@ -95,17 +95,25 @@ def build_problem(
             frontier.append(p)
     for r in anchor_receptacles or []:
         chosen[r.object_id] = r
-    if explore is not None and ms.held and ms.held in ms.objects:
-        held = ms.objects[ms.held]
+    dist = ms.graph.distances_from(ms.pose)
+
+    def put_down(thing: Belief) -> None:
         options = [
             b
             for b in ms.objects.values()
-            if b.is_receptacle and b.pose is not None and vocab.accepts(b.cls, held.cls)
+            if b.is_receptacle and b.pose is not None and vocab.accepts(b.cls, thing.cls)
         ]
-        dist = ms.graph.distances_from(ms.pose)
         options.sort(key=lambda b: dist.get(b.pose.cell, 10**6) if b.pose else 10**6)
         for b in options[:PUT_DOWN_CHOICES]:
             chosen[b.object_id] = b
+
+    if explore is not None and ms.held and ms.held in ms.objects:
+        put_down(ms.objects[ms.held])
+    if hiding is None or hiding:
+        # a goal over every object of a class may ask for each to be out of somewhere ("no phone on the desk"):
+        # places to put one down, whether or not the goal names them
+        for b in [b for b in chosen.values() if not b.is_receptacle and b.cls in (hiding or need)]:
+            put_down(b)
 
     bp = BuiltProblem(
         spec=ProblemSpec(name=name, objects={}, init=set(), goal=goal.to_pddl(), explore=explore)

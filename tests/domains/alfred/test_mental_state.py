@@ -179,3 +179,22 @@ def test_a_lost_object_a_universal_goal_ranges_over_stays_in_the_problem() -> No
     assert call.status == "solved" and call.plan == []
     some = alfred_goal("pick_heat_then_place_in_recep", TaskParams("Apple", "CounterTop"))
     assert "apple_1" not in build_problem(ms, some, "r").spec.objects
+
+
+def test_no_apple_on_the_counter_is_planned_with_a_place_the_goal_does_not_name() -> None:
+    """ "No apple on the counter": the goal names only the counter, yet each apple must go somewhere; the problem
+    offers receptacles that take it (here the fridge), and the planner finds the plan."""
+    from egoagent.config import load_config
+    from egoagent.domains.alfred.domain import PDDL_PATH
+    from egoagent.formulas import read_goal
+    from egoagent.planning.dispatch import plan
+
+    ms = kitchen()
+    none_on = read_goal(
+        "(forall (?o - obj) (imply (objectType ?o AppleType) (and (not (exists (?r - receptacle) (and"
+        " (receptacleType ?r CounterTopType) (inReceptacle ?o ?r)))) (not (holds ?o)))))"
+    )
+    bp = build_problem(ms, none_on, "p")
+    assert "fridge_1" in bp.spec.objects and "statue_1" not in bp.spec.objects
+    call = plan(bp.spec, load_config().planner, domain=PDDL_PATH, mode="solve")
+    assert call.status == "solved" and any("fridge_1" in step for step in call.plan)
