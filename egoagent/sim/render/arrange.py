@@ -106,7 +106,8 @@ def _abutting(a: ReceptacleBox, b: ReceptacleBox) -> int | None:
 
 def settle(boxes: dict[str, ReceptacleBox]) -> None:
     """Make the receptacles of one floor plan sit with each other as they do in AI2-THOR (in place):
-    - furniture whose top a drawer, cabinet or shelf in it reaches through is as tall as that drawer;
+    - furniture whose top a drawer, cabinet or shelf in it reaches through (or is recorded just above) is as tall
+      as that drawer;
     - a receptacle that stands on a surface (``STANDS_ON``) and reaches into it sits on its top;
     - a sink basin in a counter has its top just above the counter's, where it shows;
     - a wall cabinet's underside is at ``WALL_CABINET_BOTTOM`` or on what stands below it, and below the ceiling;
@@ -125,7 +126,7 @@ def settle(boxes: dict[str, ReceptacleBox]) -> None:
         c = (b.lo + b.hi) / 2
         for h in bs:
             if h is not b and h.cls in HOSTS and h.cls != b.cls and _over(b, h):
-                if h.lo[1] <= c[1] <= h.hi[1] + THROUGH_TOP and b.lo[1] < h.hi[1] < b.hi[1]:
+                if h.lo[1] <= c[1] <= h.hi[1] + THROUGH_TOP and h.hi[1] < b.hi[1]:
                     h.hi[1] = b.hi[1] + FLUSH
     for b in bs:
         if b.cls in STANDS_ON:
