@@ -112,15 +112,8 @@ def hiding_anchors(
         # cabinet across the kitchen): the known free cells near it, to bring it within reach and look
         need = None if hiding is None else set(hiding) | holders
         learned = a.perception == "learned"
-        # through ground-truth frames a sighting of a class the goal ranges over is a real thing: every known
-        # cell near it is tried before the goal is believed (a phone behind a desk lamp showed from none of the
-        # first two); a class map's sighting is often false, and gets ``SIGHT_TRIES``
-        tries = SIGHT_TRIES if learned else None
         tiers.append(
-            [
-                (float(dist[c] + SCAN_COST), c)
-                for c in _sighting_cells(ms, need, dist, given_up, learned, tries)
-            ]
+            [(float(dist[c] + SCAN_COST), c) for c in _sighting_cells(ms, need, dist, given_up, learned)]
         )
         # frontier cells down to half the spacing, not every unvisited cell: a cell within half a metre of one the
         # agent looked around from hides nothing its look-around missed (the universal suite's oracle episodes ran
@@ -177,12 +170,10 @@ def _sighting_cells(
     dist: dict[Cell, int],
     given_up: frozenset[str],
     visits_count: bool = False,
-    tries: int | None = SIGHT_TRIES,
 ) -> list[Cell]:
     """Known free cells within reach of a thing of a class in ``need`` (None: any) seen only from beyond reach (a
     basin across the room): going there and looking around brings it into the mental state. A sighting near which
-    ``tries`` cells were given up (or, with ``visits_count``, given up or stood on) is not pursued further (None:
-    until no cell near it is left)."""
+    ``SIGHT_TRIES`` cells were given up (or, with ``visits_count``, given up or stood on) is not pursued further."""
     visited = ms.graph.visited if visits_count else set()
     r = SIGHT_REACH / GRID
     out: set[Cell] = set()
@@ -195,7 +186,7 @@ def _sighting_cells(
         # a cell near it the agent has stood on or given up is a try: a thing still seen only from afar after
         # those is a false sighting (a class map's blob) or out of reach, and going to the next cell near it and
         # the next, one look-around each, walked learned episodes into the step limit
-        if tries is not None and sum(1 for c in near if cell_name(c) in given_up or c in visited) >= tries:
+        if sum(1 for c in near if cell_name(c) in given_up or c in visited) >= SIGHT_TRIES:
             continue
         out.update(c for c in near if cell_name(c) not in given_up and c not in visited)
     return sorted(out)

@@ -109,9 +109,6 @@ def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> 
         ):
             # a drawer slides out toward the agent, under the view it was opened in: look down into it
             yield Action("LookDown")
-            if b.state.is_open and not any(o.parent == rid for o in ms.objects.values()):
-                # empty: shut it again, or it stands over the drawer below, whose inside is then out of sight
-                yield Action("CloseObject", rid)
     elif name == "closeobject":
         yield Action("CloseObject", target(1))
     elif name == "toggleon":
