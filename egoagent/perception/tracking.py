@@ -77,6 +77,8 @@ class Track:
     is_open: bool | None = None  # openables: None until seen open or acted on
     # an open openable's views while open (a drawer slid out, a door swung out): what it holds may stand there
     open_box: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
+    # a receptacle: its box (lo, hi) holds views of it closed (else only its first view, of it open)
+    seen_closed: bool = False
     best_pose: Pose | None = None  # where it was seen from closest
     best_distance: float = math.inf
     peak_pixels: int = 0  # the most pixels it showed in one frame
@@ -276,10 +278,19 @@ class Tracker:
                 i = max(ov)[1]
                 given[i] = opened
                 taken.add(opened.track_id)
-                # closed again: what shows now is its body, whatever was seen of it open
+                # closed again: what shows now is its body, whatever was seen of it open; its box seen closed
+                # before it was opened still holds (it was kept while open), and grows by this view, which may be
+                # a part of it (from close by, a microwave's top edge only: that alone, its box was 0 m tall, and
+                # its next views, at no height shared, started copies of it)
                 if not opened.is_open:
                     d = free[i]
-                    opened.position, opened.lo, opened.hi = d.position, d.lo, d.hi
+                    if opened.seen_closed and opened.lo is not None and opened.hi is not None:
+                        if d.lo is not None and d.hi is not None:
+                            lo, hi = _union((opened.lo, opened.hi), (d.lo, d.hi))
+                            opened.lo, opened.hi = lo, hi
+                            opened.position = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2)
+                    else:
+                        opened.position, opened.lo, opened.hi = d.position, d.lo, d.hi
         if self._last is not None and self._last[0] == percept.pose:
             overlaps = []
             for tid, m in self._last[1].items():
@@ -447,6 +458,7 @@ class Tracker:
                     t.open_box = _union(t.open_box, (d.lo, d.hi))
             elif big and t.lo is not None and t.hi is not None and d.lo is not None and d.hi is not None:
                 # a receptacle is seen a part at a time: its box is what all views showed
+                t.seen_closed = True
                 lo = (min(t.lo[0], d.lo[0]), min(t.lo[1], d.lo[1]), min(t.lo[2], d.lo[2]))
                 hi = (max(t.hi[0], d.hi[0]), max(t.hi[1], d.hi[1]), max(t.hi[2], d.hi[2]))
                 t.lo, t.hi = lo, hi
