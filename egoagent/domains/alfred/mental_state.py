@@ -75,6 +75,8 @@ class MentalState:
     # of those, the ones drawn in the current view (a box of pixels): seen through frames, a thing believed where
     # the agent just put it but not found again in this frame is visible without a mask to act on it by
     in_frame: set[str] = field(default_factory=set)
+    # and their boxes of pixels in it (x0, y0, x1, y1): where in the frame each is drawn
+    frame_boxes: dict[str, tuple[int, int, int, int]] = field(default_factory=dict)
     # things seen beyond reach and not known within it (perception from frames): id -> (class, (x, z), the height
     # it was seen at in metres)
     sighted: dict[str, tuple[str, tuple[float, float], float]] = field(default_factory=dict)
@@ -90,7 +92,10 @@ class MentalState:
         self.held = obs.held_object
         here = PoseKey.of(obs.pose)
         self.visible_now = {v.object_id for v in obs.objects}
-        self.in_frame = {v.object_id for v in obs.objects if v.bbox[2] > v.bbox[0] and v.bbox[3] > v.bbox[1]}
+        self.frame_boxes = {
+            v.object_id: v.bbox for v in obs.objects if v.bbox[2] > v.bbox[0] and v.bbox[3] > v.bbox[1]
+        }
+        self.in_frame = set(self.frame_boxes)
         frames = obs.frames is not None  # seen through frames (the oracle's rule has no doors to swing)
         for view in obs.objects:
             self._see(view, here, frames)

@@ -17,7 +17,7 @@ from egoagent.domains.alfred.mental_state import MentalState
 from egoagent.domains.alfred.problem import BuiltProblem
 from egoagent.domains.alfred.spatial_graph import GRID, PoseKey
 from egoagent.planning.api import Atom
-from egoagent.sim.api import Action
+from egoagent.sim.api import VIEW_SIZE, Action
 from egoagent.sim.camera import CAMERA_HEIGHT
 
 __all__ = ["ScanPolicy", "SkillError", "expand", "look_around"]
@@ -99,6 +99,8 @@ def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> 
         yield Action("PutObject", target(2))
     elif name == "openobject":
         rid = target(1)
+        if scan.find_target:
+            yield from _face(rid, ms)
         yield Action("OpenObject", rid)
         b = ms.objects.get(rid)
         if (
@@ -109,6 +111,8 @@ def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> 
         ):
             # a drawer slides out toward the agent, under the view it was opened in: look down into it
             yield Action("LookDown")
+        elif scan.find_target and b is not None and b.state.is_open:
+            yield from _look_into(rid, ms)
     elif name == "closeobject":
         yield Action("CloseObject", target(1))
     elif name == "toggleon":
@@ -117,6 +121,8 @@ def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> 
         yield Action("ToggleObjectOff", target(1))
     elif name == "heatobject":
         o, mw = target(1), target(2)
+        if scan.find_target:
+            yield from _face(mw, ms)
         yield from _open_if_closed(mw, ms)
         yield Action("PutObject", mw)
         yield Action("CloseObject", mw)
@@ -126,6 +132,8 @@ def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> 
         yield Action("PickupObject", o)
     elif name == "coolobject":
         o, fridge = target(1), target(2)
+        if scan.find_target:
+            yield from _face(fridge, ms)
         yield from _open_if_closed(fridge, ms)
         yield Action("PutObject", fridge)
         yield Action("CloseObject", fridge)
@@ -211,6 +219,61 @@ def _look_facing(host: str, cls: str, ms: MentalState) -> Iterator[Action]:
                 yield from (Action(x) for x in ms.graph.horizon_actions(int(ms.pose.horizon), want))
                 if _class_in_view(ms, cls):
                     return
+
+
+# an openable receptacle seen this far off the heading is opened from the side: its door, swung toward the agent,
+# hides what is inside (a microwave at the frame's edge shows its door, not the thing heated in it, which then has
+# no mask to be taken out by)
+SIDE_ON = 25.0  # degrees off the heading
+
+
+def _off_heading(at: tuple[float, float], x: float, z: float, rot: int) -> float:
+    bearing = math.degrees(math.atan2(at[0] - x, at[1] - z)) % 360
+    return abs((bearing - rot + 180) % 360 - 180)
+
+
+def _face(rid: str, ms: MentalState) -> Iterator[Action]:
+    """Seen through frames, an openable receptacle about to be opened or used (heat, cool) that is out of the
+    frame, or in it more than ``SIDE_ON`` degrees off the heading, is faced first: go to the known free cell within
+    ``FACING_REACH`` of its seen whereabouts from which it lies straight ahead (within ``FACING_TOLERANCE``; nearest
+    heading first, then the shortest path), looking at the current horizon. No such cell known: the agent stays."""
+    b = ms.objects.get(rid)
+    if b is None or b.seen_at is None or "openable" not in b.properties or not b.is_receptacle:
+        return
+    if rid in ms.in_frame and _off_heading(b.seen_at, ms.pose.x, ms.pose.z, int(ms.pose.rotation)) <= SIDE_ON:
+        return
+    hx, hz = b.seen_at
+    horizon = int(ms.pose.horizon)
+    best: tuple[float, int, list[str]] | None = None
+    for cx, cz in ms.graph.free:
+        x, z = cx * GRID, cz * GRID
+        if not 0.5 <= math.hypot(hx - x, hz - z) <= FACING_REACH:
+            continue
+        rot = int(round(math.degrees(math.atan2(hx - x, hz - z)) / 90.0)) * 90 % 360
+        off = _off_heading(b.seen_at, x, z, rot)
+        if off > FACING_TOLERANCE:
+            continue
+        path = ms.graph.path(ms.pose, PoseKey(cx, cz, rot, horizon))
+        if path is not None and (best is None or (off // 5, len(path)) < best[:2]):
+            best = (off // 5, len(path), path)
+    if best is not None:
+        yield from (Action(a) for a in best[2])
+
+
+def _look_into(rid: str, ms: MentalState) -> Iterator[Action]:
+    """Seen through frames, a receptacle just opened whose box is cut by the frame's bottom edge (a low cabinet
+    opened from close by: the camera sees its top, its inside is under the view) is looked down into once; cut by
+    the top edge only (a wall cabinet), looked up into once. One that fills the frame from top to bottom is in view
+    as it is."""
+    box = ms.frame_boxes.get(rid)
+    if box is None:
+        return
+    _, y0, _, y1 = box
+    low, high = y1 >= VIEW_SIZE - 1, y0 <= 0
+    if low and not high and ms.pose.horizon + 15 <= HORIZON_RANGE[1]:
+        yield Action("LookDown")
+    elif high and not low and ms.pose.horizon - 15 >= HORIZON_RANGE[0]:
+        yield Action("LookUp")
 
 
 def _class_in_view(ms: MentalState, cls: str) -> bool:
