@@ -56,6 +56,8 @@ FAUCET_REACH = 0.3  # metres across the floor from a basin's box: a faucet this 
 CANONICAL_SHARE = 0.8
 SAME_POSE_IOU = 0.3  # from an unchanged pose, a receptacle's segment overlaps its last mask at least this much  # a receptacle track this much inside an older one's box of its class is a part of it
 OPENED_HEIGHT_SHARE = 0.5
+# a view of a small thing showing less than this share of the most pixels it ever showed is of a part of it
+PART_SHARE = 0.25
 # times the pixels of the class standing for a thing another class must show to take its place
 FUSE_MARGIN = 1.5
 
@@ -463,6 +465,11 @@ class Tracker:
                 hi = (max(t.hi[0], d.hi[0]), max(t.hi[1], d.hi[1]), max(t.hi[2], d.hi[2]))
                 t.lo, t.hi = lo, hi
                 t.position = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2)
+            elif not (big or t.lo is None or d.pixels >= PART_SHARE * t.peak_pixels):
+                # a thing seen a part at a time (a sliver at the frame's edge, the rest hidden) is where its fuller
+                # views put it: the median and box of a sliver are off by half the thing (a loaf seen by its end
+                # got a box 3 cm wide, 16 cm from the loaf, and its next full view started a copy of it)
+                pass
             else:
                 t.position, t.lo, t.hi = d.position, d.lo, d.hi
         t.last_seen = self.step

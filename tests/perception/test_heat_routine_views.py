@@ -106,3 +106,21 @@ def test_a_microwave_at_the_frames_edge_is_faced_before_it_is_opened_and_what_is
     assert _off_heading(mw.seen_at, ms.pose.x, ms.pose.z, int(ms.pose.rotation)) <= SIDE_ON
     (apple,) = _apples_in_frame(ms)
     assert ms.objects[apple].parent == mw.object_id
+
+
+def test_a_sliver_of_a_loaf_leaves_it_where_its_full_view_put_it_and_the_next_full_view_is_of_it() -> None:
+    """A loaf seen whole, then by its end only (a sliver at the frame's edge: a box 3 cm wide, its median 16 cm
+    off), then whole again from elsewhere: one track, where the whole views put it."""
+    tr = Tracker()
+    whole = Detection("Bread", _mask(100, 160, 150, 190), 1.0, (-2.62, 0.96, 0.86), (-2.8, 0.86, 0.79),
+                      (-2.54, 0.99, 0.91), 0.95, 2357)  # fmt: skip
+    (got,) = tr.update(Percept(Pose(-1.75, 1.25, 270, 45), [whole]))
+    loaf = got[1]
+    sliver = Detection("Bread", _mask(0, 4, 150, 180), 1.0, (-2.78, 0.99, 0.85), (-2.8, 0.97, 0.79),
+                       (-2.77, 0.99, 0.91), 1.1, 128)  # fmt: skip
+    (got,) = tr.update(Percept(Pose(-1.75, 0.5, 270, 0), [sliver]))
+    assert got[1] is loaf and loaf.position == whole.position and loaf.lo == whole.lo
+    again = Detection("Bread", _mask(140, 150, 150, 160), 1.0, (-2.56, 0.94, 0.85), (-2.67, 0.87, 0.79),
+                      (-2.53, 0.99, 0.92), 2.22, 441)  # fmt: skip
+    (got,) = tr.update(Percept(Pose(-0.5, 0.0, 270, 45), [again]))
+    assert got[1] is loaf and tr.of_class("Bread") == [loaf]
