@@ -124,3 +124,39 @@ def test_a_sliver_of_a_loaf_leaves_it_where_its_full_view_put_it_and_the_next_fu
                       (-2.53, 0.99, 0.92), 2.22, 441)  # fmt: skip
     (got,) = tr.update(Percept(Pose(-0.5, 0.0, 270, 45), [again]))
     assert got[1] is loaf and tr.of_class("Bread") == [loaf]
+
+
+CABINET_29 = "Cabinet|+01.34|+00.59|-01.11"  # FloorPlan29's, under the counter
+
+
+def test_a_low_cabinet_opened_from_close_by_is_looked_down_into() -> None:
+    """Standing right before it at horizon 15, the camera sees the cabinet's top edge only (its box cut by the
+    frame's bottom): opened as it is, the mug inside is under the view; the skill looks down once and sees it."""
+    for scan, seen in ((ScanPolicy(), False), (ScanPolicy(find_target=True), True)):
+        task = TaskSpec(
+            task_id="t",
+            task_type="custom",
+            floor_plan="FloorPlan29",
+            seed=0,
+            params=WorldParams(),
+            goal="",
+            start_pose=(1.25, -0.25, 180, 15),
+            world={"objects": [{"id": "Mug|1", "class": "Mug", "parent": CABINET_29}]},
+        )
+        env = PerceivedEnv(HouseholdEnv(render=True), GtFramesPerception())
+        ms = MentalState()
+        ms.update(env.reset(task))
+        bp = build_problem(ms, alfred_goal("pick_and_place_simple", TaskParams("Mug", "Cabinet")), "t")
+        # the cabinet straight ahead (its box nearest the frame's centre column), cut by the frame's bottom
+        boxes = {
+            n: ms.frame_boxes[b.object_id] for n, b in bp.objects.items() if b.object_id in ms.frame_boxes
+        }
+        cabinets = [n for n in boxes if bp.objects[n].cls == "Cabinet"]
+        ahead = min(cabinets, key=lambda n: abs((boxes[n][0] + boxes[n][2]) / 2 - 150))
+        assert boxes[ahead][3] >= 299 and boxes[ahead][1] > 0
+        for a in expand(("openObject", next(iter(bp.poses)), ahead), bp, ms, scan):
+            obs, _, info = env.step(a)
+            assert info.success, (a, info.error)
+            ms.update(obs)
+        assert env.unwrapped.world is not None and env.unwrapped.world.things[CABINET_29].is_open
+        assert bool([i for i in ms.in_frame if ms.objects[i].cls == "Mug"]) is seen
