@@ -57,6 +57,8 @@ FAUCET_REACH = 0.3  # metres across the floor from a basin's box: a faucet this 
 CANONICAL_SHARE = 0.8
 SAME_POSE_IOU = 0.3  # from an unchanged pose, a receptacle's segment overlaps its last mask at least this much  # a receptacle track this much inside an older one's box of its class is a part of it
 OPENED_HEIGHT_SHARE = 0.5
+# a view of a small thing showing less than this share of the most pixels it ever showed is of a part of it
+PART_SHARE = 0.25
 # times the pixels of the class standing for a thing another class must show to take its place
 FUSE_MARGIN = 1.5
 
@@ -78,6 +80,8 @@ class Track:
     is_open: bool | None = None  # openables: None until seen open or acted on
     # an open openable's views while open (a drawer slid out, a door swung out): what it holds may stand there
     open_box: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
+    # a receptacle: its box (lo, hi) holds views of it closed (else only its first view, of it open)
+    seen_closed: bool = False
     best_pose: Pose | None = None  # where it was seen from closest
     best_distance: float = math.inf
     peak_pixels: int = 0  # the most pixels it showed in one frame
@@ -284,10 +288,19 @@ class Tracker:
                 i = max(ov)[1]
                 given[i] = opened
                 taken.add(opened.track_id)
-                # closed again: what shows now is its body, whatever was seen of it open
+                # closed again: what shows now is its body, whatever was seen of it open; its box seen closed
+                # before it was opened still holds (it was kept while open), and grows by this view, which may be
+                # a part of it (from close by, a microwave's top edge only: that alone, its box was 0 m tall, and
+                # its next views, at no height shared, started copies of it)
                 if not opened.is_open:
                     d = free[i]
-                    opened.position, opened.lo, opened.hi = d.position, d.lo, d.hi
+                    if opened.seen_closed and opened.lo is not None and opened.hi is not None:
+                        if d.lo is not None and d.hi is not None:
+                            lo, hi = _union((opened.lo, opened.hi), (d.lo, d.hi))
+                            opened.lo, opened.hi = lo, hi
+                            opened.position = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2)
+                    else:
+                        opened.position, opened.lo, opened.hi = d.position, d.lo, d.hi
         if self._last is not None and self._last[0] == percept.pose:
             overlaps = []
             for tid, m in self._last[1].items():
@@ -455,10 +468,16 @@ class Tracker:
                     t.open_box = _union(t.open_box, (d.lo, d.hi))
             elif big and t.lo is not None and t.hi is not None and d.lo is not None and d.hi is not None:
                 # a receptacle is seen a part at a time: its box is what all views showed
+                t.seen_closed = True
                 lo = (min(t.lo[0], d.lo[0]), min(t.lo[1], d.lo[1]), min(t.lo[2], d.lo[2]))
                 hi = (max(t.hi[0], d.hi[0]), max(t.hi[1], d.hi[1]), max(t.hi[2], d.hi[2]))
                 t.lo, t.hi = lo, hi
                 t.position = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2)
+            elif not (big or t.lo is None or d.pixels >= PART_SHARE * t.peak_pixels):
+                # a thing seen a part at a time (a sliver at the frame's edge, the rest hidden) is where its fuller
+                # views put it: the median and box of a sliver are off by half the thing (a loaf seen by its end
+                # got a box 3 cm wide, 16 cm from the loaf, and its next full view started a copy of it)
+                pass
             else:
                 t.position, t.lo, t.hi = d.position, d.lo, d.hi
         t.last_seen = self.step
