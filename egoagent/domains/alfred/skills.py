@@ -217,10 +217,26 @@ def _class_in_view(ms: MentalState, cls: str) -> bool:
     return any(ms.objects[i].cls == cls for i in ms.visible_now if i in ms.objects)
 
 
+# metres across the floor: a faucet not known to be a basin's own runs water into it only this close to it (a
+# basin seen only in part, its faucet no container; the bathtub's faucet across the bathroom cleans nothing there)
+FAUCET_NEAR = 1.5
+
+
 def _faucet(ms: MentalState, sink: str, among: set[str]) -> str | None:
-    """A faucet of ``among``: the sink's own first."""
+    """A faucet of ``among``: the sink's own first, else one near it where both were seen through frames (one of
+    no other basin first, then the nearest: a basin seen twice may be two tracks, each with its faucet)."""
     faucets = sorted(i for i in among if i in ms.objects and ms.objects[i].cls == "Faucet")
-    return next((i for i in faucets if ms.objects[i].parent == sink), faucets[0] if faucets else None)
+    own = next((i for i in faucets if ms.objects[i].parent == sink), None)
+    if own is not None:
+        return own
+    at = ms.objects[sink].seen_at if sink in ms.objects else None
+
+    def gap(i: str) -> float:
+        f = ms.objects[i].seen_at
+        return 0.0 if f is None or at is None else math.hypot(f[0] - at[0], f[1] - at[1])
+
+    maybe = [i for i in faucets if gap(i) <= FAUCET_NEAR]
+    return min(maybe, key=lambda i: (ms.objects[i].parent is not None, gap(i), i), default=None)
 
 
 def _open_if_closed(rid: str, ms: MentalState) -> Iterator[Action]:

@@ -86,6 +86,29 @@ def test_clean_uses_the_faucet_of_that_basin() -> None:
     ]
 
 
+def test_clean_never_runs_the_faucet_of_a_basin_across_the_room() -> None:
+    """Seen through frames, a basin seen only in part may have no faucet as its own: a faucet of no basin near it
+    is its own, but not the bathtub's across the bathroom (universal/77: the agent walked to the tub, ran its tap,
+    and believed the soap bar left in the sink washed)."""
+    ms, bp = kitchen(
+        view("SoapBar|1", "SoapBar"),
+        view("SinkBasin|a", "SinkBasin"),
+        view("Faucet|tub", "Faucet", parent="BathtubBasin|t"),
+        view("Faucet|far", "Faucet"),
+        held="SoapBar|1",
+    )
+    ms.objects["SinkBasin|a"].seen_at = (0.0, 1.0)
+    ms.objects["Faucet|tub"].seen_at = (-3.0, 1.0)
+    ms.objects["Faucet|far"].seen_at = (0.0, 3.5)
+    bp.objects["sinkbasin_1"] = ms.objects["SinkBasin|a"]
+    loc = next(iter(bp.poses))
+    with pytest.raises(SkillError, match="no faucet in view at the sink"):
+        names(ms, ("cleanObject", loc, "soapbar_1", "sinkbasin_1"), bp)
+    ms.objects["Faucet|far"].seen_at = (0.2, 1.3)  # at the basin's back edge: its own
+    got = names(ms, ("cleanObject", loc, "soapbar_1", "sinkbasin_1"), bp)
+    assert got[:2] == ["PutObject(SinkBasin|a)", "ToggleObjectOn(Faucet|far)"]
+
+
 def test_move_walks_the_graph_and_a_frontier_cell_gets_a_look_around() -> None:
     ms, bp = kitchen(view("Potato|1", "Potato"))
     bp.poses["far"] = PoseKey(0, 2, 0, 30)
