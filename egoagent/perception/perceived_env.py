@@ -391,6 +391,7 @@ class PerceivedEnv:
         percept = self._missed(self.perception.perceive(sensed), obs)
         self.last_percept = percept
         given = self.tracker.update(percept)
+        self._unsure_which_put()
         # a lamp seen lit or dark is on or off, a receptacle seen hollow is open, whatever was believed
         for d, t in given:
             if d.lit is not None:
@@ -457,6 +458,18 @@ class PerceivedEnv:
             done=obs.done,
             frames=view,
         )
+
+    def _unsure_which_put(self) -> None:
+        """Which of two like things at a container is the one the agent put there is not known (the tracker's
+        ``ambiguous`` pairs): what the agent did to that one (washed, heated, cooled) is believed of neither, so a
+        goal over every one of them does it again instead of being believed of the wrong one."""
+        for put, other in self.tracker.ambiguous:
+            a = self.believed.setdefault(put, Believed())
+            b = self.believed.setdefault(other, Believed())
+            for k in ("is_hot", "is_cool", "is_clean"):
+                both = getattr(a, k) and getattr(b, k)
+                setattr(a, k, both)
+                setattr(b, k, both)
 
     def _within_reach(self, t: Track, obs: Observation) -> bool:
         if t.track_id == self.tracker.held:

@@ -207,6 +207,10 @@ class Tracker:
         # the last frame's pose and the masks its receptacles had: from the same pose, a receptacle is the
         # segment of its class over its last mask (an interaction changes a frame, not where furniture is)
         self._last: tuple[Pose, dict[str, np.ndarray]] | None = None
+        # this frame's (put track, other track) pairs: what the agent put was found again at its container beside
+        # another view of its class that no placed track explained (a second egg in the fridge it put one in): which
+        # of the two it put is not known (see ``ambiguous_refinds``)
+        self.ambiguous: list[tuple[str, str]] = []
 
     # -- association --------------------------------------------------------------------------------------------
     def _matches(self, d: Detection, t: Track) -> float | None:
@@ -244,6 +248,8 @@ class Tracker:
         self.step += 1
         for t in self.tracks.values():
             t.mask = None
+        self.ambiguous = []
+        refound: list[tuple[Detection, Track]] = []  # views that took a track that had lost its place
         dets = [d for d in percept.detections if d.position is not None]
         out: list[tuple[Detection, Track]] = []
         taken: set[str] = set()
@@ -353,10 +359,12 @@ class Tracker:
                     t.seen += 1
                 else:
                     t = self._new(d, percept.pose)
+                refound.append((d, t))
             else:
                 self._refresh(t, d, percept.pose)
             taken.add(t.track_id)
             out.append((d, t))
+        self.ambiguous = self._ambiguous_refinds(refound)
         self._forget_missing(percept, taken)
         if self.hand_any_class:
             self._fuse_classes([t for _, t in out], percept.pose)
@@ -397,6 +405,20 @@ class Tracker:
                     and self._matches(free[i], u) is not None
                 ):
                     u.position, u.parent = None, None
+
+    def _ambiguous_refinds(self, refound: list[tuple[Detection, Track]]) -> list[tuple[str, str]]:
+        """(put track, other track) for each thing the agent put that was found again this frame at its container
+        beside another view of its class that took a lost or new track: from one frame nothing tells which of the
+        two was put there (an egg put in a fridge it had not seen inside, two eggs seen there later: the one given
+        the put egg's track was the other, and the egg cleaned was believed the dirty one)."""
+        out = []
+        for d, t in refound:
+            if not t.put_by_agent:
+                continue
+            for e, u in refound:
+                if u is not t and u.cls == t.cls and not u.put_by_agent and self._at_parent(e, t):
+                    out.append((t.track_id, u.track_id))
+        return out
 
     def _at_parent(self, d: Detection, u: Track) -> bool:
         box = self.tracks.get(u.parent or "")

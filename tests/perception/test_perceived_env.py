@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from egoagent.perception.perceived_env import PerceivedEnv
+from egoagent.perception.perceived_env import Believed, PerceivedEnv
 from egoagent.sim.api import Action
 from egoagent.sim.env import HouseholdEnv
 from tests.sim.conftest import APPLE, kitchen_task
@@ -161,3 +161,16 @@ def test_what_the_agent_heated_out_of_sight_is_told_hot_where_it_put_it() -> Non
     assert sim.world is not None and sim.world.things[APPLE].is_hot  # and so it is
     obs, _, _ = env.step(Action("ToggleObjectOff", "Microwave_1"))
     assert obs.visible("Apple_1") is None  # told once; the mental state keeps it
+
+
+def test_what_the_agent_did_to_a_put_thing_is_believed_of_neither_when_unsure_which_it_is() -> None:
+    """Two like things at a container, one of them the one the agent washed and put there, and no telling which
+    (the tracker's ``ambiguous`` pairs): neither is believed washed; what both are believed (cool) stays."""
+    env, _ = started()
+    env.reset(kitchen_task())
+    env.believed["Egg_1"] = Believed(is_clean=True, is_cool=True)
+    env.believed["Egg_2"] = Believed(is_cool=True)
+    env.tracker.ambiguous = [("Egg_1", "Egg_2")]
+    env._unsure_which_put()
+    for t in ("Egg_1", "Egg_2"):
+        assert not env.believed[t].is_clean and env.believed[t].is_cool
