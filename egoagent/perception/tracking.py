@@ -412,7 +412,7 @@ class Tracker:
         two was put there (an egg put in a fridge it had not seen inside, two eggs seen there later: the one given
         the put egg's track was the other, and the egg cleaned was believed the dirty one)."""
         out = []
-        for d, t in refound:
+        for _d, t in refound:
             if not t.put_by_agent:
                 continue
             for e, u in refound:
