@@ -173,11 +173,13 @@ def _sighting_cells(
 ) -> list[Cell]:
     """Known free cells within reach of a thing of a class in ``need`` (None: any) seen only from beyond reach (a
     basin across the room): going there and looking around brings it into the mental state. A sighting near which
-    ``SIGHT_TRIES`` cells were given up (or, with ``visits_count``, given up or stood on) is not pursued further."""
+    ``SIGHT_TRIES`` cells were given up (or, with ``visits_count``, given up or stood on) is not pursued further;
+    a cell stood on before the thing was first sighted is no try for it (what was put in a cabinet beside another
+    thing of its class showed from afar only after the cells near the cabinet were looked around from)."""
     visited = ms.graph.visited if visits_count else set()
     r = SIGHT_REACH / GRID
     out: set[Cell] = set()
-    for oid, (cls, (x, z), _height) in ms.sighted.items():
+    for oid, (cls, (x, z), _height, since) in ms.sighted.items():
         b = ms.objects.get(oid)
         if (need is not None and cls not in need) or (b is not None and b.pose is not None):
             continue
@@ -185,8 +187,14 @@ def _sighting_cells(
         near = [c for c in dist if (c[0] - gx) ** 2 + (c[1] - gz) ** 2 <= r * r]
         # a cell near it the agent has stood on or given up is a try: a thing still seen only from afar after
         # those is a false sighting (a class map's blob) or out of reach, and going to the next cell near it and
-        # the next, one look-around each, walked learned episodes into the step limit
-        if sum(1 for c in near if cell_name(c) in given_up or c in visited) >= SIGHT_TRIES:
+        # the next, one look-around each, walked learned episodes into the step limit; a cell last stood on before
+        # the thing was first sighted is no try for it (a cell no plan reached, never stood on, is one)
+        tried = [
+            c
+            for c in near
+            if (cell_name(c) in given_up or c in visited) and ms.graph.last_stood.get(c, since) >= since
+        ]
+        if len(tried) >= SIGHT_TRIES:
             continue
         out.update(c for c in near if cell_name(c) not in given_up and c not in visited)
     return sorted(out)

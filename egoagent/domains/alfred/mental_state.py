@@ -76,8 +76,8 @@ class MentalState:
     # the agent just put it but not found again in this frame is visible without a mask to act on it by
     in_frame: set[str] = field(default_factory=set)
     # things seen beyond reach and not known within it (perception from frames): id -> (class, (x, z), the height
-    # it was seen at in metres)
-    sighted: dict[str, tuple[str, tuple[float, float], float]] = field(default_factory=dict)
+    # it was seen at in metres, the step it was first seen so)
+    sighted: dict[str, tuple[str, tuple[float, float], float, int]] = field(default_factory=dict)
     step: int = 0
     _counts: dict[str, int] = field(default_factory=dict)
 
@@ -102,10 +102,11 @@ class MentalState:
             b = self.objects[self.held]
             b.parent, b.pose = None, None
         for oid, cls, x, z, y in obs.sighted:
-            self.sighted[oid] = (cls, (x, z), y)
+            since = self.sighted[oid][3] if oid in self.sighted else self.step
+            self.sighted[oid] = (cls, (x, z), y, since)
         for oid in [o for o in self.sighted if o == self.held or o in self.visible_now]:
             del self.sighted[oid]
-        self.graph.observe(obs.pose, obs.navigable, self.visible_now, obs.blocked)
+        self.graph.observe(obs.pose, obs.navigable, self.visible_now, obs.blocked, obs.step)
 
     def _see(self, view: ObjectView, here: PoseKey, frames: bool = False) -> None:
         b = self.objects.get(view.object_id)

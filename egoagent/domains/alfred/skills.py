@@ -289,5 +289,5 @@ def _high_sighting_near(ms: MentalState) -> bool:
     x, z = ms.pose.x, ms.pose.z
     return any(
         height >= CAMERA_HEIGHT + HIGH_ABOVE and math.hypot(sx - x, sz - z) <= SIGHT_NEAR
-        for _cls, (sx, sz), height in ms.sighted.values()
+        for _cls, (sx, sz), height, _since in ms.sighted.values()
     )

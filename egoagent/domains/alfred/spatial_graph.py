@@ -58,6 +58,8 @@ class SpatialGraph:
     horizon_step: int = 15
     free: set[Cell] = field(default_factory=set)
     visited: set[Cell] = field(default_factory=set)
+    # the step the agent last stood on each visited cell
+    last_stood: dict[Cell, int] = field(default_factory=dict)
     blocked: set[tuple[Cell, Cell]] = field(default_factory=set)  # moves that failed
     seen_from: dict[PoseKey, set[str]] = field(default_factory=dict)
 
@@ -67,12 +69,14 @@ class SpatialGraph:
         navigable: Iterable[tuple[float, float]],
         object_ids: Iterable[str],
         blocked: Iterable[tuple[float, float]] = (),
+        step: int = 0,
     ) -> None:
         """Fold one view in: its free cells, and (perceived from frames) the cells now seen not to be free, which
         an earlier view may have taken for free (floor hidden under the view's lower edge)."""
         here = pose_cell(pose)
         self.free.add(here)
         self.visited.add(here)
+        self.last_stood[here] = step
         self.free.update(cell_of(x, z) for x, z in navigable)
         self.free.difference_update({cell_of(x, z) for x, z in blocked} - self.visited)
         ids = set(object_ids)
