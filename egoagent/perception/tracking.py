@@ -587,6 +587,11 @@ class Tracker:
             for r in receps:
                 if r.track_id == t.track_id or r.lo is None or r.hi is None:
                     continue
+                if r.cls in vocab.MOVABLE_RECEPTACLES and not vocab.accepts(r.cls, t.cls):
+                    # a pot, bowl or plate holds only what ALFRED lets it hold: a pot seen at a pot's place is
+                    # that pot seen again, or one beside it, never one in it (a pot believed in a pot was picked
+                    # "from" it, and its track was no thing in view: universal/88)
+                    continue
                 boxes = [(r.lo, r.hi)] + ([r.open_box] if r.is_open and r.open_box is not None else [])
                 for lo, hi in boxes:
                     x, y, z = t.position
@@ -601,7 +606,8 @@ class Tracker:
                         best, best_vol = r, vol
             if t.cls == "Faucet":  # it stands at the back of its basin, above its rim: the basin next to it
                 best = self._basin_of(t) or best
-            best = self._canonical(best) if best is not None else None
+            if best is not None and best.cls in vocab.STATIC_RECEPTACLES:
+                best = self._canonical(best)  # furniture is seen a part at a time
             t.parent = best.track_id if best else None
             if (
                 best is not None

@@ -165,3 +165,22 @@ def test_a_put_thing_found_again_alone_or_beside_a_known_one_is_not_ambiguous() 
     )
     assert egg.position is not None and len(tr.of_class("Egg")) == 2
     assert tr.ambiguous == []  # the other egg was seen there before: its view is its own track's
+
+
+def test_a_pot_is_never_in_a_pot() -> None:
+    """Two pots side by side on a counter, the second's centre within the first's box: it stands on the counter, not
+    in the pot (a pot holds what ALFRED lets it hold; a pot believed in a pot was picked 'from' it, universal/88)."""
+    tr = Tracker()
+    counter = ((-0.6, 0.0, 0.6), (0.6, 0.9, 1.4))
+    pot_a = ((-0.15, 0.9, 0.85), (0.15, 1.05, 1.15))
+    pot_b = ((0.0, 0.9, 0.9), (0.3, 1.02, 1.2))
+    frame(tr, det("CounterTop", *counter, cols=slice(0, 100)), det("Pot", *pot_a, cols=slice(100, 140)))
+    frame(
+        tr,
+        det("CounterTop", *counter, cols=slice(0, 100)),
+        det("Pot", *pot_a, cols=slice(100, 140)),
+        det("Pot", *pot_b, cols=slice(140, 180)),
+    )
+    counter_id = only(tr, "CounterTop").track_id
+    assert len(tr.of_class("Pot")) == 2
+    assert all(p.parent == counter_id for p in tr.of_class("Pot"))
