@@ -313,8 +313,20 @@ class Tracker:
         for i, d in enumerate(free):
             if i in given:
                 continue
+            # beside an opened openable of its class, a view is the opened one's changed look (its door swung out
+            # over its neighbour) or a closed one's unchanged look, which lies on the closed one's box: a closed
+            # neighbour takes it by box only, not across the floor (a cabinet beside the one opened took the open
+            # one's view, was told "already open" and believed open, and the bowl in it was never seen:
+            # universal/64)
+            opened_near = (
+                d.cls in vocab.OPENABLE
+                and not self.hand_any_class
+                and self._opened_near(d, set()) is not None
+            )
             for t in by_class.get(d.cls, ()):  # a detection matches only a track of its class
                 if t.track_id in taken:
+                    continue
+                if opened_near and not t.is_open and not self._on_box(d, t):
                     continue
                 cost = self._matches(d, t)
                 if cost is not None:
@@ -436,6 +448,17 @@ class Tracker:
             and box.lo[2] - m <= z <= box.hi[2] + m
             and box.lo[1] - e <= y <= box.hi[1] + _above(box.cls) + e
         )
+
+    def _on_box(self, d: Detection, t: Track) -> bool:
+        """Whether a receptacle's view lies on its track's box: its centre in it, the track's centre in the view's,
+        or most of the smaller box inside the other."""
+        m = BOX_MARGIN + self.depth_error * d.distance
+        assert d.position is not None
+        if t.position is None:
+            return False
+        if _inside(d.position, t.lo, t.hi, m) or _inside(t.position, d.lo, d.hi, m):
+            return True
+        return _overlap_share(d.lo, d.hi, t.lo, t.hi) >= BOX_SHARE
 
     def _opened_near(self, d: Detection, taken: set[str]) -> Track | None:
         """The track believed open, of ``d``'s class and not yet matched, that ``d`` is a changed view of."""

@@ -184,3 +184,25 @@ def test_a_pot_is_never_in_a_pot() -> None:
     counter_id = only(tr, "CounterTop").track_id
     assert len(tr.of_class("Pot")) == 2
     assert all(p.parent == counter_id for p in tr.of_class("Pot"))
+
+
+def test_the_swung_door_of_an_opened_cabinet_is_its_view_not_its_closed_neighbours() -> None:
+    """Two cabinets side by side under a counter, one opened: its door swings out in front of the other, and that
+    view's centre is nearer the closed one's. The view is the opened cabinet's; the closed one is taken only by a
+    view on its own box (universal/64: the closed one took the open one's view, was told "already open", and the
+    bowl in it was never seen)."""
+    tr = Tracker()
+    left = ((-1.09, 0.22, -1.92), (-0.83, 0.72, -1.42))
+    right = ((-0.83, 0.22, -1.94), (-0.57, 0.72, -1.44))
+    frame(tr, det("Cabinet", *left, cols=slice(0, 100)), det("Cabinet", *right, cols=slice(100, 200)))
+    a, b = sorted(tr.of_class("Cabinet"), key=lambda t: t.track_id)
+    assert a.position is not None and a.position[0] < -0.83  # the left one
+    tr.set_open(b.track_id, True)
+    door = ((-1.0, 0.22, -1.40), (-0.7, 0.72, -1.30))
+    elsewhere = Pose(0.25, 0.0, 0, 45)  # seen from another pose: no mask of the last frame to go by
+    tr.update(Percept(elsewhere, [det("Cabinet", *door, cols=slice(50, 150))]))
+    assert b.last_seen == tr.step and a.last_seen < tr.step
+    assert len(tr.of_class("Cabinet")) == 2 and a.is_open is not True
+    # the closed one's own front, seen again, is still its view
+    tr.update(Percept(POSE, [det("Cabinet", *left, cols=slice(0, 100))]))
+    assert a.last_seen == tr.step
