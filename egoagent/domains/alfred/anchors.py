@@ -174,8 +174,9 @@ def _sighting_cells(
     """Known free cells within reach of a thing of a class in ``need`` (None: any) seen only from beyond reach (a
     basin across the room): going there and looking around brings it into the mental state. A sighting near which
     ``SIGHT_TRIES`` cells were given up (or, with ``visits_count``, given up or stood on) is not pursued further;
-    a cell stood on before the thing was first sighted is no try for it (what was put in a cabinet beside another
-    thing of its class showed from afar only after the cells near the cabinet were looked around from)."""
+    for a thing that moves, a cell stood on before it was first sighted is no try for it (a cloth in a cabinet showed
+    from afar only after the cells near the cabinet were looked around from, the cabinet closed); furniture does
+    not move, and was there to be seen from each cell stood on."""
     visited = ms.graph.visited if visits_count else set()
     r = SIGHT_REACH / GRID
     out: set[Cell] = set()
@@ -188,7 +189,9 @@ def _sighting_cells(
         # a cell near it the agent has stood on or given up is a try: a thing still seen only from afar after
         # those is a false sighting (a class map's blob) or out of reach, and going to the next cell near it and
         # the next, one look-around each, walked learned episodes into the step limit; a cell last stood on before
-        # the thing was first sighted is no try for it (a cell no plan reached, never stood on, is one)
+        # a thing that moves was first sighted is no try for it (a cell no plan reached, never stood on, is one)
+        if cls in vocab.STATIC_RECEPTACLES:
+            since = -1
         tried = [
             c
             for c in near
