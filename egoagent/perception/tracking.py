@@ -212,6 +212,10 @@ class Tracker:
         # the last frame's pose and the masks its receptacles had: from the same pose, a receptacle is the
         # segment of its class over its last mask (an interaction changes a frame, not where furniture is)
         self._last: tuple[Pose, dict[str, np.ndarray]] | None = None
+        # this frame's (put track, other track) pairs: what the agent put was found again at its container beside
+        # another view of its class that no placed track explained (a second egg in the fridge it put one in): which
+        # of the two it put is not known (see ``ambiguous_refinds``)
+        self.ambiguous: list[tuple[str, str]] = []
 
     # -- association --------------------------------------------------------------------------------------------
     def _matches(self, d: Detection, t: Track) -> float | None:
@@ -256,6 +260,8 @@ class Tracker:
         self.step += 1
         for t in self.tracks.values():
             t.mask = None
+        self.ambiguous = []
+        refound: list[tuple[Detection, Track]] = []  # views that took a track that had lost its place
         dets = [d for d in percept.detections if d.position is not None]
         out: list[tuple[Detection, Track]] = []
         taken: set[str] = set()
@@ -328,8 +334,20 @@ class Tracker:
         for i, d in enumerate(free):
             if i in given:
                 continue
+            # beside an opened openable of its class, a view is the opened one's changed look (its door swung out
+            # over its neighbour) or a closed one's unchanged look, which lies on the closed one's box: a closed
+            # neighbour takes it by box only, not across the floor (a cabinet beside the one opened took the open
+            # one's view, was told "already open" and believed open, and the bowl in it was never seen:
+            # universal/64)
+            opened_near = (
+                d.cls in vocab.OPENABLE
+                and not self.hand_any_class
+                and self._opened_near(d, set()) is not None
+            )
             for t in by_class.get(d.cls, ()):  # a detection matches only a track of its class
                 if t.track_id in taken:
+                    continue
+                if opened_near and not t.is_open and not self._on_box(d, t):
                     continue
                 cost = self._matches(d, t)
                 if cost is not None:
@@ -374,10 +392,12 @@ class Tracker:
                     t.seen += 1
                 else:
                     t = self._new(d, percept.pose)
+                refound.append((d, t))
             else:
                 self._refresh(t, d, percept.pose)
             taken.add(t.track_id)
             out.append((d, t))
+        self.ambiguous = self._ambiguous_refinds(refound)
         self._forget_missing(percept, taken)
         if self.hand_any_class:
             self._fuse_classes([t for _, t in out], percept.pose)
@@ -419,6 +439,20 @@ class Tracker:
                 ):
                     u.position, u.parent = None, None
 
+    def _ambiguous_refinds(self, refound: list[tuple[Detection, Track]]) -> list[tuple[str, str]]:
+        """(put track, other track) for each thing the agent put that was found again this frame at its container
+        beside another view of its class that took a lost or new track: from one frame nothing tells which of the
+        two was put there (an egg put in a fridge it had not seen inside, two eggs seen there later: the one given
+        the put egg's track was the other, and the egg cleaned was believed the dirty one)."""
+        out = []
+        for _d, t in refound:
+            if not t.put_by_agent:
+                continue
+            for e, u in refound:
+                if u is not t and u.cls == t.cls and not u.put_by_agent and self._at_parent(e, t):
+                    out.append((t.track_id, u.track_id))
+        return out
+
     def _at_parent(self, d: Detection, u: Track) -> bool:
         box = self.tracks.get(u.parent or "")
         if box is None or box.lo is None or box.hi is None or d.position is None:
@@ -435,6 +469,17 @@ class Tracker:
             and box.lo[2] - m <= z <= box.hi[2] + m
             and box.lo[1] - e <= y <= box.hi[1] + _above(box.cls) + e
         )
+
+    def _on_box(self, d: Detection, t: Track) -> bool:
+        """Whether a receptacle's view lies on its track's box: its centre in it, the track's centre in the view's,
+        or most of the smaller box inside the other."""
+        m = BOX_MARGIN + self.depth_error * d.distance
+        assert d.position is not None
+        if t.position is None:
+            return False
+        if _inside(d.position, t.lo, t.hi, m) or _inside(t.position, d.lo, d.hi, m):
+            return True
+        return _overlap_share(d.lo, d.hi, t.lo, t.hi) >= BOX_SHARE
 
     def _opened_near(self, d: Detection, taken: set[str]) -> Track | None:
         """The track believed open, of ``d``'s class and not yet matched, that ``d`` is a changed view of."""
@@ -596,6 +641,11 @@ class Tracker:
             for r in receps:
                 if r.track_id == t.track_id or r.lo is None or r.hi is None:
                     continue
+                if r.cls in vocab.MOVABLE_RECEPTACLES and not vocab.accepts(r.cls, t.cls):
+                    # a pot, bowl or plate holds only what ALFRED lets it hold: a pot seen at a pot's place is
+                    # that pot seen again, or one beside it, never one in it (a pot believed in a pot was picked
+                    # "from" it, and its track was no thing in view: universal/88)
+                    continue
                 boxes = [(r.lo, r.hi)] + ([r.open_box] if r.is_open and r.open_box is not None else [])
                 for lo, hi in boxes:
                     x, y, z = t.position
@@ -611,7 +661,8 @@ class Tracker:
                         best, best_key = r, key
             if t.cls == "Faucet":  # it stands at the back of its basin, above its rim: the basin next to it
                 best = self._basin_of(t) or best
-            best = self._canonical(best) if best is not None else None
+            if best is not None and best.cls in vocab.STATIC_RECEPTACLES:
+                best = self._canonical(best)  # furniture is seen a part at a time
             t.parent = best.track_id if best else None
             if (
                 best is not None

@@ -115,3 +115,94 @@ def test_a_thing_put_in_a_receptacle_is_not_one_of_its_class_seen_above_it_in_an
     assert egg.position is None and egg.parent == sink_id and egg.put_by_agent  # still believed in the sink
     other = next(t for t in tr.of_class("Egg") if t is not egg)
     assert other.parent == only(tr, "Microwave").track_id
+
+
+FRIDGE = ((-0.4, 0.0, 0.8), (0.4, 1.6, 1.4))  # open, seen from the front
+EGG_A = ((-0.2, 0.9, 1.0), (-0.14, 0.96, 1.06))
+EGG_B = ((0.14, 0.9, 1.0), (0.2, 0.96, 1.06))
+
+
+def test_a_put_thing_found_again_beside_an_unexplained_one_of_its_class_is_ambiguous() -> None:
+    """An egg put in a fridge not seen inside first, two eggs seen there later: either may be the one put, and the
+    tracker says so (universal/86: the egg washed was believed the dirty one beside it)."""
+    tr = Tracker()
+    frame(tr, det("Fridge", *FRIDGE, cols=slice(0, 200)))
+    fridge = only(tr, "Fridge")
+    fridge.is_open = True
+    egg = tr.hold_new("Egg")
+    tr.set_put(egg.track_id, fridge.track_id)
+    frame(
+        tr,
+        det("Fridge", *FRIDGE, cols=slice(0, 200)),
+        det("Egg", *EGG_A, cols=slice(210, 220)),
+        det("Egg", *EGG_B, cols=slice(230, 240)),
+    )
+    (other,) = [t for t in tr.of_class("Egg") if t is not egg]
+    assert egg.position is not None and other.position is not None
+    assert tr.ambiguous == [(egg.track_id, other.track_id)]
+    # seen again, each view joins its own track by place: nothing is ambiguous any more
+    frame(
+        tr,
+        det("Fridge", *FRIDGE, cols=slice(0, 200)),
+        det("Egg", *EGG_A, cols=slice(210, 220)),
+        det("Egg", *EGG_B, cols=slice(230, 240)),
+    )
+    assert tr.ambiguous == [] and len(tr.of_class("Egg")) == 2
+
+
+def test_a_put_thing_found_again_alone_or_beside_a_known_one_is_not_ambiguous() -> None:
+    tr = Tracker()
+    frame(tr, det("Fridge", *FRIDGE, cols=slice(0, 200)), det("Egg", *EGG_B, cols=slice(230, 240)))
+    fridge = only(tr, "Fridge")
+    fridge.is_open = True
+    egg = tr.hold_new("Egg")
+    tr.set_put(egg.track_id, fridge.track_id)
+    frame(
+        tr,
+        det("Fridge", *FRIDGE, cols=slice(0, 200)),
+        det("Egg", *EGG_A, cols=slice(210, 220)),
+        det("Egg", *EGG_B, cols=slice(230, 240)),
+    )
+    assert egg.position is not None and len(tr.of_class("Egg")) == 2
+    assert tr.ambiguous == []  # the other egg was seen there before: its view is its own track's
+
+
+def test_a_pot_is_never_in_a_pot() -> None:
+    """Two pots side by side on a counter, the second's centre within the first's box: it stands on the counter, not
+    in the pot (a pot holds what ALFRED lets it hold; a pot believed in a pot was picked 'from' it, universal/88)."""
+    tr = Tracker()
+    counter = ((-0.6, 0.0, 0.6), (0.6, 0.9, 1.4))
+    pot_a = ((-0.15, 0.9, 0.85), (0.15, 1.05, 1.15))
+    pot_b = ((0.0, 0.9, 0.9), (0.3, 1.02, 1.2))
+    frame(tr, det("CounterTop", *counter, cols=slice(0, 100)), det("Pot", *pot_a, cols=slice(100, 140)))
+    frame(
+        tr,
+        det("CounterTop", *counter, cols=slice(0, 100)),
+        det("Pot", *pot_a, cols=slice(100, 140)),
+        det("Pot", *pot_b, cols=slice(140, 180)),
+    )
+    counter_id = only(tr, "CounterTop").track_id
+    assert len(tr.of_class("Pot")) == 2
+    assert all(p.parent == counter_id for p in tr.of_class("Pot"))
+
+
+def test_the_swung_door_of_an_opened_cabinet_is_its_view_not_its_closed_neighbours() -> None:
+    """Two cabinets side by side under a counter, one opened: its door swings out in front of the other, and that
+    view's centre is nearer the closed one's. The view is the opened cabinet's; the closed one is taken only by a
+    view on its own box (universal/64: the closed one took the open one's view, was told "already open", and the
+    bowl in it was never seen)."""
+    tr = Tracker()
+    left = ((-1.09, 0.22, -1.92), (-0.83, 0.72, -1.42))
+    right = ((-0.83, 0.22, -1.94), (-0.57, 0.72, -1.44))
+    frame(tr, det("Cabinet", *left, cols=slice(0, 100)), det("Cabinet", *right, cols=slice(100, 200)))
+    a, b = sorted(tr.of_class("Cabinet"), key=lambda t: t.track_id)
+    assert a.position is not None and a.position[0] < -0.83  # the left one
+    tr.set_open(b.track_id, True)
+    door = ((-1.0, 0.22, -1.40), (-0.7, 0.72, -1.30))
+    elsewhere = Pose(0.25, 0.0, 0, 45)  # seen from another pose: no mask of the last frame to go by
+    tr.update(Percept(elsewhere, [det("Cabinet", *door, cols=slice(50, 150))]))
+    assert b.last_seen == tr.step and a.last_seen < tr.step
+    assert len(tr.of_class("Cabinet")) == 2 and a.is_open is not True
+    # the closed one's own front, seen again, is still its view
+    tr.update(Percept(POSE, [det("Cabinet", *left, cols=slice(0, 100))]))
+    assert a.last_seen == tr.step
