@@ -60,6 +60,7 @@ SAME_FRAMES_AS: dict[str, str] = {
     "38d2abee02d2": "783b610a960c",
     "005845bd880c": "783b610a960c",
     "d67de8071696": "bff4d63b3341",
+    "35b49d7cb309": "3ddd90ebd83c",  # a variable renamed in arrange.py
 }
 
 

@@ -163,11 +163,11 @@ def settle(boxes: dict[str, ReceptacleBox]) -> None:
             second.lo[axis], second.hi[axis] = mid, hi
     for i, a in enumerate(bs):
         for b in bs[i + 1 :]:
-            axis = _abutting(a, b) if a.cls == b.cls and a.cls in vocab.OPENABLE else None
-            if axis is not None:
-                first, second = (a, b) if a.lo[axis] + a.hi[axis] <= b.lo[axis] + b.hi[axis] else (b, a)
-                cut = (second.lo[axis] + first.hi[axis]) / 2
-                first.hi[axis], second.lo[axis] = cut, cut
+            along = _abutting(a, b) if a.cls == b.cls and a.cls in vocab.OPENABLE else None
+            if along is not None:
+                first, second = (a, b) if a.lo[along] + a.hi[along] <= b.lo[along] + b.hi[along] else (b, a)
+                cut = (second.lo[along] + first.hi[along]) / 2
+                first.hi[along], second.lo[along] = cut, cut
     for b in bs:
         if b.cls in vocab.OPENABLE and b.lo[1] < 0.0:
             b.lo[1] = 0.0
