@@ -53,7 +53,8 @@ __all__ = [
 # a16c08a650e0 keeps a thing's spot relative to its container (it slides out with a drawer, goes with a carried plate)
 # and has openables whose fronts share a plane meet halfway (new frames wherever a drawer is open or drawers abut);
 # 7a601637bcd8 draws furniture as tall as the drawers recorded through its top (27 drawers on 20 floor plans);
-# 2ae4cc26356d draws a thing inside a shut openable no wider or deeper than the inside (a pan poked out of a wall cabinet);
+# 2ae4cc26356d draws a thing inside a shut openable no wider or deeper than the inside (a pan poked out of a wall
+# cabinet);
 # e4f0b6f64885 draws a drawer whose furniture's face on its front side is far across it facing the furniture's way (16);
 # 3ddd90ebd83c also raises furniture under a drawer recorded just above its top.
 SAME_FRAMES_AS: dict[str, str] = {
