@@ -136,6 +136,13 @@ def _union(
     )
 
 
+def _set_box(t: Track, box: tuple[tuple[float, float, float], tuple[float, float, float]]) -> None:
+    """Give ``t`` the box ``(lo, hi)`` and its centre for its place."""
+    lo, hi = box
+    t.lo, t.hi = lo, hi
+    t.position = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2)
+
+
 def _dist(a: tuple[float, float, float], b: tuple[float, float, float]) -> float:
     return math.dist(a, b)
 
@@ -247,10 +254,7 @@ class Tracker:
                 return across
             # a part of it seen alone (the top edge of a cabinet under a counter, a sliver at the frame's edge)
             # lies within what was seen of it, or what was seen of it lies within the new view
-            if _inside(d.position, t.lo, t.hi, m) or _inside(t.position, d.lo, d.hi, m):
-                return gap
-            share = _overlap_share(d.lo, d.hi, t.lo, t.hi)
-            return gap if share >= BOX_SHARE else None
+            return gap if self._on_box(d, t) else None
         if _inside(d.position, t.lo, t.hi, m) or _inside(t.position, d.lo, d.hi, m):
             return gap
         return None
@@ -302,9 +306,7 @@ class Tracker:
                     d = free[i]
                     if opened.seen_closed and opened.lo is not None and opened.hi is not None:
                         if d.lo is not None and d.hi is not None:
-                            lo, hi = _union((opened.lo, opened.hi), (d.lo, d.hi))
-                            opened.lo, opened.hi = lo, hi
-                            opened.position = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2)
+                            _set_box(opened, _union((opened.lo, opened.hi), (d.lo, d.hi)))
                     else:
                         opened.position, opened.lo, opened.hi = d.position, d.lo, d.hi
         if self._last is not None and self._last[0] == percept.pose:
@@ -514,10 +516,7 @@ class Tracker:
             elif big and t.lo is not None and t.hi is not None and d.lo is not None and d.hi is not None:
                 # a receptacle is seen a part at a time: its box is what all views showed
                 t.seen_closed = True
-                lo = (min(t.lo[0], d.lo[0]), min(t.lo[1], d.lo[1]), min(t.lo[2], d.lo[2]))
-                hi = (max(t.hi[0], d.hi[0]), max(t.hi[1], d.hi[1]), max(t.hi[2], d.hi[2]))
-                t.lo, t.hi = lo, hi
-                t.position = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2)
+                _set_box(t, _union((t.lo, t.hi), (d.lo, d.hi)))
             elif not (big or t.lo is None or d.pixels >= PART_SHARE * t.peak_pixels):
                 # a thing seen a part at a time (a sliver at the frame's edge, the rest hidden) is where its fuller
                 # views put it: the median and box of a sliver are off by half the thing (a loaf seen by its end
@@ -637,7 +636,8 @@ class Tracker:
             # desk's top, not on the shelf a centimetre under that top; an apple on the plate on the counter);
             # inside boxes only (a spoon in a drawer in a dresser), the smallest (the drawer)
             best, best_key = None, (math.inf, math.inf)
-            bottom = t.lo[1] if t.lo is not None else t.position[1]
+            x, y, z = t.position
+            bottom = t.lo[1] if t.lo is not None else y
             for r in receps:
                 if r.track_id == t.track_id or r.lo is None or r.hi is None:
                     continue
@@ -648,7 +648,6 @@ class Tracker:
                     continue
                 boxes = [(r.lo, r.hi)] + ([r.open_box] if r.is_open and r.open_box is not None else [])
                 for lo, hi in boxes:
-                    x, y, z = t.position
                     if not (lo[0] - BOX_MARGIN <= x <= hi[0] + BOX_MARGIN):
                         continue
                     if not (lo[2] - BOX_MARGIN <= z <= hi[2] + BOX_MARGIN):
