@@ -179,6 +179,22 @@ FACING_TOLERANCE = 20.0  # degrees off a heading within which a pose counts as f
 FACING_TRIES = 3
 
 
+def _facing_cells(
+    at: tuple[float, float], ms: MentalState, nearest: float
+) -> Iterator[tuple[int, int, int, float, float]]:
+    """The known free cells from ``nearest`` to ``FACING_REACH`` metres of ``at`` from which it lies straight ahead
+    (within ``FACING_TOLERANCE`` of one of the four headings): (cell x, cell z, heading, degrees off it, metres)."""
+    for cx, cz in ms.graph.free:
+        x, z = cx * GRID, cz * GRID
+        dist = math.hypot(at[0] - x, at[1] - z)
+        if not nearest <= dist <= FACING_REACH:
+            continue
+        rot = int(round(math.degrees(math.atan2(at[0] - x, at[1] - z)) % 360 / 90.0)) * 90 % 360
+        off = _off_heading(at, x, z, rot)
+        if off <= FACING_TOLERANCE:
+            yield cx, cz, rot, off, dist
+
+
 def _look_facing(host: str, cls: str, ms: MentalState) -> Iterator[Action]:
     """Seen through frames, a thing of ``cls`` that belongs to ``host`` (a faucet at the back of a basin seen only
     from its side) may be out of every view taken so far: go to the known free cells near ``host``'s whereabouts
@@ -187,18 +203,10 @@ def _look_facing(host: str, cls: str, ms: MentalState) -> Iterator[Action]:
     b = ms.objects.get(host)
     if b is None or b.seen_at is None:
         return
-    hx, hz = b.seen_at
     here = PoseKey.of(ms.pose)
     tried: list[tuple[float, int, PoseKey, list[str]]] = []
-    for cx, cz in ms.graph.free:
-        dx, dz = hx - cx * GRID, hz - cz * GRID
-        dist = math.hypot(dx, dz)
-        if not 0.25 <= dist <= FACING_REACH:
-            continue
-        bearing = math.degrees(math.atan2(dx, dz)) % 360
-        rot = int(round(bearing / 90.0)) * 90 % 360
-        off = abs((bearing - rot + 180) % 360 - 180)
-        if off > FACING_TOLERANCE or ((cx, cz), rot) == (here.cell, here.rotation):
+    for cx, cz, rot, off, dist in _facing_cells(b.seen_at, ms, 0.25):
+        if ((cx, cz), rot) == (here.cell, here.rotation):
             continue
         horizon = min(60, max(0, int(round(math.degrees(math.atan2(0.5, dist)) / 15.0)) * 15))
         path = ms.graph.path(ms.pose, PoseKey(cx, cz, rot, horizon))
@@ -242,17 +250,9 @@ def _face(rid: str, ms: MentalState) -> Iterator[Action]:
         return
     if rid in ms.in_frame and _off_heading(b.seen_at, ms.pose.x, ms.pose.z, int(ms.pose.rotation)) <= SIDE_ON:
         return
-    hx, hz = b.seen_at
     horizon = int(ms.pose.horizon)
     best: tuple[float, int, list[str]] | None = None
-    for cx, cz in ms.graph.free:
-        x, z = cx * GRID, cz * GRID
-        if not 0.5 <= math.hypot(hx - x, hz - z) <= FACING_REACH:
-            continue
-        rot = int(round(math.degrees(math.atan2(hx - x, hz - z)) / 90.0)) * 90 % 360
-        off = _off_heading(b.seen_at, x, z, rot)
-        if off > FACING_TOLERANCE:
-            continue
+    for cx, cz, rot, off, _dist in _facing_cells(b.seen_at, ms, 0.5):
         path = ms.graph.path(ms.pose, PoseKey(cx, cz, rot, horizon))
         if path is not None and (best is None or (off // 5, len(path)) < best[:2]):
             best = (off // 5, len(path), path)
