@@ -10,6 +10,7 @@ Nothing here reads the simulator's world: only ``Observation``.
 from __future__ import annotations
 
 import math
+from collections.abc import KeysView
 from dataclasses import dataclass, field
 
 from egoagent.domains.alfred.spatial_graph import PoseKey, SpatialGraph
@@ -72,16 +73,20 @@ class MentalState:
     held: str | None = None
     pose: Pose = field(default_factory=lambda: Pose(0.0, 0.0, 0, 0))
     visible_now: set[str] = field(default_factory=set)
-    # of those, the ones drawn in the current view (a box of pixels): seen through frames, a thing believed where
-    # the agent just put it but not found again in this frame is visible without a mask to act on it by
-    in_frame: set[str] = field(default_factory=set)
-    # and their boxes of pixels in it (x0, y0, x1, y1): where in the frame each is drawn
+    # of those, the ones drawn in the current view, with their boxes of pixels in it (x0, y0, x1, y1): seen through
+    # frames, a thing believed where the agent just put it but not found again in this frame is visible without a
+    # mask to act on it by (``in_frame``)
     frame_boxes: dict[str, tuple[int, int, int, int]] = field(default_factory=dict)
     # things seen beyond reach and not known within it (perception from frames): id -> (class, (x, z), the height
     # it was seen at in metres, the step it was first seen so)
     sighted: dict[str, tuple[str, tuple[float, float], float, int]] = field(default_factory=dict)
     step: int = 0
     _counts: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def in_frame(self) -> KeysView[str]:
+        """The things drawn in the current view (of ``visible_now``)."""
+        return self.frame_boxes.keys()
 
     def update(self, obs: Observation) -> None:
         """Fold one perception into the mental state."""
@@ -95,7 +100,6 @@ class MentalState:
         self.frame_boxes = {
             v.object_id: v.bbox for v in obs.objects if v.bbox[2] > v.bbox[0] and v.bbox[3] > v.bbox[1]
         }
-        self.in_frame = set(self.frame_boxes)
         frames = obs.frames is not None  # seen through frames (the oracle's rule has no doors to swing)
         for view in obs.objects:
             self._see(view, here, frames)

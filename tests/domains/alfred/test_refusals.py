@@ -46,7 +46,7 @@ def test_a_basin_whose_faucet_was_never_seen_is_not_in_view_and_its_surroundings
 
 def test_a_thing_not_found_again_in_the_frame_is_not_in_view_and_where_it_was_is_explored() -> None:
     ms, bp = kitchen(view("Potato|1", "Potato"))
-    ms.in_frame = set()  # seen through frames: it is not in this frame at any horizon
+    ms.frame_boxes = {}  # seen through frames: it is not in this frame at any horizon
     loc = next(iter(bp.poses))
     r = refusal(("pickupObject", loc, "potato_1"), ms, bp, ScanPolicy(find_target=True))
     assert (r.kind, r.about) == (NOT_IN_VIEW, "potato_1")
