@@ -52,21 +52,28 @@ def test_a_microwave_closed_again_and_seen_only_by_its_top_keeps_its_box_and_its
     assert got[1] is mw and tr.of_class("Microwave") == [mw]
 
 
-def _microwave_episode(start: tuple[float, float, int, int]) -> tuple[PerceivedEnv, MentalState]:
+def _episode(
+    floor_plan: str, start: tuple[float, float, int, int], thing: str, cls: str, parent: str
+) -> tuple[PerceivedEnv, MentalState]:
+    """A gt-frames episode on ``floor_plan`` with one thing placed, and the mental state of its first view."""
     task = TaskSpec(
         task_id="t",
         task_type="custom",
-        floor_plan="FloorPlan12",
+        floor_plan=floor_plan,
         seed=0,
         params=WorldParams(),
         goal="",
         start_pose=start,
-        world={"objects": [{"id": "Apple|1", "class": "Apple", "parent": MICROWAVE_12}]},
+        world={"objects": [{"id": thing, "class": cls, "parent": parent}]},
     )
     env = PerceivedEnv(HouseholdEnv(render=True), GtFramesPerception())
     ms = MentalState()
     ms.update(env.reset(task))
     return env, ms
+
+
+def _microwave_episode(start: tuple[float, float, int, int]) -> tuple[PerceivedEnv, MentalState]:
+    return _episode("FloorPlan12", start, "Apple|1", "Apple", MICROWAVE_12)
 
 
 def _open_microwave(env: PerceivedEnv, ms: MentalState, scan: ScanPolicy) -> None:
@@ -133,19 +140,7 @@ def test_a_low_cabinet_opened_from_close_by_is_looked_down_into() -> None:
     """Standing right before it at horizon 15, the camera sees the cabinet's top edge only (its box cut by the
     frame's bottom): opened as it is, the mug inside is under the view; the skill looks down once and sees it."""
     for scan, seen in ((ScanPolicy(), False), (ScanPolicy(find_target=True), True)):
-        task = TaskSpec(
-            task_id="t",
-            task_type="custom",
-            floor_plan="FloorPlan29",
-            seed=0,
-            params=WorldParams(),
-            goal="",
-            start_pose=(1.25, -0.25, 180, 15),
-            world={"objects": [{"id": "Mug|1", "class": "Mug", "parent": CABINET_29}]},
-        )
-        env = PerceivedEnv(HouseholdEnv(render=True), GtFramesPerception())
-        ms = MentalState()
-        ms.update(env.reset(task))
+        env, ms = _episode("FloorPlan29", (1.25, -0.25, 180, 15), "Mug|1", "Mug", CABINET_29)
         bp = build_problem(ms, alfred_goal("pick_and_place_simple", TaskParams("Mug", "Cabinet")), "t")
         # the cabinet straight ahead (its box nearest the frame's centre column), cut by the frame's bottom
         boxes = {

@@ -122,6 +122,16 @@ EGG_A = ((-0.2, 0.9, 1.0), (-0.14, 0.96, 1.06))
 EGG_B = ((0.14, 0.9, 1.0), (0.2, 0.96, 1.06))
 
 
+def _fridge_with_two_eggs(tr: Tracker) -> None:
+    """One frame of the open fridge with both eggs in it."""
+    frame(
+        tr,
+        det("Fridge", *FRIDGE, cols=slice(0, 200)),
+        det("Egg", *EGG_A, cols=slice(210, 220)),
+        det("Egg", *EGG_B, cols=slice(230, 240)),
+    )
+
+
 def test_a_put_thing_found_again_beside_an_unexplained_one_of_its_class_is_ambiguous() -> None:
     """An egg put in a fridge not seen inside first, two eggs seen there later: either may be the one put, and the
     tracker says so (universal/86: the egg washed was believed the dirty one beside it)."""
@@ -131,22 +141,12 @@ def test_a_put_thing_found_again_beside_an_unexplained_one_of_its_class_is_ambig
     fridge.is_open = True
     egg = tr.hold_new("Egg")
     tr.set_put(egg.track_id, fridge.track_id)
-    frame(
-        tr,
-        det("Fridge", *FRIDGE, cols=slice(0, 200)),
-        det("Egg", *EGG_A, cols=slice(210, 220)),
-        det("Egg", *EGG_B, cols=slice(230, 240)),
-    )
+    _fridge_with_two_eggs(tr)
     (other,) = [t for t in tr.of_class("Egg") if t is not egg]
     assert egg.position is not None and other.position is not None
     assert tr.ambiguous == [(egg.track_id, other.track_id)]
     # seen again, each view joins its own track by place: nothing is ambiguous any more
-    frame(
-        tr,
-        det("Fridge", *FRIDGE, cols=slice(0, 200)),
-        det("Egg", *EGG_A, cols=slice(210, 220)),
-        det("Egg", *EGG_B, cols=slice(230, 240)),
-    )
+    _fridge_with_two_eggs(tr)
     assert tr.ambiguous == [] and len(tr.of_class("Egg")) == 2
 
 
@@ -157,12 +157,7 @@ def test_a_put_thing_found_again_alone_or_beside_a_known_one_is_not_ambiguous() 
     fridge.is_open = True
     egg = tr.hold_new("Egg")
     tr.set_put(egg.track_id, fridge.track_id)
-    frame(
-        tr,
-        det("Fridge", *FRIDGE, cols=slice(0, 200)),
-        det("Egg", *EGG_A, cols=slice(210, 220)),
-        det("Egg", *EGG_B, cols=slice(230, 240)),
-    )
+    _fridge_with_two_eggs(tr)
     assert egg.position is not None and len(tr.of_class("Egg")) == 2
     assert tr.ambiguous == []  # the other egg was seen there before: its view is its own track's
 
