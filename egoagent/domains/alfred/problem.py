@@ -8,6 +8,7 @@ pose) and frontier cells, not every pose of the grid: this is what keeps each pl
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from egoagent.catalogue import APPLIANCE
@@ -135,7 +136,7 @@ def build_problem(
             bp.poses[loc] = b.pose
             objs[loc] = "location"
             init.add(("receptacleAtLocation" if b.is_receptacle else "objectAtLocation", b.name, loc))
-        init.update(_facts(b, ms, goal))
+        init.update(_facts(b, ms, goal, chosen))
     for b in chosen.values():
         if b.is_receptacle:
             continue
@@ -177,7 +178,8 @@ def object_predicates(cls: str, properties: frozenset[str]) -> list[str]:
     return preds
 
 
-def _facts(b: Belief, ms: MentalState, goal: AnyGoal) -> set[Atom]:
+def _facts(b: Belief, ms: MentalState, goal: AnyGoal, declared: Mapping[str, Belief]) -> set[Atom]:
+    """What the agent believes of ``b``, over the objects ``declared`` in the problem."""
     out: set[Atom] = set()
     n, props, s = b.name, b.properties, b.state
     if b.cls in goal.types:
@@ -196,8 +198,10 @@ def _facts(b: Belief, ms: MentalState, goal: AnyGoal) -> set[Atom]:
         return out
     if ms.held == b.object_id:
         out |= {("holds", n), ("holdsAny",)}
-    parent = ms.objects.get(b.parent) if b.parent else None
-    if parent is not None and parent.pose is not None:
+    parent = declared.get(b.parent) if b.parent else None
+    # in a declared parent, whether or not the agent knows where to stand to reach the parent: a newspaper on a
+    # sofa with no known pose is still on the sofa (left out, a goal "no newspaper on the sofa" reads as met)
+    if parent is not None:
         out.add(("inReceptacle" if parent.is_receptacle else "inReceptacleObject", n, parent.name))
         out.add(("isInReceptacle", n))
     out.update((pred, n) for pred in object_predicates(b.cls, props))

@@ -198,3 +198,26 @@ def test_no_apple_on_the_counter_is_planned_with_a_place_the_goal_does_not_name(
     assert "fridge_1" in bp.spec.objects and "statue_1" not in bp.spec.objects
     call = plan(bp.spec, load_config().planner, domain=PDDL_PATH, mode="solve")
     assert call.status == "solved" and any("fridge_1" in step for step in call.plan)
+
+
+def test_a_thing_on_a_receptacle_with_no_known_pose_is_on_it_in_the_problem() -> None:
+    """The apple was seen on the counter, and the agent knows where to stand to reach the apple but not the counter
+    (seen only from too far, say). The goal "no apple on the counter" is not met in the mental state, and it must
+    not read as met in the problem either (a plan of no steps, made again and again): the apple is in the counter
+    there too, and the planner finds the plan that takes it off."""
+    from egoagent.config import load_config
+    from egoagent.domains.alfred.domain import PDDL_PATH
+    from egoagent.formulas import read_goal
+    from egoagent.planning.dispatch import plan
+
+    ms = kitchen()
+    ms.objects["CounterTop|1"].pose = None
+    none_on = read_goal(
+        "(forall (?o - obj) (imply (objectType ?o AppleType) (and (not (exists (?r - receptacle) (and"
+        " (receptacleType ?r CounterTopType) (inReceptacle ?o ?r)))) (not (holds ?o)))))"
+    )
+    assert not ms.believes(none_on)
+    bp = build_problem(ms, none_on, "p")
+    assert ("inReceptacle", "apple_1", "countertop_1") in bp.spec.init
+    call = plan(bp.spec, load_config().planner, domain=PDDL_PATH, mode="solve")
+    assert call.status == "solved" and call.plan and any("fridge_1" in step for step in call.plan)
