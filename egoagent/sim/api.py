@@ -81,6 +81,9 @@ class ObjectView:
     properties: frozenset[
         str
     ]  # pickupable, openable, toggleable, sliceable, heatable, coolable, cleanable, receptacle
+    # seen through frames: where the thing is (x, y, z; y up from the floor), as depth placed it; None from the
+    # simulator's own perception, which needs none
+    position: tuple[float, float, float] | None = None
 
     def mask(self) -> np.ndarray:
         """The object's interaction mask: its box, as a boolean 300x300 array."""

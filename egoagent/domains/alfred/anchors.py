@@ -134,7 +134,7 @@ def _unopened(
     receptacles are not an anchor type)."""
     if RECEPTACLE not in anchor_types:
         return []
-    return [
+    out = [
         b
         for b in ms.objects.values()
         if b.is_receptacle
@@ -144,6 +144,23 @@ def _unopened(
         and b.pose.cell in dist
         and keep(b)
     ]
+    return [b for b in out if not any(_stacked_above(b, c) for c in out)]
+
+
+STACK_REACH = 0.25  # metres apart on the floor plan: two receptacles this close are one above the other
+STACK_GAP = 0.08  # metres: one whose seen height is this much lower is below
+
+
+def _stacked_above(b: Belief, c: Belief) -> bool:
+    """Whether ``b`` is above ``c``, both seen through frames: a chest of drawers, a drawer over a cabinet door.
+    A drawer or door left open hides from a standing camera, which looks down on it, what is below it, never what
+    is above it; so of a stack the lowest is opened first (opened top down, an open top drawer hid the next one
+    down from every pose, and what lay in that drawer was never seen)."""
+    if b.seen_position is None or c.seen_position is None:
+        return False
+    (bx, by, bz), (cx, cy, cz) = b.seen_position, c.seen_position
+    near = math.hypot(bx - cx, bz - cz) <= STACK_REACH
+    return near and cy < by - STACK_GAP
 
 
 def _frontier(ms: MentalState, dist: dict[Cell, int], spacing: float, given_up: frozenset[str]) -> list[Cell]:

@@ -37,6 +37,8 @@ class Belief:
     inspected: bool = False  # openable receptacle: has been seen open (its contents are known)
     last_seen: int = 0
     seen_at: tuple[float, float] | None = None  # seen through frames: where on the floor plan (x, z), roughly
+    # seen through frames: where depth placed it (x, y, z; y up from the floor)
+    seen_position: tuple[float, float, float] | None = None
 
     @property
     def is_movable_receptacle(self) -> bool:
@@ -143,6 +145,7 @@ class MentalState:
         b.last_seen = self.step
         if frames:  # only the frames' skills look for a thing from where it lies (skills._look_facing)
             b.seen_at = self._whereabouts(view)
+        b.seen_position = view.position
         if view.state.is_open or "openable" not in view.properties:
             b.inspected = True
 

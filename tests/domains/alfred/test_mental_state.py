@@ -221,3 +221,43 @@ def test_a_thing_on_a_receptacle_with_no_known_pose_is_on_it_in_the_problem() ->
     assert ("inReceptacle", "apple_1", "countertop_1") in bp.spec.init
     call = plan(bp.spec, load_config().planner, domain=PDDL_PATH, mode="solve")
     assert call.status == "solved" and call.plan and any("fridge_1" in step for step in call.plan)
+
+
+def test_of_a_chest_of_drawers_the_lowest_unopened_drawer_is_offered_first() -> None:
+    """Three drawers one above the other, seen through frames (depth placed them), and a drawer of another chest
+    beside: "every card in the armchair" may hide a card in any. A drawer left open hides from a standing camera
+    what is below it, so of the stack only the lowest is offered; once it is seen open, the next one up."""
+    from dataclasses import replace
+
+    from egoagent.agent.config import AgentConfig
+    from egoagent.domains.alfred.anchors import CELL, RECEPTACLE, hiding_anchors
+    from egoagent.formulas import read_goal
+
+    def drawer(oid: str, x: float, y: float, **state: bool) -> ObjectView:
+        return replace(view(oid, "Drawer", dist=0.8, **state), position=(x, y, 0.8))
+
+    stack = [drawer("Drawer_1", 0.0, 0.39), drawer("Drawer_2", 0.02, 0.07), drawer("Drawer_3", 0.0, 0.23)]
+    other = drawer("Drawer_4", 0.6, 0.39)
+    free = tuple((0.25 * i, 0.0) for i in range(4))
+    ms = MentalState()
+    ms.update(Observation(pose=P0, held_object=None, objects=(*stack, other), navigable=free))
+    cards = read_goal(
+        "(forall (?o - obj) (imply (objectType ?o CreditCardType) (exists (?r - receptacle) "
+        "(and (receptacleType ?r ArmChairType) (inReceptacle ?o ?r)))))"
+    )
+    cfg = AgentConfig(frontier_spacing_m=50.0)
+
+    def offered() -> set[str]:
+        return {a.ref.object_id for a in hiding_anchors(ms, cards, frozenset(), cfg, (CELL, RECEPTACLE))}
+
+    assert offered() == {"Drawer_2", "Drawer_4"}
+    opened = replace(stack[1], state=ObjectState(is_open=True))
+    ms.update(
+        Observation(pose=P0, held_object=None, objects=(stack[0], opened, stack[2], other), navigable=free)
+    )
+    assert offered() == {"Drawer_3", "Drawer_4"}
+    # the simulator's own perception places nothing: every drawer is offered, as before
+    ms = MentalState()
+    blind = tuple(replace(v, position=None) for v in stack)
+    ms.update(Observation(pose=P0, held_object=None, objects=blind, navigable=free))
+    assert offered() == {"Drawer_1", "Drawer_2", "Drawer_3"}
