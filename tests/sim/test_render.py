@@ -226,3 +226,35 @@ def test_every_receptacle_has_a_box_and_the_plan_has_walls() -> None:
     assert len(st.wall_cells) > 20
     reach = {(round(x * 4), round(z * 4)) for x, z in st.scene.reachable}
     assert not (st.wall_cells | st.mass_cells) & reach
+
+
+def test_nothing_a_shut_openable_holds_shows_through_it() -> None:
+    """An apple and a potato in FloorPlan23's closed microwave, seen from below and aside: drawn inside it, their top
+    edges showed through its front as one-pixel lines (17 pixels, read as seen inside: the microwave was believed
+    open and never opened). A shut openable hides what it holds from every pose; opened, the apple shows."""
+    microwave = "Microwave|-01.32|+01.52|-03.85"
+    apple, potato = "Apple|test", "Potato|test"
+    task = kitchen_task().model_copy(
+        update={"floor_plan": "FloorPlan23", "start_pose": (-1.75, -2.0, 180, 30)}
+    )
+    task.world = {
+        "objects": [
+            {"id": apple, "class": "Apple", "parent": microwave},
+            {"id": potato, "class": "Potato", "parent": microwave},
+        ]
+    }
+    env = HouseholdEnv()
+    env.reset(task)
+    w = env.world
+    assert w is not None
+    r = Renderer()
+    poses = [
+        Pose(-1.75 + dx, -2.0 + dz, 180, hor) for dx in (0, 0.5) for dz in (0, -0.5) for hor in (-30, 0, 30)
+    ]
+    for pose in poses:
+        seen = visible_in_frames(r.render(w, pose))
+        assert apple not in seen and potato not in seen, pose
+    w.things[microwave].is_open = True
+    w.version += 1
+    at = w.geo.by_id[microwave].pose
+    assert visible_in_frames(r.render(w, Pose(at.x, at.z, at.rotation, 0))).get(apple, 0) > 0

@@ -56,7 +56,8 @@ __all__ = [
 # 2ae4cc26356d draws a thing inside a shut openable no wider or deeper than the inside (a pan poked out of a wall
 # cabinet);
 # e4f0b6f64885 draws a drawer whose furniture's face on its front side is far across it facing the furniture's way (16);
-# 3ddd90ebd83c also raises furniture under a drawer recorded just above its top.
+# 3ddd90ebd83c also raises furniture under a drawer recorded just above its top; 8a20c503e7e4 draws nothing a shut
+# openable holds (new frames wherever a thing lay in a closed box and showed through it).
 SAME_FRAMES_AS: dict[str, str] = {
     "38d2abee02d2": "783b610a960c",
     "005845bd880c": "783b610a960c",
