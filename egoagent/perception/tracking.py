@@ -750,6 +750,8 @@ class Tracker:
             t = self.tracks[track_id]
             t.is_open = is_open
             if not is_open:
+                if acted:
+                    self._close_copies(t)
                 t.open_box = None
             if acted and t.mask is not None and t.cls in vocab.STATIC_RECEPTACLES:
                 self._acted = (track_id, t.mask)
@@ -762,6 +764,23 @@ class Tracker:
                         continue
                     if _inside(u.position, t.lo, t.hi) or _inside(t.position, u.lo, u.hi):
                         u.is_open = True
+
+    def _close_copies(self, t: Track) -> None:
+        """The agent closed ``t``: the tracks believed open that lie in its box, or in the box its views since it opened
+        showed (a drawer's slid-out part, seen from aside as a track of its own), at its height, are views of it and
+        close with it. Left open, such a copy lost its place once the drawer was shut (nothing is drawn where it was)
+        and "every drawer closed" stayed unsolvable for an open drawer the agent could never reach again, until the
+        step limit (universal/94)."""
+        boxes = [(t.lo, t.hi)] + ([t.open_box] if t.open_box is not None else [])
+        for u in self.of_class(t.cls):
+            if u is t or u.position is None or u.is_open is not True:
+                continue
+            for lo, hi in boxes:
+                if lo is None or hi is None or _height_share(u.lo, u.hi, lo, hi) < OPENED_HEIGHT_SHARE:
+                    continue
+                if _inside(u.position, lo, hi):
+                    u.is_open, u.open_box = False, None
+                    break
 
     # -- queries ------------------------------------------------------------------------------------------------
     def of_class(self, cls: str) -> list[Track]:

@@ -195,3 +195,31 @@ def test_a_thing_in_a_drawer_slid_out_is_in_the_drawer_not_on_the_table() -> Non
     assert card.parent == "Drawer_1"
     tr.set_open("Drawer_1", False)  # shut again, what it showed open is gone with it
     assert drawer.open_box is None
+
+
+def test_a_drawer_the_agent_shuts_shuts_its_slid_out_copy_not_the_open_drawer_beside_it() -> None:
+    """FloorPlan7's drawer (universal/94): seen slid out from aside, its open part became a track of its own, open. The
+    agent shuts the drawer: the copy, lying in what the drawer showed open, is shut with it (left open, it lost its
+    place once nothing was drawn there, and "every drawer closed" stayed unsolvable to the step limit). The open
+    drawer beside it along the row, and the one under it, stay open."""
+    tr = Tracker()
+    tr.step = 1
+    drawer = Track(
+        "Drawer_4", "Drawer", (-2.05, 0.69, -1.36), (-2.31, 0.6, -1.45), (-1.78, 0.77, -1.27), 1, 1
+    )
+    copy = Track("Drawer_6", "Drawer", (-2.06, 0.68, -1.21), (-2.32, 0.59, -1.45), (-1.81, 0.77, -0.97), 1, 1)
+    beside = Track("Drawer_7", "Drawer", (-1.45, 0.68, -1.21), (-1.7, 0.59, -1.45), (-1.2, 0.77, -0.97), 1, 1)
+    under = Track("Drawer_8", "Drawer", (-2.06, 0.38, -1.21), (-2.32, 0.3, -1.45), (-1.81, 0.46, -0.97), 1, 1)
+    for t in (drawer, copy, beside, under):
+        tr.tracks[t.track_id] = t
+        t.is_open = True
+    drawer.open_box = ((-2.18, 0.6, -1.45), (-1.81, 0.77, -1.0))
+    tr.set_open(
+        "Drawer_4", False
+    )  # told so (already_closed), not shut by the agent: its copies are left alone
+    assert copy.is_open is True
+    drawer.is_open, drawer.open_box = True, ((-2.18, 0.6, -1.45), (-1.81, 0.77, -1.0))
+    tr.set_open("Drawer_4", False, acted=True)
+    assert drawer.is_open is False and drawer.open_box is None
+    assert copy.is_open is False
+    assert beside.is_open is True and under.is_open is True
