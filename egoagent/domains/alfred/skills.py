@@ -101,8 +101,11 @@ def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> 
         rid = target(1)
         if scan.find_target:
             yield from _face(rid, ms)
-        yield Action("OpenObject", rid)
         b = ms.objects.get(rid)
+        if b is None or not b.state.is_open:
+            # seen open by now (opened by the put before it in the plan, or a hollow in its depth on arrival): the
+            # step's effect holds, and an open of an open thing is a refusal that counts (ALFRED's failure limit)
+            yield Action("OpenObject", rid)
         if (
             b is not None
             and b.cls in SLIDING

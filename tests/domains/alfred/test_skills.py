@@ -67,6 +67,18 @@ def test_put_into_a_closed_fridge_opens_it_first_but_not_an_open_one() -> None:
     assert names(ms2, ("putObject", loc, "potato_1", "fridge_1"), bp2) == ["PutObject(Fridge|1)"]
 
 
+def test_an_open_step_on_a_receptacle_seen_open_by_then_sends_no_open() -> None:
+    """An exploration plan puts the potato in the fridge and then opens the fridge to look in: the put opened it, and
+    an open of an open thing is a refusal that counts (ALFRED's failure limit). Believed closed, it is opened."""
+    ms, bp = kitchen(view("Fridge|1", "Fridge"))
+    bp.objects["fridge_1"] = ms.objects["Fridge|1"]
+    loc = next(iter(bp.poses))
+    assert names(ms, ("openObject", loc, "fridge_1"), bp) == ["OpenObject(Fridge|1)"]
+    ms2, bp2 = kitchen(view("Fridge|1", "Fridge", is_open=True))
+    bp2.objects["fridge_1"] = ms2.objects["Fridge|1"]
+    assert "OpenObject(Fridge|1)" not in names(ms2, ("openObject", loc, "fridge_1"), bp2)
+
+
 def test_clean_uses_the_faucet_of_that_basin() -> None:
     ms, bp = kitchen(
         view("Potato|1", "Potato"),
