@@ -151,7 +151,7 @@ perception-data: setup
 	$(BIN)/python -m egoagent.perception.learned.data
 
 train-perception: setup
-	$(BIN)/python -m egoagent.perception.learned.train
+	$(BIN)/python -m egoagent.perception.learned.train $(TRAIN_ARGS)
 
 # ---- data: re-derive egoagent/data from the alfworld 0.4.2 wheel (MIT), read without its dependencies ------
 data: setup

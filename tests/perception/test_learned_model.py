@@ -95,3 +95,39 @@ def test_training_without_frames_or_with_a_bad_share_is_a_user_error(tmp_path: P
     for bad in ("16,x", "16", "16,0"):
         with pytest.raises(UserError, match="--widths"):
             train.main(["--data", str(tmp_path / "none"), "--widths", bad])
+
+
+def test_a_run_resumed_from_its_checkpoint_goes_on_where_it_stopped(
+    tmp_path: Path, capsys, monkeypatch
+) -> None:
+    """A four-step run, checkpointed every step, killed in its third step; resumed, it goes on from step two (its
+    schedule, optimiser and generators with it) to four, and its weights say so. A resume with other settings,
+    or with no checkpoint, is a one-line error."""
+    data = _tiny_dataset(tmp_path)
+    ck = tmp_path / "ck.pt"
+    common = ["--data", str(data), "--checkpoint", str(ck), "--checkpoint-every", "0", "--steps", "4"]
+    net = ["--batch", "2", "--widths", "8,16,24"]
+    calls = {"n": 0}
+    sample = train.pixel_sample
+
+    def killed_in_step_three(*a, **k):  # noqa: ANN002, ANN003, ANN202
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise KeyboardInterrupt
+        return sample(*a, **k)
+
+    monkeypatch.setattr(train, "pixel_sample", killed_in_step_three)
+    with pytest.raises(KeyboardInterrupt):
+        train.main([*common, *net, "--out", str(tmp_path / "a.pt")])
+    assert read_weights(ck)["resume"]["step"] == 2
+    monkeypatch.setattr(train, "pixel_sample", sample)
+    capsys.readouterr()
+    assert train.main([*common, *net, "--out", str(tmp_path / "b.pt"), "--resume"]) == 0
+    assert f"resumed from {ck} at step 2" in capsys.readouterr().out
+    info = read_weights(tmp_path / "b.pt")["train"]
+    assert info["resumed_at_step"] == 2 and info["steps"] == 4 and info["device"] == "cpu"
+    assert read_weights(ck)["resume"]["step"] == 4
+    with pytest.raises(UserError, match="--batch 2 \\(now 3\\)"):
+        train.main([*common, "--batch", "3", "--widths", "8,16,24", "--resume"])
+    with pytest.raises(UserError, match="no checkpoint"):
+        train.main(["--data", str(data), "--checkpoint", str(tmp_path / "none.pt"), "--resume"])

@@ -179,7 +179,21 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
         "--checkpoint",
         type=Path,
         default=REPO_ROOT / "results" / "perception" / "checkpoint.pt",
-        help="weights written every 10 min during the run",
+        help="weights and the run's state, written every --checkpoint-every seconds and when the loop ends",
+    )
+    ap.add_argument(
+        "--checkpoint-every", type=float, default=CHECKPOINT_EVERY, help="seconds between checkpoints"
+    )
+    ap.add_argument(
+        "--resume",
+        action="store_true",
+        help="go on from --checkpoint (same settings): its step, schedule, optimiser and time spent",
+    )
+    ap.add_argument(
+        "--device",
+        choices=("auto", "cpu", "cuda"),
+        default="auto",
+        help="where the network trains (auto: CUDA when torch sees a GPU)",
     )
     args = ap.parse_args(argv)
     widths = _widths(args.widths)
@@ -191,9 +205,15 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     from egoagent.perception.learned.weights import WEIGHTS_FILE, save_weights
 
     torch.set_num_threads(args.threads)
+    cuda = args.device == "cuda" or (args.device == "auto" and torch.cuda.is_available())
+    if cuda and not torch.cuda.is_available():
+        raise UserError("--device cuda but torch sees no GPU", "run with --device cpu (or auto)")
+    device = torch.device("cuda" if cuda else "cpu")
     bf16 = args.precision == "bf16" or (
-        args.precision == "auto" and bool(torch.ops.mkldnn._is_mkldnn_bf16_supported())
+        args.precision == "auto"
+        and bool(torch.cuda.is_bf16_supported() if cuda else torch.ops.mkldnn._is_mkldnn_bf16_supported())
     )
+    resumed = _resume_state(args) if args.resume else None
     if not 0.0 < args.structure_keep <= 1.0:
         raise UserError(f"--structure-keep {args.structure_keep} is not a share", "give a value in (0, 1]")
     torch.manual_seed(args.seed)
@@ -227,74 +247,115 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     )
 
     # channels-last convolutions measured ~25% faster per step than the default layout on this CPU
-    model = UNet(NUM_CLASSES, widths or WIDTHS).to(memory_format=torch.channels_last)  # type: ignore[call-overload]
+    model = UNet(NUM_CLASSES, widths or WIDTHS)
+    model = model.to(device=device, memory_format=torch.channels_last)  # type: ignore[call-overload]
     opt = torch.optim.AdamW(model.parameters(), lr=args.lr, weight_decay=1e-4)
+    weights = weights.to(device)
     budget = args.minutes * 60.0
     warm = 0.03
-    t0 = time.perf_counter()
-    last_print = last_ckpt = t0
     run_seg = run_dep = 0.0
     step = 0
-    progress = 0.0
-    while True:
-        progress = max(step / args.steps, (time.perf_counter() - t0) / budget)
-        if progress >= 1.0:
-            break
-        lr = args.lr * (progress / warm if progress < warm else 0.5 * (1 + math.cos(math.pi * progress)))
-        for g in opt.param_groups:
-            g["lr"] = lr
-        pick, ys, xs = sampler.draw(args.batch)
-        sl = [(slice(y, y + CROP), slice(x, x + CROP)) for y, x in zip(ys, xs, strict=True)]
-        xb = torch.stack([rgb[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
-        eb = torch.stack([elev_maps[level_of[i]][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
-        yb = torch.stack([labels[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)]).long()
-        db = torch.stack([logd[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)]).float()
-        flip = torch.from_numpy(rng.random(args.batch) < 0.5)
-        xb[flip], eb[flip], yb[flip], db[flip] = (
-            xb[flip].flip(2),
-            eb[flip].flip(2),
-            yb[flip].flip(2),
-            db[flip].flip(2),
+    spent = 0.0  # seconds of optimisation before this process (a resumed run's)
+    if resumed is not None:
+        model.load_state_dict(resumed["model"])
+        opt.load_state_dict(resumed["optimiser"])
+        step, spent = int(resumed["step"]), float(resumed["spent_s"])
+        run_seg, run_dep = float(resumed["run_seg"]), float(resumed["run_dep"])
+        rng.bit_generator.state = resumed["numpy_rng"]
+        torch.set_rng_state(resumed["torch_rng"])
+        print(
+            f"resumed from {args.checkpoint} at step {step}, {spent / 60:.1f} min of optimisation done "
+            f"({100 * max(step / args.steps, spent / budget):.0f}% of the run)",
+            flush=True,
         )
-        x = to_input(xb, eb)
-        gain = torch.from_numpy(rng.uniform(0.85, 1.15, (args.batch, 1, 1, 1)).astype(np.float32))
-        shift = torch.from_numpy(rng.uniform(-0.15, 0.15, (args.batch, 1, 1, 1)).astype(np.float32))
-        x[:, :3] = x[:, :3] * gain + shift
-        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
-            feats = model.features(x.contiguous(memory_format=torch.channels_last))
-            dep = model.depth(feats)[:, 0].float()
-            # channels-last features are (N, H, W, C) in memory: the pixel list is a view, then a selection
-            pix = feats.permute(0, 2, 3, 1).reshape(-1, feats.shape[1])
-            y = yb.reshape(-1)
-            keep, pix_w = pixel_sample(y, args.structure_keep)
-            logits = model.pixel_logits(pix[keep]).float()
-        w_pix = weights[y[keep]] * pix_w
-        l_seg = (F.cross_entropy(logits, y[keep], reduction="none") * w_pix).sum() / w_pix.sum()
-        l_dep = (dep - db).abs().mean()
-        loss = l_seg + DEPTH_WEIGHT * l_dep
-        opt.zero_grad(set_to_none=True)
-        loss.backward()
-        opt.step()
-        step += 1
-        run_seg = 0.98 * run_seg + 0.02 * l_seg.item() if step > 1 else l_seg.item()
-        run_dep = 0.98 * run_dep + 0.02 * l_dep.item() if step > 1 else l_dep.item()
-        now = time.perf_counter()
-        if args.checkpoint is not None and now - last_ckpt >= CHECKPOINT_EVERY:
-            last_ckpt = now
-            save_weights(model, args.checkpoint, {"checkpoint_step": step})
-        if now - last_print >= PRINT_EVERY:
-            last_print = now
-            el = now - t0
-            done = max(step / args.steps, el / budget)
-            eta = el / done * (1 - done) if done > 0 else 0.0
-            epoch = step * args.batch * CROP * CROP / (len(tr_idx) * size * size)
-            print(
-                f"step {step} (epoch {epoch:.2f} in crop pixels) lr {lr:.2e} loss seg {run_seg:.3f} "
-                f"log-depth L1 {run_dep:.3f}; {step * args.batch / el:.1f} crops/s; {el / 60:.1f} min elapsed, "
-                f"ETA {eta / 60:.1f} min; load {os.getloadavg()[0]:.1f}",
-                flush=True,
+    t0 = time.perf_counter()
+    last_print = last_ckpt = t0
+
+    def checkpoint() -> None:
+        state = {
+            "settings": _settings(args),
+            "model": {k: v.detach().cpu() for k, v in model.state_dict().items()},
+            "optimiser": opt.state_dict(),
+            "step": step,
+            "spent_s": spent + time.perf_counter() - t0,
+            "run_seg": run_seg,
+            "run_dep": run_dep,
+            "numpy_rng": rng.bit_generator.state,
+            "torch_rng": torch.get_rng_state(),
+        }
+        save_weights(model, args.checkpoint, {"checkpoint_step": step}, resume=state)
+
+    first = max(step / args.steps, spent / budget)  # the share of the run done before this process
+    try:
+        while True:
+            progress = max(step / args.steps, (spent + time.perf_counter() - t0) / budget)
+            if progress >= 1.0:
+                break
+            lr = args.lr * (progress / warm if progress < warm else 0.5 * (1 + math.cos(math.pi * progress)))
+            for g in opt.param_groups:
+                g["lr"] = lr
+            pick, ys, xs = sampler.draw(args.batch)
+            sl = [(slice(y, y + CROP), slice(x, x + CROP)) for y, x in zip(ys, xs, strict=True)]
+            xb = torch.stack([rgb[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
+            eb = torch.stack([elev_maps[level_of[i]][a, b] for i, (a, b) in zip(pick, sl, strict=True)])
+            yb = torch.stack([labels[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)]).long()
+            db = torch.stack([logd[i][a, b] for i, (a, b) in zip(pick, sl, strict=True)]).float()
+            flip = torch.from_numpy(rng.random(args.batch) < 0.5)
+            xb[flip], eb[flip], yb[flip], db[flip] = (
+                xb[flip].flip(2),
+                eb[flip].flip(2),
+                yb[flip].flip(2),
+                db[flip].flip(2),
             )
-    train_s = time.perf_counter() - t0
+            x = to_input(xb, eb)
+            gain = torch.from_numpy(rng.uniform(0.85, 1.15, (args.batch, 1, 1, 1)).astype(np.float32))
+            shift = torch.from_numpy(rng.uniform(-0.15, 0.15, (args.batch, 1, 1, 1)).astype(np.float32))
+            x[:, :3] = x[:, :3] * gain + shift
+            x, yb, db = x.to(device), yb.to(device), db.to(device)
+            with torch.autocast(device.type, dtype=torch.bfloat16, enabled=bf16):
+                feats = model.features(x.contiguous(memory_format=torch.channels_last))
+                dep = model.depth(feats)[:, 0].float()
+                # channels-last features are (N, H, W, C) in memory: the pixel list is a view, then a selection
+                pix = feats.permute(0, 2, 3, 1).reshape(-1, feats.shape[1])
+                y = yb.reshape(-1)
+                keep, pix_w = pixel_sample(y, args.structure_keep)
+                logits = model.pixel_logits(pix[keep]).float()
+            w_pix = weights[y[keep]] * pix_w
+            l_seg = (F.cross_entropy(logits, y[keep], reduction="none") * w_pix).sum() / w_pix.sum()
+            l_dep = (dep - db).abs().mean()
+            loss = l_seg + DEPTH_WEIGHT * l_dep
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            opt.step()
+            step += 1
+            run_seg = 0.98 * run_seg + 0.02 * l_seg.item() if step > 1 else l_seg.item()
+            run_dep = 0.98 * run_dep + 0.02 * l_dep.item() if step > 1 else l_dep.item()
+            now = time.perf_counter()
+            if args.checkpoint is not None and now - last_ckpt >= args.checkpoint_every:
+                last_ckpt = now
+                checkpoint()
+            if now - last_print >= PRINT_EVERY:
+                last_print = now
+                el = spent + now - t0
+                done = max(step / args.steps, el / budget)
+                eta = (now - t0) / (done - first) * (1 - done) if done > first else 0.0
+                epoch = step * args.batch * CROP * CROP / (len(tr_idx) * size * size)
+                print(
+                    f"step {step} (epoch {epoch:.2f} in crop pixels) lr {lr:.2e} loss seg {run_seg:.3f} "
+                    f"log-depth L1 {run_dep:.3f}; {step * args.batch / el:.1f} crops/s; {el / 60:.1f} min elapsed, "
+                    f"ETA {eta / 60:.1f} min; load {os.getloadavg()[0]:.1f}",
+                    flush=True,
+                )
+    except KeyboardInterrupt:  # stopped by hand (or by a scheduler's signal turned into one): nothing is lost
+        if args.checkpoint is not None:
+            checkpoint()
+            print(
+                f"stopped at step {step}; checkpoint -> {args.checkpoint} (go on with --resume)", flush=True
+            )
+        raise
+    if args.checkpoint is not None:
+        checkpoint()  # the run's end: a resume from it goes straight to the scores
+    train_s = spent + time.perf_counter() - t0
     epochs = step * args.batch * CROP * CROP / (len(tr_idx) * size * size)
     print(
         f"optimisation: {step} steps, {epochs:.2f} epochs (in crop pixels), {train_s / 60:.1f} min",
@@ -302,6 +363,7 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     )
 
     model.eval()
+    model = model.cpu()  # scored on the CPU, as the agent runs it
     t_val = time.perf_counter()
     va = torch.from_numpy(va_idx)
     val = score(model, rgb[va], elev_maps[level_of[va]], labels[va].long(), logd[va].float())
@@ -327,6 +389,8 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
         "lr": args.lr,
         "seed": args.seed,
         "threads": args.threads,
+        "device": torch.cuda.get_device_name(0) if cuda else "cpu",
+        "resumed_at_step": None if resumed is None else int(resumed["step"]),
         "precision": "bf16 autocast" if bf16 else "fp32",
         "structure_keep": args.structure_keep,
         "widths": list(model.widths),
@@ -343,6 +407,42 @@ def main(argv: list[str] | None = None) -> int:  # noqa: PLR0915 - one training 
     return 0
 
 
+RESUME_SETTINGS = ("steps", "minutes", "batch", "lr", "widths", "seed", "balanced", "structure_keep", "data")
+
+
+def _settings(args: argparse.Namespace) -> dict[str, Any]:
+    """The settings a resumed run must share with the run it goes on from (its schedule and its batches)."""
+    return {k: str(getattr(args, k)) for k in RESUME_SETTINGS}
+
+
+def _resume_state(args: argparse.Namespace) -> dict[str, Any]:
+    """The checkpoint's run state, or a one-line UserError: no checkpoint, one without a run state, or one of
+    another run's settings."""
+    from egoagent.perception.learned.weights import read_weights
+
+    path = args.checkpoint
+    if path is None or not path.exists():
+        raise UserError(
+            f"--resume but there is no checkpoint at {path}", "run without --resume to start afresh"
+        )
+    state = read_weights(path).get("resume")
+    if state is None:
+        raise UserError(
+            f"{path} holds weights but no run state to resume",
+            "run without --resume (checkpoints written since --resume was added hold one)",
+        )
+    was, now = state["settings"], _settings(args)
+    differ = [
+        f"--{k.replace('_', '-')} {was[k]} (now {now[k]})" for k in RESUME_SETTINGS if was.get(k) != now[k]
+    ]
+    if differ:
+        raise UserError(
+            f"the checkpoint's run had {', '.join(differ)}",
+            "resume with the settings it was started with, or run without --resume",
+        )
+    return dict(state)
+
+
 def pixel_sample(y, keep_share: float, quantum: int = PIXEL_QUANTUM):  # noqa: ANN001, ANN201 - torch tensors
     """(indices into the flat labels ``y`` the class loss reads, each one's weight): every thing-class pixel with
     weight 1, and each structure pixel with probability ``keep_share`` and weight ``1 / keep_share``. The list is
@@ -355,13 +455,13 @@ def pixel_sample(y, keep_share: float, quantum: int = PIXEL_QUANTUM):  # noqa: A
 
     structure = y < len(STRUCTURE_INDICES)  # the structure classes come first in CLASSES
     if keep_share >= 1.0:
-        return torch.arange(len(y)), torch.ones(len(y))
-    keep = torch.nonzero(~structure | (torch.rand(len(y)) < keep_share))[:, 0]
+        return torch.arange(len(y), device=y.device), torch.ones(len(y), device=y.device)
+    keep = torch.nonzero(~structure | (torch.rand(len(y), device=y.device) < keep_share))[:, 0]
     pix_w = torch.where(structure[keep], 1.0 / keep_share, 1.0)
     pad = -len(keep) % quantum
     if pad:
-        keep = torch.cat([keep, torch.zeros(pad, dtype=keep.dtype)])
-        pix_w = torch.cat([pix_w, torch.zeros(pad)])
+        keep = torch.cat([keep, torch.zeros(pad, dtype=keep.dtype, device=y.device)])
+        pix_w = torch.cat([pix_w, torch.zeros(pad, device=y.device)])
     return keep, pix_w
 
 

@@ -20,7 +20,10 @@ FORMAT = "egoagent-perception-unet/1"
 FIX = "run `make train-perception` to rebuild it"
 
 
-def save_weights(model: Any, path: Path, info: dict[str, Any]) -> Path:
+def save_weights(model: Any, path: Path, info: dict[str, Any], resume: dict[str, Any] | None = None) -> Path:
+    """Write ``model`` as a weights file; ``resume``: a training checkpoint's state to go on from (the float32
+    weights, the optimiser, the step, the time spent, the random generators), kept beside the float16 weights so
+    the file still loads as weights."""
     import torch
 
     from egoagent.perception.learned.data import INPUT_SIZE
@@ -31,8 +34,10 @@ def save_weights(model: Any, path: Path, info: dict[str, Any]) -> Path:
         "widths": list(model.widths),
         "input_size": INPUT_SIZE,
         "train": info,
-        "state_dict": {k: v.detach().to(torch.float16) for k, v in model.state_dict().items()},
+        "state_dict": {k: v.detach().to(torch.float16).cpu() for k, v in model.state_dict().items()},
     }
+    if resume is not None:
+        doc["resume"] = resume
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(".tmp")
     torch.save(doc, tmp)
