@@ -381,7 +381,7 @@ class Tracker:
                     and u.track_id != self.held
                     and u.cls not in vocab.STATIC_RECEPTACLES
                     and (
-                        not u.put_by_agent or self._at_parent(d, u)
+                        not u.put_by_agent or self._put_there(d, u)
                     )  # what the agent put is found where it was put
                 ]
                 if lost:
@@ -471,6 +471,20 @@ class Tracker:
             and box.lo[2] - m <= z <= box.hi[2] + m
             and box.lo[1] - e <= y <= box.hi[1] + _above(box.cls) + e
         )
+
+    def _put_there(self, d: Detection, u: Track) -> bool:
+        """Whether ``d`` may be the view of ``u``, which the agent put down and lost sight of, found again where it
+        was put: near its container (``_at_parent``), and not inside another openable, a drawer or cabinet whose
+        box holds the view (a candle put on a counter, seen nowhere since, took the view of a candle in the open
+        cabinet under the counter; that candle was believed put, and was never fetched: universal/33)."""
+        if not self._at_parent(d, u):
+            return False
+        assert d.position is not None
+        r = self._container_at(d.position, d.lo, d.cls)
+        if r is None or r.cls not in vocab.OPENABLE:
+            return True
+        put = self.tracks.get(u.parent or "")
+        return put is not None and self.container(put.track_id) == self.container(r.track_id)
 
     def _on_box(self, d: Detection, t: Track) -> bool:
         """Whether a receptacle's view lies on its track's box: its centre in it, the track's centre in the view's,
@@ -622,42 +636,12 @@ class Tracker:
             t.position, t.parent, t.put_by_agent = None, None, False
 
     def _infer_containment(self) -> None:
-        receps = [
-            t
-            for t in self.tracks.values()
-            if t.cls in vocab.RECEPTACLE_CLASSES and t.lo is not None and t.position is not None
-        ]
         for t in self.tracks.values():
             if t.cls in vocab.STATIC_RECEPTACLES or t.position is None or t.track_id == self.held:
                 continue
             if t.last_seen != self.step or t.put_by_agent:  # not seen now, or put by the agent: keeps it
                 continue
-            # of the boxes that hold its centre, the surface it rests on: the highest top under its bottom (a phone on a
-            # desk's top, not on the shelf a centimetre under that top; an apple on the plate on the counter);
-            # inside boxes only (a spoon in a drawer in a dresser), the smallest (the drawer)
-            best, best_key = None, (math.inf, math.inf)
-            x, y, z = t.position
-            bottom = t.lo[1] if t.lo is not None else y
-            for r in receps:
-                if r.track_id == t.track_id or r.lo is None or r.hi is None:
-                    continue
-                if r.cls in vocab.MOVABLE_RECEPTACLES and not vocab.accepts(r.cls, t.cls):
-                    # a pot, bowl or plate holds only what ALFRED lets it hold: a pot seen at a pot's place is
-                    # that pot seen again, or one beside it, never one in it (a pot believed in a pot was picked
-                    # "from" it, and its track was no thing in view: universal/88)
-                    continue
-                boxes = [(r.lo, r.hi)] + ([r.open_box] if r.is_open and r.open_box is not None else [])
-                for lo, hi in boxes:
-                    if not (lo[0] - BOX_MARGIN <= x <= hi[0] + BOX_MARGIN):
-                        continue
-                    if not (lo[2] - BOX_MARGIN <= z <= hi[2] + BOX_MARGIN):
-                        continue
-                    if not (lo[1] - BOX_MARGIN <= y <= hi[1] + _above(r.cls)):
-                        continue
-                    vol = (hi[0] - lo[0]) * (hi[2] - lo[2])
-                    key = (-hi[1] if hi[1] <= bottom + BOX_MARGIN else math.inf, vol)
-                    if key < best_key:
-                        best, best_key = r, key
+            best = self._container_at(t.position, t.lo, t.cls, t.track_id)
             if t.cls == "Faucet":  # it stands at the back of its basin, above its rim: the basin next to it
                 best = self._basin_of(t) or best
             if best is not None and best.cls in vocab.STATIC_RECEPTACLES:
@@ -672,6 +656,45 @@ class Tracker:
                 # something seen well inside it shows it open, unless the agent knows better (it closed it, or
                 # was told it is closed): a box sunk into a counter holds what stands on the counter
                 best.is_open = True
+
+    def _container_at(
+        self,
+        position: tuple[float, float, float],
+        lo: tuple[float, float, float] | None,
+        cls: str,
+        exclude: str | None = None,
+    ) -> Track | None:
+        """The receptacle track a thing of ``cls`` seen at ``position`` (its box's bottom corner ``lo``) is on or
+        in, by geometry alone (before ``_canonical``), None if no receptacle's box holds it."""
+        # of the boxes that hold its centre, the surface it rests on: the highest top under its bottom (a phone on a
+        # desk's top, not on the shelf a centimetre under that top; an apple on the plate on the counter);
+        # inside boxes only (a spoon in a drawer in a dresser), the smallest (the drawer)
+        best, best_key = None, (math.inf, math.inf)
+        x, y, z = position
+        bottom = lo[1] if lo is not None else y
+        for r in self.tracks.values():
+            if r.cls not in vocab.RECEPTACLE_CLASSES or r.lo is None or r.hi is None or r.position is None:
+                continue
+            if r.track_id == exclude:
+                continue
+            if r.cls in vocab.MOVABLE_RECEPTACLES and not vocab.accepts(r.cls, cls):
+                # a pot, bowl or plate holds only what ALFRED lets it hold: a pot seen at a pot's place is
+                # that pot seen again, or one beside it, never one in it (a pot believed in a pot was picked
+                # "from" it, and its track was no thing in view: universal/88)
+                continue
+            boxes = [(r.lo, r.hi)] + ([r.open_box] if r.is_open and r.open_box is not None else [])
+            for blo, bhi in boxes:
+                if not (blo[0] - BOX_MARGIN <= x <= bhi[0] + BOX_MARGIN):
+                    continue
+                if not (blo[2] - BOX_MARGIN <= z <= bhi[2] + BOX_MARGIN):
+                    continue
+                if not (blo[1] - BOX_MARGIN <= y <= bhi[1] + _above(r.cls)):
+                    continue
+                vol = (bhi[0] - blo[0]) * (bhi[2] - blo[2])
+                key = (-bhi[1] if bhi[1] <= bottom + BOX_MARGIN else math.inf, vol)
+                if key < best_key:
+                    best, best_key = r, key
+        return best
 
     def _basin_of(self, f: Track) -> Track | None:
         """The basin track nearest a faucet across the floor, if its box (widened by ``FAUCET_REACH``) holds it."""

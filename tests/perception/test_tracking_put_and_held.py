@@ -117,6 +117,40 @@ def test_a_thing_put_in_a_receptacle_is_not_one_of_its_class_seen_above_it_in_an
     assert other.parent == only(tr, "Microwave").track_id
 
 
+def test_a_thing_put_on_a_counter_is_not_one_of_its_class_seen_in_the_open_cabinet_beside_it() -> None:
+    """A candle put on a counter and not seen since is not the candle seen in the open cabinet next to the counter
+    (within the reach a put thing is looked for at, but inside another openable's box): that one is another candle,
+    in the cabinet, still to be fetched (universal/33)."""
+    tr = Tracker()
+    counter = ((-0.4, 0.05, 0.6), (0.4, 0.7, 1.2))
+    cabinet = ((0.45, 0.1, 0.6), (0.9, 0.6, 1.1))  # beside the counter, open
+    frame(tr, det("CounterTop", *counter, cols=slice(0, 100)), det("Cabinet", *cabinet, cols=slice(100, 200)))
+    cab = only(tr, "Cabinet")
+    tr.set_open(cab.track_id, True)
+    candle = tr.hold_new("Candle")
+    counter_id = only(tr, "CounterTop").track_id
+    tr.set_put(candle.track_id, counter_id)
+    frame(
+        tr,
+        det("CounterTop", *counter, cols=slice(0, 100)),
+        det("Cabinet", *cabinet, cols=slice(100, 200)),
+        det("Candle", (0.6, 0.15, 0.8), (0.66, 0.3, 0.86), cols=slice(210, 220)),
+    )
+    assert len(tr.of_class("Candle")) == 2
+    assert candle.position is None and candle.parent == counter_id and candle.put_by_agent
+    other = next(t for t in tr.of_class("Candle") if t is not candle)
+    assert other.parent == cab.track_id
+    # one seen on the counter's top is the one put there
+    frame(
+        tr,
+        det("CounterTop", *counter, cols=slice(0, 100)),
+        det("Cabinet", *cabinet, cols=slice(100, 200)),
+        det("Candle", (0.6, 0.15, 0.8), (0.66, 0.3, 0.86), cols=slice(210, 220)),
+        det("Candle", (0.1, 0.7, 0.9), (0.16, 0.85, 0.96), cols=slice(230, 240)),
+    )
+    assert len(tr.of_class("Candle")) == 2 and candle.position is not None and candle.parent == counter_id
+
+
 FRIDGE = ((-0.4, 0.0, 0.8), (0.4, 1.6, 1.4))  # open, seen from the front
 EGG_A = ((-0.2, 0.9, 1.0), (-0.14, 0.96, 1.06))
 EGG_B = ((0.14, 0.9, 1.0), (0.2, 0.96, 1.06))
