@@ -519,6 +519,7 @@ class PerceivedEnv:
             parent_id=t.parent,
             is_receptacle=t.cls in vocab.STATIC_RECEPTACLES,
             properties=vocab.properties(t.cls),
+            centre=t.position,
         )
 
     # -- for tests and the trace ------------------------------------------------------------------------------------

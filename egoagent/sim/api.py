@@ -81,6 +81,8 @@ class ObjectView:
     properties: frozenset[
         str
     ]  # pickupable, openable, toggleable, sliceable, heatable, coolable, cleanable, receptacle
+    # seen through frames: its centre (x, y, z) in metres as the agent's own depth placed it; None from the simulator
+    centre: tuple[float, float, float] | None = None
 
     def mask(self) -> np.ndarray:
         """The object's interaction mask: its box, as a boolean 300x300 array."""

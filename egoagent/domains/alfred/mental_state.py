@@ -37,6 +37,7 @@ class Belief:
     inspected: bool = False  # openable receptacle: has been seen open (its contents are known)
     last_seen: int = 0
     seen_at: tuple[float, float] | None = None  # seen through frames: where on the floor plan (x, z), roughly
+    centre: tuple[float, float, float] | None = None  # seen through frames: its centre as depth placed it
 
     @property
     def is_movable_receptacle(self) -> bool:
@@ -80,6 +81,8 @@ class MentalState:
     # things seen beyond reach and not known within it (perception from frames): id -> (class, (x, z), the height
     # it was seen at in metres, the step it was first seen so)
     sighted: dict[str, tuple[str, tuple[float, float], float, int]] = field(default_factory=dict)
+    # the receptacles something was seen in or on, ever (their insides were in view once)
+    shown_inside: set[str] = field(default_factory=set)
     step: int = 0
     _counts: dict[str, int] = field(default_factory=dict)
 
@@ -103,6 +106,8 @@ class MentalState:
         frames = obs.frames is not None  # seen through frames (the oracle's rule has no doors to swing)
         for view in obs.objects:
             self._see(view, here, frames)
+            if view.parent_id is not None:
+                self.shown_inside.add(view.parent_id)
         # What was recorded as seen from exactly this pose, but is not in view now, has moved or been hidden.
         for b in self.objects.values():
             if b.pose == here and b.object_id not in self.visible_now:
@@ -143,6 +148,7 @@ class MentalState:
         b.last_seen = self.step
         if frames:  # only the frames' skills look for a thing from where it lies (skills._look_facing)
             b.seen_at = self._whereabouts(view)
+            b.centre = view.centre if view.centre is not None else b.centre
         if view.state.is_open or "openable" not in view.properties:
             b.inspected = True
 

@@ -101,6 +101,7 @@ def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> 
         rid = target(1)
         if scan.find_target:
             yield from _face(rid, ms)
+            yield from _shut_open_drawers(rid, ms)
         yield Action("OpenObject", rid)
         b = ms.objects.get(rid)
         if (
@@ -274,6 +275,35 @@ def _look_into(rid: str, ms: MentalState) -> Iterator[Action]:
         yield Action("LookDown")
     elif high and not low and ms.pose.horizon - 15 >= HORIZON_RANGE[0]:
         yield Action("LookUp")
+
+
+# metres across the floor between two drawers' centres for one to stand over the other (stacked in one column;
+# drawers side by side in a row are a front's width apart, 0.4 m and more)
+STACKED_ACROSS = 0.25
+
+
+def _shut_open_drawers(rid: str, ms: MentalState) -> Iterator[Action]:
+    """Seen through frames, a drawer about to be opened under one the agent left open (in the frame now, its centre
+    above the drawer's, at most ``STACKED_ACROSS`` away across the floor) is shut first: slid out over the lower
+    one, it hides what that one holds from every pose (a phone and a keychain in a dresser's bottom drawer never
+    showed under the open top drawer, and were believed absent: universal/28). Only those in the frame, so that
+    each has its mask at hand, and only those something was seen in, so that their insides were in view once (a
+    top drawer opened from the side showed nothing, and the keychain in it was seen only later, from elsewhere,
+    because it stayed open: universal/5). Drawers beside it are left open: shutting them hides nothing more and
+    costs steps."""
+    b = ms.objects.get(rid)
+    if rid not in ms.frame_boxes or b is None or b.cls not in SLIDING or b.centre is None:
+        return
+    x, y, z = b.centre
+    for oid in sorted(ms.frame_boxes):
+        o = ms.objects.get(oid)
+        if oid == rid or o is None or o.cls not in SLIDING or not o.state.is_open or o.centre is None:
+            continue
+        if oid not in ms.shown_inside:
+            continue
+        ox, oy, oz = o.centre
+        if oy > y and math.hypot(ox - x, oz - z) <= STACKED_ACROSS:
+            yield Action("CloseObject", oid)
 
 
 def _class_in_view(ms: MentalState, cls: str) -> bool:

@@ -133,3 +133,53 @@ def test_steps_it_cannot_carry_out_are_skill_errors() -> None:
     ]:
         with pytest.raises(SkillError, match=why):
             names(ms, step, bp)
+
+
+def test_a_drawer_left_open_over_the_one_to_open_is_shut_first_through_frames() -> None:
+    """Seen through frames, a drawer left open right above the one about to be opened (slid out over it, it hides
+    what the lower one holds) is shut first, once something was seen in it; one open beside it, or closed, or open
+    with nothing seen in it yet (its inside may not have been in view), is left alone, and so is everything with the
+    simulator's views (no place of the agent's own, no doors)."""
+    from dataclasses import replace
+
+    at = {
+        "Drawer|top": (1.56, 0.46, -0.99),
+        "Drawer|low": (1.6, 0.17, -0.99),
+        "Drawer|side": (1.6, 0.17, -0.5),
+        "KeyChain|1": (1.5, 0.5, -0.99),
+    }
+    cases = [(True, False, True), (True, False, False), (False, False, True), (False, True, True)]
+    for top_open, side_open, keychain_seen in cases:
+        views = [
+            view("Drawer|top", "Drawer", is_open=top_open),
+            view("Drawer|low", "Drawer"),
+            view("Drawer|side", "Drawer", is_open=side_open),
+        ]
+        if keychain_seen:  # something seen in the top drawer and the side one
+            views.append(view("KeyChain|1", "KeyChain", parent="Drawer|top"))
+            views.append(view("KeyChain|2", "KeyChain", parent="Drawer|side"))
+        ms, bp = kitchen(*views)
+        ms.update(
+            Observation(
+                pose=P0,
+                held_object=None,
+                objects=tuple(replace(v, centre=at.get(v.object_id, at["KeyChain|1"])) for v in views),
+                navigable=((0.0, 0.25), (0.0, 0.5)),
+                frames=object(),  # seen through frames
+            )
+        )
+        bp.objects["drawer_2"] = ms.objects["Drawer|low"]
+        loc = next(iter(bp.poses))
+        got = [str(a) for a in expand(("openObject", loc, "drawer_2"), bp, ms, ScanPolicy(find_target=True))]
+        shut = ["CloseObject(Drawer|top)"] if top_open and keychain_seen else []
+        assert got == [*shut, "OpenObject(Drawer|low)"]
+        assert names(ms, ("openObject", loc, "drawer_2"), bp) == ["OpenObject(Drawer|low)"]
+    ms, bp = kitchen(
+        view("Drawer|top", "Drawer", is_open=True),
+        view("Drawer|low", "Drawer"),
+        view("KeyChain|1", "KeyChain", parent="Drawer|top"),
+    )
+    bp.objects["drawer_2"] = ms.objects["Drawer|low"]
+    loc = next(iter(bp.poses))
+    steps = [str(a) for a in expand(("openObject", loc, "drawer_2"), bp, ms, ScanPolicy(find_target=True))]
+    assert steps == ["OpenObject(Drawer|low)"]  # the simulator's views: no centres, nothing shut
