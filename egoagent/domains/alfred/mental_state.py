@@ -45,6 +45,22 @@ class Belief:
         return self.cls in vocab.MOVABLE_RECEPTACLES
 
 
+STACK_REACH = 0.25  # metres apart on the floor plan: two receptacles this close are one above the other
+STACK_GAP = 0.08  # metres: one whose seen height is this much lower is below
+
+
+def stacked_above(b: Belief, c: Belief) -> bool:
+    """Whether ``b`` stands over ``c``, both seen through frames: a chest of drawers, a drawer over a cabinet door.
+    A drawer or door left open hides from a standing camera, which looks down on it, what is below it, never what
+    is above it: so of a stack the lowest is explored first (``anchors``), and an open one over the one to open is
+    shut first (``skills``)."""
+    if b.seen_position is None or c.seen_position is None:
+        return False
+    (bx, by, bz), (cx, cy, cz) = b.seen_position, c.seen_position
+    near = math.hypot(bx - cx, bz - cz) <= STACK_REACH
+    return near and cy < by - STACK_GAP
+
+
 OFF_AXIS = (
     1.0  # metres a receptacle that opens counts as farther when seen at the frame's side edge, not ahead
 )
@@ -82,6 +98,8 @@ class MentalState:
     # things seen beyond reach and not known within it (perception from frames): id -> (class, (x, z), the height
     # it was seen at in metres, the step it was first seen so)
     sighted: dict[str, tuple[str, tuple[float, float], float, int]] = field(default_factory=dict)
+    # the receptacles something was seen in or on, ever (their insides were in view once)
+    shown_inside: set[str] = field(default_factory=set)
     step: int = 0
     _counts: dict[str, int] = field(default_factory=dict)
 
@@ -105,6 +123,8 @@ class MentalState:
         frames = obs.frames is not None  # seen through frames (the oracle's rule has no doors to swing)
         for view in obs.objects:
             self._see(view, here, frames)
+            if view.parent_id is not None:
+                self.shown_inside.add(view.parent_id)
         # What was recorded as seen from exactly this pose, but is not in view now, has moved or been hidden.
         for b in self.objects.values():
             if b.pose == here and b.object_id not in self.visible_now:
@@ -145,7 +165,8 @@ class MentalState:
         b.last_seen = self.step
         if frames:  # only the frames' skills look for a thing from where it lies (skills._look_facing)
             b.seen_at = self._whereabouts(view)
-        b.seen_position = view.position
+        if view.position is not None:  # kept when a view has none (the held thing, a changed one)
+            b.seen_position = view.position
         if view.state.is_open or "openable" not in view.properties:
             b.inspected = True
 

@@ -13,7 +13,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 
 from egoagent.agent.domain import BLOCKED_APPROACH, NO_KNOWN_PATH, NOT_IN_VIEW, SkillError, SkillRefusal
-from egoagent.domains.alfred.mental_state import MentalState
+from egoagent.domains.alfred.mental_state import MentalState, stacked_above
 from egoagent.domains.alfred.problem import BuiltProblem
 from egoagent.domains.alfred.spatial_graph import GRID, PoseKey
 from egoagent.planning.api import Atom
@@ -101,6 +101,7 @@ def _expand(step: Atom, bp: BuiltProblem, ms: MentalState, scan: ScanPolicy) -> 
         rid = target(1)
         if scan.find_target:
             yield from _face(rid, ms)
+            yield from _shut_open_drawers(rid, ms)
         b = ms.objects.get(rid)
         if b is None or not b.state.is_open:
             # seen open by now (opened by the put before it in the plan, or a hollow in its depth on arrival): the
@@ -277,6 +278,25 @@ def _look_into(rid: str, ms: MentalState) -> Iterator[Action]:
         yield Action("LookDown")
     elif high and not low and ms.pose.horizon - 15 >= HORIZON_RANGE[0]:
         yield Action("LookUp")
+
+
+def _shut_open_drawers(rid: str, ms: MentalState) -> Iterator[Action]:
+    """Seen through frames, a drawer about to be opened under one the agent left open (in the frame now, and
+    ``stacked_above`` it) is shut first: slid out over the lower one, it hides what that one holds from every pose
+    (a phone and a keychain in a dresser's bottom drawer never showed under the open top drawer, and were believed absent: universal/28). Only those in the frame, so that
+    each has its mask at hand, and only those something was seen in, so that their insides were in view once (a
+    top drawer opened from the side showed nothing, and the keychain in it was seen only later, from elsewhere,
+    because it stayed open: universal/5). Drawers beside it are left open: shutting them hides nothing more and
+    costs steps."""
+    b = ms.objects.get(rid)
+    if rid not in ms.frame_boxes or b is None or b.cls not in SLIDING:
+        return
+    for oid in sorted(ms.frame_boxes):
+        o = ms.objects.get(oid)
+        if oid == rid or o is None or o.cls not in SLIDING or not o.state.is_open:
+            continue
+        if oid in ms.shown_inside and stacked_above(o, b):
+            yield Action("CloseObject", oid)
 
 
 def _class_in_view(ms: MentalState, cls: str) -> bool:
