@@ -122,6 +122,19 @@ def in_hand(d: Detection) -> bool:
     return int(d.mask[y0:y1, x0:x1].sum()) >= HAND_SHARE * d.pixels
 
 
+def _meet(
+    alo: tuple[float, ...] | None,
+    ahi: tuple[float, ...] | None,
+    blo: tuple[float, ...] | None,
+    bhi: tuple[float, ...] | None,
+    margin: float = BOX_MARGIN,
+) -> bool:
+    """Whether two boxes overlap or touch (within ``margin``) along every axis."""
+    if alo is None or ahi is None or blo is None or bhi is None:
+        return False
+    return all(alo[k] <= bhi[k] + margin and blo[k] <= ahi[k] + margin for k in range(3))
+
+
 def _union(
     box: tuple[tuple[float, float, float], tuple[float, float, float]] | None,
     other: tuple[tuple[float, float, float], tuple[float, float, float]],
@@ -368,7 +381,7 @@ class Tracker:
                 t = self._opened_near(d, taken)
                 if t is not None:
                     self._refresh(t, d, percept.pose)
-                elif self._opened_near(d, set()) is not None:
+                elif self._opened_near(d, set(), touching=True) is not None:
                     t = self._new(d, percept.pose)  # beside a view of an opened one: a part of it, open too
                     t.is_open = True
             if t is None:
@@ -483,11 +496,19 @@ class Tracker:
             return True
         return _overlap_share(d.lo, d.hi, t.lo, t.hi) >= BOX_SHARE
 
-    def _opened_near(self, d: Detection, taken: set[str]) -> Track | None:
-        """The track believed open, of ``d``'s class and not yet matched, that ``d`` is a changed view of."""
+    def _opened_near(self, d: Detection, taken: set[str], touching: bool = False) -> Track | None:
+        """The track believed open, of ``d``'s class and not yet matched, that ``d`` is a changed view of.
+        ``touching``: only one whose box, or the box its views since it opened showed, ``d``'s box meets: a part
+        of an opened one lies on it or on its opened part (a door swung out), while the closed drawer beside an
+        open one in a row stands clear of both (one 20 cm along the row from an open drawer, taken for a part of
+        it and born open, was never opened, and the sponge in it never seen: universal/89)."""
         best, best_gap = None, math.inf
         for u in self.tracks.values():
             if u.cls != d.cls or u.is_open is not True or u.position is None or u.track_id in taken:
+                continue
+            if touching and not (
+                _meet(d.lo, d.hi, u.lo, u.hi) or (u.open_box and _meet(d.lo, d.hi, *u.open_box))
+            ):
                 continue
             assert d.position is not None
             across = math.hypot(d.position[0] - u.position[0], d.position[2] - u.position[2])

@@ -195,3 +195,21 @@ def test_a_thing_in_a_drawer_slid_out_is_in_the_drawer_not_on_the_table() -> Non
     assert card.parent == "Drawer_1"
     tr.set_open("Drawer_1", False)  # shut again, what it showed open is gone with it
     assert drawer.open_box is None
+
+
+def test_a_closed_drawer_along_the_row_from_an_open_one_is_not_a_part_of_it() -> None:
+    """A view of a drawer clear of an open drawer's box and of what it showed open (the next drawer along the row,
+    20 cm on) is not a part of the open one: it is not born open (universal/89's sponge was in such a drawer, never
+    opened). A view that lies on what the open one showed (its front slid out, seen again) is."""
+    tr = Tracker()
+    tr.step = 1
+    row = Track("Drawer_1", "Drawer", (-0.37, 0.65, 1.99), (-0.65, 0.5, 1.75), (-0.09, 0.8, 2.23), 1, 1)
+    tr.tracks[row.track_id] = row
+    tr.set_open("Drawer_1", True)
+    row.open_box = ((-0.92, 0.54, 1.73), (-0.45, 0.79, 2.23))
+    mask = np.zeros((300, 300), bool)
+    beside = Detection("Drawer", mask, 1.0, (-0.43, 0.67, 1.35), (-0.55, 0.54, 1.21), (-0.09, 0.7, 1.52))
+    assert tr._opened_near(beside, set()) is row  # within the gate across the floor, at its height
+    assert tr._opened_near(beside, set(), touching=True) is None
+    front = Detection("Drawer", mask, 1.0, (-0.8, 0.6, 1.9), (-0.92, 0.55, 1.8), (-0.7, 0.66, 2.0))
+    assert tr._opened_near(front, set(), touching=True) is row
