@@ -53,6 +53,7 @@ HEIGHT_SHARE = (
 OPENED_GATE = 0.8
 IN_ROWS = frozenset({"Drawer", "Cabinet"})  # openables that stand side by side, a front's width apart
 BASINS = frozenset({"SinkBasin", "BathtubBasin"})
+OPENABLE_RECEPTACLES = vocab.OPENABLE & vocab.STATIC_RECEPTACLES
 FAUCET_REACH = 0.3  # metres across the floor from a basin's box: a faucet this close is that basin's
 CANONICAL_SHARE = 0.8
 SAME_POSE_IOU = 0.3  # from an unchanged pose, a receptacle's segment overlaps its last mask at least this much  # a receptacle track this much inside an older one's box of its class is a part of it
@@ -479,10 +480,20 @@ class Tracker:
         # and at its height, as ``_infer_containment`` reads in or on: an egg put in a sink is not the egg seen in
         # the microwave above it
         e = BOX_MARGIN + self.depth_error * d.distance
-        return (
+        if not (
             box.lo[0] - m <= x <= box.hi[0] + m
             and box.lo[2] - m <= z <= box.hi[2] + m
             and box.lo[1] - e <= y <= box.hi[1] + _above(box.cls) + e
+        ):
+            return False
+        if _inside(d.position, box.lo, box.hi, e):
+            return True
+        # beside its box, within the margin, but inside another openable receptacle's box: in that one (the egg
+        # seen in the microwave beside the fridge was taken for the cleaned egg put in the fridge, and never
+        # cleaned: universal/86)
+        return not any(
+            r is not box and r.cls in OPENABLE_RECEPTACLES and _inside(d.position, r.lo, r.hi, 0.0)
+            for r in self.tracks.values()
         )
 
     def _on_box(self, d: Detection, t: Track) -> bool:

@@ -213,3 +213,22 @@ def test_a_closed_drawer_along_the_row_from_an_open_one_is_not_a_part_of_it() ->
     assert tr._opened_near(beside, set(), touching=True) is None
     front = Detection("Drawer", mask, 1.0, (-0.8, 0.6, 1.9), (-0.92, 0.55, 1.8), (-0.7, 0.66, 2.0))
     assert tr._opened_near(front, set(), touching=True) is row
+
+
+def test_a_thing_seen_in_the_microwave_beside_the_fridge_is_not_the_one_put_in_the_fridge() -> None:
+    """What the agent put in a container is found again at it, within a margin of its box; a view of its class in
+    that margin but inside another openable's box (the microwave beside the fridge) is in that one, another thing
+    (universal/86: the egg in the microwave was taken for the cleaned egg put in the fridge, and never cleaned)."""
+    tr = Tracker()
+    tr.step = 1
+    fridge = Track("Fridge_1", "Fridge", (-2.78, 0.9, 2.22), (-3.13, 0.0, 1.85), (-2.43, 1.8, 2.6), 1, 1)
+    oven = Track("Microwave_1", "Microwave", (-2.8, 0.93, 1.35), (-3.0, 0.78, 1.1), (-2.6, 1.08, 1.6), 1, 1)
+    egg = Track("Egg_1", "Egg", None, None, None, 1, 1)
+    for t in (fridge, oven, egg):
+        tr.tracks[t.track_id] = t
+    tr.set_put("Egg_1", "Fridge_1")
+    mask = np.zeros((300, 300), bool)
+    in_oven = Detection("Egg", mask, 1.0, (-2.64, 0.84, 1.5), (-2.68, 0.8, 1.45), (-2.6, 0.88, 1.55))
+    in_fridge = Detection("Egg", mask, 1.0, (-2.6, 0.9, 2.0), (-2.64, 0.87, 1.95), (-2.56, 0.93, 2.05))
+    assert not tr._at_parent(in_oven, egg)
+    assert tr._at_parent(in_fridge, egg)

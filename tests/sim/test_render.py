@@ -226,3 +226,13 @@ def test_every_receptacle_has_a_box_and_the_plan_has_walls() -> None:
     assert len(st.wall_cells) > 20
     reach = {(round(x * 4), round(z * 4)) for x, z in st.scene.reachable}
     assert not (st.wall_cells | st.mass_cells) & reach
+
+
+def test_a_microwave_on_no_counter_stands_on_the_drawer_below_it() -> None:
+    """FloorPlan25's microwave has no counter top under it, but a drawer recorded just below reaches up through its
+    bottom: the microwave stands on the drawer's top, and the drawer's front no longer hides what is inside it
+    (universal/86's egg)."""
+    st = static_scene("FloorPlan25")
+    mw, drawer = st.boxes["Microwave|-02.80|+00.81|+01.35"], st.boxes["Drawer|-02.59|+00.70|+01.51"]
+    assert _over(mw, drawer)
+    assert mw.lo[1] >= drawer.hi[1] - 1e-9

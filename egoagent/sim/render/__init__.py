@@ -57,6 +57,8 @@ __all__ = [
 # cabinet);
 # e4f0b6f64885 draws a drawer whose furniture's face on its front side is far across it facing the furniture's way (16);
 # 3ddd90ebd83c also raises furniture under a drawer recorded just above its top.
+# a3b4aa1ba432 stands a microwave (or another STANDS_ON receptacle) on no counter on the drawer or cabinet below it
+# that reached up through its bottom (FloorPlan25's; new frames where it shows).
 SAME_FRAMES_AS: dict[str, str] = {
     "38d2abee02d2": "783b610a960c",
     "005845bd880c": "783b610a960c",

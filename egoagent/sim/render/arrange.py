@@ -108,7 +108,8 @@ def settle(boxes: dict[str, ReceptacleBox]) -> None:
     """Make the receptacles of one floor plan sit with each other as they do in AI2-THOR (in place):
     - furniture whose top a drawer, cabinet or shelf in it reaches through (or is recorded just above) is as tall
       as that drawer;
-    - a receptacle that stands on a surface (``STANDS_ON``) and reaches into it sits on its top;
+    - a receptacle that stands on a surface (``STANDS_ON``) and reaches into it sits on its top; one on no surface
+      that a drawer or cabinet below it reaches into sits on that one's top;
     - a sink basin in a counter has its top just above the counter's, where it shows;
     - a wall cabinet's underside is at ``WALL_CABINET_BOTTOM`` or on what stands below it, and below the ceiling;
     - two openables of a class that share most of their box (the two doors of one cabinet) split it between them,
@@ -137,6 +138,20 @@ def settle(boxes: dict[str, ReceptacleBox]) -> None:
                     b.hi[1] += lift
                     b.on = h.id
                     break
+            else:
+                # on no surface, it stands on the furniture a drawer or cabinet below it is in: drawn through
+                # that drawer's box, the drawer's front hid what is inside it (an egg in a microwave, universal/86)
+                for h in bs:
+                    if (
+                        h.cls in INNER
+                        and _over(b, h)
+                        and (h.lo[1] + h.hi[1]) < (b.lo[1] + b.hi[1])
+                        and b.lo[1] - 0.05 <= h.hi[1] < b.hi[1]
+                    ):
+                        lift = h.hi[1] - b.lo[1]
+                        b.lo[1] += lift
+                        b.hi[1] += lift
+                        break
         elif b.cls == "SinkBasin":
             for h in bs:
                 if h is not b and h.cls in SURFACES and _over(b, h) and b.hi[1] < h.hi[1] + BASIN_LIFT:
