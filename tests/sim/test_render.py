@@ -236,3 +236,14 @@ def test_a_microwave_on_no_counter_stands_on_the_drawer_below_it() -> None:
     mw, drawer = st.boxes["Microwave|-02.80|+00.81|+01.35"], st.boxes["Drawer|-02.59|+00.70|+01.51"]
     assert _over(mw, drawer)
     assert mw.lo[1] >= drawer.hi[1] - 1e-9
+
+
+def test_no_sink_basin_is_drawn_under_the_floor() -> None:
+    """Bathroom sinks recorded at their foot on the floor (six floor plans) stand on a pedestal: their basin is drawn
+    at a vanity's height, not under the floor where no pose sees it and no faucet is found at it (universal/77)."""
+    for name in list_scenes():
+        for b in static_scene(name).boxes.values():
+            if b.cls == "SinkBasin":
+                assert b.lo[1] >= 0.0, (name, b.id)
+    basin = static_scene("FloorPlan426").boxes["Sink|-00.46|-00.01|+03.05|SinkBasin"]
+    assert basin.hi[1] > 0.5

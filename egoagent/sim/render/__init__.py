@@ -59,6 +59,8 @@ __all__ = [
 # 3ddd90ebd83c also raises furniture under a drawer recorded just above its top.
 # a3b4aa1ba432 stands a microwave (or another STANDS_ON receptacle) on no counter on the drawer or cabinet below it
 # that reached up through its bottom (FloorPlan25's; new frames where it shows).
+# 6c716f490773 draws a sink basin recorded at the floor on no counter (a pedestal sink's foot: six bathrooms) at a
+# vanity's height instead of under the floor.
 SAME_FRAMES_AS: dict[str, str] = {
     "38d2abee02d2": "783b610a960c",
     "005845bd880c": "783b610a960c",

@@ -74,6 +74,8 @@ MAX_REACH = 0.3  # metres: an inner drawer or cabinet reaches at most this far t
 # metres: a drawer centred up to this far above its furniture's recorded top (a nightstand's top drawer at 0.62 m in
 # one recorded 0.6 m tall) is in it, and the furniture is as tall as the drawer
 THROUGH_TOP = 0.2
+PEDESTAL_BELOW = 0.1  # metres: a sink basin recorded with its top this low on no surface stands on a pedestal
+PEDESTAL_TOP = 0.85  # metres: the top of a pedestal sink's basin (a bathroom vanity's height)
 
 
 def _over(inner: ReceptacleBox, host: ReceptacleBox) -> bool:
@@ -110,7 +112,8 @@ def settle(boxes: dict[str, ReceptacleBox]) -> None:
       as that drawer;
     - a receptacle that stands on a surface (``STANDS_ON``) and reaches into it sits on its top; one on no surface
       that a drawer or cabinet below it reaches into sits on that one's top;
-    - a sink basin in a counter has its top just above the counter's, where it shows;
+    - a sink basin in a counter has its top just above the counter's, where it shows; one on no counter recorded
+      at the floor (a pedestal sink's foot) has its top at ``PEDESTAL_TOP``;
     - a wall cabinet's underside is at ``WALL_CABINET_BOTTOM`` or on what stands below it, and below the ceiling;
     - two openables of a class that share most of their box (the two doors of one cabinet) split it between them,
       and two that overlap a little, side by side or one over the other (drawers 10 cm apart in a coffee table),
@@ -160,6 +163,13 @@ def settle(boxes: dict[str, ReceptacleBox]) -> None:
                         b.hi[1] = h.hi[1] + BASIN_LIFT
                         b.lo[1] = b.hi[1] - drop
                         break
+            else:
+                if b.hi[1] < PEDESTAL_BELOW:
+                    # a sink recorded at its foot on the floor (a bathroom's pedestal sink): its basin was drawn
+                    # under the floor, where nothing shows and no faucet is found at it (universal/77)
+                    lift = PEDESTAL_TOP - b.hi[1]
+                    b.lo[1] += lift
+                    b.hi[1] += lift
     for b in bs:
         if b.cls == "Cabinet" and (b.lo[1] + b.hi[1]) / 2 >= WALL_CABINET_MIN_Y:
             below = [h.hi[1] for h in bs if h is not b and _over(b, h) and h.hi[1] <= (b.lo[1] + b.hi[1]) / 2]
