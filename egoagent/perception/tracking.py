@@ -397,6 +397,7 @@ class Tracker:
                     and (
                         not u.put_by_agent or self._at_parent(d, u)
                     )  # what the agent put is found where it was put
+                    and not self._shut_away_from(d, u)
                 ]
                 if lost:
                     # what the agent put down here first (it is here), then the longest known
@@ -495,6 +496,21 @@ class Tracker:
             r is not box and r.cls in OPENABLE_RECEPTACLES and _inside(d.position, r.lo, r.hi, 0.0)
             for r in self.tracks.values()
         )
+
+    def _shut_away_from(self, d: Detection, u: Track) -> bool:
+        """Whether ``d`` is inside an open openable receptacle that ``u``, a thing that lost its place and that the
+        agent did not put there, was last seen outside of: what shows inside a fridge once opened was shut in it,
+        not a thing last seen on a counter (a heated apple lost from view on the counter took the view of the
+        apple in the fridge, which was never heated: universal/36)."""
+        if u.put_by_agent or d.position is None or u.lo is None or u.hi is None:
+            return False
+        last = tuple((a + b) / 2 for a, b in zip(u.lo, u.hi, strict=True))
+        for r in self.tracks.values():
+            if r.cls not in OPENABLE_RECEPTACLES or r.is_open is not True or r.lo is None or r.hi is None:
+                continue
+            if _inside(d.position, r.lo, r.hi, 0.0) and not _inside(last, r.lo, r.hi, BOX_MARGIN):
+                return True
+        return False
 
     def _on_box(self, d: Detection, t: Track) -> bool:
         """Whether a receptacle's view lies on its track's box: its centre in it, the track's centre in the view's,

@@ -232,3 +232,22 @@ def test_a_thing_seen_in_the_microwave_beside_the_fridge_is_not_the_one_put_in_t
     in_fridge = Detection("Egg", mask, 1.0, (-2.6, 0.9, 2.0), (-2.64, 0.87, 1.95), (-2.56, 0.93, 2.05))
     assert not tr._at_parent(in_oven, egg)
     assert tr._at_parent(in_fridge, egg)
+
+
+def test_a_thing_lost_from_view_on_a_counter_is_not_what_the_opened_fridge_shows() -> None:
+    """A thing that lost its place may be found again elsewhere, but not inside an opened receptacle it was last seen
+    outside of, unless the agent put it there: what shows in a fridge once opened was shut in it (universal/36: a
+    heated apple lost from view on the counter took the view of the apple in the fridge, never heated)."""
+    tr = Tracker()
+    tr.step = 1
+    fridge = Track("Fridge_1", "Fridge", (-1.0, 0.9, 0.12), (-1.37, 0.06, -0.27), (-0.64, 1.8, 0.51), 1, 1)
+    apple = Track("Apple_1", "Apple", None, (1.58, 0.97, 1.73), (1.68, 1.06, 1.77), 1, 1)
+    for t in (fridge, apple):
+        tr.tracks[t.track_id] = t
+    mask = np.zeros((300, 300), bool)
+    inside = Detection("Apple", mask, 1.0, (-0.7, 0.92, 0.12), (-0.73, 0.87, 0.07), (-0.68, 0.96, 0.17))
+    assert not tr._shut_away_from(inside, apple)  # the fridge is not known to be open: it may be anything
+    tr.set_open("Fridge_1", True)
+    assert tr._shut_away_from(inside, apple)
+    tr.set_put("Apple_1", "Fridge_1")  # put there by the agent: it is found there
+    assert not tr._shut_away_from(inside, apple)

@@ -247,3 +247,24 @@ def test_no_sink_basin_is_drawn_under_the_floor() -> None:
                 assert b.lo[1] >= 0.0, (name, b.id)
     basin = static_scene("FloorPlan426").boxes["Sink|-00.46|-00.01|+03.05|SinkBasin"]
     assert basin.hi[1] > 0.5
+
+
+def test_nothing_on_a_counter_is_drawn_inside_the_fridge_beside_it() -> None:
+    """FloorPlan12's fridge box reaches over the end of a counter top: no spot there is free, so what is put on the
+    counter is not drawn inside the fridge, where no pose sees it (universal/74's spoon)."""
+    counter, fridge = "CounterTop|-00.97|+00.97|+00.92", "Fridge|-01.00|+00.00|+00.12"
+    x, z = static_scene("FloorPlan12").scene.reachable[0]
+    task = kitchen_task().model_copy(update={"floor_plan": "FloorPlan12", "start_pose": (x, z, 0, 30)})
+    spoons = [f"Spoon|test{i}" for i in range(8)]
+    task.world = {"objects": [{"id": s, "class": "Spoon", "parent": counter} for s in spoons]}
+    env = HouseholdEnv()
+    env.reset(task)
+    assert env.world is not None
+    boxes = Renderer().model(env.world).boxes
+    flo, fhi = boxes[fridge]
+    clo, chi = boxes[counter]
+    assert flo[2] < chi[2] and fhi[2] > clo[2]  # the fridge's box does reach over the counter's
+    for s in spoons:
+        lo, hi = boxes[s]
+        shared = np.minimum(hi, fhi) - np.maximum(lo, flo)
+        assert (shared <= 1e-9).any(), s

@@ -61,6 +61,8 @@ __all__ = [
 # that reached up through its bottom (FloorPlan25's; new frames where it shows).
 # 6c716f490773 draws a sink basin recorded at the floor on no counter (a pedestal sink's foot: six bathrooms) at a
 # vanity's height instead of under the floor.
+# 49abde4f4bdc puts nothing on a top where another receptacle's box reaches up through it (a fridge over a counter's
+# end, a basin sunk in it): new spots for things on such tops.
 SAME_FRAMES_AS: dict[str, str] = {
     "38d2abee02d2": "783b610a960c",
     "005845bd880c": "783b610a960c",

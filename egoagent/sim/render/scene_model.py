@@ -125,6 +125,17 @@ def build_model(
                 else:
                     lo[rb.front_axis] -= reach
             taken.setdefault(rb.on, []).append((lo[0], hi[0], lo[2], hi[2], lo[1] - 0.01, hi[1]))
+    for top in st.boxes.values():  # nor inside another receptacle's box that reaches up through a top
+        if top.cls in vocab.OPENABLE:
+            continue
+        level = top.hi[1]
+        for rb in st.boxes.values():
+            if rb is top or rb.on == top.id or not (rb.lo[1] < level + 0.005 < rb.hi[1]):
+                continue
+            x0, x1 = max(rb.lo[0], top.lo[0]), min(rb.hi[0], top.hi[0])
+            z0, z1 = max(rb.lo[2], top.lo[2]), min(rb.hi[2], top.hi[2])
+            if x0 < x1 and z0 < z1:  # a fridge beside a counter, a basin sunk in it: what is there is hidden
+                taken.setdefault(top.id, []).append((x0, x1, z0, z1, level, rb.hi[1]))
     placed = True
     while pending and placed:
         placed = False
@@ -195,7 +206,8 @@ def _object_place(
 ) -> tuple[np.ndarray, np.ndarray]:
     """An object's box: on top of its parent, or inside it when the parent is openable (on its floor, or on one of
     the levels ``SHELF_GAP`` apart of a tall one). Its spot is the one it had (``slots``), else the first free one
-    among candidates over the parent (``taken``: boxes already there) in a stable order of its own: inside an
+    among candidates over the parent (``taken``: boxes already there, and other receptacles' boxes reaching up
+    through its top) in a stable order of its own: inside an
     openable or on a covered top, along the front (the camera sees in from the front), centre first, the level
     nearest ``LEVEL_PREFERRED`` first; otherwise spread over the top. Where nothing is free, the spot overlapping
     least."""
