@@ -491,9 +491,12 @@ class Tracker:
             return True
         # beside its box, within the margin, but inside another openable receptacle's box: in that one (the egg
         # seen in the microwave beside the fridge was taken for the cleaned egg put in the fridge, and never
-        # cleaned: universal/86)
+        # cleaned: universal/86); a track of the container's class on its box is a copy of the container, not another
         return not any(
-            r is not box and r.cls in OPENABLE_RECEPTACLES and _inside(d.position, r.lo, r.hi, 0.0)
+            r is not box
+            and r.cls in OPENABLE_RECEPTACLES
+            and _inside(d.position, r.lo, r.hi, 0.0)
+            and not (r.cls == box.cls and _meet(r.lo, r.hi, box.lo, box.hi))
             for r in self.tracks.values()
         )
 

@@ -232,6 +232,12 @@ def test_a_thing_seen_in_the_microwave_beside_the_fridge_is_not_the_one_put_in_t
     in_fridge = Detection("Egg", mask, 1.0, (-2.6, 0.9, 2.0), (-2.64, 0.87, 1.95), (-2.56, 0.93, 2.05))
     assert not tr._at_parent(in_oven, egg)
     assert tr._at_parent(in_fridge, egg)
+    # a second track of the container's class on its box is a copy of it, not another receptacle: what was put in the
+    # one is found in the other (a tomato put in a microwave's copy, seen in the microwave's box: universal/39)
+    copy = Track("Fridge_2", "Fridge", (-2.5, 0.9, 1.75), (-3.13, 0.0, 1.55), (-2.43, 1.8, 1.95), 1, 1)
+    tr.tracks[copy.track_id] = copy
+    beside = Detection("Egg", mask, 1.0, (-2.6, 0.9, 1.7), (-2.64, 0.87, 1.65), (-2.56, 0.93, 1.75))
+    assert tr._at_parent(beside, egg)
 
 
 def test_a_thing_lost_from_view_on_a_counter_is_not_what_the_opened_fridge_shows() -> None:
