@@ -507,7 +507,8 @@ class Tracker:
         apple in the fridge, which was never heated: universal/36)."""
         if u.put_by_agent or d.position is None or u.lo is None or u.hi is None:
             return False
-        last = tuple((a + b) / 2 for a, b in zip(u.lo, u.hi, strict=True))
+        (x0, y0, z0), (x1, y1, z1) = u.lo, u.hi
+        last = ((x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2)
         for r in self.tracks.values():
             if r.cls not in OPENABLE_RECEPTACLES or r.is_open is not True or r.lo is None or r.hi is None:
                 continue
