@@ -53,6 +53,7 @@ HEIGHT_SHARE = (
 OPENED_GATE = 0.8
 IN_ROWS = frozenset({"Drawer", "Cabinet"})  # openables that stand side by side, a front's width apart
 BASINS = frozenset({"SinkBasin", "BathtubBasin"})
+OPENABLE_RECEPTACLES = vocab.OPENABLE & vocab.STATIC_RECEPTACLES
 FAUCET_REACH = 0.3  # metres across the floor from a basin's box: a faucet this close is that basin's
 CANONICAL_SHARE = 0.8
 SAME_POSE_IOU = 0.3  # from an unchanged pose, a receptacle's segment overlaps its last mask at least this much  # a receptacle track this much inside an older one's box of its class is a part of it
@@ -120,6 +121,19 @@ def in_hand(d: Detection) -> bool:
         return False
     x0, y0, x1, y1 = HAND_BOX
     return int(d.mask[y0:y1, x0:x1].sum()) >= HAND_SHARE * d.pixels
+
+
+def _meet(
+    alo: tuple[float, ...] | None,
+    ahi: tuple[float, ...] | None,
+    blo: tuple[float, ...] | None,
+    bhi: tuple[float, ...] | None,
+    margin: float = BOX_MARGIN,
+) -> bool:
+    """Whether two boxes overlap or touch (within ``margin``) along every axis."""
+    if alo is None or ahi is None or blo is None or bhi is None:
+        return False
+    return all(alo[k] <= bhi[k] + margin and blo[k] <= ahi[k] + margin for k in range(3))
 
 
 def _union(
@@ -368,7 +382,7 @@ class Tracker:
                 t = self._opened_near(d, taken)
                 if t is not None:
                     self._refresh(t, d, percept.pose)
-                elif self._opened_near(d, set()) is not None:
+                elif self._opened_near(d, set(), touching=True) is not None:
                     t = self._new(d, percept.pose)  # beside a view of an opened one: a part of it, open too
                     t.is_open = True
             if t is None:
@@ -383,6 +397,7 @@ class Tracker:
                     and (
                         not u.put_by_agent or self._put_there(d, u)
                     )  # what the agent put is found where it was put
+                    and not self._shut_away_from(d, u)
                 ]
                 if lost:
                     # what the agent put down here first (it is here), then the longest known
@@ -466,10 +481,23 @@ class Tracker:
         # and at its height, as ``_infer_containment`` reads in or on: an egg put in a sink is not the egg seen in
         # the microwave above it
         e = BOX_MARGIN + self.depth_error * d.distance
-        return (
+        if not (
             box.lo[0] - m <= x <= box.hi[0] + m
             and box.lo[2] - m <= z <= box.hi[2] + m
             and box.lo[1] - e <= y <= box.hi[1] + _above(box.cls) + e
+        ):
+            return False
+        if _inside(d.position, box.lo, box.hi, e):
+            return True
+        # beside its box, within the margin, but inside another openable receptacle's box: in that one (the egg
+        # seen in the microwave beside the fridge was taken for the cleaned egg put in the fridge, and never
+        # cleaned: universal/86); a track of the container's class on its box is a copy of the container, not another
+        return not any(
+            r is not box
+            and r.cls in OPENABLE_RECEPTACLES
+            and _inside(d.position, r.lo, r.hi, 0.0)
+            and not (r.cls == box.cls and _meet(r.lo, r.hi, box.lo, box.hi))
+            for r in self.tracks.values()
         )
 
     def _put_there(self, d: Detection, u: Track) -> bool:
@@ -486,6 +514,22 @@ class Tracker:
         put = self.tracks.get(u.parent or "")
         return put is not None and self.container(put.track_id) == self.container(r.track_id)
 
+    def _shut_away_from(self, d: Detection, u: Track) -> bool:
+        """Whether ``d`` is inside an open openable receptacle that ``u``, a thing that lost its place and that the
+        agent did not put there, was last seen outside of: what shows inside a fridge once opened was shut in it,
+        not a thing last seen on a counter (a heated apple lost from view on the counter took the view of the
+        apple in the fridge, which was never heated: universal/36)."""
+        if u.put_by_agent or d.position is None or u.lo is None or u.hi is None:
+            return False
+        (x0, y0, z0), (x1, y1, z1) = u.lo, u.hi
+        last = ((x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2)
+        for r in self.tracks.values():
+            if r.cls not in OPENABLE_RECEPTACLES or r.is_open is not True or r.lo is None or r.hi is None:
+                continue
+            if _inside(d.position, r.lo, r.hi, 0.0) and not _inside(last, r.lo, r.hi, BOX_MARGIN):
+                return True
+        return False
+
     def _on_box(self, d: Detection, t: Track) -> bool:
         """Whether a receptacle's view lies on its track's box: its centre in it, the track's centre in the view's,
         or most of the smaller box inside the other."""
@@ -497,11 +541,19 @@ class Tracker:
             return True
         return _overlap_share(d.lo, d.hi, t.lo, t.hi) >= BOX_SHARE
 
-    def _opened_near(self, d: Detection, taken: set[str]) -> Track | None:
-        """The track believed open, of ``d``'s class and not yet matched, that ``d`` is a changed view of."""
+    def _opened_near(self, d: Detection, taken: set[str], touching: bool = False) -> Track | None:
+        """The track believed open, of ``d``'s class and not yet matched, that ``d`` is a changed view of.
+        ``touching``: only one whose box, or the box its views since it opened showed, ``d``'s box meets: a part
+        of an opened one lies on it or on its opened part (a door swung out), while the closed drawer beside an
+        open one in a row stands clear of both (one 20 cm along the row from an open drawer, taken for a part of
+        it and born open, was never opened, and the sponge in it never seen: universal/89)."""
         best, best_gap = None, math.inf
         for u in self.tracks.values():
             if u.cls != d.cls or u.is_open is not True or u.position is None or u.track_id in taken:
+                continue
+            if touching and not (
+                _meet(d.lo, d.hi, u.lo, u.hi) or (u.open_box and _meet(d.lo, d.hi, *u.open_box))
+            ):
                 continue
             assert d.position is not None
             across = math.hypot(d.position[0] - u.position[0], d.position[2] - u.position[2])

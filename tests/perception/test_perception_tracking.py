@@ -223,3 +223,65 @@ def test_a_drawer_the_agent_shuts_shuts_its_slid_out_copy_not_the_open_drawer_be
     assert drawer.is_open is False and drawer.open_box is None
     assert copy.is_open is False
     assert beside.is_open is True and under.is_open is True
+
+
+def test_a_closed_drawer_along_the_row_from_an_open_one_is_not_a_part_of_it() -> None:
+    """A view of a drawer clear of an open drawer's box and of what it showed open (the next drawer along the row,
+    20 cm on) is not a part of the open one: it is not born open (universal/89's sponge was in such a drawer, never
+    opened). A view that lies on what the open one showed (its front slid out, seen again) is."""
+    tr = Tracker()
+    tr.step = 1
+    row = Track("Drawer_1", "Drawer", (-0.37, 0.65, 1.99), (-0.65, 0.5, 1.75), (-0.09, 0.8, 2.23), 1, 1)
+    tr.tracks[row.track_id] = row
+    tr.set_open("Drawer_1", True)
+    row.open_box = ((-0.92, 0.54, 1.73), (-0.45, 0.79, 2.23))
+    mask = np.zeros((300, 300), bool)
+    beside = Detection("Drawer", mask, 1.0, (-0.43, 0.67, 1.35), (-0.55, 0.54, 1.21), (-0.09, 0.7, 1.52))
+    assert tr._opened_near(beside, set()) is row  # within the gate across the floor, at its height
+    assert tr._opened_near(beside, set(), touching=True) is None
+    front = Detection("Drawer", mask, 1.0, (-0.8, 0.6, 1.9), (-0.92, 0.55, 1.8), (-0.7, 0.66, 2.0))
+    assert tr._opened_near(front, set(), touching=True) is row
+
+
+def test_a_thing_seen_in_the_microwave_beside_the_fridge_is_not_the_one_put_in_the_fridge() -> None:
+    """What the agent put in a container is found again at it, within a margin of its box; a view of its class in
+    that margin but inside another openable's box (the microwave beside the fridge) is in that one, another thing
+    (universal/86: the egg in the microwave was taken for the cleaned egg put in the fridge, and never cleaned)."""
+    tr = Tracker()
+    tr.step = 1
+    fridge = Track("Fridge_1", "Fridge", (-2.78, 0.9, 2.22), (-3.13, 0.0, 1.85), (-2.43, 1.8, 2.6), 1, 1)
+    oven = Track("Microwave_1", "Microwave", (-2.8, 0.93, 1.35), (-3.0, 0.78, 1.1), (-2.6, 1.08, 1.6), 1, 1)
+    egg = Track("Egg_1", "Egg", None, None, None, 1, 1)
+    for t in (fridge, oven, egg):
+        tr.tracks[t.track_id] = t
+    tr.set_put("Egg_1", "Fridge_1")
+    mask = np.zeros((300, 300), bool)
+    in_oven = Detection("Egg", mask, 1.0, (-2.64, 0.84, 1.5), (-2.68, 0.8, 1.45), (-2.6, 0.88, 1.55))
+    in_fridge = Detection("Egg", mask, 1.0, (-2.6, 0.9, 2.0), (-2.64, 0.87, 1.95), (-2.56, 0.93, 2.05))
+    assert not tr._at_parent(in_oven, egg)
+    assert tr._at_parent(in_fridge, egg)
+    # a second track of the container's class on its box is a copy of it, not another receptacle: what was put in the
+    # one is found in the other (a tomato put in a microwave's copy, seen in the microwave's box: universal/39)
+    copy = Track("Fridge_2", "Fridge", (-2.5, 0.9, 1.75), (-3.13, 0.0, 1.55), (-2.43, 1.8, 1.95), 1, 1)
+    tr.tracks[copy.track_id] = copy
+    beside = Detection("Egg", mask, 1.0, (-2.6, 0.9, 1.7), (-2.64, 0.87, 1.65), (-2.56, 0.93, 1.75))
+    assert tr._at_parent(beside, egg)
+
+
+def test_a_thing_lost_from_view_on_a_counter_is_not_what_the_opened_fridge_shows() -> None:
+    """A thing that lost its place may be found again elsewhere, but not inside an opened receptacle it was last seen
+    outside of, unless the agent put it there: what shows in a fridge once opened was shut in it (universal/36: a
+    heated apple lost from view on the counter took the view of the apple in the fridge, never heated)."""
+    tr = Tracker()
+    tr.step = 1
+    fridge = Track("Fridge_1", "Fridge", (-1.0, 0.9, 0.12), (-1.37, 0.06, -0.27), (-0.64, 1.8, 0.51), 1, 1)
+    apple = Track("Apple_1", "Apple", None, (1.58, 0.97, 1.73), (1.68, 1.06, 1.77), 1, 1)
+    for t in (fridge, apple):
+        tr.tracks[t.track_id] = t
+    mask = np.zeros((300, 300), bool)
+    inside = Detection("Apple", mask, 1.0, (-0.7, 0.92, 0.12), (-0.73, 0.87, 0.07), (-0.68, 0.96, 0.17))
+    assert not tr._shut_away_from(inside, apple)  # the fridge is not known to be open: it may be anything
+    tr.set_open("Fridge_1", True)
+    assert tr._shut_away_from(inside, apple)
+    tr.set_put("Apple_1", "Fridge_1")  # put there by the agent: it is found there
+    assert not tr._shut_away_from(inside, apple)

@@ -56,8 +56,15 @@ __all__ = [
 # 2ae4cc26356d draws a thing inside a shut openable no wider or deeper than the inside (a pan poked out of a wall
 # cabinet);
 # e4f0b6f64885 draws a drawer whose furniture's face on its front side is far across it facing the furniture's way (16);
-# 3ddd90ebd83c also raises furniture under a drawer recorded just above its top; 8a20c503e7e4 draws nothing a shut
-# openable holds (new frames wherever a thing lay in a closed box and showed through it).
+# 3ddd90ebd83c also raises furniture under a drawer recorded just above its top.
+# a3b4aa1ba432 stands a microwave (or another STANDS_ON receptacle) on no counter on the drawer or cabinet below it
+# that reached up through its bottom (FloorPlan25's; new frames where it shows).
+# 6c716f490773 draws a sink basin recorded at the floor on no counter (a pedestal sink's foot: six bathrooms) at a
+# vanity's height instead of under the floor.
+# 49abde4f4bdc puts nothing on a top where another receptacle's box reaches up through it (a fridge over a counter's
+# end, a basin sunk in it): new spots for things on such tops.
+# 85a0ad2a0947 also draws nothing a shut openable holds (new frames wherever a thing lay in a closed box and
+# showed through it).
 SAME_FRAMES_AS: dict[str, str] = {
     "38d2abee02d2": "783b610a960c",
     "005845bd880c": "783b610a960c",
