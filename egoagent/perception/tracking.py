@@ -511,6 +511,11 @@ class Tracker:
         r = self._container_at(d.position, d.lo, d.cls)
         if r is None or r.cls not in vocab.OPENABLE:
             return True
+        bottom = d.lo[1] if d.lo is not None else d.position[1]
+        if r.hi is not None and r.hi[1] <= bottom + BOX_MARGIN:
+            # on the openable's top, not in it: a side table's top drawer reaches up to the top the card was put
+            # on (taken for a card in the drawer, it was put on the table again and again: universal/6)
+            return True
         put = self.tracks.get(u.parent or "")
         return put is not None and self.container(put.track_id) == self.container(r.track_id)
 

@@ -151,6 +151,31 @@ def test_a_thing_put_on_a_counter_is_not_one_of_its_class_seen_in_the_open_cabin
     assert len(tr.of_class("Candle")) == 2 and candle.position is not None and candle.parent == counter_id
 
 
+def test_a_card_put_on_a_side_table_is_found_again_on_its_top_though_its_open_drawer_reaches_up_to_it() -> (
+    None
+):
+    """A side table (universal/6): its open top drawer's box reaches up to the table's top, and the card
+    put on the top is seen resting on the drawer's top surface. It rests on it, it is not in it: the card is the one
+    put there (taken for a card in the drawer, it was fetched and put on the table again and again, 200 planning
+    iterations). Measured boxes of the episode."""
+    tr = Tracker()
+    table = ((0.01, 0.06, -1.28), (0.87, 0.84, -0.76))
+    drawer = ((0.09, 0.54, -1.28), (0.59, 0.71, -0.76))
+    frame(tr, det("SideTable", *table, cols=slice(0, 100)), det("Drawer", *drawer, cols=slice(100, 200)))
+    tr.set_open(only(tr, "Drawer").track_id, True)
+    card = tr.hold_new("CreditCard")
+    table_id = only(tr, "SideTable").track_id
+    tr.set_put(card.track_id, table_id)
+    frame(
+        tr,
+        det("SideTable", *table, cols=slice(0, 100)),
+        det("Drawer", *drawer, cols=slice(100, 200)),
+        det("CreditCard", (0.44, 0.715, -0.95), (0.52, 0.725, -0.89), cols=slice(210, 220)),
+    )
+    assert len(tr.of_class("CreditCard")) == 1
+    assert card.position is not None and card.parent == table_id
+
+
 FRIDGE = ((-0.4, 0.0, 0.8), (0.4, 1.6, 1.4))  # open, seen from the front
 EGG_A = ((-0.2, 0.9, 1.0), (-0.14, 0.96, 1.06))
 EGG_B = ((0.14, 0.9, 1.0), (0.2, 0.96, 1.06))
