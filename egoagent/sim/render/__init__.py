@@ -70,6 +70,7 @@ SAME_FRAMES_AS: dict[str, str] = {
     "005845bd880c": "783b610a960c",
     "d67de8071696": "bff4d63b3341",
     "35b49d7cb309": "3ddd90ebd83c",  # a variable renamed in arrange.py
+    "a2863e906c2b": "85a0ad2a0947",  # World.enclosed instead of its copy; 3,067 frames of 6 episodes byte-identical
 }
 
 

@@ -148,29 +148,14 @@ def build_model(
                 continue
             lo, hi = _object_place(world, t.id, t.cls, t.parent, boxes[t.parent], st, slots, taken)
             boxes[t.id] = (lo, hi)
-            if not _shut_in(world, t.id):
+            # nothing a shut openable holds is drawn: drawn inside the shut box, its faces showed through the box's
+            # as one-pixel lines where the depth test tied at their edges (an apple in a closed microwave, 17
+            # pixels, read as seen inside it: the microwave believed open and never opened, universal/16)
+            if not world.enclosed(t.id):
                 parts.append(box_faces(lo, hi, instance_colour(t.cls, name, t.id), ids[t.id]))
             placed = True
         pending = rest
     return SceneModel(FaceSet.concat(parts), boxes, ids)
-
-
-def _shut_in(world: World, tid: str) -> bool:
-    """Whether a closed openable receptacle holds ``tid`` (directly, or holds what holds it): then it is not drawn.
-    Drawn inside the shut box, its faces showed through the box's as one-pixel lines where the depth test tied
-    at their edges (an apple in a closed microwave, 17 pixels, read as seen inside it: the microwave believed open
-    and never opened, universal/16)."""
-    seen: set[str] = set()
-    p = world.things[tid].parent
-    while p is not None and p not in seen:
-        seen.add(p)
-        r = world.things.get(p)
-        if r is None:
-            return False
-        if r.kind == "receptacle" and r.cls in vocab.OPENABLE and not r.is_open:
-            return True
-        p = r.parent
-    return False
 
 
 HELD_AT = np.array([0.0, 0.25, 0.5])  # camera frame: a little below the optical axis, half a metre ahead
