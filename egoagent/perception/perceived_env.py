@@ -519,7 +519,7 @@ class PerceivedEnv:
             parent_id=t.parent,
             is_receptacle=t.cls in vocab.STATIC_RECEPTACLES,
             properties=vocab.properties(t.cls),
-            position=None if t.position is None else (t.position[0], t.position[1], t.position[2]),
+            position=t.position,
         )
 
     # -- for tests and the trace ------------------------------------------------------------------------------------

@@ -150,11 +150,14 @@ def _union(
     )
 
 
+def _centre(lo: tuple[float, float, float], hi: tuple[float, float, float]) -> tuple[float, float, float]:
+    return ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2)
+
+
 def _set_box(t: Track, box: tuple[tuple[float, float, float], tuple[float, float, float]]) -> None:
     """Give ``t`` the box ``(lo, hi)`` and its centre for its place."""
-    lo, hi = box
-    t.lo, t.hi = lo, hi
-    t.position = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2)
+    t.lo, t.hi = box
+    t.position = _centre(*box)
 
 
 def _dist(a: tuple[float, float, float], b: tuple[float, float, float]) -> float:
@@ -526,8 +529,7 @@ class Tracker:
         apple in the fridge, which was never heated: universal/36)."""
         if u.put_by_agent or d.position is None or u.lo is None or u.hi is None:
             return False
-        (x0, y0, z0), (x1, y1, z1) = u.lo, u.hi
-        last = ((x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2)
+        last = _centre(u.lo, u.hi)
         for r in self.tracks.values():
             if r.cls not in OPENABLE_RECEPTACLES or r.is_open is not True or r.lo is None or r.hi is None:
                 continue

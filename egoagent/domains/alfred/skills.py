@@ -283,11 +283,11 @@ def _look_into(rid: str, ms: MentalState) -> Iterator[Action]:
 def _shut_open_drawers(rid: str, ms: MentalState) -> Iterator[Action]:
     """Seen through frames, a drawer about to be opened under one the agent left open (in the frame now, and
     ``stacked_above`` it) is shut first: slid out over the lower one, it hides what that one holds from every pose
-    (a phone and a keychain in a dresser's bottom drawer never showed under the open top drawer, and were believed absent: universal/28). Only those in the frame, so that
-    each has its mask at hand, and only those something was seen in, so that their insides were in view once (a
-    top drawer opened from the side showed nothing, and the keychain in it was seen only later, from elsewhere,
-    because it stayed open: universal/5). Drawers beside it are left open: shutting them hides nothing more and
-    costs steps."""
+    (a phone and a keychain in a dresser's bottom drawer never showed under the open top drawer, and were believed
+    absent: universal/28). Only those in the frame, so that each has its mask at hand, and only those something was
+    seen in, so that their insides were in view once (a top drawer opened from the side showed nothing, and the
+    keychain in it was seen only later, from elsewhere, because it stayed open: universal/5). Drawers beside it are
+    left open: shutting them hides nothing more and costs steps."""
     b = ms.objects.get(rid)
     if rid not in ms.frame_boxes or b is None or b.cls not in SLIDING:
         return
