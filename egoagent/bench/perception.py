@@ -13,6 +13,8 @@ Scored at the frame's 300x300 against the renderer's ground truth:
 - the free floor against the floor plan's reachable grid: the share of cells seen free (and of cells assumed free
   under the view's lower edge) that are not reachable, beside the same share for free floor from predicted depth;
 - for each class, the other class most of its pixels are predicted as (the lowest-IoU classes are printed);
+- the colour-only baseline (``egoagent.perception.learned.colour_only``: each pixel's class from its RGB alone,
+  fitted on the network's training frames) scored the same way, as ``colour_only_miou``: what the looks give away;
 - milliseconds per frame on one core (``torch.set_num_threads(1)``): the whole ``perceive`` (network, components,
   detections, free floor) and the network alone, wall clock and CPU time, beside the ``gt-frames`` perception on the
   same frames as the baseline measured in the same run.
@@ -45,6 +47,8 @@ SEED = 1  # the training frames use seed 0
 NEAR = 1.5
 MIN_PIXELS = 10
 SMALL_SIDE = 0.15
+COLOUR_TARGET = 0.5  # the colour-only baseline's mean IoU at most this share of the network's (issue 25)
+COLOUR_EPISODES = 1  # per network floor plan, when the colour-only baseline renders its own training frames
 
 
 def small_classes() -> frozenset[str]:
@@ -75,6 +79,38 @@ def fixed_samples(per_plan: int = 8) -> list[Sample]:
         step = max(1, len(got) // per_plan)
         out.extend(got[::step][:per_plan])
     return out
+
+
+def fit_colour_only(data_dir: Path | None = None, episodes: int = COLOUR_EPISODES):  # noqa: ANN201
+    """The colour-only baseline fitted on the network's training frames: those ``make perception-data`` wrote when
+    they come from this renderer (the network split of them), else ``episodes`` freshly rendered episodes on each
+    network floor plan. Returns the classifier and a line saying which frames it saw."""
+    import json
+
+    from egoagent.perception.learned.colour_only import ColourOnly
+    from egoagent.perception.learned.data import renderer_digest, targets
+    from egoagent.splits import is_development, network_floor_plans
+
+    model = ColourOnly()
+    if data_dir is not None and (data_dir / "manifest.json").exists():
+        manifest = json.loads((data_dir / "manifest.json").read_text())
+        if manifest.get("renderer") == renderer_digest():
+            plan = np.load(data_dir / "plan.npy")
+            keep = ~np.isin(plan, [i for i in range(len(manifest["floor_plans"])) if is_development(i)])
+            rgb = np.load(data_dir / "rgb.npy", mmap_mode="r")
+            labels = np.load(data_dir / "label.npy", mmap_mode="r")
+            idx = np.nonzero(keep)[0]
+            for a in range(0, len(idx), 512):
+                model.fit(np.asarray(rgb[idx[a : a + 512]]), np.asarray(labels[idx[a : a + 512]]))
+            return model, f"{len(idx)} training frames of {data_dir}"
+    plans = network_floor_plans()
+    n = 0
+    for fp in plans:
+        for s in floor_plan_samples(fp, episodes, 0):
+            rgb, lab, _ = targets(s.frames)
+            model.fit(rgb, lab)
+            n += 1
+    return model, f"{n} frames rendered on the {len(plans)} network floor plans ({episodes} episode each)"
 
 
 class Scores:
@@ -169,8 +205,9 @@ def score_detections(sample: Sample, dets: list, scores: Scores) -> None:  # noq
     scores.found += len(found)
 
 
-def evaluate(samples: list[Sample], perception, timing: bool = True) -> dict:  # noqa: ANN001 - LearnedPerception
-    """Every score of the module docstring for ``samples``."""
+def evaluate(samples: list[Sample], perception, timing: bool = True, colour=None) -> dict:  # noqa: ANN001
+    """Every score of the module docstring for ``samples`` (``perception``: a LearnedPerception; ``colour``: a fitted
+    colour-only baseline to score beside it, or None)."""
     import torch
 
     from egoagent.perception.gt_frames import GtFramesPerception
@@ -178,6 +215,7 @@ def evaluate(samples: list[Sample], perception, timing: bool = True) -> dict:  #
 
     gt = GtFramesPerception()
     scores = Scores()
+    colour_scores = Scores()
     wall, cpu, net_wall, gt_wall = [], [], [], []
     for s in samples:
         fr = s.frames
@@ -195,7 +233,13 @@ def evaluate(samples: list[Sample], perception, timing: bool = True) -> dict:  #
             gt_wall.append(time.perf_counter() - g0)
         k = fr.rgb.shape[0] // pred.labels.shape[0]
         labels = np.repeat(np.repeat(pred.labels, k, 0), k, 1)
-        scores.add_segmentation(class_map(fr.instance, fr.classes), labels)
+        truth = class_map(fr.instance, fr.classes)
+        scores.add_segmentation(truth, labels)
+        if colour is not None:
+            from egoagent.perception.learned.data import downscale_rgb
+
+            c = colour.predict(downscale_rgb(fr.rgb))
+            colour_scores.add_segmentation(truth, np.repeat(np.repeat(c, k, 0), k, 1))
         scores.add_depth(fr.depth, percept.depth)
         score_detections(s, percept.detections, scores)
         scores.add_free(percept, fr, s.floor_plan)
@@ -203,7 +247,9 @@ def evaluate(samples: list[Sample], perception, timing: bool = True) -> dict:  #
     small = small_classes()
     small_ious = [v for c, v in ious.items() if c in small]
     del torch
+    colour_ious = colour_scores.ious() if colour is not None else {}
     return {
+        "colour_only_miou": float(np.mean(list(colour_ious.values()))) if colour_ious else None,
         "frames": len(samples),
         "miou": float(np.mean(list(ious.values()))) if ious else 0.0,
         "classes": len(ious),
@@ -238,6 +284,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--weights", type=Path, default=None)
     ap.add_argument("--episodes", type=int, default=EPISODES)
     ap.add_argument(
+        "--data",
+        type=Path,
+        default=None,
+        help="the training frames the colour-only baseline is fitted on (default: results/perception/data when "
+        "it is from this renderer, else frames rendered here)",
+    )
+    ap.add_argument(
         "--split",
         choices=("unseen", "development"),
         default="unseen",
@@ -264,7 +317,12 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     samples = bench_samples(args.episodes, plans=plans)
     render_s = time.perf_counter() - t0
-    r = evaluate(samples, perception)
+    from egoagent.perception.learned.train import DATA_DIR
+
+    c0 = time.perf_counter()
+    colour, colour_frames = fit_colour_only(args.data or DATA_DIR)
+    colour_s = time.perf_counter() - c0
+    r = evaluate(samples, perception, colour=colour)
     load1 = os.getloadavg()[0]
     same_renderer = trained.get("renderer") == renderer_digest()
     print(
@@ -275,6 +333,11 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"  segmentation: mean IoU {r['miou']:.3f} over {r['classes']} classes (target >= {TARGET_MIOU}); "
         f"small objects {r['small_miou']:.3f} over {r['small_classes']} classes"
+    )
+    share = r["colour_only_miou"] / r["miou"] if r["miou"] else float("inf")
+    print(
+        f"  colour-only baseline (one pixel's RGB; fitted in {colour_s:.0f} s on {colour_frames}): mean IoU "
+        f"{r['colour_only_miou']:.3f}, {share:.2f} of the network's (target <= {COLOUR_TARGET})"
     )
     print(
         f"  depth: AbsRel {r['depth_absrel']:.3f} (target <= {TARGET_ABSREL}), delta1 {r['depth_delta1']:.3f}"
@@ -307,6 +370,9 @@ def main(argv: list[str] | None = None) -> int:
         {
             "miou": round(r["miou"], 4),
             "depth_absrel": round(r["depth_absrel"], 4),
+            "colour_only_miou": round(r["colour_only_miou"], 4),
+            "colour_only_vs_network_miou": round(share, 3),
+            "colour_only_frames": colour_frames,
             "ms_per_frame": round(r["ms_p50"], 2),
             "cpu_ms_per_frame": round(r["cpu_ms_p50"], 2),
             "network_ms_per_frame": round(r["net_ms_p50"], 2),
@@ -326,7 +392,13 @@ def main(argv: list[str] | None = None) -> int:
             "split": args.split,
             "same_renderer_as_training": same_renderer,
             "load_average": [round(load0, 1), round(load1, 1)],
-            "targets": {"ms_per_frame": TARGET_MS, "miou": TARGET_MIOU, "depth_absrel": TARGET_ABSREL},
+            "targets": {
+                "ms_per_frame": TARGET_MS,
+                "miou": TARGET_MIOU,
+                "depth_absrel": TARGET_ABSREL,
+                "colour_only_vs_network_miou": COLOUR_TARGET,
+            },
+            "colour_only_meets_target": share <= COLOUR_TARGET,
             "meets_targets": r["ms_p50"] <= TARGET_MS
             and r["miou"] >= TARGET_MIOU
             and r["depth_absrel"] <= TARGET_ABSREL,
