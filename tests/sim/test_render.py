@@ -14,6 +14,8 @@ from egoagent.sim.camera_visibility import MIN_PIXELS, visible_in_frames
 from egoagent.sim.env import HouseholdEnv
 from egoagent.sim.render import FLOOR, FaceSet, Renderer, box_faces, static_scene
 from egoagent.sim.render.arrange import HOSTS, INNER, _over
+from egoagent.sim.render.materials import Look
+from egoagent.sim.render.texture import SMOOTH
 from egoagent.sim.scenes import list_scenes
 from tests.sim.conftest import APPLE, CABINET, MUG, kitchen_task
 
@@ -22,7 +24,7 @@ EYE = Pose(0.0, 0.0, 0, 0)  # at the origin, looking along +z, level
 
 def cube(cx: float, cy: float, cz: float, half: float, inst: int) -> FaceSet:
     c = np.array([cx, cy, cz])
-    return box_faces(c - half, c + half, np.array([0.5, 0.5, 0.5]), inst)
+    return box_faces(c - half, c + half, Look(np.array([0.5, 0.5, 0.5]), SMOOTH), inst)
 
 
 def test_intrinsics_are_alfreds_camera() -> None:
@@ -47,12 +49,16 @@ def test_a_box_lands_where_the_intrinsics_say() -> None:
 
 
 def test_depth_of_a_wall_at_a_known_distance() -> None:
-    wall = box_faces(np.array([-20.0, -1.0, 2.5]), np.array([20.0, 5.0, 2.6]), np.array([0.8, 0.8, 0.8]), 7)
+    wall = box_faces(
+        np.array([-20.0, -1.0, 2.5]), np.array([20.0, 5.0, 2.6]), Look(np.array([0.8, 0.8, 0.8]), SMOOTH), 7
+    )
     _, depth, inst = Renderer().rasterise(wall, EYE)
     assert (inst[100:300] == 7).all()  # above, the ceiling (2.6 m high) is nearer than the wall
     assert np.allclose(depth[inst == 7], 2.5, atol=1e-4)
     # turned to face it from the side (heading 90 looks along +x): a wall at x = 1.75
-    side = box_faces(np.array([1.75, -1.0, -20.0]), np.array([1.9, 5.0, 20.0]), np.array([0.8, 0.8, 0.8]), 7)
+    side = box_faces(
+        np.array([1.75, -1.0, -20.0]), np.array([1.9, 5.0, 20.0]), Look(np.array([0.8, 0.8, 0.8]), SMOOTH), 7
+    )
     _, depth, inst = Renderer().rasterise(side, Pose(0.0, 0.0, 90, 0))
     assert (inst[100:300] == 7).all() and np.allclose(depth[inst == 7], 1.75, atol=1e-4)
 
@@ -88,7 +94,9 @@ def test_a_box_behind_the_camera_or_straddling_it() -> None:
     _, _, inst = Renderer().rasterise(cube(0.0, CAMERA_HEIGHT, -2.0, 0.3, 12), EYE)
     assert not (inst == 12).any()
     # a long box from behind the camera to 2 m ahead, to the right: clipped at the near plane, drawn ahead only
-    long = box_faces(np.array([0.3, 1.0, -2.0]), np.array([0.6, 2.0, 2.0]), np.array([0.5, 0.5, 0.5]), 13)
+    long = box_faces(
+        np.array([0.3, 1.0, -2.0]), np.array([0.6, 2.0, 2.0]), Look(np.array([0.5, 0.5, 0.5]), SMOOTH), 13
+    )
     _, depth, inst = Renderer().rasterise(long, EYE)
     assert (inst == 13).sum() > 1000 and depth[inst == 13].min() > 0
 

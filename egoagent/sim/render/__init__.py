@@ -1,6 +1,7 @@
 """The renderer: a floor plan and an episode's world as egocentric RGB, depth and instance frames (numpy + opencv).
 
-One concern a module, from the bottom up: ``colours`` (appearance), ``boxes`` (the size tables), ``faces`` (the
+One concern a module, from the bottom up: ``colours`` (light, shading, a lamp's glow), ``texture`` (a brightness
+per pixel from the world point it shows), ``materials`` (what each class's things are made of), ``boxes`` (the size tables), ``faces`` (the
 quads drawn, and the frame and instance ids they live in), ``floor_plan`` (what of a floor plan never changes),
 ``scene_model`` (the world as it is now), ``raster`` (faces to frames) and ``renderer`` (an episode's world to
 frames, with sensor noise). This face hands on what the rest of egoagent uses.
@@ -12,9 +13,10 @@ import hashlib
 from pathlib import Path
 
 from egoagent.sim.render.boxes import OBJECT_BOXES, RECEPTACLE_BOXES, object_box, receptacle_box
-from egoagent.sim.render.colours import base_colour, instance_colour
+from egoagent.sim.render.colours import base_colour
 from egoagent.sim.render.faces import CEILING, FIRST_THING, FLOOR, STRUCTURE, FaceSet, box_faces
 from egoagent.sim.render.floor_plan import GRID, WALL_CABINET_BOTTOM, StaticScene, static_scene
+from egoagent.sim.render.materials import look
 from egoagent.sim.render.renderer import Frames, Renderer, side_by_side
 from egoagent.sim.render.scene_model import SceneModel, build_model
 
@@ -35,7 +37,7 @@ __all__ = [
     "base_colour",
     "box_faces",
     "build_model",
-    "instance_colour",
+    "look",
     "object_box",
     "receptacle_box",
     "side_by_side",

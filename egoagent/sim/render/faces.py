@@ -1,5 +1,5 @@
-"""What is drawn: convex quads with outward normals, shaded colours and instance ids (``FaceSet``), boxes as six of
-them; and the frame they stand in (the floor is the plane y = 0, the ceiling y = ``CEILING``; the instance ids of
+"""What is drawn: convex quads with outward normals, a material's albedo and texture, and instance ids (``FaceSet``),
+boxes as six of them; and the frame they stand in (the floor is the plane y = 0, the ceiling y = ``CEILING``; the instance ids of
 the structure).
 """
 
@@ -9,7 +9,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from egoagent.sim.render.colours import GLOW, shade
+from egoagent.sim.render.colours import GLOW
+from egoagent.sim.render.materials import Look
+from egoagent.sim.render.texture import EMISSIVE
 
 CEILING = 2.6
 
@@ -27,14 +29,16 @@ _CORNER_BITS = np.array([[(i >> 0) & 1, (i >> 1) & 1, (i >> 2) & 1] for i in ran
 
 @dataclass
 class FaceSet:
-    """Quads to draw: corners (F, 4, 3), outward normals (F, 3), drawn from both sides, colour (F, 3) uint8 after
-    shading, instance id (F,)."""
+    """Quads to draw: corners (F, 4, 3), outward normals (F, 3), drawn from both sides, albedo (F, 3) in [0, 1]
+    (shaded by the floor plan's light when drawn), instance id (F,), texture (F,) uint8 (``texture``'s kinds;
+    ``EMISSIVE``: drawn in its albedo as it is)."""
 
     corners: np.ndarray
     normals: np.ndarray
     double: np.ndarray
     colour: np.ndarray
     instance: np.ndarray
+    texture: np.ndarray
 
     @staticmethod
     def empty() -> FaceSet:
@@ -42,8 +46,9 @@ class FaceSet:
             np.zeros((0, 4, 3)),
             np.zeros((0, 3)),
             np.zeros(0, bool),
-            np.zeros((0, 3), np.uint8),
+            np.zeros((0, 3)),
             np.zeros(0, np.int32),
+            np.zeros(0, np.uint8),
         )
 
     @staticmethod
@@ -55,13 +60,14 @@ class FaceSet:
             np.concatenate([p.double for p in parts]),
             np.concatenate([p.colour for p in parts]),
             np.concatenate([p.instance for p in parts]),
+            np.concatenate([p.texture for p in parts]),
         )
 
 
 def box_faces(
     lo: np.ndarray,
     hi: np.ndarray,
-    colour: np.ndarray,
+    look: Look,
     inst: int,
     drop: tuple[int, ...] = (),
     double: bool = False,
@@ -69,37 +75,33 @@ def box_faces(
     """The faces of an axis-aligned box (``drop``: face indices to leave out, 0..5 = -x, +x, -y, +y, -z, +z)."""
     corners = lo + _CORNER_BITS * (hi - lo)
     keep = [f for f in range(6) if f not in drop]
-    quads = corners[_FACES[keep]]
-    normals = _NORMALS[keep]
-    dbl = np.full(len(keep), double)
     return FaceSet(
-        quads,
-        normals,
-        dbl,
-        shade(np.tile(colour, (len(keep), 1)), normals, dbl),
+        corners[_FACES[keep]],
+        _NORMALS[keep],
+        np.full(len(keep), double),
+        np.tile(look.albedo, (len(keep), 1)),
         np.full(len(keep), inst, np.int32),
+        np.full(len(keep), look.texture, np.uint8),
     )
 
 
 def glowing_box_faces(lo: np.ndarray, hi: np.ndarray, inst: int) -> FaceSet:
     """A box that gives off light (a lit lamp's shade): every face in ``GLOW``, unshaded."""
-    faces = box_faces(lo, hi, np.zeros(3), inst)
-    faces.colour[:] = GLOW
-    return faces
+    return box_faces(lo, hi, Look(GLOW / 255.0, EMISSIVE), inst)
 
 
 def quad(
     corners: list[tuple[float, float, float]],
     normal: tuple[float, float, float],
-    colour: np.ndarray,
+    look: Look,
     inst: int,
 ) -> FaceSet:
     """One quad, drawn from both sides (a door swung open)."""
-    n = np.array([normal], dtype=np.float64)
     return FaceSet(
         np.array([corners], dtype=np.float64),
-        n,
+        np.array([normal], dtype=np.float64),
         np.array([True]),
-        shade(colour[None], n, np.array([True])),
+        look.albedo[None].copy(),
         np.array([inst], np.int32),
+        np.array([look.texture], np.uint8),
     )

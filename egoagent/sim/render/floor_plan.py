@@ -36,8 +36,8 @@ from egoagent.sim.render.arrange import (  # noqa: F401 - floor_plan's names of 
     settle,
 )
 from egoagent.sim.render.boxes import receptacle_box
-from egoagent.sim.render.colours import instance_colour, shade
 from egoagent.sim.render.faces import CEILING, MASS, WALL, FaceSet
+from egoagent.sim.render.materials import Look, look
 from egoagent.sim.scenes import Scene, load_scene
 
 WALL_HEIGHT = CEILING
@@ -96,7 +96,7 @@ def _classify_cells(
     return walls, mass, plinth
 
 
-def _cell_faces(cells: set[tuple[int, int]], height: float, colour: np.ndarray, inst: int) -> FaceSet:
+def _cell_faces(cells: set[tuple[int, int]], height: float, lk: Look, inst: int) -> FaceSet:
     """Vertical faces between the cells of a set and the rest, merged into runs along grid lines, plus tops."""
     corners, normals = [], []
     for axis in (0, 2):
@@ -148,14 +148,14 @@ def _cell_faces(cells: set[tuple[int, int]], height: float, colour: np.ndarray, 
                 normals.append((0.0, 1.0, 0.0))
     if not corners:
         return FaceSet.empty()
-    n = np.array(normals, dtype=np.float64)
-    dbl = np.zeros(len(n), bool)
+    n = len(normals)
     return FaceSet(
         np.array(corners, dtype=np.float64),
-        n,
-        dbl,
-        shade(np.tile(colour, (len(n), 1)), n, dbl),
-        np.full(len(n), inst, np.int32),
+        np.array(normals, dtype=np.float64),
+        np.zeros(n, bool),
+        np.tile(lk.albedo, (n, 1)),
+        np.full(n, inst, np.int32),
+        np.full(n, lk.texture, np.uint8),
     )
 
 
@@ -177,12 +177,12 @@ def static_scene(name: str) -> StaticScene:
             for cz in range(math.ceil(lo[2] / GRID - 0.5), math.floor(hi[2] / GRID + 0.5) + 1):
                 covered.add((cx, cz))
     walls, mass, plinth = _classify_cells(scene, covered)
-    furniture = instance_colour("Furniture", name, "Furniture")
+    furniture = look("Furniture", name, "Furniture", shared=True)
     structure = FaceSet.concat(
         [
-            _cell_faces(walls, WALL_HEIGHT, instance_colour("Wall", name, "Wall"), WALL),
+            _cell_faces(walls, WALL_HEIGHT, look("Wall", name, "Wall", shared=True), WALL),
             _cell_faces(mass, MASS_HEIGHT, furniture, MASS),
-            _cell_faces(plinth, PLINTH_HEIGHT, furniture * 0.9, MASS),
+            _cell_faces(plinth, PLINTH_HEIGHT, furniture.darker(0.9), MASS),
         ]
     )
     return StaticScene(scene, structure, boxes, frozenset(walls), frozenset(mass))

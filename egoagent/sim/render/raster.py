@@ -3,7 +3,8 @@
 Every face is a convex quad. Per frame, faces are moved to camera coordinates at once, culled (back faces, outside
 the frustum), clipped at the near plane, and filled with ``cv2.fillConvexPoly`` in their screen box; a z-buffer of
 inverse depth (affine in screen space for a plane) keeps the nearest. The floor and the ceiling are planes solved per
-pixel, analytically. Depth is z-depth in metres (as AI2-THOR's), colours are a per-face lookup.
+pixel, analytically. Depth is z-depth in metres (as AI2-THOR's). A pixel's colour is its face's albedo shaded by the
+floor plan's light (``colours``), times its texture's brightness at the world point it shows (``texture``).
 """
 
 from __future__ import annotations
@@ -16,8 +17,10 @@ import numpy as np
 
 from egoagent.sim.api import Pose
 from egoagent.sim.camera import CAMERA, CAMERA_HEIGHT, Intrinsics, pixel_rays, rotation
-from egoagent.sim.render.colours import structure_colours
+from egoagent.sim.render.colours import scene_light, shade
 from egoagent.sim.render.faces import CEILING, CEILING_ID, FLOOR, FaceSet
+from egoagent.sim.render.materials import look
+from egoagent.sim.render.texture import EMISSIVE, brightness
 
 NEAR = 0.02
 
@@ -36,6 +39,34 @@ def _floor_ceiling(horizon: int, cam: Intrinsics = CAMERA) -> tuple[np.ndarray, 
     inv.flags.writeable = False
     idx.flags.writeable = False
     return inv, idx
+
+
+@functools.lru_cache(maxsize=256)
+def _structure_palette(scene: str) -> tuple[np.ndarray, np.ndarray]:
+    """The floor's and the ceiling's shaded colour (uint8) and texture in a floor plan."""
+    floor = look("Floor", scene, "Floor", shared=True)
+    ceiling = look("Ceiling", scene, "Ceiling", shared=True)
+    albedo = np.array([floor.albedo, ceiling.albedo])
+    normals = np.array([[0.0, 1.0, 0.0], [0.0, -1.0, 0.0]])
+    colours = shade(albedo, normals, np.zeros(2, bool), scene_light(scene))
+    textures = np.array([floor.texture, ceiling.texture], np.uint8)
+    for a in (colours, textures):
+        a.flags.writeable = False
+    return colours, textures
+
+
+def palette(faces: FaceSet, keep: np.ndarray, scene: str) -> tuple[np.ndarray, np.ndarray]:
+    """The colour (uint8) and texture of the floor, the ceiling and then each face of ``keep`` in ``scene``."""
+    base, base_tex = _structure_palette(scene)
+    if not len(keep):
+        return base, base_tex
+    albedo = faces.colour[keep]
+    tex = faces.texture[keep]
+    cols = shade(albedo, faces.normals[keep], faces.double[keep], scene_light(scene))
+    glow = tex == EMISSIVE
+    if glow.any():
+        cols[glow] = np.clip(albedo[glow] * 255.0 + 0.5, 0, 255).astype(np.uint8)
+    return np.concatenate([base, cols]), np.concatenate([base_tex, tex])
 
 
 def _clip_near(poly: np.ndarray) -> np.ndarray:
@@ -135,10 +166,10 @@ class Raster:
                     np.copyto(fid[y0:y1, x0:x1], len(keep_faces) + 2, where=upd)
                     keep_faces.append(int(sel[k]))
         kf = np.array(keep_faces, dtype=np.int64)
-        base_cols = structure_colours(scene)
-        palette = np.concatenate([base_cols, faces.colour[kf]]) if len(kf) else base_cols
+        colours, textures = palette(faces, kf, scene)
         inst_table = np.concatenate([np.array([FLOOR, CEILING_ID], np.int32), faces.instance[kf]])
-        rgb = palette[fid]
         inst = inst_table[fid]
         depth = np.reciprocal(zinv)
+        shine = brightness(cam, pose, depth, fid, textures)
+        rgb = cv2.multiply(colours[fid], cv2.merge([shine, shine, shine]), scale=1.0 / 255.0)
         return rgb, depth, inst

@@ -19,9 +19,10 @@ from egoagent.sim import vocab
 from egoagent.sim.api import Pose
 from egoagent.sim.camera import CAMERA_HEIGHT, rotation
 from egoagent.sim.render.boxes import object_box
-from egoagent.sim.render.colours import hash01, instance_colour
+from egoagent.sim.render.colours import hash01
 from egoagent.sim.render.faces import FIRST_THING, FaceSet, box_faces, glowing_box_faces, quad
 from egoagent.sim.render.floor_plan import PLINTH_HEIGHT, StaticScene, face_index, static_scene
+from egoagent.sim.render.materials import Look, look
 
 if TYPE_CHECKING:
     from egoagent.sim.world import World
@@ -61,7 +62,7 @@ def build_model(
     boxes: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     for rid, rb in st.boxes.items():
         t = world.things[rid]
-        col = instance_colour(t.cls, name, rid)
+        col = look(t.cls, name, rid, shared=True)
         lo, hi = rb.lo.copy(), rb.hi.copy()
         front = face_index(rb.front_axis, rb.front_sign)
         if t.cls in vocab.OPENABLE and t.is_open:
@@ -72,7 +73,7 @@ def build_model(
                 parts.append(box_faces(lo, hi, col, ids[rid], drop=(3,), double=True))
             else:  # its front is a door swung open by 90 degrees about one vertical edge
                 parts.append(box_faces(lo, hi, col, ids[rid], drop=(front,), double=True))
-                parts.append(_door(lo, hi, rb.front_axis, rb.front_sign, col * 0.9, ids[rid]))
+                parts.append(_door(lo, hi, rb.front_axis, rb.front_sign, col.darker(0.9), ids[rid]))
         elif rb.open_face is not None:
             parts.append(box_faces(lo, hi, col, ids[rid], drop=(rb.open_face,), double=True))
         else:
@@ -97,7 +98,7 @@ def build_model(
         lo = np.array([c[0] - w / 2, y0, c[2] - d / 2])
         hi = np.array([c[0] + w / 2, y0 + h, c[2] + d / 2])
         boxes[t.id] = (lo, hi)
-        colour = instance_colour(t.cls, name, t.id)
+        colour = look(t.cls, name, t.id, shared=True)
         if t.cls in vocab.LAMPS and t.is_toggled:  # its shade, the top of its box, glows
             cut = hi.copy()
             cut[1] = hi[1] - SHADE_SHARE[t.cls] * (hi[1] - lo[1])
@@ -152,7 +153,7 @@ def build_model(
             # as one-pixel lines where the depth test tied at their edges (an apple in a closed microwave, 17
             # pixels, read as seen inside it: the microwave believed open and never opened, universal/16)
             if not world.enclosed(t.id):
-                parts.append(box_faces(lo, hi, instance_colour(t.cls, name, t.id), ids[t.id]))
+                parts.append(box_faces(lo, hi, look(t.cls, name, t.id), ids[t.id]))
             placed = True
         pending = rest
     return SceneModel(FaceSet.concat(parts), boxes, ids)
@@ -167,10 +168,10 @@ def held_faces(world: World, pose: Pose, inst: int) -> FaceSet:
     t = world.things[world.held or ""]
     c = CAMERA_HEIGHT * np.array([0.0, 1.0, 0.0]) + np.array([pose.x, 0.0, pose.z]) + HELD_AT @ rotation(pose)
     half = np.minimum(np.array(object_box(t.cls)), HELD_MAX) / 2
-    return box_faces(c - half, c + half, instance_colour(t.cls, world.scene.name, t.id), inst)
+    return box_faces(c - half, c + half, look(t.cls, world.scene.name, t.id), inst)
 
 
-def _door(lo: np.ndarray, hi: np.ndarray, axis: int, sign: int, col: np.ndarray, inst: int) -> FaceSet:
+def _door(lo: np.ndarray, hi: np.ndarray, axis: int, sign: int, col: Look, inst: int) -> FaceSet:
     other = 2 if axis == 0 else 0
     f = (hi if sign > 0 else lo)[axis]
     hinge = lo[other]
