@@ -1,12 +1,19 @@
-"""`make bench-episodes`: success rate and episode wall time per planner on 70 fixed sampled tasks.
+"""`make bench-episodes`: success rate and episode wall time per planner on fixed sampled tasks.
 
-10 tasks per ALFRED task type, each on a floor plan of a room that allows it (kitchens, living rooms, bedrooms and
-bathrooms in turn), placement seeds fixed, ground-truth goals. Both planners run the same 70 with the oracle's
-perception; then the gt-frames column: the same 70 seen through rendered frames and tracked detections
-(``agent.perception=gt-frames``), with Fast Downward (``--gt-frames-planners`` to change); then the learned column:
-the same 70 seen through the trained network's class map and depth from RGB alone (``agent.perception=learned``),
-with Fast Downward (``--learned-planners``). Each column gives success, p50 and p90 episode wall time, p50 and p90
-CPU time (this process and its ended children: not the resident planner process), and the failures by failure mode.
+Two task lists of 10 tasks per ALFRED task type (70), placement seeds fixed, ground-truth goals:
+
+- the development tasks (``bench_tasks``): each on a floor plan of a room that allows the type (kitchens, living
+  rooms, bedrooms and bathrooms in turn) over all 120 floor plans. The agent was developed on these: 51 are on the
+  network's training floor plans, 3 on development ones, 2 on unseen ones and 14 on ALFRED's test scenes;
+- the unseen tasks (``unseen_tasks``): on FloorPlan10, 219, 308 and 424 alone, which nothing was fitted on.
+
+Both planners run the development tasks with the oracle's perception. The frame columns run both lists:
+``gt-frames`` (rendered frames and tracked detections, ``agent.perception=gt-frames``) and ``learned`` (the trained
+network's class map and depth from RGB alone), with Fast Downward (``--gt-frames-planners``,
+``--learned-planners``); the unseen tasks are the headline (``gt-frames``, ``learned``), the development tasks the
+columns marked so (``gt-frames_development_tasks``, ``learned_development_tasks``). Each column gives success, p50
+and p90 episode wall time, p50 and p90 CPU time (this process and its ended children: not the resident planner
+process), and the failures by failure mode.
 """
 
 from __future__ import annotations
@@ -48,6 +55,26 @@ def bench_tasks(per_type: int = PER_TYPE) -> list[TaskSpec]:
                 if k > 200:
                     raise
         # keep going
+    return out
+
+
+def unseen_tasks(per_type: int = PER_TYPE) -> list[TaskSpec]:
+    """The unseen task list: for each type, the unseen floor plans of its allowed rooms in turn (seeds from 1001)."""
+    from egoagent.splits import UNSEEN_FLOOR_PLANS
+
+    out: list[TaskSpec] = []
+    for task_type in ALFRED_TASK_TYPES:
+        plans = [p for p in UNSEEN_FLOOR_PLANS if vocab.room_of(p) in vocab.GOALS_VALID[task_type]]
+        k = n = 0
+        while n < per_type:
+            plan = plans[k % len(plans)]
+            k += 1
+            try:
+                out.append(sample_task(plan, task_type, seed=1000 + k))
+                n += 1
+            except Exception:  # noqa: BLE001 - no objects for this type with this seed: take the next
+                if k > 400:
+                    raise
     return out
 
 
@@ -107,6 +134,11 @@ def main(argv: list[str] | None = None) -> None:
         "--learned-planners", default="fast-downward", help="planners of the learned column ('' for none)"
     )
     ap.add_argument(
+        "--frame-tasks",
+        default="unseen,development",
+        help="task lists of the frame columns: unseen, development or both (comma-separated)",
+    )
+    ap.add_argument(
         "--name", default="episodes", help="results/bench/<name>.json (for a run of some columns)"
     )
     args = ap.parse_args(argv)
@@ -120,17 +152,25 @@ def main(argv: list[str] | None = None) -> None:
             f"{planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s "
             f"(CPU p50 {f['cpu_p50_s']} s)"
         )
+    lists = {"unseen": unseen_tasks(args.per_type), "development": tasks}
+    chosen = [x for x in args.frame_tasks.split(",") if x]
+    if unknown := [x for x in chosen if x not in lists]:
+        raise SystemExit(f"error: --frame-tasks {','.join(unknown)} is not a task list; use unseen or development")
+    if "unseen" in chosen:
+        print(f"unseen: {len(lists['unseen'])} tasks on {', '.join(sorted({t.floor_plan for t in lists['unseen']}))}")
     for mode, planners in (("gt-frames", args.gt_frames_planners), ("learned", args.learned_planners)):
-        column: dict[str, Any] = {}
-        for planner in [p for p in planners.split(",") if p]:
-            column[planner] = run(planner, tasks, [*args.set, f"agent.perception={mode}"])
-            f = column[planner]
-            print(
-                f"{mode} {planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s "
-                f"(CPU p50 {f['cpu_p50_s']} s)"
-            )
-        if column:
-            figures[mode] = column
+        for which in chosen:
+            key = mode if which == "unseen" else f"{mode}_development_tasks"
+            column: dict[str, Any] = {}
+            for planner in [p for p in planners.split(",") if p]:
+                column[planner] = run(planner, lists[which], [*args.set, f"agent.perception={mode}"])
+                f = column[planner]
+                print(
+                    f"{key} {planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s "
+                    f"(CPU p50 {f['cpu_p50_s']} s)"
+                )
+            if column:
+                figures[key] = column
     emit(args.name, figures)
 
 
