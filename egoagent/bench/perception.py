@@ -13,6 +13,9 @@ Scored at the frame's 300x300 against the renderer's ground truth:
 - the free floor against the floor plan's reachable grid: the share of cells seen free (and of cells assumed free
   under the view's lower edge) that are not reachable, beside the same share for free floor from predicted depth;
 - for each class, the other class most of its pixels are predicted as (the lowest-IoU classes are printed);
+- calibration: the expected calibration error of the class scores' softmax on the benchmark's frames, as they
+  come and at the temperature fitted on frames of the development floor plans (``calibration``), on every
+  ``CALIBRATION_EVERY``-th pixel of the network's output;
 - the colour-only baseline (``egoagent.perception.learned.colour_only``: each pixel's class from its RGB alone,
   fitted on the network's training frames) scored the same way, as ``colour_only_miou``: what the looks give away;
 - milliseconds per frame on one core (``torch.set_num_threads(1)``): the whole ``perceive`` (network, components,
@@ -47,6 +50,7 @@ SEED = 1  # the training frames use seed 0
 NEAR = 1.5
 MIN_PIXELS = 10
 SMALL_SIDE = 0.15
+CALIBRATION_EVERY = 8  # pixels of the 150x150 output, in each direction, that calibration reads
 COLOUR_TARGET = 0.5  # the colour-only baseline's mean IoU at most this share of the network's (issue 25)
 COLOUR_EPISODES = 1  # per network floor plan, when the colour-only baseline renders its own training frames
 
@@ -111,6 +115,36 @@ def fit_colour_only(data_dir: Path | None = None, episodes: int = COLOUR_EPISODE
             model.fit(rgb, lab)
             n += 1
     return model, f"{n} frames rendered on the {len(plans)} network floor plans ({episodes} episode each)"
+
+
+def calibration_pixels(perception, samples: list[Sample]) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN001
+    """Class logits (N, classes) and true classes (N,) of every CALIBRATION_EVERY-th output pixel of ``samples``."""
+    from egoagent.perception.learned.data import targets
+
+    logits, labels = [], []
+    step = CALIBRATION_EVERY
+    for s in samples:
+        scores, _ = perception.outputs(s.frames.rgb, s.frames.pose)
+        _, truth, _ = targets(s.frames)
+        logits.append(scores[::step, ::step].reshape(-1, scores.shape[-1]))
+        labels.append(truth[::step, ::step].ravel())
+    return np.concatenate(logits), np.concatenate(labels).astype(np.int64)
+
+
+def calibration(perception, samples: list[Sample], development: list[Sample]) -> dict:  # noqa: ANN001
+    """ECE on ``samples`` as the scores come and at the temperature fitted on ``development``'s frames."""
+    from egoagent.perception.learned.calibration import expected_calibration_error, fit_temperature
+
+    dev_logits, dev_labels = calibration_pixels(perception, development)
+    t = fit_temperature(dev_logits, dev_labels)
+    logits, labels = calibration_pixels(perception, samples)
+    return {
+        "ece": expected_calibration_error(logits, labels),
+        "temperature": t,
+        "ece_calibrated": expected_calibration_error(logits, labels, t),
+        "development_frames": len(development),
+        "pixels": len(labels),
+    }
 
 
 class Scores:
@@ -323,6 +357,7 @@ def main(argv: list[str] | None = None) -> int:
     colour, colour_frames = fit_colour_only(args.data or DATA_DIR)
     colour_s = time.perf_counter() - c0
     r = evaluate(samples, perception, colour=colour)
+    cal = calibration(perception, samples, bench_samples(1, plans=tuple(development_floor_plans())))
     load1 = os.getloadavg()[0]
     same_renderer = trained.get("renderer") == renderer_digest()
     print(
@@ -338,6 +373,11 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"  colour-only baseline (one pixel's RGB; fitted in {colour_s:.0f} s on {colour_frames}): mean IoU "
         f"{r['colour_only_miou']:.3f}, {share:.2f} of the network's (target <= {COLOUR_TARGET})"
+    )
+    print(
+        f"  calibration ({cal['pixels']} pixels): ECE {cal['ece']:.3f} as the scores come; temperature "
+        f"{cal['temperature']:.2f} fitted on {cal['development_frames']} development frames, ECE then "
+        f"{cal['ece_calibrated']:.3f}"
     )
     print(
         f"  depth: AbsRel {r['depth_absrel']:.3f} (target <= {TARGET_ABSREL}), delta1 {r['depth_delta1']:.3f}"
@@ -370,6 +410,9 @@ def main(argv: list[str] | None = None) -> int:
         {
             "miou": round(r["miou"], 4),
             "depth_absrel": round(r["depth_absrel"], 4),
+            "ece": round(cal["ece"], 4),
+            "temperature": round(cal["temperature"], 3),
+            "ece_calibrated": round(cal["ece_calibrated"], 4),
             "colour_only_miou": round(r["colour_only_miou"], 4),
             "colour_only_vs_network_miou": round(share, 3),
             "colour_only_frames": colour_frames,

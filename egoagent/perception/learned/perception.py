@@ -154,6 +154,14 @@ class LearnedPerception:
         return pred
 
     def _predict(self, rgb: np.ndarray, pose: Pose) -> Prediction:
+        scores, depth = self.outputs(rgb, pose)
+        # the class scores come channels-last: numpy's argmax over the contiguous last axis is ~5x faster than
+        # torch's over dim 0 of the same memory (1.0 against 5.3 ms a frame), with the same first-maximum rule
+        return Prediction(scores.argmax(-1).astype(np.uint8), depth)
+
+    def outputs(self, rgb: np.ndarray, pose: Pose) -> tuple[np.ndarray, np.ndarray]:
+        """The network's class scores (h, w, classes) float32 logits and depth (h, w) metres for a 300x300 RGB frame
+        seen from ``pose``, at the network's size (not kept: ``predict`` keeps what the agent uses)."""
         import torch
 
         from egoagent.perception.learned.model import elevation, to_input
@@ -165,11 +173,7 @@ class LearnedPerception:
         assert self.model is not None, "predict() needs the network: some output is not taken from the frames"
         with torch.inference_mode():
             seg, logd = self.model(x.contiguous(memory_format=torch.channels_last))
-        # the class scores come channels-last: numpy's argmax over the contiguous last axis is ~5x faster than
-        # torch's over dim 0 of the same memory (1.0 against 5.3 ms a frame), with the same first-maximum rule
-        labels = seg[0].permute(1, 2, 0).float().numpy().argmax(-1).astype(np.uint8)
-        depth = torch.exp(logd[0]).numpy()
-        return Prediction(labels, depth)
+        return seg[0].permute(1, 2, 0).float().numpy(), torch.exp(logd[0]).numpy()
 
     def full_size(self, pred: Prediction) -> tuple[np.ndarray, np.ndarray, dict[int, str], np.ndarray]:
         """(labels, instance map, id -> class, depth) at the frame's 300x300."""
