@@ -13,7 +13,8 @@ network's class map and depth from RGB alone), with Fast Downward (``--gt-frames
 ``--learned-planners``); the unseen tasks are the headline (``gt-frames``, ``learned``), the development tasks the
 columns marked so (``gt-frames_development_tasks``, ``learned_development_tasks``). Each column gives success, p50
 and p90 episode wall time, p50 and p90 CPU time (this process and its ended children: not the resident planner
-process), and the failures by failure mode.
+process), the failures by failure mode, and where the time went (``seconds``: planning, the agent, and the
+simulator's parts in the frame modes: the world with its renderer, perception, tracking).
 """
 
 from __future__ import annotations
@@ -92,12 +93,17 @@ def run(planner: str, tasks: list[TaskSpec], overrides: list[str]) -> dict[str, 
     cfg = load_config(None, [f"planner.name={planner}", *overrides])
     walls, cpus, ok, failed = [], [], 0, []
     modes: Counter[str] = Counter()
+    spent: Counter[str] = Counter()  # seconds over the column: planning, agent, and the simulator's parts
     for i, task in enumerate(tasks):
         t, c = time.perf_counter(), _cpu()
         doc = run_episode(task, cfg)
         walls.append(time.perf_counter() - t)
         cpus.append(_cpu() - c)
         r = doc["result"]
+        spent["planning"] += r["times"]["planning"]
+        spent["agent"] += r["times"]["agent"]
+        parts = r.get("simulator_parts") or {"world": r["times"]["simulator"]}
+        spent.update(parts)
         ok += bool(r["success"])
         if not r["success"]:
             failed.append(f"{task.task_id}: {r['failure_mode']} ({r['reason']})")
@@ -119,6 +125,9 @@ def run(planner: str, tasks: list[TaskSpec], overrides: list[str]) -> dict[str, 
         "load_average_1min": round(os.getloadavg()[0], 2),
         "episodes": len(tasks),
         "failure_modes": dict(modes.most_common()),
+        # where the column's episode time went (world: the simulator with its renderer; perception: the network
+        # in the learned mode; tracking: the rest of turning frames into tracks)
+        "seconds": {k: round(v, 2) for k, v in spent.items()},
     }
 
 
@@ -155,9 +164,13 @@ def main(argv: list[str] | None = None) -> None:
     lists = {"unseen": unseen_tasks(args.per_type), "development": tasks}
     chosen = [x for x in args.frame_tasks.split(",") if x]
     if unknown := [x for x in chosen if x not in lists]:
-        raise SystemExit(f"error: --frame-tasks {','.join(unknown)} is not a task list; use unseen or development")
+        raise SystemExit(
+            f"error: --frame-tasks {','.join(unknown)} is not a task list; use unseen or development"
+        )
     if "unseen" in chosen:
-        print(f"unseen: {len(lists['unseen'])} tasks on {', '.join(sorted({t.floor_plan for t in lists['unseen']}))}")
+        print(
+            f"unseen: {len(lists['unseen'])} tasks on {', '.join(sorted({t.floor_plan for t in lists['unseen']}))}"
+        )
     for mode, planners in (("gt-frames", args.gt_frames_planners), ("learned", args.learned_planners)):
         for which in chosen:
             key = mode if which == "unseen" else f"{mode}_development_tasks"

@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import time
 from typing import Any
 
 import numpy as np
@@ -149,6 +150,10 @@ class PerceivedEnv:
 
     # -- protocol ------------------------------------------------------------------------------------------------
     def reset(self, task: TaskSpec) -> Observation:
+        # where the episode's time goes, in seconds: the simulator with its renderer (``world``), the Perception
+        # (``perception``: the network in the learned mode) and the rest of turning a percept into tracks and
+        # views (``tracking``)
+        self.seconds = {"world": 0.0, "perception": 0.0, "tracking": 0.0}
         self.tracker = Tracker(self.learned_classes, self.depth_error)
         self.believed = {}
         self.blocked = set()
@@ -164,14 +169,19 @@ class PerceivedEnv:
         # the odometry's origin: where the agent starts (its own frame; every later pose is its own motions)
         x, z, rot, hor = task.start_pose
         self.pose = Pose(float(x), float(z), int(rot) % 360, int(hor))
-        return self._convert(self.env.reset(task), "")
+        t = time.perf_counter()
+        obs = self.env.reset(task)
+        self.seconds["world"] += time.perf_counter() - t
+        return self._timed_convert(obs, "")
 
     def step(self, action: Action) -> tuple[Observation, float, StepInfo]:
         sent = self._as_mask(action)
         self.just_put = None
         self.changed = set()
         before = self.pose
+        t = time.perf_counter()
         obs, cost, info = self.env.step(sent)
+        self.seconds["world"] += time.perf_counter() - t
         told = ""
         if info.success:
             self._moved(action)
@@ -186,7 +196,13 @@ class PerceivedEnv:
                     (round(before.x / GRID + math.sin(th)), round(before.z / GRID + math.cos(th)))
                 )
         info = dataclasses.replace(info, error=told, sim_error=info.sim_error or info.error)
-        return self._convert(obs, told), cost, info
+        return self._timed_convert(obs, told), cost, info
+
+    def _timed_convert(self, obs: Observation, told: str) -> Observation:
+        t = time.perf_counter()
+        seen = self._convert(obs, told)
+        self.seconds["tracking"] += time.perf_counter() - t  # perception's part is taken out in _convert
+        return seen
 
     def _moved(self, action: Action) -> None:
         """Odometry: a successful motion moves the agent's pose as the action says (a step of ``GRID`` ahead, a
@@ -388,7 +404,12 @@ class PerceivedEnv:
         view = view_of(obs.frames, self.sees)
         # what the perception is given: the view and the odometry pose, nothing of the simulator's observation
         sensed = Observation(pose=self.pose, held_object=None, objects=(), frames=view, step=obs.step)
-        percept = self._missed(self.perception.perceive(sensed), obs)
+        t0 = time.perf_counter()
+        raw = self.perception.perceive(sensed)
+        spent = time.perf_counter() - t0
+        self.seconds["perception"] += spent
+        self.seconds["tracking"] -= spent  # counted in _convert's time by step(); perception is its own part
+        percept = self._missed(raw, obs)
         self.last_percept = percept
         given = self.tracker.update(percept)
         self._unsure_which_put()

@@ -47,3 +47,7 @@ def test_gt_frames_episode(task_type: str, planner: str) -> None:
     # the agent named its targets by its own tracks, never by the simulator's ids
     targets = {s["target"] for s in doc["steps"] if s.get("target")}
     assert targets and not any("|" in t for t in targets)
+    # the simulator's time is split into the world (with its renderer), perception and tracking, and adds up
+    parts = r["simulator_parts"]
+    assert min(parts.values()) > 0
+    assert sum(parts.values()) == pytest.approx(r["times"]["simulator"], rel=0.05, abs=0.05)

@@ -69,7 +69,8 @@ def test_nothing_shaded_is_as_bright_as_a_lamps_glow() -> None:
 
 
 def test_a_texture_stays_on_its_surface_as_the_camera_moves(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(texture_module, "FALLOFF", 0.0)  # light falls off with distance; the grain does not move
+    # light falls off with distance; the grain does not move
+    monkeypatch.setattr(texture_module, "FALLOFF", 0.0)
     wall = box_faces(np.array([-5.0, 0.0, 3.0]), np.array([5.0, 2.5, 3.2]), Look(np.full(3, 0.8), WOOD), 7)
     a, b = Pose(0.0, 0.0, 0, 0), Pose(0.5, -0.75, 0, 0)
     ra = Renderer().rasterise(wall, a)[0]
@@ -83,7 +84,8 @@ def test_a_texture_stays_on_its_surface_as_the_camera_moves(monkeypatch: pytest.
             same.append(abs(pa - int(rb[int(vb), int(ub), 0])))
             moved.append(abs(pa - int(rb[int(vc), int(uc), 0])))
     assert np.mean(moved) > 1.5  # there is a grain to see
-    assert np.mean(same) < 0.5 * np.mean(moved)  # and it is where it was (pixels off by one show a neighbour's)
+    # and it is where it was (pixels off by one show a neighbour's)
+    assert np.mean(same) < 0.5 * np.mean(moved)
 
 
 def test_smooth_and_glowing_faces_are_not_textured() -> None:
@@ -93,4 +95,5 @@ def test_smooth_and_glowing_faces_are_not_textured() -> None:
     depth = np.full((300, 300), 2.0, np.float32)
     shine = texture_module.brightness(Renderer().cam, Pose(0.0, 0.0, 0, 0), depth, face, kinds)
     assert (shine[:, 150:] == 255).all()  # a glow is drawn as it is
-    assert len(np.unique(shine[:, :150])) == 1 and shine[0, 0] < 255  # smooth: only the fall-off with distance
+    # smooth: only the fall-off with distance
+    assert len(np.unique(shine[:, :150])) == 1 and shine[0, 0] < 255
