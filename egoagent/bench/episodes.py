@@ -87,19 +87,32 @@ def _cpu() -> float:
     return t.user + t.system + t.children_user + t.children_system
 
 
-def run(planner: str, tasks: list[TaskSpec], overrides: list[str]) -> dict[str, Any]:
+def _episode(job: tuple[TaskSpec, list[str]]) -> tuple[float, float, dict[str, Any]]:
+    """One episode (in this process or a worker's): its wall time, CPU time and result."""
     from egoagent.agent.episode import run_episode
 
-    cfg = load_config(None, [f"planner.name={planner}", *overrides])
+    task, overrides = job
+    cfg = load_config(None, overrides)
+    t, c = time.perf_counter(), _cpu()
+    doc = run_episode(task, cfg)
+    return time.perf_counter() - t, _cpu() - c, doc["result"]
+
+
+def run(planner: str, tasks: list[TaskSpec], overrides: list[str], workers: int = 1) -> dict[str, Any]:
+    """One column: ``tasks`` with ``planner`` and the config ``overrides``, in ``workers`` processes (each
+    episode's times are its own process's; with 2 workers on 2 cores they compete with each other less than with
+    anything else)."""
+    import concurrent.futures as cf
+
+    jobs = [(task, [f"planner.name={planner}", *overrides]) for task in tasks]
     walls, cpus, ok, failed = [], [], 0, []
     modes: Counter[str] = Counter()
     spent: Counter[str] = Counter()  # seconds over the column: planning, agent, and the simulator's parts
-    for i, task in enumerate(tasks):
-        t, c = time.perf_counter(), _cpu()
-        doc = run_episode(task, cfg)
-        walls.append(time.perf_counter() - t)
-        cpus.append(_cpu() - c)
-        r = doc["result"]
+    pool = cf.ProcessPoolExecutor(workers) if workers > 1 else None
+    done = pool.map(_episode, jobs) if pool is not None else map(_episode, jobs)
+    for i, (task, (wall, cpu, r)) in enumerate(zip(tasks, done, strict=True)):
+        walls.append(wall)
+        cpus.append(cpu)
         spent["planning"] += r["times"]["planning"]
         spent["agent"] += r["times"]["agent"]
         parts = r.get("simulator_parts") or {"world": r["times"]["simulator"]}
@@ -114,6 +127,8 @@ def run(planner: str, tasks: list[TaskSpec], overrides: list[str]) -> dict[str, 
             f"{r['path_length']:>4} steps",
             flush=True,
         )
+    if pool is not None:
+        pool.shutdown()
     for f in failed:
         print(f"    failed: {f}")
     return {
@@ -124,6 +139,7 @@ def run(planner: str, tasks: list[TaskSpec], overrides: list[str]) -> dict[str, 
         "cpu_p90_s": round(percentile(cpus, 90), 3),
         "load_average_1min": round(os.getloadavg()[0], 2),
         "episodes": len(tasks),
+        "workers": workers,
         "failure_modes": dict(modes.most_common()),
         # where the column's episode time went (world: the simulator with its renderer; perception: the network
         # in the learned mode; tracking: the rest of turning frames into tracks)
@@ -142,6 +158,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument(
         "--learned-planners", default="fast-downward", help="planners of the learned column ('' for none)"
     )
+    ap.add_argument("--workers", type=int, default=1, help="processes per column (1: one after another)")
     ap.add_argument(
         "--frame-tasks",
         default="unseen,development",
@@ -155,7 +172,7 @@ def main(argv: list[str] | None = None) -> None:
     print(f"{len(tasks)} tasks: {', '.join(sorted({t.floor_plan for t in tasks}))}")
     figures: dict[str, Any] = {}
     for planner in [p for p in args.planners.split(",") if p]:
-        figures[planner] = run(planner, tasks, args.set)
+        figures[planner] = run(planner, tasks, args.set, args.workers)
         f = figures[planner]
         print(
             f"{planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s "
@@ -176,7 +193,9 @@ def main(argv: list[str] | None = None) -> None:
             key = mode if which == "unseen" else f"{mode}_development_tasks"
             column: dict[str, Any] = {}
             for planner in [p for p in planners.split(",") if p]:
-                column[planner] = run(planner, lists[which], [*args.set, f"agent.perception={mode}"])
+                column[planner] = run(
+                    planner, lists[which], [*args.set, f"agent.perception={mode}"], args.workers
+                )
                 f = column[planner]
                 print(
                     f"{key} {planner}: success {f['success_rate']:.1%}, p50 {f['p50_s']} s, p90 {f['p90_s']} s "
