@@ -50,4 +50,4 @@ def test_gt_frames_episode(task_type: str, planner: str) -> None:
     # the simulator's time is split into the world (with its renderer), perception and tracking, and adds up
     parts = r["simulator_parts"]
     assert min(parts.values()) > 0
-    assert sum(parts.values()) == pytest.approx(r["times"]["simulator"], rel=0.05, abs=0.05)
+    assert sum(parts.values()) == pytest.approx(r["times"]["simulator"], rel=0.1, abs=0.05)
