@@ -247,6 +247,7 @@ def evaluate(samples: list[Sample], perception, timing: bool = True, colour=None
     import torch
 
     from egoagent.perception.gt_frames import GtFramesPerception
+    from egoagent.perception.learned.data import downscale_rgb
     from egoagent.sim.api import Observation
 
     gt = GtFramesPerception()
@@ -272,8 +273,6 @@ def evaluate(samples: list[Sample], perception, timing: bool = True, colour=None
         truth = class_map(fr.instance, fr.classes)
         scores.add_segmentation(truth, labels)
         if colour is not None:
-            from egoagent.perception.learned.data import downscale_rgb
-
             c = colour.predict(downscale_rgb(fr.rgb))
             colour_scores.add_segmentation(truth, np.repeat(np.repeat(c, k, 0), k, 1))
         scores.add_depth(fr.depth, percept.depth)

@@ -199,9 +199,11 @@ class PerceivedEnv:
         return self._timed_convert(obs, told), cost, info
 
     def _timed_convert(self, obs: Observation, told: str) -> Observation:
-        t = time.perf_counter()
+        """``_convert``, its time split: what ``_convert`` spent in the Perception is counted there, the rest is
+        tracking."""
+        t, before = time.perf_counter(), self.seconds["perception"]
         seen = self._convert(obs, told)
-        self.seconds["tracking"] += time.perf_counter() - t  # perception's part is taken out in _convert
+        self.seconds["tracking"] += time.perf_counter() - t - (self.seconds["perception"] - before)
         return seen
 
     def _moved(self, action: Action) -> None:
@@ -406,9 +408,7 @@ class PerceivedEnv:
         sensed = Observation(pose=self.pose, held_object=None, objects=(), frames=view, step=obs.step)
         t0 = time.perf_counter()
         raw = self.perception.perceive(sensed)
-        spent = time.perf_counter() - t0
-        self.seconds["perception"] += spent
-        self.seconds["tracking"] -= spent  # counted in _convert's time by step(); perception is its own part
+        self.seconds["perception"] += time.perf_counter() - t0
         percept = self._missed(raw, obs)
         self.last_percept = percept
         given = self.tracker.update(percept)

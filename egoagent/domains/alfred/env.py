@@ -110,18 +110,20 @@ class AlfredEnv:
         )
 
     def record(self) -> dict[str, Any]:
-        out: dict[str, Any] = {"result": {}}
+        out: dict[str, Any] = {}
+        result: dict[str, Any] = {}
         seconds = vars(self.sim).get("seconds")  # a perception wrapper's split of the simulator's time
         if seconds:
-            out["result"]["simulator_parts"] = {k: round(v, 4) for k, v in seconds.items()}
+            result["simulator_parts"] = {k: round(v, 4) for k, v in seconds.items()}
         faulty: Any = self.sim
         while faulty is not None and not isinstance(faulty, FaultyEnv):  # under a perception wrapper, say
             faulty = vars(faulty).get("env")
         if faulty is not None:
-            section = faulty.trace_section()
-            out["faults"] = section
-            out["result"]["faults"] = section["counts"]
-        return out if out["result"] or len(out) > 1 else {}
+            out["faults"] = faulty.trace_section()
+            result["faults"] = out["faults"]["counts"]
+        if result:
+            out["result"] = result
+        return out
 
 
 def _feedback(obs: Observation, done_reason: str | None, met: int, tot: int, sim_error: str = "") -> Feedback:

@@ -67,12 +67,15 @@ __all__ = [
 # end, a basin sunk in it): new spots for things on such tops.
 # 85a0ad2a0947 also draws nothing a shut openable holds (new frames wherever a thing lay in a closed box and
 # showed through it).
+# 658cbe155d3d draws materials, textures and each floor plan's light instead of a colour per class (new RGB frames;
+# depth and instances unchanged); the shipped weights of 2026-12-22 were trained on it.
 SAME_FRAMES_AS: dict[str, str] = {
     "38d2abee02d2": "783b610a960c",
     "005845bd880c": "783b610a960c",
     "d67de8071696": "bff4d63b3341",
     "35b49d7cb309": "3ddd90ebd83c",  # a variable renamed in arrange.py
     "a2863e906c2b": "85a0ad2a0947",  # World.enclosed instead of its copy; 3,067 frames of 6 episodes byte-identical
+    "b15a98d10620": "658cbe155d3d",  # FaceSet.albedo named, a docstring wrapped; 1,692 frames of 4 episodes byte-identical
 }
 
 

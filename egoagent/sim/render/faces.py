@@ -1,6 +1,6 @@
-"""What is drawn: convex quads with outward normals, a material's albedo and texture, and instance ids (``FaceSet``),
-boxes as six of them; and the frame they stand in (the floor is the plane y = 0, the ceiling y = ``CEILING``; the instance ids of
-the structure).
+"""What is drawn: convex quads with outward normals, a material's albedo and texture, and instance ids
+(``FaceSet``), boxes as six of them; and the frame they stand in (the floor is the plane y = 0, the ceiling
+y = ``CEILING``; the instance ids of the structure).
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ class FaceSet:
     corners: np.ndarray
     normals: np.ndarray
     double: np.ndarray
-    colour: np.ndarray
+    albedo: np.ndarray
     instance: np.ndarray
     texture: np.ndarray
 
@@ -58,7 +58,7 @@ class FaceSet:
             np.concatenate([p.corners for p in parts]),
             np.concatenate([p.normals for p in parts]),
             np.concatenate([p.double for p in parts]),
-            np.concatenate([p.colour for p in parts]),
+            np.concatenate([p.albedo for p in parts]),
             np.concatenate([p.instance for p in parts]),
             np.concatenate([p.texture for p in parts]),
         )

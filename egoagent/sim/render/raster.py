@@ -60,7 +60,7 @@ def palette(faces: FaceSet, keep: np.ndarray, scene: str) -> tuple[np.ndarray, n
     base, base_tex = _structure_palette(scene)
     if not len(keep):
         return base, base_tex
-    albedo = faces.colour[keep]
+    albedo = faces.albedo[keep]
     tex = faces.texture[keep]
     cols = shade(albedo, faces.normals[keep], faces.double[keep], scene_light(scene))
     glow = tex == EMISSIVE

@@ -24,6 +24,7 @@ FALLOFF = 0.03  # brightness lost a metre of distance from the camera, up to FAL
 FALLOFF_MAX = 6.0
 TILE_SIZE = 0.4  # metres
 STEP = 2  # texture on every STEP-th pixel
+_SAMPLED = slice(STEP // 2, None, STEP)
 
 _rng = np.random.default_rng(25)
 # a smooth 1-d noise (grain, brushing) and a white one (speckle, print), both in [0, 1]
@@ -63,17 +64,15 @@ def _kind(kind: int, p: np.ndarray) -> np.ndarray:
 
 @functools.lru_cache(maxsize=64)
 def _rays(cam: Intrinsics, rotation_deg: int, horizon: int) -> np.ndarray:
-    """The world-frame rays (z-depth 1) of the sampled pixels (every STEP-th, from STEP // 2), for one heading and
-    horizon."""
-    u = (np.arange(STEP // 2, cam.width, STEP) + 0.5 - cam.cx) / cam.focal
-    v = (np.arange(STEP // 2, cam.height, STEP) + 0.5 - cam.cy) / cam.focal
-    cam_rays = np.stack(np.broadcast_arrays(u[None, :], v[:, None], np.ones((1, 1))), -1).reshape(-1, 3)
-    world = (cam_rays @ rotation(Pose(0.0, 0.0, rotation_deg, horizon))).astype(np.float32)
+    """The world-frame rays (z-depth 1) of the sampled pixels (``_SAMPLED`` rows and columns), for one heading and
+    horizon, in float64 until the end (``camera.pixel_rays`` keeps float32 rays: a texture drawn from them differs
+    in the last bit at some lattice edges, and so do the frames)."""
+    u = (np.arange(cam.width)[_SAMPLED] + 0.5 - cam.cx) / cam.focal
+    v = (np.arange(cam.height)[_SAMPLED] + 0.5 - cam.cy) / cam.focal
+    rays = np.stack(np.broadcast_arrays(u[None, :], v[:, None], np.ones((1, 1))), -1).reshape(-1, 3)
+    world = (rays @ rotation(Pose(0.0, 0.0, rotation_deg, horizon))).astype(np.float32)
     world.flags.writeable = False
     return world
-
-
-_SAMPLED = slice(STEP // 2, None, STEP)
 
 
 def brightness(
@@ -84,13 +83,14 @@ def brightness(
     rays = _rays(cam, pose.rotation, pose.horizon)
     sampled = depth[_SAMPLED, _SAMPLED]
     shape = sampled.shape
-    d = np.minimum(sampled.ravel(), FALLOFF_MAX)
+    flat = sampled.ravel()
+    d = np.minimum(flat, FALLOFF_MAX)
     k = kinds[face[_SAMPLED, _SAMPLED].ravel()]
     out = 1.0 - FALLOFF * d
     present = np.flatnonzero(np.bincount(k, minlength=256))
     textured = [int(kind) for kind in present if kind not in (SMOOTH, EMISSIVE)]
     if textured:
-        far = np.minimum(sampled.ravel(), 50.0)
+        far = np.minimum(flat, 50.0)
         centre = np.array([pose.x, CAMERA_HEIGHT, pose.z], np.float32)
         for kind in textured:
             idx = np.flatnonzero(k == kind)
